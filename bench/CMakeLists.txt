@@ -1,0 +1,1 @@
+# Benchmarks are scripts (bench/*.sh, *.py) driving the beltlab binary; small C++ drivers live here.

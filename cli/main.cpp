@@ -1,0 +1,116 @@
+// beltlab: the command-line front end of every step of the chain.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "beltlab/version.hpp"
+#include "fullmodel/core/error.hpp"
+#include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/output_files.hpp"
+
+namespace {
+
+std::string command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
+
+void print_summary(const beltlab::io::RunRecord& r) {
+  std::printf("scene %s: %lld particles, %lld steps, dt %.3g s, wall %.2f s", r.scene.c_str(),
+              r.stats.particles, r.stats.steps, r.stats.dt_s, r.stats.wall_time_s);
+  if (r.stats.particle_steps_per_s > 0)
+    std::printf(", %.3g particle-steps/s", r.stats.particle_steps_per_s);
+  std::printf("\n");
+  for (auto&& [k, v] : r.results) {
+    if (!(v.is_floating_point() || v.is_integer() || v.is_string())) continue;
+    std::cout << "  " << k.str() << " = " << beltlab::io::node_text(v);
+    auto it = r.result_units.find(std::string(k.str()));
+    if (it != r.result_units.end() && it->second != "-") std::cout << " " << it->second;
+    std::cout << "\n";
+  }
+  for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"beltlab: belt conveyor design with coupled FEM/DEM"};
+  app.set_version_flag("--version", std::string("beltlab ") + beltlab::kVersion + " (" +
+                                        beltlab::kGitVersion + ")");
+  app.require_subcommand(1);
+
+  // beltlab run SCENE.toml
+  auto* run = app.add_subcommand("run", "run a scene file");
+  std::string scene_file, out_file, json_file, vtk_dir;
+  std::vector<std::string> sets;
+  beltlab::fullmodel::RunOptions opt;
+  bool overwrite = false, quiet = false;
+  run->add_option("scene", scene_file, "scene file (TOML)")->required();
+  run->add_option("--set", sets, "override a scene key: --set dem.dt=1e-5 (repeatable)");
+  run->add_option("--out", out_file, "HDF5 results file");
+  run->add_option("--json", json_file, "JSON summary file");
+  run->add_option("--vtk", vtk_dir, "folder for ParaView output (.vtp frames + .pvd)");
+  run->add_option("--vtk-every", opt.vtk_every, "steps between VTK frames (default: the scene's)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--threads", opt.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  run->add_option("--seed", opt.seed, "random seed");
+  run->add_flag("--overwrite", overwrite, "replace existing output files");
+  run->add_flag("--quiet", quiet, "no progress line");
+
+  // beltlab keys
+  auto* keys = app.add_subcommand("keys", "print the scene key reference (Markdown)");
+  std::string keys_out;
+  keys->add_option("--out", keys_out, "write to this file instead of standard output");
+
+  // beltlab scenes
+  auto* scenes = app.add_subcommand("scenes", "list the scene builders");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (*keys) {
+      const std::string md = beltlab::fullmodel::key_reference_markdown();
+      if (keys_out.empty()) std::cout << md;
+      else beltlab::io::write_text_atomically(keys_out, md);
+      return 0;
+    }
+    if (*scenes) {
+      for (const auto& n : beltlab::fullmodel::scene_names())
+        std::cout << n << ": " << beltlab::fullmodel::scene_builder(n).summary() << "\n";
+      return 0;
+    }
+    std::vector<beltlab::io::Override> overrides;
+    for (const auto& s : sets) overrides.push_back(beltlab::io::parse_override(s));
+    // Refuse to overwrite before spending any time on the run.
+    if (!out_file.empty()) beltlab::io::check_output_path(out_file, overwrite, "--out");
+    if (!json_file.empty()) beltlab::io::check_output_path(json_file, overwrite, "--json");
+    auto scene = beltlab::fullmodel::load_scene(scene_file, overrides);
+    opt.quiet = quiet;
+    opt.overwrite = overwrite;
+    opt.vtk_dir = vtk_dir;
+    const auto record = beltlab::fullmodel::run_scene(scene, opt);
+    beltlab::io::RunMeta meta{command_line(argc, argv), beltlab::io::utc_now_iso8601()};
+    if (!out_file.empty()) beltlab::io::write_hdf5(record, meta, out_file);
+    if (!json_file.empty())
+      beltlab::io::write_text_atomically(
+          json_file, beltlab::io::to_json(beltlab::io::summary_table(record, meta)));
+    if (!quiet) print_summary(record);
+    return 0;
+  } catch (const beltlab::InputError& e) {
+    std::cerr << "beltlab: input error: " << e.what() << "\n";
+    return 2;
+  } catch (const beltlab::OutputError& e) {
+    std::cerr << "beltlab: output error: " << e.what() << "\n";
+    return 3;
+  } catch (const beltlab::InstabilityError& e) {
+    std::cerr << "beltlab: run unstable: " << e.what() << "\n";
+    return 4;
+  }
+}

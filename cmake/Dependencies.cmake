@@ -1,0 +1,27 @@
+# All third-party libraries, found the way ../shared/BUILD-NOTES.md records for Debian 12.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(Catch2 REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
+
+# SuiteSparse 5.12 ships no CMake config: CHOLMOD and UMFPACK are found by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(AMD_LIBRARY amd REQUIRED)
+find_library(COLAMD_LIBRARY colamd REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(beltlab_suitesparse INTERFACE)
+target_include_directories(beltlab_suitesparse INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(beltlab_suitesparse INTERFACE ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY}
+  ${AMD_LIBRARY} ${COLAMD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+
+add_library(beltlab_hdf5 INTERFACE)
+target_include_directories(beltlab_hdf5 INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(beltlab_hdf5 INTERFACE ${HDF5_LIBRARIES})
+target_compile_definitions(beltlab_hdf5 INTERFACE ${HDF5_DEFINITIONS})

@@ -1,0 +1,153 @@
+#pragma once
+// The DEM engine: particles, walls, neighbour lists and the velocity-Verlet integrator.
+//
+// Neighbour search: linked cells (cell_grid.hpp) + a Verlet half list with a skin, rebuilt when
+// the largest particle displacement exceeds half the skin (or particle plus wall displacement
+// exceeds the skin); particles are reordered by cell every `reorder_every` rebuilds for locality.
+// Contact histories survive rebuilds and reorders (matched by particle id).
+// Threads: OpenMP over particles; each thread sums pair forces into its own buffer (no atomics),
+// reduced once per step.
+#include <array>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "cell_grid.hpp"
+#include "contact_law.hpp"
+#include "contact_models.hpp"
+#include "material.hpp"
+#include "particles.hpp"
+#include "wall.hpp"
+
+namespace beltlab::dem {
+
+struct DemOptions {
+  Vec3 gravity = Vec3(0, 0, -9.81);  // m/s2
+  double dt = 0;                      // s (> 0 before the first step)
+  double skin = 1e-3;                 // neighbour-list skin, m
+  Vec3 domain_min = Vec3(-1, -1, -1), domain_max = Vec3(1, 1, 1);  // m
+  std::array<bool, 3> periodic = {false, false, false};
+  ContactLawSpec law;
+  int reorder_every = 10;       // neighbour rebuilds between spatial reorders (0: never)
+  int guard_every = 1000;       // steps between state checks (NaN, overlap blow-up)
+  double max_overlap_ratio = 0.2;  // overlap / R* above which the run stops (a blow-up)
+};
+
+/// Receives every contact evaluated (impact analysis). Called from inside an OpenMP critical
+/// section: meant for small verification scenes, not production runs.
+class ContactObserver {
+ public:
+  virtual ~ContactObserver() = default;
+  virtual void pair_contact(int i, int j, const ContactInput& in, const ContactOutput& out) {}
+  virtual void wall_contact(int i, int wall, const ContactInput& in, const ContactOutput& out) {}
+};
+
+struct EnergyReport {
+  double kinetic = 0, rotational = 0, potential = 0, elastic = 0;  // J
+  double total() const { return kinetic + rotational + potential + elastic; }
+};
+
+struct NeighbourStats {
+  long long rebuilds = 0;
+  long long pairs = 0;      // entries of the pair list
+  long long contacts = 0;   // pairs touching at the last force evaluation
+  long long wall_entries = 0;
+};
+
+class DemSystem {
+ public:
+  DemSystem(DemOptions options, MaterialTable materials);
+  ~DemSystem();
+
+  ParticleArrays& particles() { return p_; }
+  const ParticleArrays& particles() const { return p_; }
+  const MaterialTable& materials() const { return materials_; }
+  const DemOptions& options() const { return opt_; }
+  int add_wall(std::unique_ptr<Wall> wall);
+  Wall& wall(int i) { return *walls_[i]; }
+  const Wall& wall(int i) const { return *walls_[i]; }
+  int wall_count() const { return static_cast<int>(walls_.size()); }
+  void set_observer(ContactObserver* o) { observer_ = o; }
+  void set_dt(double dt) { opt_.dt = dt; }
+  void set_gravity(const Vec3& g) { opt_.gravity = g; }
+
+  /// Advances one velocity-Verlet step.
+  void step();
+  double time() const { return time_; }
+  long long step_count() const { return steps_; }
+  /// Forces a neighbour rebuild at the next step (after particles were added or moved).
+  void invalidate() { forces_valid_ = false; }
+
+  EnergyReport energy() const;
+  NeighbourStats neighbour_stats() const;
+  /// Particles outside the domain on a non-periodic axis.
+  long long particles_outside_domain() const;
+  /// Throws InstabilityError with a diagnosis if any state is non-finite or an overlap blew up.
+  void check_state() const;
+  /// Largest overlap / R* over current contacts.
+  double max_overlap_ratio() const;
+  /// Mean number of contacts per particle (pairs counted twice, walls once).
+  double coordination_number() const;
+  /// Minimum-image displacement x_i - x_j.
+  Vec3 displacement(const Vec3& a, const Vec3& b) const;
+  size_t memory_bytes() const;
+
+ private:
+  using Kernel = void (DemSystem::*)();
+  template <class N, class D, class T, class R>
+  void compute_forces_impl();
+  template <class N>
+  double elastic_energy_impl() const;
+  void compute_forces();
+  void rebuild();
+  bool needs_rebuild() const;
+  void check_pairs_defined() const;
+  void wrap(Vec3& x) const;
+
+  DemOptions opt_;
+  MaterialTable materials_;
+  ParticleArrays p_;
+  std::vector<std::unique_ptr<Wall>> walls_;
+  ContactObserver* observer_ = nullptr;
+  Kernel kernel_ = nullptr;
+  double time_ = 0;
+  long long steps_ = 0;
+  bool forces_valid_ = false;
+  Vec3 box_ = Vec3::Zero(), inv_box_ = Vec3::Zero();  // periodic lengths (0 on other axes)
+  bool any_periodic_ = false;
+
+  // Verlet half list (i < j in the current order), CSR by particle.
+  CellGrid grid_;
+  std::vector<int> pair_offset_, pair_j_;
+  std::vector<ContactHistory> pair_hist_;
+  std::vector<unsigned char> pair_touch_;
+  // Wall candidates per particle, grouped by wall, CSR by particle.
+  std::vector<int> wall_offset_, wall_id_, wall_feature_;
+  std::vector<ContactHistory> wall_hist_;
+  std::vector<unsigned char> wall_touch_;
+  std::vector<Vec3> built_position_;
+  long long rebuilds_ = 0;
+  double max_radius_ = 0;
+  // Per-thread force and torque buffers for threads 1..T-1 (thread 0 writes the particle arrays).
+  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+};
+
+/// Time-step limits after DESIGN.md section 3.
+struct TimeStepReport {
+  double rayleigh_s = 0;        // dt_R = pi R sqrt(rho/G) / (0.1631 v + 0.8766), smallest sphere
+  double hertz_s = 0;           // contact time at the largest expected impact speed
+  double dt_s = 0;              // the step used
+  double fraction_rayleigh = 0, fraction_hertz = 0;
+  std::vector<std::string> warnings;
+};
+/// Safe fractions: dt <= 0.2 dt_R and dt <= t_contact / 20 (at least 20 steps per contact).
+inline constexpr double kSafeRayleighFraction = 0.2;
+inline constexpr double kSafeHertzFraction = 0.05;
+/// Computes the limits for the particles and walls of `system`. dt > 0: that step, reported;
+/// dt = 0: automatic, min(rayleigh_fraction * dt_R, kSafeHertzFraction * t_contact).
+TimeStepReport time_step_report(const DemSystem& system, double dt, double impact_speed,
+                                double rayleigh_fraction);
+/// Rayleigh time of a sphere, s.
+double rayleigh_time(double radius, double density, double shear_modulus, double poisson);
+
+}  // namespace beltlab::dem

@@ -1,0 +1,258 @@
+#include "mesh_wall.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Geometry>
+
+#include "fullmodel/core/error.hpp"
+
+namespace beltlab::dem {
+
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                               int& region, double w[3]) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) {
+    region = 4, w[0] = 1, w[1] = 0, w[2] = 0;
+    return a;
+  }
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) {
+    region = 5, w[0] = 0, w[1] = 1, w[2] = 0;
+    return b;
+  }
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    region = 1, w[0] = 1 - v, w[1] = v, w[2] = 0;
+    return a + v * ab;
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) {
+    region = 6, w[0] = 0, w[1] = 0, w[2] = 1;
+    return c;
+  }
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double v = d2 / (d2 - d6);
+    region = 3, w[0] = 1 - v, w[1] = 0, w[2] = v;
+    return a + v * ac;
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double v = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    region = 2, w[0] = 0, w[1] = 1 - v, w[2] = v;
+    return b + v * (c - b);
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, u = vc * denom;
+  region = 0, w[0] = 1 - v - u, w[1] = v, w[2] = u;
+  return a + v * ab + u * ac;
+}
+
+MeshWall::MeshWall(std::vector<Vec3> nodes, std::vector<std::array<int, 3>> triangles)
+    : nodes_(std::move(nodes)), triangles_(std::move(triangles)) {
+  const int nn = static_cast<int>(nodes_.size());
+  velocities_.assign(nn, Vec3::Zero());
+  built_nodes_ = nodes_;
+  vertex_triangles_.assign(nn, {});
+  std::map<std::pair<int, int>, int> edge_id;
+  tri_edges_.resize(triangles_.size());
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    const auto& tri = triangles_[t];
+    for (int k = 0; k < 3; ++k) {
+      if (tri[k] < 0 || tri[k] >= nn)
+        throw InputError("mesh wall: triangle " + std::to_string(t) + " refers to node " +
+                         std::to_string(tri[k]) + " of " + std::to_string(nn));
+      vertex_triangles_[tri[k]].push_back(static_cast<int>(t));
+    }
+    // edges in the order of the closest-point regions: ab, bc, ca
+    const int ends[3][2] = {{tri[0], tri[1]}, {tri[1], tri[2]}, {tri[2], tri[0]}};
+    for (int k = 0; k < 3; ++k) {
+      const auto key = std::minmax(ends[k][0], ends[k][1]);
+      auto [it, fresh] = edge_id.emplace(key, static_cast<int>(edge_triangles_.size()));
+      if (fresh) edge_triangles_.push_back({static_cast<int>(t), -1});
+      else edge_triangles_[it->second][1] = static_cast<int>(t);
+      tri_edges_[t][k] = it->second;
+    }
+  }
+  nodal_forces_.assign(nn, Vec3::Zero());
+}
+
+void MeshWall::prepare_build() {
+  // Cell size: the mean triangle bounding-box extent (at least 1 mm).
+  double ext = 0;
+  for (const auto& t : triangles_) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) box.extend(nodes_[t[k]]);
+    ext += box.sizes().maxCoeff();
+  }
+  cell_ = std::max(1e-3, triangles_.empty() ? 1.0 : ext / triangles_.size());
+  grid_.clear();
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) box.extend(nodes_[triangles_[t][k]]);
+    const Eigen::Vector3d lo = (box.min() / cell_).array().floor();
+    const Eigen::Vector3d hi = (box.max() / cell_).array().floor();
+    for (long long i = (long long)lo.x(); i <= (long long)hi.x(); ++i)
+      for (long long j = (long long)lo.y(); j <= (long long)hi.y(); ++j)
+        for (long long k = (long long)lo.z(); k <= (long long)hi.z(); ++k)
+          grid_[cell_key(i, j, k)].push_back(static_cast<int>(t));
+  }
+}
+
+void MeshWall::mark_built() {
+  built_nodes_ = nodes_;
+  max_displacement_ = 0;
+}
+
+void MeshWall::near_features(const Vec3& c, double r, double range, std::vector<int>& out) const {
+  const double reach = r + range;
+  const Eigen::Vector3d lo = ((c.array() - reach) / cell_).floor();
+  const Eigen::Vector3d hi = ((c.array() + reach) / cell_).floor();
+  const size_t first = out.size();
+  for (long long i = (long long)lo.x(); i <= (long long)hi.x(); ++i)
+    for (long long j = (long long)lo.y(); j <= (long long)hi.y(); ++j)
+      for (long long k = (long long)lo.z(); k <= (long long)hi.z(); ++k) {
+        auto it = grid_.find(cell_key(i, j, k));
+        if (it == grid_.end()) continue;
+        for (int t : it->second) {
+          int region;
+          double w[3];
+          const auto& tri = triangles_[t];
+          const Vec3 cp =
+              closest_point_on_triangle(c, nodes_[tri[0]], nodes_[tri[1]], nodes_[tri[2]], region, w);
+          if ((c - cp).squaredNorm() < reach * reach) out.push_back(t);
+        }
+      }
+  std::sort(out.begin() + first, out.end());
+  out.erase(std::unique(out.begin() + first, out.end()), out.end());
+}
+
+void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
+                        std::vector<WallContact>& out) const {
+  struct Candidate {
+    WallContact contact;
+    int region;  // 0 face, 1-3 edge, 4-6 vertex
+    int feature_id;
+    bool keep = true;
+  };
+  Candidate cands[64];
+  int nc = 0;
+  for (int e = 0; e < count && nc < 64; ++e) {
+    const int t = features[e];
+    const auto& tri = triangles_[t];
+    Candidate cd;
+    const Vec3 cp = closest_point_on_triangle(c, nodes_[tri[0]], nodes_[tri[1]], nodes_[tri[2]],
+                                              cd.region, cd.contact.weights);
+    const Vec3 d = c - cp;
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= r * r) continue;
+    const double dist = std::sqrt(dist2);
+    Vec3 normal;
+    if (dist > 1e-14) {
+      normal = d / dist;
+    } else {
+      normal = (nodes_[tri[1]] - nodes_[tri[0]]).cross(nodes_[tri[2]] - nodes_[tri[0]]).normalized();
+    }
+    cd.contact.entry = e;
+    cd.contact.feature = t;
+    cd.contact.normal = normal;
+    cd.contact.overlap = r - dist;
+    cd.contact.point = cp;
+    const double* w = cd.contact.weights;
+    Vec3 v = w[0] * velocities_[tri[0]] + w[1] * velocities_[tri[1]] + w[2] * velocities_[tri[2]];
+    const Vec3 fn =
+        (nodes_[tri[1]] - nodes_[tri[0]]).cross(nodes_[tri[2]] - nodes_[tri[0]]).normalized();
+    v += surface_velocity_ - surface_velocity_.dot(fn) * fn;
+    cd.contact.wall_velocity = v;
+    cd.contact.wall_omega = Vec3::Zero();
+    if (cd.region == 0) cd.feature_id = t;
+    else if (cd.region <= 3) cd.feature_id = tri_edges_[t][cd.region - 1];
+    else cd.feature_id = tri[cd.region - 4];
+    cands[nc++] = cd;
+  }
+  auto has_face = [&](int tri) {
+    for (int k = 0; k < nc; ++k)
+      if (cands[k].keep && cands[k].region == 0 && cands[k].contact.feature == tri) return true;
+    return false;
+  };
+  // Edges: drop if a triangle holding the edge has a face contact, or the edge was seen already.
+  for (int k = 0; k < nc; ++k) {
+    auto& cd = cands[k];
+    if (cd.region < 1 || cd.region > 3) continue;
+    const auto& et = edge_triangles_[cd.feature_id];
+    if (has_face(et[0]) || (et[1] >= 0 && has_face(et[1]))) cd.keep = false;
+    for (int q = 0; q < k && cd.keep; ++q)
+      if (cands[q].keep && cands[q].region >= 1 && cands[q].region <= 3 &&
+          cands[q].feature_id == cd.feature_id)
+        cd.keep = false;
+  }
+  // Vertices: drop if a triangle holding the vertex has a kept face or edge contact.
+  for (int k = 0; k < nc; ++k) {
+    auto& cd = cands[k];
+    if (cd.region < 4) continue;
+    for (int q = 0; q < nc && cd.keep; ++q) {
+      if (q == k || !cands[q].keep) continue;
+      if (cands[q].region >= 4) {
+        if (q < k && cands[q].feature_id == cd.feature_id) cd.keep = false;
+        continue;
+      }
+      const auto& tri = triangles_[cands[q].contact.feature];
+      if (cands[q].region == 0) {
+        if (tri[0] == cd.feature_id || tri[1] == cd.feature_id || tri[2] == cd.feature_id)
+          cd.keep = false;
+      } else {
+        const int e = cands[q].region - 1;
+        const int a = tri[e], b = tri[(e + 1) % 3];
+        if (a == cd.feature_id || b == cd.feature_id) cd.keep = false;
+      }
+    }
+  }
+  for (int k = 0; k < nc; ++k)
+    if (cands[k].keep) out.push_back(cands[k].contact);
+}
+
+void MeshWall::set_nodes(const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities) {
+  if (positions.size() != nodes_.size() || velocities.size() != nodes_.size())
+    throw std::logic_error("MeshWall::set_nodes: node count differs");
+  nodes_ = positions;
+  velocities_ = velocities;
+  double m = 0;
+  for (size_t i = 0; i < nodes_.size(); ++i) m = std::max(m, (nodes_[i] - built_nodes_[i]).norm());
+  max_displacement_ = m;
+}
+
+void MeshWall::translate(const Vec3& velocity, double dt) {
+  std::vector<Vec3> p = nodes_;
+  for (auto& x : p) x += velocity * dt;
+  set_nodes(p, std::vector<Vec3>(nodes_.size(), velocity));
+}
+
+void MeshWall::begin_step_detail(int threads) {
+  thread_nodal_.resize(threads);
+  for (auto& v : thread_nodal_) v.assign(nodes_.size(), Vec3::Zero());
+}
+
+void MeshWall::add_reaction_detail(int thread, const WallContact& c, const Vec3& f) {
+  const auto& tri = triangles_[c.feature];
+  for (int k = 0; k < 3; ++k) thread_nodal_[thread][tri[k]] += c.weights[k] * f;
+}
+
+void MeshWall::end_step_detail() {
+  nodal_forces_.assign(nodes_.size(), Vec3::Zero());
+  for (const auto& v : thread_nodal_)
+    for (size_t i = 0; i < v.size(); ++i) nodal_forces_[i] += v[i];
+}
+
+void MeshWall::append_geometry(io::PolyData& out, double) const {
+  const int base = static_cast<int>(out.points.size());
+  for (const auto& p : nodes_) out.points.push_back(p);
+  for (const auto& t : triangles_) out.polygons.push_back({base + t[0], base + t[1], base + t[2]});
+}
+
+}  // namespace beltlab::dem

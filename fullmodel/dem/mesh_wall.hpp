@@ -1,0 +1,71 @@
+#pragma once
+// A triangle mesh wall whose nodes move and deform (the belt surface, nodes driven by the FEM),
+// with a surface velocity (an axially moving belt in the Eulerian view: the geometry stays, the
+// rubber surface slides along it). A sphere's contacts with faces, edges and vertices are reduced
+// so that one geometric contact is never counted twice: an edge contact is dropped when a
+// triangle holding that edge has a face contact, a vertex contact when a triangle holding that
+// vertex has a face or edge contact, and repeated edges or vertices are kept once.
+#include <array>
+#include <unordered_map>
+#include <vector>
+
+#include "wall.hpp"
+
+namespace beltlab::dem {
+
+class MeshWall : public Wall {
+ public:
+  MeshWall(std::vector<Vec3> nodes, std::vector<std::array<int, 3>> triangles);
+  std::string kind() const override { return "mesh"; }
+
+  void prepare_build() override;
+  void near_features(const Vec3& c, double r, double range, std::vector<int>& out) const override;
+  void contacts(const Vec3& c, double r, const int* f, int n,
+                std::vector<WallContact>& out) const override;
+  double displacement_since_build() const override { return max_displacement_; }
+  void mark_built() override;
+  void append_geometry(io::PolyData& out, double extent) const override;
+  Vec3 reference() const override { return Vec3::Zero(); }
+
+  /// Moves the nodes (and sets their velocities), e.g. from the FEM.
+  void set_nodes(const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities);
+  /// Surface velocity of the belt material, projected on each face's tangent plane, m/s.
+  void set_surface_velocity(const Vec3& v) { surface_velocity_ = v; }
+  /// Moves every node by velocity*dt (a rigid translating mesh).
+  void translate(const Vec3& velocity, double dt);
+
+  const std::vector<Vec3>& nodes() const { return nodes_; }
+  const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
+  /// Force the particles exert on each node, lumped with the contact point's barycentric
+  /// weights (consistent with linear shape functions), N. Valid after a step.
+  const std::vector<Vec3>& nodal_forces() const { return nodal_forces_; }
+
+ protected:
+  void add_reaction_detail(int thread, const WallContact& c, const Vec3& f) override;
+  void begin_step_detail(int threads) override;
+  void end_step_detail() override;
+
+ private:
+  std::vector<Vec3> nodes_, velocities_, built_nodes_;
+  std::vector<std::array<int, 3>> triangles_;
+  std::vector<std::array<int, 3>> tri_edges_;          // global edge ids of each triangle
+  std::vector<std::array<int, 2>> edge_triangles_;     // up to two triangles per edge (-1: none)
+  std::vector<std::vector<int>> vertex_triangles_;
+  Vec3 surface_velocity_ = Vec3::Zero();
+  double max_displacement_ = 0;
+  std::vector<std::vector<Vec3>> thread_nodal_;
+  std::vector<Vec3> nodal_forces_;
+  // Uniform grid of triangle bounding boxes for near_features(), rebuilt by prepare_build().
+  std::unordered_map<long long, std::vector<int>> grid_;
+  double cell_ = 0;
+  long long cell_key(long long i, long long j, long long k) const {
+    return (i + (1LL << 20)) * (1LL << 42) + (j + (1LL << 20)) * (1LL << 21) + (k + (1LL << 20));
+  }
+};
+
+/// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
+/// region: 0 face, 1-3 edges ab, bc, ca, 4-6 vertices a, b, c. w: barycentric weights.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                               int& region, double w[3]);
+
+}  // namespace beltlab::dem

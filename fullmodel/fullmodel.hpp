@@ -1,0 +1,40 @@
+#pragma once
+// The public API of the full model: load a scene, run it, read its results. calibration/, rom/
+// and designer/ use only this header.
+//
+//   auto scene = beltlab::fullmodel::load_scene("data/scenes/repose.toml", {{"dem.dt", "1e-5"}});
+//   beltlab::io::RunRecord r = beltlab::fullmodel::run_scene(*scene, {.threads = 2});
+//   double angle = r.real("angle_of_repose_deg");
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fullmodel/io/run_record.hpp"
+#include "fullmodel/io/scene_config.hpp"
+#include "fullmodel/scenes/scene.hpp"
+
+namespace beltlab::fullmodel {
+
+/// Names of all scene builders.
+std::vector<std::string> scene_names();
+const Scene& scene_builder(const std::string& name);  // throws InputError for unknown names
+/// The full schema (shared and scene keys) of a scene.
+const io::SceneSchema& scene_schema(const std::string& name);
+
+/// Reads, overrides and validates a scene file.
+std::shared_ptr<const io::SceneConfig> load_scene(const std::filesystem::path& file,
+                                                  const std::vector<io::Override>& overrides = {});
+/// The same from an in-memory table (callers that generate scenes: calibration, designer).
+std::shared_ptr<const io::SceneConfig> make_scene(toml::table table,
+                                                  const std::vector<io::Override>& overrides = {},
+                                                  const std::string& source = "<memory>");
+
+/// Runs a scene; throws InputError, InstabilityError.
+io::RunRecord run_scene(std::shared_ptr<const io::SceneConfig> scene,
+                        const RunOptions& options = {});
+
+/// The key reference (Markdown) of every scene, as in docs/scene_reference.md.
+std::string key_reference_markdown();
+
+}  // namespace beltlab::fullmodel

@@ -1,0 +1,281 @@
+#include "output_files.hpp"
+
+#include <unistd.h>
+
+#include <H5Cpp.h>
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+
+#include "beltlab/version.hpp"
+#include "fullmodel/core/error.hpp"
+
+namespace beltlab::io {
+
+namespace fs = std::filesystem;
+
+std::string utc_now_iso8601() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+void check_output_path(const fs::path& file, bool overwrite, const std::string& what) {
+  if (fs::exists(file) && !overwrite)
+    throw OutputError(what + " '" + file.string() +
+                      "' exists; refusing to overwrite it (pass --overwrite to replace it)");
+  fs::path dir = file.parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::exists(dir))
+    throw OutputError(what + " '" + file.string() + "': folder '" + dir.string() +
+                      "' does not exist");
+  if (access(dir.c_str(), W_OK) != 0)
+    throw OutputError(what + " '" + file.string() + "': folder '" + dir.string() +
+                      "' is not writable");
+}
+
+static fs::path temp_name(const fs::path& file) {
+  return file.parent_path() /
+         ("." + file.filename().string() + ".tmp-" + std::to_string(static_cast<long>(getpid())));
+}
+
+void write_text_atomically(const fs::path& file, const std::string& text) {
+  const fs::path tmp = temp_name(file);
+  {
+    std::ofstream os(tmp, std::ios::binary);
+    if (!os) throw OutputError("cannot write '" + tmp.string() + "'");
+    os << text;
+    os.flush();
+    if (!os) throw OutputError("write failed for '" + tmp.string() + "'");
+  }
+  fs::rename(tmp, file);
+}
+
+namespace {
+
+using namespace H5;
+
+void string_attribute(H5Object& obj, const std::string& name, const std::string& value) {
+  StrType type(PredType::C_S1, H5T_VARIABLE);
+  Attribute a = obj.createAttribute(name, type, DataSpace(H5S_SCALAR));
+  const char* c = value.c_str();
+  a.write(type, &c);
+}
+
+void double_attribute(H5Object& obj, const std::string& name, double value) {
+  Attribute a = obj.createAttribute(name, PredType::NATIVE_DOUBLE, DataSpace(H5S_SCALAR));
+  a.write(PredType::NATIVE_DOUBLE, &value);
+}
+
+void int_attribute(H5Object& obj, const std::string& name, long long value) {
+  Attribute a = obj.createAttribute(name, PredType::NATIVE_LLONG, DataSpace(H5S_SCALAR));
+  a.write(PredType::NATIVE_LLONG, &value);
+}
+
+void string_dataset(Group& g, const std::string& name, const std::vector<std::string>& values) {
+  StrType type(PredType::C_S1, H5T_VARIABLE);
+  hsize_t n = values.size();
+  DataSpace space(1, &n);
+  DataSet ds = g.createDataSet(name, type, space);
+  std::vector<const char*> ptrs;
+  for (const auto& s : values) ptrs.push_back(s.c_str());
+  if (n) ds.write(ptrs.data(), type);
+}
+
+void scalar_string_dataset(Group& g, const std::string& name, const std::string& value) {
+  StrType type(PredType::C_S1, H5T_VARIABLE);
+  DataSet ds = g.createDataSet(name, type, DataSpace(H5S_SCALAR));
+  const char* c = value.c_str();
+  ds.write(&c, type);
+}
+
+DataSet double_dataset(Group& g, const std::string& name, const std::vector<double>& data,
+                       size_t rows, size_t cols, const std::string& unit) {
+  hsize_t dims[2] = {rows, cols};
+  DataSpace space(cols == 1 ? 1 : 2, dims);
+  DataSet ds = g.createDataSet(name, PredType::NATIVE_DOUBLE, space);
+  if (!data.empty()) ds.write(data.data(), PredType::NATIVE_DOUBLE);
+  if (!unit.empty()) string_attribute(ds, "unit", unit);
+  return ds;
+}
+
+Group ensure_group(Group& parent, const std::string& name) {
+  if (parent.nameExists(name)) return parent.openGroup(name);
+  return parent.createGroup(name);
+}
+
+Group ensure_path(Group& parent, const std::string& path) {
+  const auto slash = path.find('/');
+  Group child = ensure_group(parent, path.substr(0, slash));
+  if (slash == std::string::npos) return child;
+  return ensure_path(child, path.substr(slash + 1));
+}
+
+std::string unit_of(const RunRecord& r, const std::string& key) {
+  auto it = r.result_units.find(key);
+  return it == r.result_units.end() ? "" : it->second;
+}
+
+void write_node(Group& g, const std::string& name, const toml::node& n, const RunRecord& r,
+                const std::string& key);
+
+void write_table(Group& g, const toml::table& t, const RunRecord& r, const std::string& prefix) {
+  for (auto&& [k, v] : t) {
+    const std::string name(k.str());
+    write_node(g, name, v, r, prefix.empty() ? name : prefix + "." + name);
+  }
+}
+
+void write_node(Group& g, const std::string& name, const toml::node& n, const RunRecord& r,
+                const std::string& key) {
+  if (const auto* t = n.as_table()) {
+    Group sub = g.createGroup(name);
+    write_table(sub, *t, r, key);
+    return;
+  }
+  if (const auto* a = n.as_array()) {
+    bool numeric = true, tables = true;
+    for (const auto& e : *a) {
+      numeric = numeric && (e.is_floating_point() || e.is_integer());
+      tables = tables && e.is_table();
+    }
+    if (numeric) {
+      std::vector<double> v;
+      for (const auto& e : *a)
+        v.push_back(e.is_integer() ? static_cast<double>(e.as_integer()->get())
+                                   : e.as_floating_point()->get());
+      double_dataset(g, name, v, v.size(), 1, unit_of(r, key));
+    } else if (tables) {
+      Group sub = g.createGroup(name);
+      int i = 0;
+      for (const auto& e : *a) {
+        Group el = sub.createGroup(std::to_string(i++));
+        write_table(el, *e.as_table(), r, key);
+      }
+    } else {
+      std::vector<std::string> v;
+      for (const auto& e : *a) {
+        v.push_back(e.is_string() ? std::string(e.as_string()->get()) : node_text(e));
+      }
+      string_dataset(g, name, v);
+    }
+    return;
+  }
+  if (n.is_string()) {
+    scalar_string_dataset(g, name, n.as_string()->get());
+    return;
+  }
+  double v = 0;
+  if (n.is_floating_point()) v = n.as_floating_point()->get();
+  if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
+  if (n.is_boolean()) v = n.as_boolean()->get() ? 1.0 : 0.0;
+  DataSet ds = g.createDataSet(name, PredType::NATIVE_DOUBLE, DataSpace(H5S_SCALAR));
+  ds.write(&v, PredType::NATIVE_DOUBLE);
+  const std::string u = unit_of(r, key);
+  if (!u.empty()) string_attribute(ds, "unit", u);
+}
+
+}  // namespace
+
+void write_hdf5(const RunRecord& record, const RunMeta& meta, const fs::path& file) {
+  const fs::path tmp = temp_name(file);
+  try {
+    H5::Exception::dontPrint();
+    H5File f(tmp.string(), H5F_ACC_TRUNC);
+    Group root = f.openGroup("/");
+    string_attribute(root, "format", "beltlab-run-1");
+    string_attribute(root, "scene", record.scene);
+    string_attribute(root, "code_version", kVersion);
+    string_attribute(root, "git_version", kGitVersion);
+    string_attribute(root, "created_utc", meta.created_utc);
+    string_attribute(root, "command_line", meta.command_line);
+    int_attribute(root, "seed", static_cast<long long>(record.stats.seed));
+    int_attribute(root, "threads", record.stats.threads);
+
+    Group inputs = root.createGroup("inputs");
+    if (record.config) {
+      scalar_string_dataset(inputs, "scene_toml", record.config->to_toml());
+      std::vector<std::string> keys, values, units;
+      for (const auto& e : record.config->flatten()) {
+        keys.push_back(e.key);
+        values.push_back(e.value);
+        units.push_back(e.unit);
+      }
+      string_dataset(inputs, "keys", keys);
+      string_dataset(inputs, "values", values);
+      string_dataset(inputs, "units", units);
+    }
+
+    Group stats = root.createGroup("stats");
+    int_attribute(stats, "steps", record.stats.steps);
+    double_attribute(stats, "dt_s", record.stats.dt_s);
+    double_attribute(stats, "wall_time_s", record.stats.wall_time_s);
+    int_attribute(stats, "particles", record.stats.particles);
+    double_attribute(stats, "particle_steps_per_s", record.stats.particle_steps_per_s);
+
+    Group results = root.createGroup("results");
+    write_table(results, record.results, record, "");
+    string_dataset(results, "warnings", record.warnings);
+
+    Group series = root.createGroup("time_series");
+    for (const auto& s : record.series) {
+      Group g = series.createGroup(s.name());
+      for (size_t c = 0; c < s.columns().size(); ++c)
+        double_dataset(g, s.columns()[c], s.column(c), s.rows(), 1, s.units()[c]);
+    }
+    Group fields = root.createGroup("fields");
+    for (const auto& fld : record.fields) {
+      const auto slash = fld.path.rfind('/');
+      if (slash == std::string::npos) {
+        double_dataset(fields, fld.path, fld.data, fld.rows, fld.cols, fld.unit);
+      } else {
+        Group g = ensure_path(fields, fld.path.substr(0, slash));
+        double_dataset(g, fld.path.substr(slash + 1), fld.data, fld.rows, fld.cols, fld.unit);
+      }
+    }
+    f.close();
+  } catch (const H5::Exception& e) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw OutputError("writing HDF5 '" + file.string() + "' failed: " + e.getDetailMsg());
+  }
+  fs::rename(tmp, file);
+}
+
+toml::table summary_table(const RunRecord& record, const RunMeta& meta) {
+  toml::table t;
+  t.insert("scene", record.scene);
+  t.insert("code_version", std::string(kGitVersion));
+  t.insert("created_utc", meta.created_utc);
+  t.insert("seed", static_cast<int64_t>(record.stats.seed));
+  t.insert("threads", static_cast<int64_t>(record.stats.threads));
+  t.insert("particles", static_cast<int64_t>(record.stats.particles));
+  t.insert("steps", static_cast<int64_t>(record.stats.steps));
+  t.insert("dt_s", record.stats.dt_s);
+  t.insert("wall_time_s", record.stats.wall_time_s);
+  t.insert("particle_steps_per_s", record.stats.particle_steps_per_s);
+  for (auto&& [k, v] : record.results) t.insert_or_assign(k.str(), v);
+  toml::table units;
+  for (const auto& [k, u] : record.result_units) units.insert(k, u);
+  t.insert("units", std::move(units));
+  toml::array warnings;
+  for (const auto& w : record.warnings) warnings.push_back(w);
+  t.insert("warnings", std::move(warnings));
+  if (record.config) {
+    t.insert("inputs", record.config->table());
+    toml::table input_units;
+    for (const auto& e : record.config->flatten()) input_units.insert(e.key, e.unit);
+    t.insert("input_units", std::move(input_units));
+  }
+  return t;
+}
+
+std::string to_json(const toml::table& table) {
+  std::ostringstream os;
+  os << toml::json_formatter{table} << "\n";
+  return os.str();
+}
+
+}  // namespace beltlab::io

@@ -1,0 +1,77 @@
+#pragma once
+// Everything a run produces: the scene's results, time series, final fields and run statistics.
+// This is what fullmodel's public API returns and what the HDF5 and JSON writers consume.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <toml++/toml.h>
+#include <deque>
+#include <vector>
+
+#include "scene_config.hpp"
+
+namespace beltlab::io {
+
+/// A table of samples: one column per quantity, each with its SI unit.
+class TimeSeries {
+ public:
+  TimeSeries(std::string name, std::vector<std::string> columns, std::vector<std::string> units);
+  void append(const std::vector<double>& row);
+  const std::string& name() const { return name_; }
+  const std::vector<std::string>& columns() const { return columns_; }
+  const std::vector<std::string>& units() const { return units_; }
+  size_t rows() const { return columns_.empty() ? 0 : data_.size() / columns_.size(); }
+  /// Column c as a vector.
+  std::vector<double> column(size_t c) const;
+  std::vector<double> column(const std::string& name) const;
+
+ private:
+  std::string name_;
+  std::vector<std::string> columns_, units_;
+  std::vector<double> data_;  // row-major
+};
+
+/// A dense 2-D array (rows x cols) written under /fields/<path>, e.g. final/particles/position.
+struct Field {
+  std::string path;
+  size_t rows = 0, cols = 1;
+  std::vector<double> data;  // row-major
+  std::string unit;
+};
+
+struct RunStats {
+  long long steps = 0;
+  double dt_s = 0;
+  double wall_time_s = 0;
+  long long particles = 0;
+  double particle_steps_per_s = 0;
+  unsigned long long seed = 0;
+  int threads = 1;
+};
+
+struct RunRecord {
+  std::string scene;
+  std::shared_ptr<const SceneConfig> config;  // the resolved inputs
+  toml::table results;                        // the scene's own results
+  std::map<std::string, std::string> result_units;  // dotted result key -> unit
+  std::deque<TimeSeries> series;  // deque: references stay valid as series are added
+  std::vector<Field> fields;
+  RunStats stats;
+  std::vector<std::string> warnings;
+
+  /// Sets a scalar result with its unit.
+  void set(const std::string& key, double value, const std::string& unit);
+  void set(const std::string& key, long long value);
+  void set(const std::string& key, const std::string& value);
+  /// Sets a structured result (a table or array), units given per dotted sub-key.
+  void set_node(const std::string& key, toml::node&& value,
+                const std::map<std::string, std::string>& units = {});
+  double real(const std::string& key) const;  // a numeric result, for tests and callers
+  TimeSeries& add_series(std::string name, std::vector<std::string> columns,
+                         std::vector<std::string> units);
+  const TimeSeries& series_named(const std::string& name) const;
+  void warn(const std::string& message);
+};
+
+}  // namespace beltlab::io

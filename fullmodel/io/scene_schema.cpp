@@ -1,0 +1,220 @@
+#include "scene_schema.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace beltlab::io {
+
+const char* key_type_name(KeyType t) {
+  switch (t) {
+    case KeyType::Real: return "real";
+    case KeyType::Integer: return "integer";
+    case KeyType::Boolean: return "boolean";
+    case KeyType::String: return "string";
+    case KeyType::Vec3: return "[x, y, z]";
+    case KeyType::RealList: return "list of reals";
+    case KeyType::StringList: return "list of strings";
+  }
+  return "?";
+}
+
+static std::string fmt_number(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string KeySpec::range_text() const {
+  if (!choices.empty()) {
+    std::string s = "one of: ";
+    for (size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
+    return s;
+  }
+  if (type == KeyType::Boolean) return "true, false";
+  if (type == KeyType::String || type == KeyType::StringList) return "any";
+  std::string s = std::string(min_inclusive && std::isfinite(min) ? "[" : "(") + fmt_number(min) +
+                  ", " + fmt_number(max) + (max_inclusive && std::isfinite(max) ? "]" : ")");
+  if (list_size >= 0) s += ", " + std::to_string(list_size) + " values";
+  return s;
+}
+
+std::string KeySpec::default_text() const {
+  struct V {
+    std::string operator()(std::monostate) const { return ""; }
+    std::string operator()(double d) const { return fmt_number(d); }
+    std::string operator()(long long i) const { return std::to_string(i); }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(const std::string& s) const { return "\"" + s + "\""; }
+    std::string operator()(const std::vector<double>& v) const {
+      std::string s = "[";
+      for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt_number(v[i]);
+      return s + "]";
+    }
+    std::string operator()(const std::vector<std::string>& v) const {
+      std::string s = "[";
+      for (size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + v[i] + "\"";
+      return s + "]";
+    }
+  };
+  if (required) return "(required)";
+  return std::visit(V{}, default_value);
+}
+
+KeySpec real_key(std::string path, std::string unit, std::optional<double> dflt, double min,
+                 double max, std::string doc, bool min_inclusive, bool max_inclusive) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::Real;
+  k.unit = std::move(unit);
+  if (dflt) k.default_value = *dflt;
+  k.required = !dflt.has_value();
+  k.min = min;
+  k.max = max;
+  k.min_inclusive = min_inclusive;
+  k.max_inclusive = max_inclusive;
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec int_key(std::string path, std::optional<long long> dflt, long long min, long long max,
+                std::string doc) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::Integer;
+  if (dflt) k.default_value = *dflt;
+  k.required = !dflt.has_value();
+  k.min = static_cast<double>(min);
+  k.max = static_cast<double>(max);
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec bool_key(std::string path, bool dflt, std::string doc) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::Boolean;
+  k.default_value = dflt;
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec string_key(std::string path, std::optional<std::string> dflt,
+                   std::vector<std::string> choices, std::string doc) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::String;
+  if (dflt) k.default_value = *dflt;
+  k.required = !dflt.has_value();
+  k.choices = std::move(choices);
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec vec3_key(std::string path, std::string unit, std::optional<std::vector<double>> dflt,
+                 std::string doc, double min, double max) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::Vec3;
+  k.unit = std::move(unit);
+  if (dflt) k.default_value = *dflt;
+  k.required = !dflt.has_value();
+  k.min = min;
+  k.max = max;
+  k.list_size = 3;
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec real_list_key(std::string path, std::string unit,
+                      std::optional<std::vector<double>> dflt, double min, double max,
+                      std::string doc, int size) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::RealList;
+  k.unit = std::move(unit);
+  if (dflt) k.default_value = *dflt;
+  k.required = !dflt.has_value();
+  k.min = min;
+  k.max = max;
+  k.list_size = size;
+  k.doc = std::move(doc);
+  return k;
+}
+
+KeySpec string_list_key(std::string path, std::optional<std::vector<std::string>> dflt,
+                        std::string doc, int size) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::StringList;
+  if (dflt) k.default_value = *dflt;
+  k.required = !dflt.has_value();
+  k.list_size = size;
+  k.doc = std::move(doc);
+  return k;
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : path) {
+    if (c == '.') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+SceneSchema::Node* SceneSchema::node_for(const std::string& path, bool create) {
+  Node* n = &root_;
+  for (const auto& seg : split_path(path)) {
+    auto it = n->children.find(seg);
+    if (it == n->children.end()) {
+      if (!create) return nullptr;
+      it = n->children.emplace(seg, std::make_unique<Node>()).first;
+    }
+    n = it->second.get();
+  }
+  return n;
+}
+
+void SceneSchema::add(KeySpec spec) {
+  if (find(spec.path)) throw std::logic_error("schema key declared twice: " + spec.path);
+  keys_.push_back(std::make_unique<KeySpec>(std::move(spec)));
+  Node* n = node_for(keys_.back()->path, true);
+  if (!n->children.empty())
+    throw std::logic_error("schema key is also a section: " + keys_.back()->path);
+  n->leaf = keys_.back().get();
+}
+
+void SceneSchema::describe_section(const std::string& path, std::string doc) {
+  node_for(path, true)->section_doc = std::move(doc);
+}
+
+const KeySpec* SceneSchema::find(const std::string& pattern_path) const {
+  const Node* n = const_cast<SceneSchema*>(this)->node_for(pattern_path, false);
+  return n ? n->leaf : nullptr;
+}
+
+bool SceneSchema::has_section(const std::string& pattern_path) const {
+  const Node* n = const_cast<SceneSchema*>(this)->node_for(pattern_path, false);
+  return n && !n->leaf;
+}
+
+std::string SceneSchema::to_markdown(const std::string& title) const {
+  std::ostringstream os;
+  os << "### " << title << "\n\n| key | type | unit | default | allowed | meaning |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const auto& k : keys_) {
+    os << "| `" << k->path << "` | " << key_type_name(k->type) << " | " << k->unit << " | "
+       << k->default_text() << " | " << k->range_text() << " | " << k->doc << " |\n";
+  }
+  return os.str();
+}
+
+}  // namespace beltlab::io

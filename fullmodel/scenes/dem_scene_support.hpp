@@ -1,0 +1,57 @@
+#pragma once
+// What every DEM scene shares: the dem.*, materials.*, pairs[] and output.* keys, building the
+// DemSystem from them, and a driver that advances the system with progress, time series, VTK
+// frames and the NaN guard.
+#include <functional>
+#include <string>
+
+#include "fullmodel/dem/dem_system.hpp"
+#include "fullmodel/io/run_record.hpp"
+#include "fullmodel/io/scene_config.hpp"
+#include "scene.hpp"
+
+namespace beltlab::fullmodel {
+
+/// Declares dem.*, materials.*, pairs[] and output.* in a scene's schema.
+void declare_dem_keys(io::SceneSchema& schema);
+/// Declares walls.planes[] and walls.cylinders[] (explicit walls of verification scenes).
+void declare_wall_keys(io::SceneSchema& schema);
+
+dem::MaterialTable read_materials(const io::SceneConfig::View& root);
+/// Options from dem.*; the scene sets the domain and periodicity itself.
+dem::DemOptions read_dem_options(const io::SceneConfig::View& root);
+/// Adds the walls of walls.planes[] / walls.cylinders[].
+void add_explicit_walls(const io::SceneConfig::View& root, dem::DemSystem& system);
+
+/// Sets dt from dem.dt (or automatically) and records the time-step report in the results:
+/// dt_s, dt_rayleigh_s, dt_hertz_s, dt_fraction_rayleigh, dt_fraction_hertz (+ warnings).
+void choose_time_step(const io::SceneConfig::View& root, dem::DemSystem& system,
+                      io::RunRecord& record);
+/// The skin from dem.skin (0: 0.2 x the smallest particle diameter).
+double skin_from(const io::SceneConfig::View& root, double min_diameter);
+
+class DemDriver {
+ public:
+  /// planned_time_s: the simulated time of the whole run, for the progress percentage.
+  DemDriver(dem::DemSystem& system, RunContext& context, io::RunRecord& record,
+            const io::SceneConfig::View& root, double planned_time_s);
+  /// Advances for `duration_s` (or until `stop` returns true, checked every 100 steps).
+  /// Returns the simulated time advanced.
+  double run(const std::string& phase, double duration_s,
+             const std::function<bool()>& stop = nullptr);
+  /// Writes the final particle state to the record (fields final/particles/*) and stats.
+  void finish();
+  void write_vtk_frame();
+
+ private:
+  void sample();
+  dem::DemSystem& s_;
+  RunContext& ctx_;
+  io::RunRecord& rec_;
+  io::TimeSeries* series_;
+  long long series_every_, vtk_every_;
+  double planned_;
+  double t_start_;
+};
+
+}  // namespace beltlab::fullmodel

@@ -1,0 +1,157 @@
+#include "packing_scene.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "dem_scene_support.hpp"
+#include "fullmodel/core/error.hpp"
+#include "fullmodel/dem/insertion.hpp"
+
+namespace beltlab::fullmodel::scenes {
+
+std::string PackingScene::summary() const {
+  return "A box (floor and four side walls) filled with polydisperse spheres by random sequential "
+         "addition and settled under gravity; reports the packing fraction, bulk density, "
+         "coordination number and the throughput of the settled bed (particle-steps/s).";
+}
+
+void PackingScene::declare_keys(io::SceneSchema& s) const {
+  declare_dem_keys(s);
+  s.describe_section("packing", "the packing box");
+  s.add(io::vec3_key("packing.box_size", "m", std::vector<double>{0.12, 0.12, 0.3},
+                     "inner size of the box (x, y, z); floor at z = 0, centred on x = y = 0", 0.0));
+  s.add(io::real_key("packing.fill_bottom", "m", 0.003, 0.0, INFINITY,
+                     "lower end of the insertion region"));
+  s.add(io::real_key("packing.fill_top", "m", 0.2, 0.0, INFINITY,
+                     "upper end of the insertion region", false));
+  s.add(io::real_key("packing.fill_margin", "m", 0.002, 0.0, INFINITY,
+                     "gap between the insertion region and the side walls"));
+  s.add(io::int_key("packing.particles", 5000, 1, 100000000, "number of particles to insert"));
+  s.add(io::real_list_key("packing.diameters", "m", std::vector<double>{0.004}, 0.0, INFINITY,
+                          "size classes (diameters)"));
+  s.add(io::real_list_key("packing.mass_fractions", "-", std::vector<double>{1.0}, 0.0, 1.0,
+                          "mass fraction of each size class (sum 1)"));
+  s.add(io::string_key("packing.material", std::nullopt, {}, "particle material"));
+  s.add(io::string_key("packing.wall_material", std::nullopt, {}, "material of floor and walls"));
+  s.add(io::real_key("packing.settle_time", "s", 0.5, 0.0, INFINITY, "simulated settling time"));
+  s.add(io::real_key("packing.measure_time", "s", 0.1, 0.0, INFINITY,
+                     "simulated time of the settled bed over which throughput is measured"));
+  s.add(io::real_key("packing.target_bulk_density", "kg/m3", 0.0, 0.0, 1e5,
+                     "after settling, scale particle density to this bulk density (0: off)"));
+  s.add(io::int_key("packing.max_attempts", 200, 1, 100000,
+                    "insertion attempts per particle before it is counted as failed"));
+}
+
+void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+  const auto root = config.root();
+  const auto pk = root.sub("packing");
+  const Vec3 box = pk.vec3("box_size");
+  const auto diameters = pk.real_list("diameters");
+  const auto fractions = pk.real_list("mass_fractions");
+  if (diameters.size() != fractions.size())
+    throw InputError(pk.path_of("mass_fractions") + ": " + std::to_string(fractions.size()) +
+                     " values for " + std::to_string(diameters.size()) + " diameters");
+  std::vector<dem::SizeClass> classes;
+  for (size_t k = 0; k < diameters.size(); ++k) classes.push_back({diameters[k], fractions[k]});
+  const dem::SizeDistribution psd(classes);
+  const double margin = pk.real("fill_margin");
+  if (pk.real("fill_top") <= pk.real("fill_bottom") || pk.real("fill_top") > box.z())
+    throw InputError(pk.path_of("fill_top") + " must lie between packing.fill_bottom and the box height");
+  if (2 * margin + psd.max_diameter() >= std::min(box.x(), box.y()))
+    throw InputError(pk.path_of("fill_margin") + ": the box is too narrow for the particles");
+
+  dem::DemOptions opt = read_dem_options(root);
+  opt.domain_min = Vec3(-0.5 * box.x(), -0.5 * box.y(), 0.0);
+  opt.domain_max = Vec3(0.5 * box.x(), 0.5 * box.y(), box.z());
+  opt.skin = skin_from(root, psd.min_diameter());
+  dem::MaterialTable mt = read_materials(root);
+  const int pm = mt.id_of(pk.string("material"));
+  const int wm = mt.id_of(pk.string("wall_material"));
+  if (pm < 0) throw InputError(pk.path_of("material") + ": unknown material '" + pk.string("material") + "'");
+  if (wm < 0) throw InputError(pk.path_of("wall_material") + ": unknown material '" + pk.string("wall_material") + "'");
+  const double density = mt.material(pm).density_kg_m3;
+  dem::DemSystem sys(opt, mt);
+
+  // Floor and side walls.
+  const double hx = 0.5 * box.x(), hy = 0.5 * box.y();
+  const std::pair<Vec3, Vec3> planes[] = {
+      {Vec3(0, 0, 0), Vec3(0, 0, 1)},  {Vec3(-hx, 0, 0), Vec3(1, 0, 0)},
+      {Vec3(hx, 0, 0), Vec3(-1, 0, 0)}, {Vec3(0, -hy, 0), Vec3(0, 1, 0)},
+      {Vec3(0, hy, 0), Vec3(0, -1, 0)}};
+  const char* names[] = {"floor", "wall_x_min", "wall_x_max", "wall_y_min", "wall_y_max"};
+  for (int k = 0; k < 5; ++k) {
+    auto w = std::make_unique<dem::PlaneWall>(planes[k].first, planes[k].second);
+    w->set_material(wm);
+    w->set_name(names[k]);
+    sys.add_wall(std::move(w));
+  }
+
+  dem::InsertionRegion region;
+  region.lo = Vec3(-hx + margin, -hy + margin, pk.real("fill_bottom"));
+  region.hi = Vec3(hx - margin, hy - margin, pk.real("fill_top"));
+  const auto t_ins = std::chrono::steady_clock::now();
+  const auto packed = dem::pack_spheres(region, psd.diameters_for_count(pk.integer("particles")),
+                                        ctx.rng(), static_cast<int>(pk.integer("max_attempts")));
+  const double insert_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_ins).count();
+  sys.particles().reserve(packed.positions.size());
+  for (size_t i = 0; i < packed.positions.size(); ++i)
+    sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density, pm);
+  if (packed.failed > 0)
+    rec.warn(std::to_string(packed.failed) + " of " + std::to_string(packed.requested) +
+             " particles could not be inserted without overlap (region too small)");
+  rec.set("particles_requested", packed.requested);
+  rec.set("particles_inserted", static_cast<long long>(packed.positions.size()));
+  rec.set("insertion_time_s", insert_s, "s");
+  choose_time_step(root, sys, rec);
+
+  const double settle = pk.real("settle_time"), measure = pk.real("measure_time");
+  DemDriver driver(sys, ctx, rec, root, settle + measure);
+  driver.run("settle", settle);
+  // Throughput of the settled bed, the figure compared with LIGGGHTS (its second 'Loop time').
+  const long long steps0 = sys.step_count();
+  const auto t0 = std::chrono::steady_clock::now();
+  driver.run("measure", measure);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const long long measured_steps = sys.step_count() - steps0;
+  rec.set("measure_steps", measured_steps);
+  rec.set("measure_wall_time_s", wall, "s");
+  if (wall > 0 && measured_steps > 0)
+    rec.set("settled_particle_steps_per_s",
+            static_cast<double>(sys.particles().size()) * measured_steps / wall, "1/s");
+
+  // Bed: height from the mean top of the highest 2 % of particles; packing fraction below it.
+  const auto& p = sys.particles();
+  std::vector<double> tops(p.size());
+  double solid = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    tops[i] = p.position[i].z() + p.radius[i];
+    solid += 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
+  }
+  std::sort(tops.begin(), tops.end(), std::greater<>());
+  const size_t ntop = std::max<size_t>(1, tops.size() / 50);
+  double h = 0;
+  for (size_t i = 0; i < ntop; ++i) h += tops[i];
+  h /= ntop;
+  const double bed_volume = box.x() * box.y() * h;
+  const double bulk_density = p.total_mass() / bed_volume;
+  rec.set("bed_height_m", h, "m");
+  rec.set("packing_fraction", solid / bed_volume, "-");
+  rec.set("bulk_density_kg_m3", bulk_density, "kg/m3");
+  rec.set("coordination_number", sys.coordination_number(), "-");
+  const auto e = sys.energy();
+  rec.set("kinetic_energy_J", e.kinetic, "J");
+  const double target = pk.real("target_bulk_density");
+  if (target > 0) {
+    // Density scaling (seed 001): the settled geometry stays, particle density is scaled so that
+    // the bed carries the target bulk weight.
+    const double factor = target / bulk_density;
+    sys.particles().scale_density(factor);
+    rec.set("density_scale_factor", factor, "-");
+    rec.set("scaled_bulk_density_kg_m3", sys.particles().total_mass() / bed_volume, "kg/m3");
+  }
+  driver.finish();
+}
+
+}  // namespace beltlab::fullmodel::scenes
