@@ -1,5 +1,6 @@
 // beltlab: the command-line front end of every step of the chain.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_files.hpp"
+#include "fullmodel/scenes/repose_fit.hpp"
 
 namespace {
 
@@ -65,6 +67,24 @@ int main(int argc, char** argv) {
   std::string keys_out;
   keys->add_option("--out", keys_out, "write to this file instead of standard output");
 
+  // beltlab fit-repose FILE
+  auto* fit = app.add_subcommand(
+      "fit-repose", "fit the angle of repose to a heap (beltlab HDF5 results or LIGGGHTS dump)");
+  std::string fit_file;
+  beltlab::fullmodel::ReposeFitOptions fit_opt;
+  double fit_max_z = INFINITY;
+  fit->add_option("file", fit_file, "beltlab results (.h5) or LIGGGHTS dump (x y z radius)")
+      ->required();
+  fit->add_option("--centre-x", fit_opt.centre_x, "heap axis x, m");
+  fit->add_option("--centre-y", fit_opt.centre_y, "heap axis y, m");
+  fit->add_option("--floor-z", fit_opt.floor_z, "floor height, m");
+  fit->add_option("--sectors", fit_opt.sectors, "azimuthal sectors")->check(CLI::Range(3, 360));
+  fit->add_option("--lower", fit_opt.lower, "lower end of the flank, fraction of heap height")
+      ->check(CLI::Range(0.0, 1.0));
+  fit->add_option("--upper", fit_opt.upper, "upper end of the flank, fraction of heap height")
+      ->check(CLI::Range(0.0, 1.0));
+  fit->add_option("--max-z", fit_max_z, "ignore particles above this height, m");
+
   // beltlab scenes
   auto* scenes = app.add_subcommand("scenes", "list the scene builders");
 
@@ -79,6 +99,19 @@ int main(int argc, char** argv) {
       const std::string md = beltlab::fullmodel::key_reference_markdown();
       if (keys_out.empty()) std::cout << md;
       else beltlab::io::write_text_atomically(keys_out, md);
+      return 0;
+    }
+    if (*fit) {
+      std::vector<beltlab::Vec3> pos, kept;
+      std::vector<double> rad, kept_r;
+      beltlab::fullmodel::read_particles(fit_file, pos, rad);
+      for (size_t i = 0; i < pos.size(); ++i)
+        if (pos[i].z() < fit_max_z) kept.push_back(pos[i]), kept_r.push_back(rad[i]);
+      const auto f = beltlab::fullmodel::fit_repose_angle(kept, kept_r, fit_opt);
+      std::printf("angle_of_repose_deg %.3f\nangle_of_repose_std_error_deg %.3f\n"
+                  "heap_height_m %.5f\nheap_radius_m %.5f\nsectors_used %d\nparticles %zu\n",
+                  f.angle_deg, f.angle_std_error_deg, f.heap_height_m, f.heap_radius_m,
+                  f.sectors_used, kept.size());
       return 0;
     }
     if (*scenes) {

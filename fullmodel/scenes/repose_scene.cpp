@@ -1,0 +1,164 @@
+#include "repose_scene.hpp"
+
+#include <cmath>
+
+#include "dem_scene_support.hpp"
+#include "fullmodel/core/error.hpp"
+#include "fullmodel/dem/insertion.hpp"
+#include "repose_fit.hpp"
+
+namespace beltlab::fullmodel::scenes {
+
+std::string ReposeScene::summary() const {
+  return "Lifting-cylinder angle of repose: a tube on the floor is filled, the bulk settles, the "
+         "tube is lifted slowly and the heap settles; the angle is fitted per azimuthal sector to "
+         "the heap's surface profile between two fractions of its height (mean and standard "
+         "error over sectors).";
+}
+
+void ReposeScene::declare_keys(io::SceneSchema& s) const {
+  declare_dem_keys(s);
+  s.describe_section("repose", "the lifting-cylinder test");
+  s.add(io::real_key("repose.cylinder_radius", "m", 0.025, 0.0, INFINITY, "inner radius of the tube", false));
+  s.add(io::real_key("repose.cylinder_height", "m", 0.1, 0.0, INFINITY, "height of the tube", false));
+  s.add(io::int_key("repose.particles", 1500, 50, 100000000, "number of particles"));
+  s.add(io::real_list_key("repose.diameters", "m", std::vector<double>{0.004}, 0.0, INFINITY,
+                          "size classes (diameters)"));
+  s.add(io::real_list_key("repose.mass_fractions", "-", std::vector<double>{1.0}, 0.0, 1.0,
+                          "mass fraction of each size class (sum 1)"));
+  s.add(io::string_key("repose.material", std::nullopt, {}, "particle material"));
+  s.add(io::string_key("repose.floor_material", std::nullopt, {}, "material of the floor"));
+  s.add(io::string_key("repose.cylinder_material", std::nullopt, {}, "material of the tube"));
+  s.add(io::real_key("repose.settle_time", "s", 0.4, 0.0, INFINITY,
+                     "longest settling in the tube (ends early below repose.rest_speed)"));
+  s.add(io::real_key("repose.lift_speed", "m/s", 0.05, 0.0, INFINITY, "tube lifting speed", false));
+  s.add(io::real_key("repose.heap_settle_time", "s", 1.0, 0.0, INFINITY,
+                     "longest settling of the heap after the lift (ends early below rest_speed)"));
+  s.add(io::real_key("repose.rest_speed", "m/s", 0.01, 0.0, INFINITY,
+                     "the bulk is at rest when no particle moves faster", false));
+  s.add(io::int_key("repose.fit_sectors", 8, 3, 360, "azimuthal sectors of the fit"));
+  s.add(io::real_key("repose.fit_lower", "-", 0.2, 0.0, 1.0, "lower end of the fitted flank (fraction of heap height)"));
+  s.add(io::real_key("repose.fit_upper", "-", 0.8, 0.0, 1.0, "upper end of the fitted flank (fraction of heap height)"));
+}
+
+void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+  const auto root = config.root();
+  const auto rp = root.sub("repose");
+  const double Rc = rp.real("cylinder_radius"), Hc = rp.real("cylinder_height");
+  const auto diameters = rp.real_list("diameters");
+  const auto fractions = rp.real_list("mass_fractions");
+  if (diameters.size() != fractions.size())
+    throw InputError(rp.path_of("mass_fractions") + ": " + std::to_string(fractions.size()) +
+                     " values for " + std::to_string(diameters.size()) + " diameters");
+  std::vector<dem::SizeClass> classes;
+  for (size_t k = 0; k < diameters.size(); ++k) classes.push_back({diameters[k], fractions[k]});
+  const dem::SizeDistribution psd(classes);
+  if (psd.max_diameter() >= Rc)
+    throw InputError(rp.path_of("diameters") + ": the largest particle (" +
+                     std::to_string(psd.max_diameter()) + " m) must be smaller than " +
+                     "repose.cylinder_radius (" + std::to_string(Rc) + " m)");
+  if (!(rp.real("fit_lower") < rp.real("fit_upper")))
+    throw InputError(rp.path_of("fit_lower") + " must be below repose.fit_upper");
+
+  dem::DemOptions opt = read_dem_options(root);
+  const double half = std::max(8 * Rc, 0.1);
+  opt.domain_min = Vec3(-half, -half, -0.01);
+  opt.domain_max = Vec3(half, half, 2 * Hc + 0.02);
+  opt.skin = skin_from(root, psd.min_diameter());
+  dem::MaterialTable mt = read_materials(root);
+  auto material = [&](const char* key) {
+    const int id = mt.id_of(rp.string(key));
+    if (id < 0) throw InputError(rp.path_of(key) + ": unknown material '" + rp.string(key) + "'");
+    return id;
+  };
+  const int pm = material("material"), fm = material("floor_material"),
+            cm = material("cylinder_material");
+  dem::DemSystem sys(opt, mt);
+  auto floor = std::make_unique<dem::PlaneWall>(Vec3::Zero(), Vec3::UnitZ());
+  floor->set_material(fm);
+  floor->set_name("floor");
+  sys.add_wall(std::move(floor));
+  auto tube = std::make_unique<dem::CylinderWall>(dem::CylinderWall::Kind::Tube, Vec3::Zero(),
+                                                  Vec3::UnitZ(), Rc, Hc);
+  tube->set_material(cm);
+  tube->set_name("cylinder");
+  const int tube_id = sys.add_wall(std::move(tube));
+  auto& cylinder = static_cast<dem::CylinderWall&>(sys.wall(tube_id));
+
+  dem::InsertionRegion region;
+  region.shape = dem::InsertionRegion::Shape::Cylinder;
+  region.radius = Rc - 0.5 * psd.min_diameter() * 0.1;
+  region.lo = Vec3(0, 0, 0.0);
+  // Loose random packing reaches a solid fraction of 0.2 easily: make the region tall
+  // enough for that; the column falls into the tube as it settles.
+  const auto diam = psd.diameters_for_count(rp.integer("particles"));
+  double solid = 0;
+  for (double d : diam) solid += M_PI / 6 * d * d * d;
+  region.hi = Vec3(0, 0, std::max(Hc, solid / (0.2 * M_PI * region.radius * region.radius)));
+  const auto packed = dem::pack_spheres(region, diam, ctx.rng(), 500);
+  if (packed.failed > 0)
+    throw InputError("repose: only " + std::to_string(packed.positions.size()) + " of " +
+                     std::to_string(packed.requested) +
+                     " particles fit into the tube region; lower repose.particles or enlarge the tube");
+  const double density = mt.material(pm).density_kg_m3;
+  for (size_t i = 0; i < packed.positions.size(); ++i)
+    sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density, pm);
+  choose_time_step(root, sys, rec);
+
+  const double lift_time = Hc / rp.real("lift_speed");
+  const double settle = rp.real("settle_time"), heap_settle = rp.real("heap_settle_time");
+  DemDriver driver(sys, ctx, rec, root, settle + lift_time + heap_settle);
+  const double rest = rp.real("rest_speed");
+  auto at_rest = [&] {
+    double vmax = 0;
+    for (const auto& v : sys.particles().velocity) vmax = std::max(vmax, v.norm());
+    return vmax < rest;
+  };
+  // The tube holds particles above its top while they fall in; it is as tall as needed.
+  const double t_fill = driver.run("fill", settle, [&] { return sys.time() > 0.05 && at_rest(); });
+  double top = 0;
+  for (size_t i = 0; i < sys.particles().size(); ++i)
+    top = std::max(top, sys.particles().position[i].z() + sys.particles().radius[i]);
+  if (top > Hc)
+    rec.warn("the settled fill (" + std::to_string(top) + " m) stands above the tube (" +
+             std::to_string(Hc) + " m); particles spilled over its rim");
+  cylinder.set_velocity(Vec3(0, 0, rp.real("lift_speed")));
+  driver.run("lift", lift_time);
+  cylinder.set_velocity(Vec3::Zero());
+  const double t_heap = driver.run("heap", heap_settle, at_rest);
+  rec.set("fill_settle_time_s", t_fill, "s");
+  rec.set("fill_height_m", top, "m");
+  rec.set("heap_settle_time_s", t_heap, "s");
+  rec.set("heap_at_rest", static_cast<long long>(at_rest() ? 1 : 0));
+  if (!at_rest())
+    rec.warn("the heap was still moving (faster than repose.rest_speed) when the run ended");
+
+  ReposeFitOptions fo;
+  fo.sectors = static_cast<int>(rp.integer("fit_sectors"));
+  fo.lower = rp.real("fit_lower");
+  fo.upper = rp.real("fit_upper");
+  // Only particles on the floor's heap count (a few may have rolled far away or been carried up).
+  std::vector<Vec3> pos;
+  std::vector<double> rad;
+  for (size_t i = 0; i < sys.particles().size(); ++i)
+    if (sys.particles().position[i].z() < Hc) {
+      pos.push_back(sys.particles().position[i]);
+      rad.push_back(sys.particles().radius[i]);
+    }
+  const ReposeFit fit = fit_repose_angle(pos, rad, fo);
+  rec.set("angle_of_repose_deg", fit.angle_deg, "deg");
+  rec.set("angle_of_repose_std_error_deg", fit.angle_std_error_deg, "deg");
+  rec.set("heap_height_m", fit.heap_height_m, "m");
+  rec.set("heap_radius_m", fit.heap_radius_m, "m");
+  rec.set("fit_sectors_used", static_cast<long long>(fit.sectors_used));
+  toml::array sectors;
+  for (double a : fit.sector_angles_deg) sectors.push_back(a);
+  rec.set_node("sector_angles_deg", std::move(sectors), {});
+  rec.result_units["sector_angles_deg"] = "deg";
+  auto& profile = rec.add_series("heap_profile", {"radius", "surface_height"}, {"m", "m"});
+  for (size_t k = 0; k < fit.profile_r_m.size(); ++k)
+    profile.append({fit.profile_r_m[k], fit.profile_h_m[k]});
+  driver.finish();
+}
+
+}  // namespace beltlab::fullmodel::scenes
