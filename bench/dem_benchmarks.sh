@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# DEM benchmarks of issue 2 (section 5). Each prints the figures it measured with the machine
+# and the command; paste them into bench/RESULTS.md.
+#   bench/dem_benchmarks.sh liggghts   settled bed, beltlab vs LIGGGHTS 3.8, one core each
+#   bench/dem_benchmarks.sh threads    1 -> 2 threads on the settled bed
+#   bench/dem_benchmarks.sh scaling    cost per step against N = 1k ... 100k, memory per particle
+# Run on an otherwise idle machine; the script installs LIGGGHTS (Debian package) if missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BELTLAB=${BELTLAB:-build/beltlab}
+WORK=bench/work
+mkdir -p "$WORK"
+machine() {
+  echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(date -u +%F)"
+}
+json() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d[sys.argv[2]])" "$@"; }
+
+case "${1:-}" in
+liggghts)
+  command -v liggghts > /dev/null || bash scripts/install_packages.sh --bench
+  machine
+  ( cd "$WORK" && cp ../../../shared/reference/liggghts/in.settled_bed . 2>/dev/null ||
+      cp /work/shared/reference/liggghts/in.settled_bed . ; \
+    OMP_NUM_THREADS=1 /usr/bin/time -f "%e s wall" liggghts -in in.settled_bed -log log.settled_bed > liggghts.out )
+  # LIGGGHTS prints one 'Loop time of T on P procs for N steps with A atoms' per run command.
+  read -r lt lsteps latoms < <(grep "Loop time" "$WORK/log.settled_bed" | tail -1 |
+                               awk '{print $4, $9, $12}')
+  lrate=$(/usr/bin/python3 -c "print($latoms*$lsteps/$lt)")
+  $BELTLAB run bench/scenes/settled_bed.toml --threads 1 --quiet --overwrite \
+    --json "$WORK/beltlab_settled_bed.json"
+  bt=$(json "$WORK/beltlab_settled_bed.json" measure_wall_time_s)
+  bsteps=$(json "$WORK/beltlab_settled_bed.json" measure_steps)
+  bn=$(json "$WORK/beltlab_settled_bed.json" particles)
+  brate=$(json "$WORK/beltlab_settled_bed.json" settled_particle_steps_per_s)
+  echo "LIGGGHTS 3.8 (1 rank): $latoms particles, $lsteps steps of the settled bed in $lt s = $lrate particle-steps/s"
+  echo "beltlab (1 thread):    $bn particles, $bsteps steps of the settled bed in $bt s = $brate particle-steps/s"
+  /usr/bin/python3 -c "print('ratio beltlab/LIGGGHTS = %.2f (goal >= 1.5)' % ($brate/$lrate))"
+  ;;
+threads)
+  machine
+  for t in 1 2; do
+    $BELTLAB run bench/scenes/settled_bed.toml --threads $t --quiet --overwrite \
+      --json "$WORK/threads_$t.json"
+    echo "threads $t: $(json "$WORK/threads_$t.json" settled_particle_steps_per_s) particle-steps/s (settled bed)"
+  done
+  /usr/bin/python3 -c "
+import json
+a=json.load(open('$WORK/threads_1.json'))['settled_particle_steps_per_s']
+b=json.load(open('$WORK/threads_2.json'))['settled_particle_steps_per_s']
+print('speed-up 1 -> 2 threads = %.2f (goal >= 1.7)' % (b/a))"
+  ;;
+scaling)
+  machine
+  echo "N  box_m  steps  wall_s  us_per_step  ns_per_particle_step  bytes_per_particle"
+  for n in 1000 3000 10000 30000 100000; do
+    # Box side grows with sqrt(N) so that the bed height (and so the contact count per particle)
+    # stays the same; particles fall from at most 6 cm and settle for 0.15 s before timing.
+    side=$(/usr/bin/python3 -c "import math; print(round(0.12*math.sqrt($n/20000),4))")
+    $BELTLAB run bench/scenes/settled_bed.toml --threads 1 --quiet --overwrite \
+      --set packing.particles=$n --set "packing.box_size=[$side, $side, 0.3]" \
+      --set packing.fill_top=0.06 --set packing.settle_time=0.15 --set packing.measure_time=0.02 \
+      --json "$WORK/scaling_$n.json"
+    /usr/bin/python3 -c "
+import json
+d=json.load(open('$WORK/scaling_$n.json'))
+t=d['measure_wall_time_s']; s=d['measure_steps']; n=d['particles']
+print(n, '$side', s, round(t,3), round(1e6*t/s,1), round(1e9*t/s/n,1), round(d['memory_bytes_per_particle']))"
+  done
+  ;;
+*)
+  echo "usage: bench/dem_benchmarks.sh liggghts|threads|scaling" >&2
+  exit 2
+  ;;
+esac

@@ -1,0 +1,61 @@
+// The beltlab command line: exit codes, messages, output files.
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int code;
+  std::string output;
+};
+Result run(const std::string& args) {
+  const fs::path log = fs::temp_directory_path() / "beltlab_cli_test.log";
+  const std::string cmd = std::string(BELTLAB_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream is(log);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return {WEXITSTATUS(status), ss.str()};
+}
+const std::string scenes = std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/";
+}  // namespace
+
+TEST_CASE("beltlab --version prints the version", "[cli]") {
+  const auto r = run("--version");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("beltlab"));
+}
+
+TEST_CASE("a bad --set value exits 2 naming the key", "[cli]") {
+  const auto r = run("run " + scenes + "impact.toml --set dem.dt=-1 --quiet");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.output, Catch::Contains("dem.dt") && Catch::Contains("out of range"));
+}
+
+TEST_CASE("run writes HDF5 and JSON, refuses to overwrite them, replaces with --overwrite", "[cli]") {
+  const fs::path dir = fs::temp_directory_path() / "beltlab_cli_out";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "r.h5").string(), json = (dir / "r.json").string();
+  const std::string base = "run " + scenes + "impact.toml --set impact.duration=5e-5 --quiet --out " +
+                           out + " --json " + json + " --vtk " + (dir / "vtk").string();
+  REQUIRE(run(base).code == 0);
+  CHECK(fs::exists(out));
+  CHECK(fs::exists(dir / "vtk" / "particles.pvd"));
+  std::ifstream is(json);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  for (const char* k : {"\"inputs\"", "\"scene\"", "\"particles\"", "\"steps\"", "\"dt_s\"",
+                        "\"wall_time_s\"", "\"particle_steps_per_s\"", "\"contacts\""})
+    CHECK_THAT(ss.str(), Catch::Contains(k));
+  const auto mtime = fs::last_write_time(out);
+  const auto again = run(base);
+  CHECK(again.code == 3);
+  CHECK_THAT(again.output, Catch::Contains("--overwrite"));
+  CHECK(fs::last_write_time(out) == mtime);
+  CHECK(run(base + " --overwrite").code == 0);
+}

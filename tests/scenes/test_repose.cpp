@@ -1,0 +1,63 @@
+// Angle of repose: the fit against cones of known angle, and the lifting-cylinder test's trend
+// with friction.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "fullmodel/fullmodel.hpp"
+#include "fullmodel/scenes/repose_fit.hpp"
+
+using namespace beltlab;
+
+TEST_CASE("repose fit recovers the angle of an ideal cone", "[repose]") {
+  const double alpha = GENERATE(15.0, 25.0, 35.0);
+  const double d = 0.002, H = 0.06, R = H / std::tan(alpha * M_PI / 180);
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  // The top sphere of every column of a square lattice under the cone surface
+  // h(rho) = H - rho tan(alpha), plus a monolayer beyond the toe.
+  for (double px = -R - 5 * d; px <= R + 5 * d; px += d)
+    for (double py = -R - 5 * d; py <= R + 5 * d; py += d) {
+      const double rho = std::hypot(px, py);
+      const double h = std::max(d, H - rho * std::tan(alpha * M_PI / 180));
+      x.emplace_back(px, py, h - 0.5 * d);
+      r.push_back(0.5 * d);
+    }
+  const auto f = fullmodel::fit_repose_angle(x, r, {});
+  // The surface is sampled by the lattice (spacing d) and binned by d: the residual tilt is a
+  // fraction of d over the flank length (~0.6 R >= 50 d), below 0.5 deg.
+  CHECK(f.angle_deg == Approx(alpha).margin(0.5));
+  CHECK(f.heap_height_m == Approx(H).margin(2 * d));
+  CHECK(f.sectors_used == 8);
+}
+
+TEST_CASE("too small a heap is refused with a reason", "[repose]") {
+  std::vector<Vec3> x(10, Vec3::Zero());
+  std::vector<double> r(10, 0.001);
+  CHECK_THROWS_WITH(fullmodel::fit_repose_angle(x, r, {}), Catch::Contains("at least 50"));
+}
+
+namespace {
+double repose_angle(double mu_s, double mu_r) {
+  // A small heap (800 beads of 4 mm) so that each run takes a few seconds.
+  auto scene = fullmodel::load_scene(
+      std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
+      {{"repose.particles", "800"}, {"repose.cylinder_radius", "0.016"},
+       {"repose.cylinder_height", "0.08"}, {"repose.lift_speed", "0.1"},
+       {"pairs.0.friction", std::to_string(mu_s)}, {"pairs.0.rolling_friction", std::to_string(mu_r)}});
+  return fullmodel::run_scene(scene, {.threads = 2, .seed = 7}).real("angle_of_repose_deg");
+}
+}  // namespace
+
+TEST_CASE("angle of repose grows with sliding and with rolling friction", "[repose][dem]") {
+  // Strictly monotone over grids whose steps change the angle by several degrees, far more than
+  // the small heap's sector-to-sector scatter (about 1-2 deg).
+  const double a_low_s = repose_angle(0.1, 0.1), a_mid = repose_angle(0.4, 0.1),
+               a_high_s = repose_angle(0.9, 0.1);
+  const double a_low_r = repose_angle(0.4, 0.0), a_high_r = repose_angle(0.4, 0.4);
+  INFO("mu_s 0.1/0.4/0.9: " << a_low_s << " " << a_mid << " " << a_high_s);
+  INFO("mu_r 0/0.1/0.4: " << a_low_r << " " << a_mid << " " << a_high_r);
+  CHECK(a_low_s < a_mid);
+  CHECK(a_mid < a_high_s);
+  CHECK(a_low_r < a_mid);
+  CHECK(a_mid < a_high_r);
+}
