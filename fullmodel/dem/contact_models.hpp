@@ -13,6 +13,10 @@
 #include "fullmodel/core/vec3.hpp"
 #include "material.hpp"
 
+// The slot functions are small and called once per contact: force them inline into the
+// per-combination kernel (g++ otherwise leaves the tangential and rolling slots as calls).
+#define BELTLAB_HOT [[gnu::always_inline]] inline
+
 namespace beltlab::dem {
 
 /// Geometry and kinematics of one contact between body i and body j (a particle or a wall).
@@ -59,7 +63,8 @@ struct HertzNormal {
   static constexpr NormalModel kind = NormalModel::Hertz;
   // LIGGGHTS 3.8 multiplies the dashpot by sqrt(5/6) for Hertz (Tsuji-type damping ~ delta^1/4).
   static constexpr double kDashpotFactor = 0.9128709291752769;  // sqrt(5/6)
-  static NormalStiffness stiffness(const PairCoefficients& c, double overlap, double r_eff) {
+  BELTLAB_HOT static NormalStiffness stiffness(const PairCoefficients& c, double overlap,
+                                               double r_eff) {
     const double a = std::sqrt(r_eff * overlap);  // contact radius
     return {4.0 / 3.0 * c.E_eff * a, 2.0 * c.E_eff * a, 8.0 * c.G_eff * a};
   }
@@ -114,7 +119,7 @@ struct NoDamping {
 
 // ---------------- tangential slot ----------------
 /// Rotates a history vector into the current tangent plane, keeping its length (LIGGGHTS).
-inline void rotate_into_plane(Vec3& h, const Vec3& n) {
+BELTLAB_HOT void rotate_into_plane(Vec3& h, const Vec3& n) {
   const double len2 = h.squaredNorm();
   if (len2 == 0) return;
   h -= h.dot(n) * n;
@@ -126,8 +131,8 @@ struct HistoryTangential {
   static constexpr bool kFriction = true;
   /// DESIGN.md: xi += vt dt (projected), Ft = -kt xi; if |Ft| > mu_s |Fn| scale Ft to the cap and
   /// reset xi = -Ft/kt (no damping while sliding); else Ft -= gt vt.
-  static Vec3 force(const ContactInput& in, const NormalStiffness& s, double fn, double gt,
-                    const Vec3& vt, Vec3& shear) {
+  BELTLAB_HOT static Vec3 force(const ContactInput& in, const NormalStiffness& s, double fn,
+                                double gt, const Vec3& vt, Vec3& shear) {
     rotate_into_plane(shear, in.n);
     shear += vt * in.dt;
     Vec3 ft = -s.St * shear;
@@ -160,7 +165,7 @@ struct NoRolling {
 /// Common elastic-plastic rolling spring: Mr += -kr (omega_r dt), |Mr| <= mu_r R* |Fn|;
 /// optional dashpot -Cr omega_r while the spring is not at the cap (Ai et al. 2011, model C, f=0).
 template <bool kDashpot>
-inline Vec3 rolling_spring(const ContactInput& in, double kr, double fn, Vec3& mr) {
+BELTLAB_HOT Vec3 rolling_spring(const ContactInput& in, double kr, double fn, Vec3& mr) {
   Vec3 w = in.omega_i - in.omega_j;
   w -= w.dot(in.n) * in.n;  // rolling part only: no twisting
   rotate_into_plane(mr, in.n);
@@ -179,13 +184,15 @@ inline Vec3 rolling_spring(const ContactInput& in, double kr, double fn, Vec3& m
 }
 
 struct EpsdRolling {
-  static Vec3 torque(const ContactInput& in, const NormalStiffness& s, double fn, Vec3& mr) {
+  BELTLAB_HOT static Vec3 torque(const ContactInput& in, const NormalStiffness& s, double fn,
+                                 Vec3& mr) {
     const double kr = 2.25 * s.kn * in.c->mu_r * in.c->mu_r * in.r_eff * in.r_eff;
     return rolling_spring<true>(in, kr, fn, mr);
   }
 };
 struct Epsd2Rolling {
-  static Vec3 torque(const ContactInput& in, const NormalStiffness& s, double fn, Vec3& mr) {
+  BELTLAB_HOT static Vec3 torque(const ContactInput& in, const NormalStiffness& s, double fn,
+                                 Vec3& mr) {
     return rolling_spring<false>(in, s.St * in.r_eff * in.r_eff, fn, mr);
   }
 };
@@ -193,7 +200,7 @@ struct Epsd2Rolling {
 /// One contact, all four slots: Fn = kn delta - gn vn (clipped at zero where the damping model
 /// says so), friction from the tangential slot, rolling torque from the rolling slot.
 template <class Normal, class Damping, class Tangential, class Rolling>
-inline void evaluate_contact(const ContactInput& in, ContactHistory& h, ContactOutput& out) {
+BELTLAB_HOT void evaluate_contact(const ContactInput& in, ContactHistory& h, ContactOutput& out) {
   const NormalStiffness s = Normal::stiffness(*in.c, in.overlap, in.r_eff);
   const double vn = in.v_rel.dot(in.n);
   const double beta = Damping::template beta<Normal>(*in.c);

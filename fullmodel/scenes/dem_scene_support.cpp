@@ -114,6 +114,26 @@ dem::MaterialTable read_materials(const io::SceneConfig::View& root) {
   return t;
 }
 
+int material_id(const dem::MaterialTable& table, const io::SceneConfig::View& view,
+                const std::string& key) {
+  const int id = table.id_of(view.string(key));
+  if (id < 0)
+    throw InputError(view.path_of(key) + ": unknown material '" + view.string(key) +
+                     "'; define it as [materials." + view.string(key) + "]");
+  return id;
+}
+
+dem::SizeDistribution read_size_distribution(const io::SceneConfig::View& view) {
+  const auto diameters = view.real_list("diameters");
+  const auto fractions = view.real_list("mass_fractions");
+  if (diameters.size() != fractions.size())
+    throw InputError(view.path_of("mass_fractions") + ": " + std::to_string(fractions.size()) +
+                     " values for " + std::to_string(diameters.size()) + " diameters");
+  std::vector<dem::SizeClass> classes;
+  for (size_t k = 0; k < diameters.size(); ++k) classes.push_back({diameters[k], fractions[k]});
+  return dem::SizeDistribution(classes);
+}
+
 dem::DemOptions read_dem_options(const io::SceneConfig::View& root) {
   const auto d = root.sub("dem");
   const auto c = d.sub("contact");
@@ -134,10 +154,7 @@ double skin_from(const io::SceneConfig::View& root, double min_diameter) {
 
 void add_explicit_walls(const io::SceneConfig::View& root, dem::DemSystem& system) {
   auto mat = [&](const io::SceneConfig::View& w) {
-    const int id = system.materials().id_of(w.string("material"));
-    if (id < 0)
-      throw InputError(w.path_of("material") + ": unknown material '" + w.string("material") + "'");
-    return id;
+    return material_id(system.materials(), w, "material");
   };
   int k = 0;
   for (const auto& w : root.sub("walls").list("planes")) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fullmodel/dem/dem_system.hpp"
+#include "fullmodel/dem/insertion.hpp"
 #include "fullmodel/io/run_record.hpp"
 #include "fullmodel/io/scene_config.hpp"
 #include "scene.hpp"
@@ -18,6 +19,11 @@ void declare_dem_keys(io::SceneSchema& schema);
 void declare_wall_keys(io::SceneSchema& schema);
 
 dem::MaterialTable read_materials(const io::SceneConfig::View& root);
+/// The id of the material named by `view.key`; InputError naming the key if there is none.
+int material_id(const dem::MaterialTable& table, const io::SceneConfig::View& view,
+                const std::string& key);
+/// A size distribution from `view.diameters` and `view.mass_fractions`.
+dem::SizeDistribution read_size_distribution(const io::SceneConfig::View& view);
 /// Options from dem.*; the scene sets the domain and periodicity itself.
 dem::DemOptions read_dem_options(const io::SceneConfig::View& root);
 /// Adds the walls of walls.planes[] / walls.cylinders[].

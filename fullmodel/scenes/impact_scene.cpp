@@ -155,8 +155,7 @@ void ImpactScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   opt.skin = skin_from(root, 2 * rmin);
   dem::DemSystem sys(opt, mt);
   for (const auto& p : particles) {
-    const int m = sys.materials().id_of(p.string("material"));
-    if (m < 0) throw InputError(p.path_of("material") + ": unknown material '" + p.string("material") + "'");
+    const int m = material_id(sys.materials(), p, "material");
     sys.particles().add(p.vec3("position"), p.vec3("velocity"), p.vec3("angular_velocity"),
                         p.real("radius"), sys.materials().material(m).density_kg_m3, m);
   }

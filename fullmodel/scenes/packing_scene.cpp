@@ -47,14 +47,7 @@ void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRe
   const auto root = config.root();
   const auto pk = root.sub("packing");
   const Vec3 box = pk.vec3("box_size");
-  const auto diameters = pk.real_list("diameters");
-  const auto fractions = pk.real_list("mass_fractions");
-  if (diameters.size() != fractions.size())
-    throw InputError(pk.path_of("mass_fractions") + ": " + std::to_string(fractions.size()) +
-                     " values for " + std::to_string(diameters.size()) + " diameters");
-  std::vector<dem::SizeClass> classes;
-  for (size_t k = 0; k < diameters.size(); ++k) classes.push_back({diameters[k], fractions[k]});
-  const dem::SizeDistribution psd(classes);
+  const dem::SizeDistribution psd = read_size_distribution(pk);
   const double margin = pk.real("fill_margin");
   if (pk.real("fill_top") <= pk.real("fill_bottom") || pk.real("fill_top") > box.z())
     throw InputError(pk.path_of("fill_top") + " must lie between packing.fill_bottom and the box height");
@@ -66,10 +59,8 @@ void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRe
   opt.domain_max = Vec3(0.5 * box.x(), 0.5 * box.y(), box.z());
   opt.skin = skin_from(root, psd.min_diameter());
   dem::MaterialTable mt = read_materials(root);
-  const int pm = mt.id_of(pk.string("material"));
-  const int wm = mt.id_of(pk.string("wall_material"));
-  if (pm < 0) throw InputError(pk.path_of("material") + ": unknown material '" + pk.string("material") + "'");
-  if (wm < 0) throw InputError(pk.path_of("wall_material") + ": unknown material '" + pk.string("wall_material") + "'");
+  const int pm = material_id(mt, pk, "material");
+  const int wm = material_id(mt, pk, "wall_material");
   const double density = mt.material(pm).density_kg_m3;
   dem::DemSystem sys(opt, mt);
 

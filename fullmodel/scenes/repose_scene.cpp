@@ -45,14 +45,7 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   const auto root = config.root();
   const auto rp = root.sub("repose");
   const double Rc = rp.real("cylinder_radius"), Hc = rp.real("cylinder_height");
-  const auto diameters = rp.real_list("diameters");
-  const auto fractions = rp.real_list("mass_fractions");
-  if (diameters.size() != fractions.size())
-    throw InputError(rp.path_of("mass_fractions") + ": " + std::to_string(fractions.size()) +
-                     " values for " + std::to_string(diameters.size()) + " diameters");
-  std::vector<dem::SizeClass> classes;
-  for (size_t k = 0; k < diameters.size(); ++k) classes.push_back({diameters[k], fractions[k]});
-  const dem::SizeDistribution psd(classes);
+  const dem::SizeDistribution psd = read_size_distribution(rp);
   if (psd.max_diameter() >= Rc)
     throw InputError(rp.path_of("diameters") + ": the largest particle (" +
                      std::to_string(psd.max_diameter()) + " m) must be smaller than " +
@@ -66,13 +59,8 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   opt.domain_max = Vec3(half, half, 2 * Hc + 0.02);
   opt.skin = skin_from(root, psd.min_diameter());
   dem::MaterialTable mt = read_materials(root);
-  auto material = [&](const char* key) {
-    const int id = mt.id_of(rp.string(key));
-    if (id < 0) throw InputError(rp.path_of(key) + ": unknown material '" + rp.string(key) + "'");
-    return id;
-  };
-  const int pm = material("material"), fm = material("floor_material"),
-            cm = material("cylinder_material");
+  const int pm = material_id(mt, rp, "material"), fm = material_id(mt, rp, "floor_material"),
+            cm = material_id(mt, rp, "cylinder_material");
   dem::DemSystem sys(opt, mt);
   auto floor = std::make_unique<dem::PlaneWall>(Vec3::Zero(), Vec3::UnitZ());
   floor->set_material(fm);

@@ -38,26 +38,29 @@ TEST_CASE("too small a heap is refused with a reason", "[repose]") {
 
 namespace {
 double repose_angle(double mu_s, double mu_r) {
-  // A small heap (800 beads of 4 mm) so that each run takes a few seconds.
+  // A smaller heap than data/scenes/repose.toml (1500 beads of 4 mm from a 40 mm tube lifted at
+  // 0.1 m/s) so that each run takes seconds; the same seed and thread count for every run.
   auto scene = fullmodel::load_scene(
       std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
-      {{"repose.particles", "800"}, {"repose.cylinder_radius", "0.016"},
-       {"repose.cylinder_height", "0.08"}, {"repose.lift_speed", "0.1"},
+      {{"repose.particles", "1500"}, {"repose.cylinder_radius", "0.02"},
+       {"repose.lift_speed", "0.1"}, {"repose.heap_settle_time", "0.5"},
        {"pairs.0.friction", std::to_string(mu_s)}, {"pairs.0.rolling_friction", std::to_string(mu_r)}});
   return fullmodel::run_scene(scene, {.threads = 2, .seed = 7}).real("angle_of_repose_deg");
 }
 }  // namespace
 
 TEST_CASE("angle of repose grows with sliding and with rolling friction", "[repose][dem]") {
-  // Strictly monotone over grids whose steps change the angle by several degrees, far more than
-  // the small heap's sector-to-sector scatter (about 1-2 deg).
-  const double a_low_s = repose_angle(0.1, 0.1), a_mid = repose_angle(0.4, 0.1),
-               a_high_s = repose_angle(0.9, 0.1);
-  const double a_low_r = repose_angle(0.4, 0.0), a_high_r = repose_angle(0.4, 0.4);
-  INFO("mu_s 0.1/0.4/0.9: " << a_low_s << " " << a_mid << " " << a_high_s);
-  INFO("mu_r 0/0.1/0.4: " << a_low_r << " " << a_mid << " " << a_high_r);
-  CHECK(a_low_s < a_mid);
-  CHECK(a_mid < a_high_s);
-  CHECK(a_low_r < a_mid);
-  CHECK(a_mid < a_high_r);
+  // Grids where each step changes the angle by 2.5-5 deg (measured: mu_s 0.05/0.1/0.3 gave
+  // 10.2/12.9/17.5 deg, mu_r 0/0.1/0.3 gave 14.8/17.5/20.5 deg), several times the small heap's
+  // standard error (0.2-0.6 deg). Above mu_s ~ 0.3 the angle of spheres saturates (0.7: 17.1 deg),
+  // so the sliding grid stays below it.
+  const double a_s1 = repose_angle(0.05, 0.1), a_s2 = repose_angle(0.1, 0.1),
+               a_mid = repose_angle(0.3, 0.1);
+  const double a_r0 = repose_angle(0.3, 0.0), a_r3 = repose_angle(0.3, 0.3);
+  INFO("mu_s 0.05/0.1/0.3: " << a_s1 << " " << a_s2 << " " << a_mid);
+  INFO("mu_r 0/0.1/0.3: " << a_r0 << " " << a_mid << " " << a_r3);
+  CHECK(a_s1 < a_s2);
+  CHECK(a_s2 < a_mid);
+  CHECK(a_r0 < a_mid);
+  CHECK(a_mid < a_r3);
 }
