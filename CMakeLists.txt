@@ -28,6 +28,11 @@ configure_file(fullmodel/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/beltl
 add_subdirectory(fullmodel)
 add_subdirectory(cli)
 
+option(BELTLAB_FUZZ "build the libFuzzer targets (clang)" OFF)
+if(BELTLAB_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)
