@@ -93,6 +93,7 @@ class DemSystem {
   size_t memory_bytes() const;
 
  private:
+  friend class DemCheckpoint;
   using Kernel = void (DemSystem::*)();
   template <class N, class D, class T, class R>
   void compute_forces_impl();

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <istream>
+#include <ostream>
 #include <map>
 
 #include <Eigen/Geometry>
@@ -231,6 +233,29 @@ void MeshWall::translate(const Vec3& velocity, double dt) {
   std::vector<Vec3> p = nodes_;
   for (auto& x : p) x += velocity * dt;
   set_nodes(p, std::vector<Vec3>(nodes_.size(), velocity));
+}
+
+void MeshWall::save_detail(std::ostream& o) const {
+  const uint64_t n = nodes_.size();
+  o.write(reinterpret_cast<const char*>(&n), 8);
+  for (const auto* v : {&nodes_, &velocities_, &built_nodes_})
+    o.write(reinterpret_cast<const char*>(v->data()), static_cast<std::streamsize>(24 * n));
+  o.write(reinterpret_cast<const char*>(surface_velocity_.data()), 24);
+  o.write(reinterpret_cast<const char*>(&max_displacement_), 8);
+}
+
+void MeshWall::load_detail(std::istream& i) {
+  uint64_t n = 0;
+  i.read(reinterpret_cast<char*>(&n), 8);
+  if (!i || n != nodes_.size())
+    throw InputError("DEM checkpoint: mesh wall '" + name() + "' has " +
+                     std::to_string(nodes_.size()) + " nodes in the scene, " + std::to_string(n) +
+                     " in the checkpoint");
+  for (auto* v : {&nodes_, &velocities_, &built_nodes_})
+    i.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(24 * n));
+  i.read(reinterpret_cast<char*>(surface_velocity_.data()), 24);
+  i.read(reinterpret_cast<char*>(&max_displacement_), 8);
+  if (!i) throw InputError("DEM checkpoint: file is truncated (mesh wall)");
 }
 
 void MeshWall::begin_step_detail(int threads) {

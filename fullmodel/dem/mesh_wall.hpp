@@ -41,6 +41,8 @@ class MeshWall : public Wall {
   const std::vector<Vec3>& nodal_forces() const { return nodal_forces_; }
 
  protected:
+  void save_detail(std::ostream& out) const override;
+  void load_detail(std::istream& in) override;
   void add_reaction_detail(int thread, const WallContact& c, const Vec3& f) override;
   void begin_step_detail(int threads) override;
   void end_step_detail() override;

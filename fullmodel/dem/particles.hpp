@@ -8,6 +8,8 @@
 
 namespace beltlab::dem {
 
+class DemCheckpoint;
+
 struct ParticleArrays {
   std::vector<Vec3> position, velocity, omega, force, torque;  // m, m/s, rad/s, N, N m
   std::vector<double> radius, mass, inv_mass, inv_inertia;    // m, kg, 1/kg, 1/(kg m^2)
@@ -26,6 +28,7 @@ struct ParticleArrays {
   double total_mass() const;
 
  private:
+  friend class DemCheckpoint;
   int64_t next_id_ = 0;
 };
 

@@ -1,6 +1,8 @@
 #include "wall.hpp"
 
 #include <cmath>
+#include <istream>
+#include <ostream>
 
 #include "fullmodel/core/error.hpp"
 
@@ -27,6 +29,61 @@ void Wall::end_step() {
     moment_ += thread_moment_[t];
   }
   end_step_detail();
+}
+
+namespace {
+void put_vec3(std::ostream& o, const Vec3& v) { o.write(reinterpret_cast<const char*>(v.data()), 24); }
+Vec3 get_vec3(std::istream& i) {
+  Vec3 v;
+  i.read(reinterpret_cast<char*>(v.data()), 24);
+  if (!i) throw InputError("DEM checkpoint: file is truncated (wall state)");
+  return v;
+}
+}  // namespace
+
+void Wall::save_state(std::ostream& o) const {
+  const std::string k = kind();
+  const uint32_t n = static_cast<uint32_t>(k.size());
+  o.write(reinterpret_cast<const char*>(&n), 4);
+  o.write(k.data(), n);
+  save_detail(o);
+}
+
+void Wall::load_state(std::istream& i) {
+  uint32_t n = 0;
+  i.read(reinterpret_cast<char*>(&n), 4);
+  if (!i || n > 64) throw InputError("DEM checkpoint: bad wall record");
+  std::string k(n, ' ');
+  i.read(k.data(), n);
+  if (!i || k != kind())
+    throw InputError("DEM checkpoint: wall '" + name() + "' is a " + kind() +
+                     " in the scene but a " + k + " in the checkpoint");
+  load_detail(i);
+}
+
+void PlaneWall::save_detail(std::ostream& o) const {
+  put_vec3(o, point_);
+  put_vec3(o, velocity_);
+  put_vec3(o, built_point_);
+}
+void PlaneWall::load_detail(std::istream& i) {
+  point_ = get_vec3(i);
+  velocity_ = get_vec3(i);
+  built_point_ = get_vec3(i);
+}
+
+void CylinderWall::save_detail(std::ostream& o) const {
+  put_vec3(o, base_);
+  put_vec3(o, velocity_);
+  put_vec3(o, built_base_);
+  o.write(reinterpret_cast<const char*>(&spin_), 8);
+}
+void CylinderWall::load_detail(std::istream& i) {
+  base_ = get_vec3(i);
+  velocity_ = get_vec3(i);
+  built_base_ = get_vec3(i);
+  i.read(reinterpret_cast<char*>(&spin_), 8);
+  if (!i) throw InputError("DEM checkpoint: file is truncated (wall state)");
 }
 
 // ---------------- plane ----------------

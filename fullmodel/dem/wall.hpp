@@ -3,6 +3,7 @@
 // features (faces, edges, ...) within range at neighbour-list build time, and at every step the
 // contacts with those candidates. Reactions (force on the wall, moment about its reference point)
 // are summed per thread and reduced once per step.
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,7 +57,13 @@ class Wall {
   const Vec3& moment() const { return moment_; }  // N m, about reference()
   virtual Vec3 reference() const = 0;
 
+  /// Motion state for checkpoints (dem_checkpoint.hpp): position, velocity, spin, nodes.
+  void save_state(std::ostream& out) const;
+  void load_state(std::istream& in);  // throws InputError if the kind differs
+
  protected:
+  virtual void save_detail(std::ostream& out) const = 0;
+  virtual void load_detail(std::istream& in) = 0;
   virtual void add_reaction_detail(int thread, const WallContact& c, const Vec3& force_on_wall) {}
   virtual void begin_step_detail(int threads) {}
   virtual void end_step_detail() {}
@@ -85,6 +92,10 @@ class PlaneWall : public Wall {
   void set_velocity(const Vec3& v) { velocity_ = v; }
   const Vec3& point() const { return point_; }
   const Vec3& normal() const { return normal_; }
+
+ protected:
+  void save_detail(std::ostream& out) const override;
+  void load_detail(std::istream& in) override;
 
  private:
   Vec3 point_, normal_, velocity_, built_point_;
@@ -116,6 +127,10 @@ class CylinderWall : public Wall {
   double length() const { return length_; }
   /// Closest point of the wall surface to p (and the outward normal there).
   Vec3 closest_point(const Vec3& p, Vec3& normal) const;
+
+ protected:
+  void save_detail(std::ostream& out) const override;
+  void load_detail(std::istream& in) override;
 
  private:
   Kind kind_;

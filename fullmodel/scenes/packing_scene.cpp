@@ -3,12 +3,21 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "dem_scene_support.hpp"
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/dem/insertion.hpp"
 
 namespace beltlab::fullmodel::scenes {
+
+namespace {
+double process_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+}  // namespace
 
 std::string PackingScene::summary() const {
   return "A box (floor and four side walls) filled with polydisperse spheres by random sequential "
@@ -103,14 +112,21 @@ void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRe
   // Throughput of the settled bed, the figure compared with LIGGGHTS (its second 'Loop time').
   const long long steps0 = sys.step_count();
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   driver.run("measure", measure);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = process_cpu_seconds() - cpu0;
   const long long measured_steps = sys.step_count() - steps0;
   rec.set("measure_steps", measured_steps);
   rec.set("measure_wall_time_s", wall, "s");
-  if (wall > 0 && measured_steps > 0)
+  rec.set("measure_cpu_time_s", cpu, "s");
+  if (wall > 0 && measured_steps > 0) {
     rec.set("settled_particle_steps_per_s",
             static_cast<double>(sys.particles().size()) * measured_steps / wall, "1/s");
+    // Per core-second of CPU: robust to other load on the machine (all threads summed).
+    rec.set("settled_particle_steps_per_cpu_s",
+            static_cast<double>(sys.particles().size()) * measured_steps / cpu, "1/s");
+  }
 
   // Bed: height from the mean top of the highest 2 % of particles; packing fraction below it.
   const auto& p = sys.particles();
