@@ -1,0 +1,116 @@
+// Verification 1 (issue 2, section 4): elastic Hertz normal impact against Hertz theory
+// (Johnson, Contact Mechanics, 1985, section 11.4):
+//   delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5),  F_max = 4/3 E* sqrt(R*) delta_max^1.5,
+//   t_c = 2.868 (m*^2 / (R* E*^2 v))^(1/5),
+// sphere-sphere (two sizes, two materials) and sphere-plane, no gravity, e = 1.
+#include <catch2/catch.hpp>
+
+#include "dem_test_util.hpp"
+
+using namespace beltlab;
+using namespace beltlab::dem;
+using namespace beltlab::dem::testing;
+
+namespace {
+
+// dt = t_c / 500. Velocity Verlet is second order: the extreme values of a smooth contact
+// history sampled every dt are off by O((dt/t_c)^2) ~ 1e-5 relative, and the interpolated
+// contact duration by O(dt^2) too; even unsampled, a duration would be off by at most
+// dt/t_c = 0.2 %. Either way far below the 1 % tolerance, which therefore tests the force law
+// (stiffness, effective radius, mass and modulus) and not the discretisation.
+constexpr double kStepsPerContact = 500;
+// Tolerance of the issue: 1 %.
+constexpr double kTol = 0.01;
+
+DampingModel damping_for(int k) { return k == 0 ? DampingModel::None : DampingModel::Restitution; }
+
+}  // namespace
+
+TEST_CASE("Hertz impact sphere-sphere: overlap, force, duration", "[dem][hertz]") {
+  const int ma = GENERATE(0, 1, 2);
+  const int mb = GENERATE(0, 2);
+  const double v = GENERATE(0.3, 3.0);
+  const int damp = GENERATE(0, 1);  // none, or restitution damping with e = 1
+  const Mat A = kMats[ma], B = kMats[mb];
+  const double r1 = 5e-3, r2 = 3e-3;
+  const double m1 = sphere_mass(r1, A.density), m2 = sphere_mass(r2, B.density);
+  const double m_eff = m1 * m2 / (m1 + m2), r_eff = r1 * r2 / (r1 + r2);
+  const HertzTheory th(m_eff, r_eff, E_eff(A, B), v);
+
+  MaterialTable t;
+  const int ia = t.add_material({A.name, A.density, A.E, A.nu});
+  const int ib = ma == mb ? ia : t.add_material({B.name, B.density, B.E, B.nu});
+  PairProperties pp;
+  pp.restitution = 1.0;
+  pp.friction = 0.5;
+  t.set_pair(ia, ia, pp);
+  t.set_pair(ia, ib, pp);
+  t.set_pair(ib, ib, pp);
+  DemOptions o;
+  o.gravity = Vec3::Zero();
+  o.dt = th.duration / kStepsPerContact;
+  o.domain_min = Vec3(-0.02, -0.02, -0.02);
+  o.domain_max = Vec3(0.02, 0.02, 0.02);
+  o.law.damping = damping_for(damp);
+  DemSystem sys(o, t);
+  // Head-on along x, each moving with its share of v so that the centre of mass rests; gap
+  // of 0.1 delta_max so the contact begins within a few steps.
+  const double gap = 0.1 * th.delta_max;
+  sys.particles().add(Vec3(-r1 - gap / 2, 0, 0), Vec3(v * m2 / (m1 + m2), 0, 0), Vec3::Zero(), r1,
+                      A.density, ia);
+  sys.particles().add(Vec3(r2 + gap / 2, 0, 0), Vec3(-v * m1 / (m1 + m2), 0, 0), Vec3::Zero(), r2,
+                      B.density, ib);
+  const ImpactResult r = run_impact(sys, static_cast<long>(3 * kStepsPerContact));
+  REQUIRE(r.separated);
+  INFO(A.name << "-" << B.name << " v=" << v << " damping " << damp << ": overlap err "
+              << rel_err(r.max_overlap, th.delta_max) << ", force err "
+              << rel_err(r.max_force, th.force_max) << ", duration err "
+              << rel_err(r.duration, th.duration));
+  CHECK(rel_err(r.max_overlap, th.delta_max) < kTol);
+  CHECK(rel_err(r.max_force, th.force_max) < kTol);
+  CHECK(rel_err(r.duration, th.duration) < kTol);
+}
+
+TEST_CASE("Hertz impact sphere-plane: overlap, force, duration", "[dem][hertz]") {
+  const int ma = GENERATE(0, 1, 2);
+  const int mw = GENERATE(1, 2);
+  const double v = GENERATE(0.3, 3.0);
+  const int damp = GENERATE(0, 1);
+  const Mat A = kMats[ma], W = kMats[mw];
+  const double r = 4e-3;
+  const double m = sphere_mass(r, A.density);
+  const HertzTheory th(m, r, E_eff(A, W), v);
+
+  MaterialTable t;
+  const int ia = t.add_material({A.name, A.density, A.E, A.nu});
+  const int iw = t.add_material({std::string(W.name) + "_wall", W.density, W.E, W.nu});
+  PairProperties pp;
+  pp.restitution = 1.0;
+  t.set_pair(ia, ia, pp);
+  t.set_pair(ia, iw, pp);
+  DemOptions o;
+  o.gravity = Vec3::Zero();
+  o.dt = th.duration / kStepsPerContact;
+  o.domain_min = Vec3(-0.02, -0.02, -0.02);
+  o.domain_max = Vec3(0.02, 0.02, 0.02);
+  o.law.damping = damping_for(damp);
+  DemSystem sys(o, t);
+  auto plane = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
+  plane->set_material(iw);
+  sys.add_wall(std::move(plane));
+  sys.particles().add(Vec3(0, 0, r + 0.1 * th.delta_max), Vec3(0, 0, -v), Vec3::Zero(), r,
+                      A.density, ia);
+  const ImpactResult res = run_impact(sys, static_cast<long>(3 * kStepsPerContact));
+  REQUIRE(res.separated);
+  const double vz = sys.particles().velocity[0].z();
+  INFO(A.name << " on " << W.name << " v=" << v << " damping " << damp << ": overlap err "
+              << rel_err(res.max_overlap, th.delta_max) << ", force err "
+              << rel_err(res.max_force, th.force_max) << ", duration err "
+              << rel_err(res.duration, th.duration) << ", rebound " << vz / v);
+  CHECK(rel_err(res.max_overlap, th.delta_max) < kTol);
+  CHECK(rel_err(res.max_force, th.force_max) < kTol);
+  CHECK(rel_err(res.duration, th.duration) < kTol);
+  // e = 1: the rebound speed equals the impact speed (Verlet is symplectic; 1e-4 is ~10x the
+  // O((dt/t_c)^2) energy error of one contact sampled at 500 steps).
+  CHECK(std::abs(vz / v - 1.0) < 1e-4);
+}
