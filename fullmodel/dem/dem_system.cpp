@@ -52,7 +52,7 @@ DemSystem::DemSystem(DemOptions options, MaterialTable materials)
   if (opt_.law.normal == NormalModel::Hooke)
     for (int a = 0; a < materials_.size(); ++a)
       for (int b = 0; b < materials_.size(); ++b)
-        if (!(materials_.pair(a, b).kn_linear > 0))
+        if (materials_.has_pair(a, b) && !(materials_.pair(a, b).kn_linear > 0))
           throw InputError("hooke normal law: pairs entry for '" + materials_.material(a).name +
                            "' and '" + materials_.material(b).name +
                            "' needs normal_stiffness > 0 N/m");
