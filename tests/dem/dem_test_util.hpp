@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include <omp.h>
+
 #include "fullmodel/dem/dem_system.hpp"
 #include "fullmodel/dem/mesh_wall.hpp"
 #include "fullmodel/dem/wall.hpp"
@@ -97,6 +99,16 @@ inline ImpactResult run_impact(DemSystem& sys, long max_steps, int extra_steps =
   r.duration = t_exit - t_entry;
   return r;
 }
+
+/// Runs a scope with a fixed OpenMP thread count. The verification scenes hold one to a few
+/// hundred particles, where two threads only add barrier cost (and on a loaded machine, spinning
+/// threads make a 1 s test take a minute); thread equivalence is tested on its own
+/// (test_neighbour.cpp).
+struct ThreadScope {
+  int saved;
+  explicit ThreadScope(int n) : saved(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~ThreadScope() { omp_set_num_threads(saved); }
+};
 
 inline double rel_err(double measured, double expected) {
   return std::abs(measured - expected) / std::abs(expected);

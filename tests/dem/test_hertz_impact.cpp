@@ -27,6 +27,7 @@ DampingModel damping_for(int k) { return k == 0 ? DampingModel::None : DampingMo
 }  // namespace
 
 TEST_CASE("Hertz impact sphere-sphere: overlap, force, duration", "[dem][hertz]") {
+  ThreadScope one_thread(1);
   const int ma = GENERATE(0, 1, 2);
   const int mb = GENERATE(0, 2);
   const double v = GENERATE(0.3, 3.0);
@@ -72,6 +73,7 @@ TEST_CASE("Hertz impact sphere-sphere: overlap, force, duration", "[dem][hertz]"
 }
 
 TEST_CASE("Hertz impact sphere-plane: overlap, force, duration", "[dem][hertz]") {
+  ThreadScope one_thread(1);
   const int ma = GENERATE(0, 1, 2);
   const int mw = GENERATE(1, 2);
   const double v = GENERATE(0.3, 3.0);
