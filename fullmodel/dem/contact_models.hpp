@@ -124,20 +124,22 @@ inline void rotate_into_plane(Vec3& h, const Vec3& n) {
 
 struct HistoryTangential {
   static constexpr bool kFriction = true;
-  /// DESIGN.md: xi += vt dt (projected), Ft = -kt xi; if |Ft| > mu_s |Fn| scale Ft to the cap and
-  /// reset xi = -Ft/kt (no damping while sliding); else Ft -= gt vt.
+  /// DESIGN.md: xi += vt dt (projected), Ft = -kt xi - gt vt; if |Ft| > mu_s |Fn| scale Ft to
+  /// the cap and reset xi = -Ft/kt (the spring holds the sliding force, no damping while sliding).
+  /// The cap applies to the total (spring + dashpot) force, as Coulomb's law and LAMMPS granular
+  /// demand. LIGGGHTS 3.8 tests only the spring part and adds the dashpot below the cap, so that
+  /// |Ft| exceeds mu_s Fn at the onset of sliding: with e = 0.5 that gave 12 % too much spin in a
+  /// gross-sliding oblique impact (tests/dem/test_oblique.cpp).
   static Vec3 force(const ContactInput& in, const NormalStiffness& s, double fn, double gt,
                     const Vec3& vt, Vec3& shear) {
     rotate_into_plane(shear, in.n);
     shear += vt * in.dt;
-    Vec3 ft = -s.St * shear;
+    Vec3 ft = -s.St * shear - gt * vt;
     const double cap = in.c->mu_s * std::abs(fn);
     const double f2 = ft.squaredNorm();
     if (f2 > cap * cap) {
       ft *= cap / std::sqrt(f2);
       shear = -ft / s.St;
-    } else {
-      ft -= gt * vt;
     }
     return ft;
   }
