@@ -176,42 +176,36 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
     else cd.feature_id = tri[cd.region - 4];
     cands[nc++] = cd;
   }
-  auto has_face = [&](int tri) {
-    for (int k = 0; k < nc; ++k)
-      if (cands[k].keep && cands[k].region == 0 && cands[k].contact.feature == tri) return true;
-    return false;
+  // Reduction to the geometric contacts (no double counting). An edge or vertex candidate is a
+  // real contact only if the sphere centre lies in that feature's Voronoi region, i.e. every
+  // triangle holding the feature has its closest point there: drop it when a candidate triangle
+  // holding the feature is strictly closer (a triangle holding the feature within reach is
+  // always a candidate, its closest point being at most as far). On a flat mesh this leaves
+  // exactly the one closest point, however many triangles the overlap disc covers; at a convex
+  // edge or vertex all holders agree and the feature stays; faces are always kept (a concave
+  // corner touches every face). Then candidates at the same point (the triangles sharing an edge
+  // or vertex report it once each) are kept once.
+  const double tol = 1e-12 * r;
+  auto holds = [&](int tri, const Candidate& f) {
+    const auto& t = triangles_[tri];
+    if (f.region >= 4) return t[0] == f.feature_id || t[1] == f.feature_id || t[2] == f.feature_id;
+    const auto& et = edge_triangles_[f.feature_id];
+    return et[0] == tri || et[1] == tri;
   };
-  // Edges: drop if a triangle holding the edge has a face contact, or the edge was seen already.
   for (int k = 0; k < nc; ++k) {
     auto& cd = cands[k];
-    if (cd.region < 1 || cd.region > 3) continue;
-    const auto& et = edge_triangles_[cd.feature_id];
-    if (has_face(et[0]) || (et[1] >= 0 && has_face(et[1]))) cd.keep = false;
-    for (int q = 0; q < k && cd.keep; ++q)
-      if (cands[q].keep && cands[q].region >= 1 && cands[q].region <= 3 &&
-          cands[q].feature_id == cd.feature_id)
+    if (cd.region == 0) continue;
+    const double dist = r - cd.contact.overlap;
+    for (int q = 0; q < nc && cd.keep; ++q)
+      if (q != k && r - cands[q].contact.overlap < dist - tol &&
+          holds(cands[q].contact.feature, cd))
         cd.keep = false;
   }
-  // Vertices: drop if a triangle holding the vertex has a kept face or edge contact.
   for (int k = 0; k < nc; ++k) {
-    auto& cd = cands[k];
-    if (cd.region < 4) continue;
-    for (int q = 0; q < nc && cd.keep; ++q) {
-      if (q == k || !cands[q].keep) continue;
-      if (cands[q].region >= 4) {
-        if (q < k && cands[q].feature_id == cd.feature_id) cd.keep = false;
-        continue;
-      }
-      const auto& tri = triangles_[cands[q].contact.feature];
-      if (cands[q].region == 0) {
-        if (tri[0] == cd.feature_id || tri[1] == cd.feature_id || tri[2] == cd.feature_id)
-          cd.keep = false;
-      } else {
-        const int e = cands[q].region - 1;
-        const int a = tri[e], b = tri[(e + 1) % 3];
-        if (a == cd.feature_id || b == cd.feature_id) cd.keep = false;
-      }
-    }
+    if (!cands[k].keep) continue;
+    for (int q = 0; q < k && cands[k].keep; ++q)
+      if (cands[q].keep && (cands[q].contact.point - cands[k].contact.point).norm() <= tol)
+        cands[k].keep = false;
   }
   for (int k = 0; k < nc; ++k)
     if (cands[k].keep) out.push_back(cands[k].contact);

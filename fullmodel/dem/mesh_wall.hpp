@@ -2,9 +2,10 @@
 // A triangle mesh wall whose nodes move and deform (the belt surface, nodes driven by the FEM),
 // with a surface velocity (an axially moving belt in the Eulerian view: the geometry stays, the
 // rubber surface slides along it). A sphere's contacts with faces, edges and vertices are reduced
-// so that one geometric contact is never counted twice: an edge contact is dropped when a
-// triangle holding that edge has a face contact, a vertex contact when a triangle holding that
-// vertex has a face or edge contact, and repeated edges or vertices are kept once.
+// so that one geometric contact is never counted twice: an edge or vertex contact is kept only
+// if the sphere centre is in that feature's Voronoi region (no triangle holding the feature is
+// closer), and contacts at the same point (an edge or vertex seen from each of its triangles)
+// are kept once. Faces are always kept, so a concave corner touches each face.
 #include <array>
 #include <unordered_map>
 #include <vector>
