@@ -194,9 +194,17 @@ void DemSystem::rebuild() {
         ContactHistory h;
         const int j = J[k];
         bool found = false;
-        if (had_lists)
-          found = find_kept(kept_off, kept, old_of[i], p_.id[j], h) ||
-                  find_kept(kept_off, kept, old_of[j], p_.id[i], h);
+        if (had_lists) {
+          found = find_kept(kept_off, kept, old_of[i], p_.id[j], h);
+          if (!found && find_kept(kept_off, kept, old_of[j], p_.id[i], h)) {
+            // The pair was stored as (j, i) before a reorder: its history is seen from the
+            // other particle, so the shear displacement (of i relative to j) and the rolling
+            // torque (on i) change sign.
+            found = true;
+            h.shear = -h.shear;
+            h.rolling = -h.rolling;
+          }
+        }
         H.push_back(h);
         T.push_back(found ? 1 : 0);
       }
