@@ -1,0 +1,133 @@
+// Verification 7: the neighbour list is an optimisation only. Results must not depend on the
+// skin, on spatial reordering (contact histories carried across rebuilds and reorders) or on
+// the thread count beyond round-off.
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <random>
+
+#include "dem_test_util.hpp"
+
+using namespace beltlab;
+using namespace beltlab::dem;
+using namespace beltlab::dem::testing;
+
+namespace {
+
+struct State {
+  std::map<int64_t, std::array<Vec3, 3>> by_id;  // x, v, omega
+  long long rebuilds = 0, contacts = 0;  // contacts: pair contacts summed over the steps
+};
+
+// 343 grit spheres on a 7^3 lattice, spacing 1.99 r (every neighbour pair touching, so that
+// sticking contacts with tangential and rolling history persist), random velocities and spins,
+// friction, damping, rolling resistance, in a closed box of planes, with gravity.
+State run(bool confined, double skin, int reorder_every, int threads, int steps) {
+  ThreadScope scope(threads);
+  const double r = 2e-3;
+  MaterialTable t;
+  const int ia = t.add_material({kGrit.name, kGrit.density, kGrit.E, kGrit.nu});
+  PairProperties pp;
+  pp.restitution = 0.5;
+  pp.friction = 0.5;
+  pp.rolling_friction = 0.1;
+  t.set_pair(ia, ia, pp);
+  DemOptions o;
+  o.dt = 2e-6;
+  o.skin = skin;
+  o.reorder_every = reorder_every;
+  o.domain_min = Vec3(0, 0, 0);
+  o.domain_max = Vec3(0.04, 0.04, 0.04);
+  o.law.rolling = RollingModel::Epsd2;
+  DemSystem sys(o, t);
+  // The lattice is confined by six planes that overlap the outer spheres as much as the spheres
+  // overlap each other (0.01 r): a compressed crystal whose contacts persist, and jiggle.
+  const double a = 1.99 * r, x0 = 0.01;
+  // Not confined: the box is 2.5 mm wider on every side, the compressed lattice bursts into a
+  // dense colliding gas (contacts form and break, particles change cells, many rebuilds).
+  const double gap = confined ? 0.0 : 2.5e-3;
+  // The confined crystal translates with its box at 0.5 m/s along y: particles cross cell
+  // boundaries while their contacts persist, and since the rows are jittered in y (+-0.05 r)
+  // the cell order of touching neighbours flips now and then, so that a reorder turns a pair
+  // (i, j) of the half list into (j, i) with a loaded tangential and rolling spring.
+  const Vec3 drift = confined ? Vec3(0, 0.5, 0) : Vec3::Zero();
+  const Vec3 lo = Vec3::Constant(x0 - 0.995 * r - gap), hi = Vec3::Constant(x0 + 6 * a + 0.995 * r + gap);
+  const Vec3 normals[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                           Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  for (const Vec3& nrm : normals) {
+    auto w = std::make_unique<PlaneWall>(nrm.sum() > 0 ? lo : hi, nrm, drift);
+    w->set_material(ia);
+    sys.add_wall(std::move(w));
+  }
+  std::mt19937_64 rng(11);
+  const double vscale = confined ? 0.05 : 0.3, wscale = confined ? 20 : 100;
+  std::uniform_real_distribution<double> u(-1, 1);
+  // Added in a scrambled order, so that reordering by cell really permutes.
+  std::vector<Vec3> xs;
+  for (int k = 0; k < 7; ++k)
+    for (int j = 0; j < 7; ++j)
+      for (int i = 0; i < 7; ++i) xs.emplace_back(x0 + a * i, x0 + a * j, x0 + a * k);
+  std::shuffle(xs.begin(), xs.end(), rng);
+  for (Vec3 x : xs) {
+    if (confined) x.y() += 0.05 * r * u(rng);
+    sys.particles().add(x, drift + vscale * Vec3(u(rng), u(rng), u(rng)), wscale * Vec3(u(rng), u(rng), u(rng)),
+                        r, kGrit.density, ia);
+  }
+  State st;
+  for (int s = 0; s < steps; ++s) {
+    sys.step();
+    st.contacts += sys.neighbour_stats().contacts;
+  }
+  const auto& p = sys.particles();
+  for (size_t i = 0; i < p.size(); ++i) st.by_id[p.id[i]] = {p.position[i], p.velocity[i], p.omega[i]};
+  st.rebuilds = sys.neighbour_stats().rebuilds;
+  return st;
+}
+
+// Largest difference of x (relative to r), v (to 0.05 m/s) and omega (to 20 rad/s), the
+// scales of the confined scene (the gas one moves faster: this is stricter for it).
+double difference(const State& a, const State& b) {
+  double d = 0;
+  for (const auto& [id, s] : a.by_id) {
+    const auto& q = b.by_id.at(id);
+    d = std::max({d, (s[0] - q[0]).norm() / 2e-3, (s[1] - q[1]).norm() / 0.05,
+                  (s[2] - q[2]).norm() / 20});
+  }
+  return d;
+}
+
+constexpr int kSteps = 600;  // 1.2 ms: several rebuilds at the small skin
+
+}  // namespace
+
+TEST_CASE("neighbour list: skin and reordering do not change results", "[dem][neighbour]") {
+  const bool confined = GENERATE(true, false);
+  const State a = run(confined, 1e-5, 0, 1, kSteps);
+  const State b = run(confined, 1e-3, 0, 1, kSteps);
+  const State c = run(confined, 1e-5, 1, 1, kSteps);
+  const State d = run(confined, 1e-5, 10, 1, kSteps);
+  INFO((confined ? "confined" : "gas") << ": rebuilds skin 1e-5 " << a.rebuilds << ", skin 1e-3 "
+                                       << b.rebuilds << "; contact-steps " << a.contacts
+                                       << "; diff skin " << difference(a, b)
+                                       << ", reorder every rebuild " << difference(a, c)
+                                       << ", every 10 " << difference(a, d));
+  REQUIRE(a.rebuilds >= 3);              // the history really crosses rebuilds (and reorders)
+  REQUIRE(a.contacts > 100 * kSteps);    // with many contacts throughout
+  // Without reordering the force sums run in the same order whatever the skin (pairs out of
+  // reach contribute nothing, the list is sorted by j): bitwise identical.
+  CHECK(difference(a, b) == 0.0);
+  // Reordering changes the order of the force sums: round-off only. 1e-11 relative: ~5e4
+  // times double epsilon, room for the growth of round-off over 600 steps of a dense packing;
+  // a lost or mis-oriented history is an O(1e-3 ... 1) difference.
+  CHECK(difference(a, c) < 1e-11);
+  CHECK(difference(a, d) < 1e-11);
+}
+
+TEST_CASE("neighbour list: 1 and 2 threads agree to round-off", "[dem][neighbour][threads]") {
+  const bool confined = GENERATE(true, false);
+  const State one = run(confined, 1e-5, 10, 1, kSteps);
+  const State two = run(confined, 1e-5, 10, 2, kSteps);
+  INFO((confined ? "confined" : "gas") << ": 1 vs 2 threads: " << difference(one, two));
+  // Two threads sum pair forces into two buffers: again round-off only, same 1e-11 as above.
+  CHECK(difference(one, two) < 1e-11);
+}
