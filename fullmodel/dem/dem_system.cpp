@@ -377,6 +377,7 @@ void DemSystem::compute_forces_impl() {
     // Walls: each particle only touches its own force, so no buffers are needed.
     std::vector<WallContact> contacts;
     contacts.reserve(16);
+    std::vector<unsigned char> now;
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
       const int k_end = wall_offset_[i + 1];
@@ -387,8 +388,11 @@ void DemSystem::compute_forces_impl() {
         contacts.clear();
         Wall& wall = *walls_[wi];
         wall.contacts(x[i], rad[i], &wall_feature_[k], g - k, contacts);
-        unsigned char now[64] = {0};
-        const int group = std::min(g - k, 64);
+        // Contacts active now, per candidate of this wall. A particle on a fine mesh can have
+        // hundreds of candidate triangles: no fixed cap (a cap of 64 left contacts beyond it
+        // marked touching forever and hid their history from the hand-over below).
+        const int group = g - k;
+        now.assign(group, 0);
         for (auto& c : contacts) {
           const int e = k + c.entry;
           // A contact that moved onto a neighbouring triangle keeps its history.
@@ -417,7 +421,7 @@ void DemSystem::compute_forces_impl() {
           in.c = coeffs + mat[i] * nmat + wall.material();
           evaluate_contact<N, D, T, R>(in, wall_hist_[e], out);
           wall_touch_[e] = 1;
-          if (e - k < 64) now[e - k] = 1;
+          now[e - k] = 1;
           p_.force[i] += out.force;
           p_.torque[i] += out.torque_i;
           wall.add_reaction(t, c, out.force);

@@ -141,9 +141,12 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
     int feature_id;
     bool keep = true;
   };
-  Candidate cands[64];
+  // No fixed cap on the candidates in touch (a sphere much larger than the triangles can touch
+  // many); the buffer is reused per thread.
+  thread_local std::vector<Candidate> cands;
+  cands.clear();
   int nc = 0;
-  for (int e = 0; e < count && nc < 64; ++e) {
+  for (int e = 0; e < count; ++e) {
     const int t = features[e];
     const auto& tri = triangles_[t];
     Candidate cd;
@@ -174,7 +177,8 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
     if (cd.region == 0) cd.feature_id = t;
     else if (cd.region <= 3) cd.feature_id = tri_edges_[t][cd.region - 1];
     else cd.feature_id = tri[cd.region - 4];
-    cands[nc++] = cd;
+    cands.push_back(cd);
+    ++nc;
   }
   // Reduction to the geometric contacts (no double counting). An edge or vertex candidate is a
   // real contact only if the sphere centre lies in that feature's Voronoi region, i.e. every
