@@ -210,6 +210,8 @@ TEST_CASE("mesh wall: convex edge, convex vertex and boundary edge keep one cont
 // triangle every few steps, the history must follow) moves exactly as on the plane.
 TEST_CASE("mesh wall: sliding and rolling across a fine mesh = plane", "[dem][mesh]") {
   ThreadScope one_thread(1);
+  // skin 4 mm: some 200 candidate triangles per step (more than any fixed-size buffer of 64)
+  const double skin = GENERATE(1e-3, 4e-3);
   const double r = 5e-3, L = 0.03;
   Vec3 v_end[2], w_end[2], x_end[2];
   for (int k = 0; k < 2; ++k) {
@@ -220,6 +222,7 @@ TEST_CASE("mesh wall: sliding and rolling across a fine mesh = plane", "[dem][me
     pp.rolling_friction = 0.05;
     sc.table.set_pair(sc.ia, sc.iw, pp);
     sc.o.law.rolling = RollingModel::Epsd2;
+    sc.o.skin = skin;
     DemSystem sys(sc.o, sc.table);
     std::unique_ptr<Wall> w;
     if (k == 0) w = flat_mesh(L, 60);  // h = 1 mm
@@ -235,7 +238,7 @@ TEST_CASE("mesh wall: sliding and rolling across a fine mesh = plane", "[dem][me
     w_end[k] = sys.particles().omega[0];
     x_end[k] = sys.particles().position[0];
   }
-  INFO("mesh v " << v_end[0].transpose() << " w " << w_end[0].transpose() << "; plane v "
+  INFO("skin " << skin << ": mesh v " << v_end[0].transpose() << " w " << w_end[0].transpose() << "; plane v "
                  << v_end[1].transpose() << " w " << w_end[1].transpose());
   // Round-off only: the mesh contact point and normal differ from the plane's in the last bits
   // (1e-16 relative), and 5000 steps of a non-chaotic single-sphere motion amplify that little.
