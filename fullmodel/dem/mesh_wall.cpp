@@ -188,8 +188,16 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
   // exactly the one closest point, however many triangles the overlap disc covers; at a convex
   // edge or vertex all holders agree and the feature stays; faces are always kept (a concave
   // corner touches every face). Then candidates at the same point (the triangles sharing an edge
-  // or vertex report it once each) are kept once.
-  const double tol = 1e-12 * r;
+  // or vertex report it once each, and round-off can report a point beside an edge both as a
+  // face and as an edge contact) are kept once.
+  // Tolerances. tol_d: distances are compared to the round-off of |c - cp| (coordinates of
+  // magnitude X carry ~1e-16 X); so a feature at an in-plane offset eps from the closest point
+  // is recognised as farther once eps^2/(2 d) > tol_d, and closer candidates than
+  // sqrt(2 r tol_d) are merged as the same point (tol_p, with a factor 10 of margin; 16 nm for
+  // a 5 mm sphere near the origin, 1 um at 100 m). Merged contacts differ in overlap by less
+  // than tol_p^2/r, i.e. nothing.
+  const double tol_d = 1e-14 * (r + c.cwiseAbs().maxCoeff());
+  const double tol_p = std::max(1e-6 * r, 10 * std::sqrt(2 * r * tol_d));
   auto holds = [&](int tri, const Candidate& f) {
     const auto& t = triangles_[tri];
     if (f.region >= 4) return t[0] == f.feature_id || t[1] == f.feature_id || t[2] == f.feature_id;
@@ -201,15 +209,25 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
     if (cd.region == 0) continue;
     const double dist = r - cd.contact.overlap;
     for (int q = 0; q < nc && cd.keep; ++q)
-      if (q != k && r - cands[q].contact.overlap < dist - tol &&
+      if (q != k && r - cands[q].contact.overlap < dist - tol_d &&
           holds(cands[q].contact.feature, cd))
         cd.keep = false;
   }
+  // Of coincident candidates keep the deepest, the true closest point; where round-off cannot
+  // tell (depths within tol_d) prefer a face to an edge to a vertex, whose normal is exact,
+  // then the first.
+  auto cls = [](int region) { return region == 0 ? 0 : region <= 3 ? 1 : 2; };
   for (int k = 0; k < nc; ++k) {
     if (!cands[k].keep) continue;
-    for (int q = 0; q < k && cands[k].keep; ++q)
-      if (cands[q].keep && (cands[q].contact.point - cands[k].contact.point).norm() <= tol)
+    for (int q = 0; q < nc && cands[k].keep; ++q) {
+      if (q == k || !cands[q].keep) continue;
+      const double dq = cands[q].contact.overlap, dk = cands[k].contact.overlap;
+      const int cq = cls(cands[q].region), ck = cls(cands[k].region);
+      const bool q_wins = dq > dk + tol_d ||
+                          (dq >= dk - tol_d && (cq < ck || (cq == ck && q < k)));
+      if (q_wins && (cands[q].contact.point - cands[k].contact.point).norm() <= tol_p)
         cands[k].keep = false;
+    }
   }
   for (int k = 0; k < nc; ++k)
     if (cands[k].keep) out.push_back(cands[k].contact);
