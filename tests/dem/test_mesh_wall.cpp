@@ -246,3 +246,30 @@ TEST_CASE("mesh wall: sliding and rolling across a fine mesh = plane", "[dem][me
   CHECK((w_end[0] - w_end[1]).norm() <= 1e-9 * w_end[1].norm());
   CHECK((x_end[0] - x_end[1]).norm() <= 1e-12);
 }
+
+// Just beside a shared edge or a shared vertex (nanometres to micrometres off it, on either
+// side, where face, edge and vertex candidates nearly coincide and round-off decides the
+// closest-point regions): still exactly one contact, equal to the plane's.
+TEST_CASE("mesh wall: near an edge or vertex, within round-off, one contact", "[dem][mesh]") {
+  ThreadScope one_thread(1);
+  const double r = 5e-3, L = 0.02, h = 2 * L / 8, delta = 1e-5;
+  int bad = 0, cases = 0;
+  for (double eps : {1e-13, 1e-11, 1e-10, 1e-9, 3e-9, 1e-8, 1e-7, 1e-6})
+    for (int side : {-1, 1})
+      for (const Vec3& base : {Vec3(0.5 * h, 0, 0), Vec3(0.3 * h, 0.3 * h, 0), Vec3(0, 0, 0)}) {
+        const Vec3 off = base.norm() == 0 ? Vec3(1, 0.37, 0).normalized()
+                         : base.y() == 0  ? Vec3(0, 1, 0)
+                                          : Vec3(1, -1, 0).normalized();
+        const Vec3 c = base + side * eps * off + Vec3(0, 0, r - delta);
+        const Sum mesh = evaluate(flat_mesh(L, 8), c, r);
+        const Sum plane = evaluate(std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1)), c, r);
+        ++cases;
+        if (mesh.contacts != 1 || (mesh.force - plane.force).norm() > 1e-9 * plane.force.norm()) {
+          if (bad++ < 4)
+            WARN("eps " << eps << " side " << side << " at " << base.transpose() << ": contacts "
+                        << mesh.contacts << " force " << mesh.force.transpose());
+        }
+      }
+  INFO(bad << " of " << cases << " positions wrong");
+  CHECK(bad == 0);
+}
