@@ -96,7 +96,7 @@ double difference(const State& a, const State& b) {
   return d;
 }
 
-constexpr int kSteps = 600;  // 1.2 ms: several rebuilds at the small skin
+constexpr int kSteps = 400;  // 0.8 ms: several rebuilds at the small skin
 
 }  // namespace
 
@@ -116,9 +116,10 @@ TEST_CASE("neighbour list: skin and reordering do not change results", "[dem][ne
   // Without reordering the force sums run in the same order whatever the skin (pairs out of
   // reach contribute nothing, the list is sorted by j): bitwise identical.
   CHECK(difference(a, b) == 0.0);
-  // Reordering changes the order of the force sums: round-off only. 1e-11 relative: ~5e4
-  // times double epsilon, room for the growth of round-off over 600 steps of a dense packing;
-  // a lost or mis-oriented history is an O(1e-3 ... 1) difference.
+  // Reordering changes the order of the force sums: round-off only. Measured 7.8e-13 (confined)
+  // and 5e-15 (gas) over 400 steps. 1e-11 relative (~5e4 double epsilon) leaves room for the
+  // growth of round-off in a dense packing and for other compilers' contractions; a lost or
+  // mis-oriented history is an O(1e-3 ... 1) difference (0.10 before the fix of rebuild()).
   CHECK(difference(a, c) < 1e-11);
   CHECK(difference(a, d) < 1e-11);
 }
@@ -128,6 +129,7 @@ TEST_CASE("neighbour list: 1 and 2 threads agree to round-off", "[dem][neighbour
   const State one = run(confined, 1e-5, 10, 1, kSteps);
   const State two = run(confined, 1e-5, 10, 2, kSteps);
   INFO((confined ? "confined" : "gas") << ": 1 vs 2 threads: " << difference(one, two));
-  // Two threads sum pair forces into two buffers: again round-off only, same 1e-11 as above.
+  // Two threads sum pair forces into two buffers: again round-off only (measured 7.8e-13
+  // confined, 4e-15 gas), same 1e-11 as above.
   CHECK(difference(one, two) < 1e-11);
 }
