@@ -143,9 +143,12 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
     int feature_id;
     bool keep = true;
   };
-  Candidate cands[64];
+  // No fixed cap on the candidates in touch (a sphere much larger than the triangles can touch
+  // many); the buffer is reused per thread.
+  thread_local std::vector<Candidate> cands;
+  cands.clear();
   int nc = 0;
-  for (int e = 0; e < count && nc < 64; ++e) {
+  for (int e = 0; e < count; ++e) {
     const int t = features[e];
     const auto& tri = triangles_[t];
     Candidate cd;
@@ -176,43 +179,56 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
     if (cd.region == 0) cd.feature_id = t;
     else if (cd.region <= 3) cd.feature_id = tri_edges_[t][cd.region - 1];
     else cd.feature_id = tri[cd.region - 4];
-    cands[nc++] = cd;
+    cands.push_back(cd);
+    ++nc;
   }
-  auto has_face = [&](int tri) {
-    for (int k = 0; k < nc; ++k)
-      if (cands[k].keep && cands[k].region == 0 && cands[k].contact.feature == tri) return true;
-    return false;
+  // Reduction to the geometric contacts (no double counting). An edge or vertex candidate is a
+  // real contact only if the sphere centre lies in that feature's Voronoi region, i.e. every
+  // triangle holding the feature has its closest point there: drop it when a candidate triangle
+  // holding the feature is strictly closer (a triangle holding the feature within reach is
+  // always a candidate, its closest point being at most as far). On a flat mesh this leaves
+  // exactly the one closest point, however many triangles the overlap disc covers; at a convex
+  // edge or vertex all holders agree and the feature stays; faces are always kept (a concave
+  // corner touches every face). Then candidates at the same point (the triangles sharing an edge
+  // or vertex report it once each, and round-off can report a point beside an edge both as a
+  // face and as an edge contact) are kept once.
+  // Tolerances. tol_d: distances are compared to the round-off of |c - cp| (coordinates of
+  // magnitude X carry ~1e-16 X); so a feature at an in-plane offset eps from the closest point
+  // is recognised as farther once eps^2/(2 d) > tol_d, and closer candidates than
+  // sqrt(2 r tol_d) are merged as the same point (tol_p, with a factor 10 of margin; 16 nm for
+  // a 5 mm sphere near the origin, 1 um at 100 m). Merged contacts differ in overlap by less
+  // than tol_p^2/r, i.e. nothing.
+  const double tol_d = 1e-14 * (r + c.cwiseAbs().maxCoeff());
+  const double tol_p = std::max(1e-6 * r, 10 * std::sqrt(2 * r * tol_d));
+  auto holds = [&](int tri, const Candidate& f) {
+    const auto& t = triangles_[tri];
+    if (f.region >= 4) return t[0] == f.feature_id || t[1] == f.feature_id || t[2] == f.feature_id;
+    const auto& et = edge_triangles_[f.feature_id];
+    return et[0] == tri || et[1] == tri;
   };
-  // Edges: drop if a triangle holding the edge has a face contact, or the edge was seen already.
   for (int k = 0; k < nc; ++k) {
     auto& cd = cands[k];
-    if (cd.region < 1 || cd.region > 3) continue;
-    const auto& et = edge_triangles_[cd.feature_id];
-    if (has_face(et[0]) || (et[1] >= 0 && has_face(et[1]))) cd.keep = false;
-    for (int q = 0; q < k && cd.keep; ++q)
-      if (cands[q].keep && cands[q].region >= 1 && cands[q].region <= 3 &&
-          cands[q].feature_id == cd.feature_id)
+    if (cd.region == 0) continue;
+    const double dist = r - cd.contact.overlap;
+    for (int q = 0; q < nc && cd.keep; ++q)
+      if (q != k && r - cands[q].contact.overlap < dist - tol_d &&
+          holds(cands[q].contact.feature, cd))
         cd.keep = false;
   }
-  // Vertices: drop if a triangle holding the vertex has a kept face or edge contact.
+  // Of coincident candidates keep the deepest, the true closest point; where round-off cannot
+  // tell (depths within tol_d) prefer a face to an edge to a vertex, whose normal is exact,
+  // then the first.
+  auto cls = [](int region) { return region == 0 ? 0 : region <= 3 ? 1 : 2; };
   for (int k = 0; k < nc; ++k) {
-    auto& cd = cands[k];
-    if (cd.region < 4) continue;
-    for (int q = 0; q < nc && cd.keep; ++q) {
+    if (!cands[k].keep) continue;
+    for (int q = 0; q < nc && cands[k].keep; ++q) {
       if (q == k || !cands[q].keep) continue;
-      if (cands[q].region >= 4) {
-        if (q < k && cands[q].feature_id == cd.feature_id) cd.keep = false;
-        continue;
-      }
-      const auto& tri = triangles_[cands[q].contact.feature];
-      if (cands[q].region == 0) {
-        if (tri[0] == cd.feature_id || tri[1] == cd.feature_id || tri[2] == cd.feature_id)
-          cd.keep = false;
-      } else {
-        const int e = cands[q].region - 1;
-        const int a = tri[e], b = tri[(e + 1) % 3];
-        if (a == cd.feature_id || b == cd.feature_id) cd.keep = false;
-      }
+      const double dq = cands[q].contact.overlap, dk = cands[k].contact.overlap;
+      const int cq = cls(cands[q].region), ck = cls(cands[k].region);
+      const bool q_wins = dq > dk + tol_d ||
+                          (dq >= dk - tol_d && (cq < ck || (cq == ck && q < k)));
+      if (q_wins && (cands[q].contact.point - cands[k].contact.point).norm() <= tol_p)
+        cands[k].keep = false;
     }
   }
   for (int k = 0; k < nc; ++k)
