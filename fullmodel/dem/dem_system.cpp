@@ -10,6 +10,7 @@
 
 namespace beltlab::dem {
 
+
 DemSystem::DemSystem(DemOptions options, MaterialTable materials)
     : opt_(std::move(options)), materials_(std::move(materials)) {
   materials_.finalise(opt_.law.normal);
@@ -87,7 +88,7 @@ bool DemSystem::needs_rebuild() const {
   if (!forces_valid_ || built_position_.size() != p_.size()) return true;
   const int n = static_cast<int>(p_.size());
   double dmax2 = 0;
-#pragma omp parallel for reduction(max : dmax2) schedule(static)
+#pragma omp parallel for reduction(max : dmax2) schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
     const double d2 = displacement(p_.position[i], built_position_[i]).squaredNorm();
     dmax2 = std::max(dmax2, d2);
@@ -159,7 +160,7 @@ void DemSystem::rebuild() {
   };
 
   // 3. Pair half list, built per thread over contiguous particle ranges, then concatenated.
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = n < opt_.min_parallel_particles ? 1 : omp_get_max_threads();
   std::vector<std::vector<int>> tj(nthreads);
   std::vector<std::vector<ContactHistory>> th(nthreads);
   std::vector<std::vector<unsigned char>> tt(nthreads);
@@ -279,7 +280,7 @@ void DemSystem::rebuild() {
 template <class N, class D, class T, class R>
 void DemSystem::compute_forces_impl() {
   const int n = static_cast<int>(p_.size());
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = n < opt_.min_parallel_particles ? 1 : omp_get_max_threads();
   if (static_cast<int>(thread_force_.size()) != nthreads - 1) {
     thread_force_.assign(std::max(0, nthreads - 1), {});
     thread_torque_.assign(std::max(0, nthreads - 1), {});
@@ -456,7 +457,7 @@ void DemSystem::step() {
     forces_valid_ = true;
   }
   // Velocity Verlet, first half kick and drift.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
     p_.velocity[i] += h * (p_.force[i] * p_.inv_mass[i] + g);
     p_.omega[i] += h * p_.torque[i] * p_.inv_inertia[i];
@@ -467,7 +468,7 @@ void DemSystem::step() {
   if (needs_rebuild()) rebuild();
   compute_forces();
   // Second half kick.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
     p_.velocity[i] += h * (p_.force[i] * p_.inv_mass[i] + g);
     p_.omega[i] += h * p_.torque[i] * p_.inv_inertia[i];

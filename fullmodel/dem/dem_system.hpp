@@ -31,6 +31,9 @@ struct DemOptions {
   int reorder_every = 10;       // neighbour rebuilds between spatial reorders (0: never)
   int guard_every = 1000;       // steps between state checks (NaN, overlap blow-up)
   double max_overlap_ratio = 0.2;  // overlap / R* above which the run stops (a blow-up)
+  // Below this many particles the step runs on one thread: waking the team costs more than the
+  // work (a two-particle scene was 80x slower with two threads on a busy machine).
+  int min_parallel_particles = 1000;
 };
 
 /// Receives every contact evaluated (impact analysis). Called from inside an OpenMP critical

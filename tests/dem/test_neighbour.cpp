@@ -39,6 +39,7 @@ State run(bool confined, double skin, int reorder_every, int threads, int steps)
   o.domain_min = Vec3(0, 0, 0);
   o.domain_max = Vec3(0.04, 0.04, 0.04);
   o.law.rolling = RollingModel::Epsd2;
+  o.min_parallel_particles = 0;  // 343 particles: force the thread team on, it is what is tested
   DemSystem sys(o, t);
   // The lattice is confined by six planes that overlap the outer spheres as much as the spheres
   // overlap each other (0.01 r): a compressed crystal whose contacts persist, and jiggle.
