@@ -41,14 +41,17 @@ TEST_CASE("random sequential packing places spheres without overlap inside the r
   const dem::SizeDistribution psd({{0.004, 0.5}, {0.002, 0.5}});
   const auto res = dem::pack_spheres(box, psd.diameters_for_volume(0.2 * box.volume()), rng);
   CHECK(res.failed == 0);
+  long long outside = 0, overlapping = 0;
   for (size_t i = 0; i < res.positions.size(); ++i) {
-    for (int a = 0; a < 3; ++a) {
-      CHECK(res.positions[i][a] - res.radii[i] >= box.lo[a] - 1e-15);
-      CHECK(res.positions[i][a] + res.radii[i] <= box.hi[a] + 1e-15);
-    }
+    for (int a = 0; a < 3; ++a)
+      outside += res.positions[i][a] - res.radii[i] < box.lo[a] - 1e-15 ||
+                 res.positions[i][a] + res.radii[i] > box.hi[a] + 1e-15;
     for (size_t j = 0; j < i; ++j)
-      REQUIRE((res.positions[i] - res.positions[j]).norm() >= res.radii[i] + res.radii[j] - 1e-15);
+      overlapping += (res.positions[i] - res.positions[j]).norm() < res.radii[i] + res.radii[j] - 1e-15;
   }
+  CHECK(res.positions.size() > 500);
+  CHECK(outside == 0);
+  CHECK(overlapping == 0);
 }
 
 TEST_CASE("density scaling gives the target bulk density of the settled bed", "[packing]") {
