@@ -51,11 +51,14 @@ print('speed-up 1 -> 2 threads = %.2f (goal >= 1.7)' % (b/a))"
   ;;
 scaling)
   machine
-  echo "N  box_m  steps  wall_s  us_per_step  ns_per_particle_step  bytes_per_particle"
+  # One thread: the process CPU time of the measured phase is the per-core cost, robust to other
+  # load on the machine (wall time is printed too).
+  echo "N  box_m  steps  wall_s  cpu_s  us_per_step(cpu)  ns_per_particle_step(cpu)  bytes_per_particle"
   for n in 1000 3000 10000 30000 100000; do
     # Box side grows with sqrt(N) so that the bed height (and so the contact count per particle)
-    # stays the same; particles fall from at most 6 cm and settle for 0.15 s before timing.
-    side=$(/usr/bin/python3 -c "import math; print(round(0.12*math.sqrt($n/20000),4))")
+    # stays the same: the 6 cm fill region holds the N spheres at a solid fraction of 0.25
+    # (about 6 layers once settled); they settle for 0.15 s before 1000 steps are timed.
+    side=$(/usr/bin/python3 -c "import math; print(round(math.sqrt($n*math.pi/6*0.004**3/(0.25*0.057))+0.004,4))")
     $BELTLAB run bench/scenes/settled_bed.toml --threads 1 --quiet --overwrite \
       --set packing.particles=$n --set "packing.box_size=[$side, $side, 0.3]" \
       --set packing.fill_top=0.06 --set packing.settle_time=0.15 --set packing.measure_time=0.02 \
@@ -63,8 +66,8 @@ scaling)
     /usr/bin/python3 -c "
 import json
 d=json.load(open('$WORK/scaling_$n.json'))
-t=d['measure_wall_time_s']; s=d['measure_steps']; n=d['particles']
-print(n, '$side', s, round(t,3), round(1e6*t/s,1), round(1e9*t/s/n,1), round(d['memory_bytes_per_particle']))"
+w=d['measure_wall_time_s']; t=d['measure_cpu_time_s']; s=d['measure_steps']; n=d['particles']
+print(n, '$side', s, round(w,3), round(t,3), round(1e6*t/s,1), round(1e9*t/s/n,1), round(d['memory_bytes_per_particle']))"
   done
   ;;
 *)

@@ -36,15 +36,18 @@ with open(path, "w") as f:
     f.write("endsolid tube\n")
 PY
 cp bench/liggghts/in.repose "$WORK/"
+# REUSE_LIGGGHTS=1 keeps an existing LIGGGHTS heap (bench/work/repose/heap.dump).
+if [[ "${REUSE_LIGGGHTS:-0}" != 1 || ! -f "$WORK/heap.dump" ]]; then
 ( cd "$WORK" && /usr/bin/time -f "LIGGGHTS wall %e s" liggghts -in in.repose -log log.repose \
     -var dt $DT -var skin $SKIN -var radius $(/usr/bin/python3 -c "print($D/2)") \
     -var fill_radius $(/usr/bin/python3 -c "print($RC-0.05*$D*0.1)") -var fill_top $fill_top \
     -var n $N -var fill_steps $fill_steps -var lift_speed $V -var lift_steps $lift_steps \
     -var heap_steps $heap_steps > liggghts.out )
+fi
 /usr/bin/time -f "beltlab wall %e s" $BELTLAB run data/scenes/repose.toml --threads 1 --quiet \
   --overwrite --out "$WORK/beltlab_heap.h5" --json "$WORK/beltlab_heap.json" \
   --set dem.dt=$DT --set dem.skin=$SKIN --set dem.contact.damping=viscoelastic \
-  --set repose.rest_speed=0 --set repose.settle_time=$FILL --set repose.heap_settle_time=$HEAP
+  --set repose.rest_speed=1e-9 --set repose.settle_time=$FILL --set repose.heap_settle_time=$HEAP
 echo "--- beltlab heap, fitted by beltlab fit-repose"
 $BELTLAB fit-repose "$WORK/beltlab_heap.h5" --max-z $HC | tee "$WORK/fit_beltlab.txt"
 echo "--- LIGGGHTS heap, fitted by beltlab fit-repose"
