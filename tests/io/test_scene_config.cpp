@@ -1,5 +1,6 @@
 // Scene-file validation: every bad input names the key and the allowed range.
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -112,10 +113,14 @@ TEST_CASE("unknown scene and TOML syntax errors", "[io]") {
 }
 
 TEST_CASE("every shipped scene file validates", "[io]") {
-  for (const char* f : {"packing", "impact", "repose"}) {
-    INFO(f);
-    CHECK_NOTHROW(fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/" + f + ".toml"));
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes")) {
+    if (e.path().extension() != ".toml") continue;
+    INFO(e.path().string());
+    CHECK_NOTHROW(fullmodel::load_scene(e.path()));
+    ++files;
   }
+  CHECK(files >= 3);
 }
 
 TEST_CASE("docs/scene_reference.md is the generated key reference", "[io]") {
