@@ -13,6 +13,11 @@ if(BELTLAB_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+option(BELTLAB_FUZZ "build the libFuzzer targets (clang): all code with ASan and UBSan" OFF)
+if(BELTLAB_FUZZ)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Dependencies.cmake)
 
@@ -28,10 +33,10 @@ configure_file(fullmodel/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/beltl
 add_subdirectory(fullmodel)
 add_subdirectory(cli)
 
-option(BELTLAB_FUZZ "build the libFuzzer targets (clang)" OFF)
 if(BELTLAB_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
 
 enable_testing()
 add_subdirectory(tests)

@@ -4,6 +4,5 @@
 foreach(target scene_reader results_reader)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE beltlab_fullmodel)
-  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
