@@ -24,32 +24,7 @@ DemSystem::DemSystem(DemOptions options, MaterialTable materials)
     }
   }
   if (!(opt_.skin > 0)) throw InputError("dem.skin must be > 0");
-  // One kernel instantiation per slot combination, chosen once (no per-contact dispatch).
-  auto pick_rolling = [&]<class N, class D, class T>() -> Kernel {
-    switch (opt_.law.rolling) {
-      case RollingModel::None: return &DemSystem::compute_forces_impl<N, D, T, NoRolling>;
-      case RollingModel::Epsd: return &DemSystem::compute_forces_impl<N, D, T, EpsdRolling>;
-      case RollingModel::Epsd2: return &DemSystem::compute_forces_impl<N, D, T, Epsd2Rolling>;
-    }
-    return nullptr;
-  };
-  auto pick_tangential = [&]<class N, class D>() -> Kernel {
-    if (opt_.law.tangential == TangentialModel::History)
-      return pick_rolling.template operator()<N, D, HistoryTangential>();
-    return pick_rolling.template operator()<N, D, NoTangential>();
-  };
-  auto pick_damping = [&]<class N>() -> Kernel {
-    switch (opt_.law.damping) {
-      case DampingModel::Restitution:
-        return pick_tangential.template operator()<N, RestitutionDamping>();
-      case DampingModel::Viscoelastic:
-        return pick_tangential.template operator()<N, ViscoelasticDamping>();
-      case DampingModel::None: return pick_tangential.template operator()<N, NoDamping>();
-    }
-    return nullptr;
-  };
-  kernel_ = opt_.law.normal == NormalModel::Hertz ? pick_damping.template operator()<HertzNormal>()
-                                                  : pick_damping.template operator()<HookeNormal>();
+  kernel_ = select_kernel(opt_.law);
   if (opt_.law.normal == NormalModel::Hooke)
     for (int a = 0; a < materials_.size(); ++a)
       for (int b = 0; b < materials_.size(); ++b)
@@ -441,6 +416,36 @@ void DemSystem::compute_forces_impl() {
     }
   }
   for (auto& wl : walls_) wl->end_step();
+}
+
+// One kernel instantiation per slot combination, chosen once (no per-contact dispatch). Defined
+// after compute_forces_impl so that every compiler instantiates the kernels it names.
+DemSystem::Kernel DemSystem::select_kernel(const ContactLawSpec& law) {
+  auto pick_rolling = [&]<class N, class D, class T>() -> Kernel {
+    switch (law.rolling) {
+      case RollingModel::None: return &DemSystem::compute_forces_impl<N, D, T, NoRolling>;
+      case RollingModel::Epsd: return &DemSystem::compute_forces_impl<N, D, T, EpsdRolling>;
+      case RollingModel::Epsd2: return &DemSystem::compute_forces_impl<N, D, T, Epsd2Rolling>;
+    }
+    return nullptr;
+  };
+  auto pick_tangential = [&]<class N, class D>() -> Kernel {
+    if (law.tangential == TangentialModel::History)
+      return pick_rolling.template operator()<N, D, HistoryTangential>();
+    return pick_rolling.template operator()<N, D, NoTangential>();
+  };
+  auto pick_damping = [&]<class N>() -> Kernel {
+    switch (law.damping) {
+      case DampingModel::Restitution:
+        return pick_tangential.template operator()<N, RestitutionDamping>();
+      case DampingModel::Viscoelastic:
+        return pick_tangential.template operator()<N, ViscoelasticDamping>();
+      case DampingModel::None: return pick_tangential.template operator()<N, NoDamping>();
+    }
+    return nullptr;
+  };
+  return law.normal == NormalModel::Hertz ? pick_damping.template operator()<HertzNormal>()
+                                             : pick_damping.template operator()<HookeNormal>();
 }
 
 void DemSystem::compute_forces() { (this->*kernel_)(); }

@@ -100,6 +100,7 @@ class DemSystem {
   using Kernel = void (DemSystem::*)();
   template <class N, class D, class T, class R>
   void compute_forces_impl();
+  static Kernel select_kernel(const ContactLawSpec& law);
   template <class N>
   double elastic_energy_impl() const;
   void compute_forces();
