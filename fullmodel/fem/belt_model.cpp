@@ -1,0 +1,166 @@
+#include "belt_model.hpp"
+
+namespace beltlab::fem {
+
+Eigen::MatrixXd kinematic_map(const ShellQuadraturePoint& q) {
+  const int n = static_cast<int>(q.shape[0].size());
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(15, 3 * n);
+  for (int k = 0; k < 5; ++k)
+    for (int a = 0; a < n; ++a)
+      for (int r = 0; r < 3; ++r) G(3 * k + r, 3 * a + r) = q.shape[k + 1][a];
+  return G;
+}
+
+BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed)
+    : mesh_(std::move(mesh)), material_(std::move(material)), speed_(speed) {
+  ppe_ = (mesh_.degree() + 1) * (mesh_.degree() + 1);
+  qp_ = mesh_.quadrature(material_, speed_);
+  std::vector<std::vector<int>> cps(mesh_.elements());
+  for (int e = 0; e < mesh_.elements(); ++e) cps[e] = mesh_.element_control_points(e);
+  pattern_ = std::make_unique<BlockPattern>(mesh_.dofs(), cps);
+  mass_ = pattern_->zero_matrix();
+  const double rho_h = material_.mass_per_area();
+  for (int e = 0; e < mesh_.elements(); ++e) {
+    const int n = static_cast<int>(cps[e].size());
+    Eigen::MatrixXd Me = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+    for (int k = 0; k < ppe_; ++k) {
+      const auto& q = qp_[e * ppe_ + k];
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+          const double m = rho_h * q.area * q.shape[0][a] * q.shape[0][b];
+          for (int r = 0; r < 3; ++r) Me(3 * a + r, 3 * b + r) += m;
+        }
+    }
+    pattern_->add(mass_, e, Me);
+  }
+}
+
+double BeltModel::total_mass() const {
+  double A = 0;
+  for (const auto& q : qp_) A += q.area;
+  return A * material_.mass_per_area();
+}
+
+Eigen::VectorXd BeltModel::gather(const Eigen::VectorXd& x, int e) const {
+  const auto& c = mesh_.element_control_points(e);
+  Eigen::VectorXd xl(3 * c.size());
+  for (size_t a = 0; a < c.size(); ++a) xl.segment<3>(3 * a) = x.segment<3>(3 * c[a]);
+  return xl;
+}
+
+double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorXd* v,
+                                  Eigen::VectorXd& f, SparseMatrix* K, double cK,
+                                  double cC) const {
+  f.setZero(dofs());
+  const double tau = material_.kelvin_voigt_time_s;
+  const bool viscous = v && tau > 0;
+  double energy = 0;
+  const int ne = mesh_.elements();
+#pragma omp parallel for schedule(dynamic, 16) reduction(+ : energy)
+  for (int e = 0; e < ne; ++e) {
+    const auto& c = mesh_.element_control_points(e);
+    const int n = static_cast<int>(c.size());
+    const Eigen::VectorXd xl = gather(x, e);
+    Eigen::VectorXd vl;
+    if (viscous) vl = gather(*v, e);
+    Eigen::VectorXd fe = Eigen::VectorXd::Zero(3 * n);
+    Eigen::MatrixXd Ke;
+    if (K) Ke = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+    for (int k = 0; k < ppe_; ++k) {
+      const auto& qp = qp_[e * ppe_ + k];
+      const Eigen::MatrixXd G = kinematic_map(qp);
+      const Vec15 q = G * xl;
+      const ShellPointState s = evaluate_shell_point(q, qp.reference, K != nullptr || viscous);
+      energy += s.energy * qp.area;
+      Vec15 g = s.gradient;
+      if (viscous) g += tau * (s.material * (G * vl));
+      fe += qp.area * (G.transpose() * g);
+      if (K) {
+        Mat15 H = cK * s.hessian;
+        if (cC != 0 && tau > 0) H += (cC * tau) * s.material;
+        Ke += qp.area * (G.transpose() * H * G);
+      }
+    }
+    for (int a = 0; a < n; ++a)
+      for (int r = 0; r < 3; ++r) {
+#pragma omp atomic
+        f[3 * c[a] + r] += fe[3 * a + r];
+      }
+    if (K) pattern_->add(*K, e, Ke);
+  }
+  const double alpha = material_.mass_damping_1_s;
+  if (alpha > 0 && v) f += alpha * (mass_ * (*v));
+  if (alpha > 0 && K && cC != 0) *K += (cC * alpha) * mass_;
+  return energy;
+}
+
+Eigen::VectorXd BeltModel::traction_load(const Vec3& t) const {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(dofs());
+  for (const auto& q : qp_) {
+    const auto& c = mesh_.element_control_points(q.element);
+    for (size_t a = 0; a < c.size(); ++a) f.segment<3>(3 * c[a]) += q.area * q.shape[0][a] * t;
+  }
+  return f;
+}
+
+Eigen::VectorXd BeltModel::gravity_load(const Vec3& g) const {
+  return traction_load(material_.mass_per_area() * g);
+}
+
+Eigen::VectorXd BeltModel::pressure_load(double p) const {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(dofs());
+  const Eigen::VectorXd& X = mesh_.reference();
+  for (const auto& q : qp_) {
+    const auto& c = mesh_.element_control_points(q.element);
+    Vec3 A1 = Vec3::Zero(), A2 = Vec3::Zero();
+    for (size_t a = 0; a < c.size(); ++a) {
+      A1 += q.shape[1][a] * X.segment<3>(3 * c[a]);
+      A2 += q.shape[2][a] * X.segment<3>(3 * c[a]);
+    }
+    const Vec3 n = A1.cross(A2).normalized();
+    for (size_t a = 0; a < c.size(); ++a) f.segment<3>(3 * c[a]) += q.area * q.shape[0][a] * p * n;
+  }
+  return f;
+}
+
+Eigen::VectorXd BeltModel::end_line_load(int end, const Vec3& fpl) const {
+  // On an open knot vector only the end row of control points is non-zero at xi = end; along
+  // eta the line integral of N_j is exact with (p+1)-point Gauss per element.
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(dofs());
+  const auto& by = mesh_.basis_y();
+  std::vector<double> gp, gw;
+  gauss_legendre(by.degree() + 1, gp, gw);
+  const int i = end == 0 ? 0 : mesh_.nx() - 1;
+  const auto& b = by.breakpoints();
+  for (int e = 0; e < by.elements(); ++e) {
+    const double h = b[e + 1] - b[e];
+    for (size_t k = 0; k < gp.size(); ++k) {
+      const double eta = b[e] + 0.5 * h * (gp[k] + 1);
+      const auto v = by.evaluate(e, eta);
+      for (int a = 0; a <= by.degree(); ++a)
+        f.segment<3>(3 * mesh_.cp(i, by.first_function(e) + a)) += 0.5 * h * gw[k] * v.d[0][a] * fpl;
+    }
+  }
+  return f;
+}
+
+Eigen::VectorXd BeltModel::point_loads(const std::vector<BeltMesh::Sample>& at,
+                                       const std::vector<Vec3>& forces) const {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(dofs());
+  for (size_t k = 0; k < at.size(); ++k) {
+    const auto& c = mesh_.element_control_points(at[k].element);
+    for (size_t a = 0; a < c.size(); ++a) f.segment<3>(3 * c[a]) += at[k].shape[0][a] * forces[k];
+  }
+  return f;
+}
+
+std::vector<ShellPointState> BeltModel::point_states(const Eigen::VectorXd& x) const {
+  std::vector<ShellPointState> out(qp_.size());
+  for (size_t k = 0; k < qp_.size(); ++k) {
+    const auto& qp = qp_[k];
+    out[k] = evaluate_shell_point(kinematic_map(qp) * gather(x, qp.element), qp.reference, false);
+  }
+  return out;
+}
+
+}  // namespace beltlab::fem

@@ -1,0 +1,67 @@
+#pragma once
+// The belt: discretised Kirchhoff-Love shell (BeltMesh) with its material, the consistent mass
+// matrix, internal forces (elastic + Kelvin-Voigt + mass-proportional damping) and the tangent.
+// Independent of the DEM: loads come in as vectors over the control-point dofs.
+#include <memory>
+#include <vector>
+
+#include "belt_mesh.hpp"
+#include "block_pattern.hpp"
+
+namespace beltlab::fem {
+
+class BeltModel {
+ public:
+  /// belt_speed: axial speed v of the Eulerian (stationary-shape) view; adds the transport
+  /// term -rho h v^2 to the x membrane force (effective tension T - m' v^2, docs/fem.md).
+  BeltModel(BeltMesh mesh, BeltMaterial material, double belt_speed_m_s = 0.0);
+
+  const BeltMesh& mesh() const { return mesh_; }
+  const BeltMaterial& material() const { return material_; }
+  const BlockPattern& pattern() const { return *pattern_; }
+  int dofs() const { return mesh_.dofs(); }
+  double belt_speed() const { return speed_; }
+  const std::vector<ShellQuadraturePoint>& quadrature() const { return qp_; }
+  int points_per_element() const { return ppe_; }
+  /// Consistent mass matrix (rho h N_A N_B over the reference area), kg.
+  const SparseMatrix& mass() const { return mass_; }
+  double total_mass() const;
+
+  /// Internal force f(x, v) = f_elastic(x) + tau_KV K_material(x) v + alpha M v, and, if K is
+  /// given, adds cK dfe/dx + cC (tau_KV K_material + alpha M) to it (K must have the pattern).
+  /// v may be null (static). Returns the elastic energy.
+  double internal_forces(const Eigen::VectorXd& x, const Eigen::VectorXd* v, Eigen::VectorXd& f,
+                         SparseMatrix* K, double cK = 1.0, double cC = 0.0) const;
+
+  /// Dead load of gravity g on the belt mass, N per dof.
+  Eigen::VectorXd gravity_load(const Vec3& g) const;
+  /// Dead surface pressure p (Pa) along the reference normal A3 (A1 x A2 direction).
+  Eigen::VectorXd pressure_load(double p) const;
+  /// Dead surface traction t (Pa, a fixed vector) over the reference area.
+  Eigen::VectorXd traction_load(const Vec3& t) const;
+  /// Line force (N/m, fixed vector) along the edge xi = lower (end 0) or upper (end 1).
+  Eigen::VectorXd end_line_load(int end, const Vec3& force_per_length) const;
+  /// Forces applied at surface points (xi, eta), distributed with the shape functions
+  /// (virtual work: f_A = sum_k N_A(xi_k, eta_k) F_k). This is the DEM load path.
+  Eigen::VectorXd point_loads(const std::vector<BeltMesh::Sample>& at,
+                              const std::vector<Vec3>& forces) const;
+
+  /// Mid-surface strain and curvature measures at the quadrature points (for output/tests).
+  std::vector<ShellPointState> point_states(const Eigen::VectorXd& x) const;
+  /// Local control-point coordinates of element e from the global vector.
+  Eigen::VectorXd gather(const Eigen::VectorXd& x, int element) const;
+
+ private:
+  BeltMesh mesh_;
+  BeltMaterial material_;
+  double speed_;
+  int ppe_;
+  std::vector<ShellQuadraturePoint> qp_;
+  std::unique_ptr<BlockPattern> pattern_;
+  SparseMatrix mass_;
+};
+
+/// Kinematic map of one quadrature point: q = G x_local (15 x 3n).
+Eigen::MatrixXd kinematic_map(const ShellQuadraturePoint& q);
+
+}  // namespace beltlab::fem

@@ -1,0 +1,44 @@
+#pragma once
+// The belt's equations as Newton sees them: internal forces of the BeltModel plus configuration-
+// dependent contributions (roll contact, end moments) against dead loads times a load factor,
+// with prescribed dofs. Static load stepping lives here; implicit dynamics in
+// generalized_alpha.hpp builds on the same pieces.
+#include <vector>
+
+#include "belt_model.hpp"
+#include "force_contribution.hpp"
+#include "newton_solver.hpp"
+
+namespace beltlab::fem {
+
+class BeltProblem {
+ public:
+  explicit BeltProblem(const BeltModel& model);
+
+  const BeltModel& model() const { return model_; }
+  /// 1 for prescribed dofs (their value is whatever x holds).
+  std::vector<char> fixed;
+  /// Dead load (N per dof), scaled by the load factor.
+  Eigen::VectorXd dead_load;
+  /// Non-owning; must outlive the problem's use.
+  std::vector<ForceContribution*> contributions;
+
+  /// Fixes component c (0 x, 1 y, 2 z) of control point cp.
+  void fix(int cp, int component) { fixed[3 * cp + component] = 1; }
+  /// Static equilibrium at load factor lambda.
+  NewtonSystem static_system(double load_factor) const;
+  /// Internal + contribution forces at x (what the dead load must balance), N per dof.
+  Eigen::VectorXd resisting_forces(const Eigen::VectorXd& x) const;
+  /// Ramps the load factor from 0 to 1 in `steps` equal increments (halving a failing increment
+  /// down to 1/64 of it before giving up); commits contributions after each converged step.
+  /// Returns the total Newton iterations.
+  int solve_static(NewtonSolver& newton, Eigen::VectorXd& x, int steps, const std::string& label,
+                   double lambda_start = 0.0,
+                   const std::function<void(double lambda)>& on_step = nullptr);
+  void commit(const Eigen::VectorXd& x);
+
+ private:
+  const BeltModel& model_;
+};
+
+}  // namespace beltlab::fem

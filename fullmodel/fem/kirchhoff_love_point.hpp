@@ -1,0 +1,43 @@
+#pragma once
+// The Kirchhoff-Love shell at one quadrature point, total Lagrangian (Kiendl et al., CMAME 198,
+// 2009, "Isogeometric shell analysis with Kirchhoff-Love elements"). The state is described by
+// q = (a1, a2, a1,1, a2,2, a1,2): the current tangent vectors and their derivatives, all linear
+// in the control-point positions. Membrane strain E_ab = (a_ab - A_ab)/2 and curvature change
+// K_ab = B_ab - b_ab (b_ab = a_a,b . a3) are exact for any rotation, which is why this
+// formulation carries a flat belt into a closed pipe without rotation updates.
+// Energy per reference area: psi = 1/2 e.Am.e + 1/2 k.Db.k with e = (E11, E22, 2 E12),
+// k = (K11, K22, 2 K12) (covariant; Am and Db are the local orthotropic laws transformed).
+// Gradient and Hessian with respect to q are analytic (derivation in docs/fem.md).
+#include <Eigen/Core>
+
+namespace beltlab::fem {
+
+using Vec15 = Eigen::Matrix<double, 15, 1>;
+using Mat15 = Eigen::Matrix<double, 15, 15>;
+
+/// What a quadrature point knows of the reference configuration.
+struct ShellPointReference {
+  double A11 = 0, A22 = 0, A12 = 0;  // reference metric
+  double B11 = 0, B22 = 0, B12 = 0;  // reference curvature
+  Eigen::Matrix3d Am = Eigen::Matrix3d::Zero();  // membrane law in covariant Voigt, N/m
+  Eigen::Matrix3d Db = Eigen::Matrix3d::Zero();  // bending law in covariant Voigt, N m
+  double transport = 0;  // rho h v^2 / |A1|^2 (Eulerian axial-transport term), N/m
+};
+
+struct ShellPointState {
+  double energy = 0;
+  Vec15 gradient = Vec15::Zero();
+  Mat15 hessian = Mat15::Zero();   // full tangent (material + geometric)
+  Mat15 material = Mat15::Zero();  // material part Je^T Am Je + Jk^T Db Jk (Kelvin-Voigt)
+  Eigen::Vector3d membrane_strain = Eigen::Vector3d::Zero();  // e, covariant
+  Eigen::Vector3d curvature = Eigen::Vector3d::Zero();        // k, covariant
+};
+
+/// Evaluates psi, its gradient and Hessian at q. need_hessian = false skips the tangent.
+ShellPointState evaluate_shell_point(const Vec15& q, const ShellPointReference& ref,
+                                     bool need_hessian);
+
+/// Reference metric and curvature from the reference q.
+void set_reference_geometry(const Vec15& q0, ShellPointReference& ref);
+
+}  // namespace beltlab::fem

@@ -1,0 +1,34 @@
+#pragma once
+// Shared set-up of the FEM tests: simple materials and strips.
+#include "fullmodel/fem/belt_material.hpp"
+#include "fullmodel/fem/belt_mesh.hpp"
+
+namespace beltlab::fem::test {
+
+/// An orthotropic material with given bending stiffness and a stiff, thin membrane.
+inline BeltMaterial material(double Dx, double Dy, double Dxy, double vxy = 0.0,
+                             double E = 1e9, double t = 0.01, double rho = 1000.0) {
+  BeltMaterial m;
+  m.Ex_Pa = E;
+  m.Ey_Pa = 0.5 * E;
+  m.Gxy_Pa = 0.3 * E;
+  m.vxy = vxy;
+  m.thickness_m = t;
+  m.density_kg_m3 = rho;
+  m.Dx_Nm = Dx;
+  m.Dy_Nm = Dy;
+  m.Dxy_Nm = Dxy;
+  return m;
+}
+
+inline StripSpec strip(double length, double width, int ex, int ey, int degree = 2) {
+  StripSpec s;
+  s.length_m = length;
+  s.width_m = width;
+  s.elements_x = ex;
+  s.elements_y = ey;
+  s.degree = degree;
+  return s;
+}
+
+}  // namespace beltlab::fem::test

@@ -1,0 +1,52 @@
+// The assembled tangent of the whole system (shell + end moment + contact) against central
+// finite differences of the residual at a deformed state: Newton's quadratic convergence and
+// the implicit integrator both rely on it.
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "fem_test_support.hpp"
+#include "fullmodel/fem/belt_problem.hpp"
+#include "fullmodel/fem/end_moment.hpp"
+
+using namespace beltlab::fem;
+using beltlab::Vec3;
+
+namespace {
+void check_tangent(const BeltProblem& prob, const Eigen::VectorXd& x) {
+  const auto sys = prob.static_system(1.0);
+  SparseMatrix K = sys.pattern;
+  Eigen::VectorXd r;
+  bool sym = true;
+  double scale = 0;
+  sys.evaluate(x, r, &K, sym, scale);
+  const Eigen::MatrixXd Kd = Eigen::MatrixXd(K);
+  const double h = 1e-7;
+  double max_err = 0, max_k = Kd.cwiseAbs().maxCoeff();
+  for (int i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd xp = x, xm = x, rp, rm;
+    xp[i] += h;
+    xm[i] -= h;
+    sys.evaluate(xp, rp, nullptr, sym, scale);
+    sys.evaluate(xm, rm, nullptr, sym, scale);
+    const Eigen::VectorXd col = -(rp - rm) / (2 * h);
+    max_err = std::max(max_err, (col - Kd.col(i)).cwiseAbs().maxCoeff());
+  }
+  INFO("max |K - K_fd| = " << max_err << ", max |K| = " << max_k);
+  // Central differences with h = 1e-7 on forces of size ~|K| h: relative 1e-6 is their accuracy.
+  CHECK(max_err < 1e-6 * max_k);
+}
+}  // namespace
+
+TEST_CASE("tangent: shell and end moment match finite differences", "[fem]") {
+  BeltModel model(BeltMesh(test::strip(1.0, 0.3, 3, 2)),
+                  test::material(2.0, 1.0, 0.5, 0.1, 1e5, 0.01), 3.0);
+  BeltProblem prob(model);
+  EndMoment moment(model, Vec3(0, -1, 0), 0.7);
+  prob.contributions.push_back(&moment);
+  prob.dead_load = model.gravity_load(Vec3(0, 0, -9.81));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  Eigen::VectorXd x = model.mesh().reference();
+  for (int i = 0; i < x.size(); ++i) x[i] += u(rng);
+  check_tangent(prob, x);
+}
