@@ -50,12 +50,7 @@ BeltMesh::BeltMesh(const StripSpec& spec)
         return BSplineBasis(spec.degree, b);
       }()),
       by_(BSplineBasis::uniform(spec.degree, spec.width_m, spec.elements_y)) {
-  const auto section = spec.cross_section ? spec.cross_section : flat_cross_section(spec.width_m);
-  const auto gx = bx_.greville();
-  const auto yz = interpolate(by_, section);
-  X_.resize(dofs());
-  for (int j = 0; j < ny(); ++j)
-    for (int i = 0; i < nx(); ++i) X_.segment<3>(3 * cp(i, j)) = Vec3(gx[i], yz[j].x(), yz[j].y());
+  X_ = shaped(spec.cross_section ? spec.cross_section : flat_cross_section(spec.width_m));
   const int p = degree();
   element_cps_.resize(elements());
   for (int ey = 0; ey < by_.elements(); ++ey)
@@ -64,6 +59,15 @@ BeltMesh::BeltMesh(const StripSpec& spec)
       for (int b = 0; b <= p; ++b)
         for (int a = 0; a <= p; ++a) c.push_back(cp(bx_.first_function(ex) + a, by_.first_function(ey) + b));
     }
+}
+
+Eigen::VectorXd BeltMesh::shaped(const CrossSection& section) const {
+  const auto gx = bx_.greville();
+  const auto yz = interpolate(by_, section);
+  Eigen::VectorXd X(dofs());
+  for (int j = 0; j < ny(); ++j)
+    for (int i = 0; i < nx(); ++i) X.segment<3>(3 * cp(i, j)) = Vec3(gx[i], yz[j].x(), yz[j].y());
+  return X;
 }
 
 BeltMesh::Sample BeltMesh::sample(double xi, double eta) const {

@@ -58,6 +58,9 @@ class BeltMesh {
   const std::vector<int>& element_control_points(int e) const { return element_cps_[e]; }
   /// Reference control-point positions, stacked (x0, y0, z0, x1, ...).
   const Eigen::VectorXd& reference() const { return X_; }
+  /// Control points of the same strip with another cross section (a pre-deformed start
+  /// configuration, e.g. a flat belt laid into the trough; eta stays the arc length).
+  Eigen::VectorXd shaped(const CrossSection& section) const;
 
   /// Shape values at (xi, eta): element, and the (p+1)^2 values/derivatives as in
   /// ShellQuadraturePoint::shape (0 value, 1 d/dxi, 2 d/deta, 3..5 second derivatives).

@@ -5,7 +5,10 @@
 namespace beltlab::fem {
 
 BeltProblem::BeltProblem(const BeltModel& model)
-    : fixed(model.dofs(), 0), dead_load(Eigen::VectorXd::Zero(model.dofs())), model_(model) {}
+    : fixed(model.dofs(), 0),
+      dead_load(Eigen::VectorXd::Zero(model.dofs())),
+      base_load(Eigen::VectorXd::Zero(model.dofs())),
+      model_(model) {}
 
 NewtonSystem BeltProblem::static_system(double lambda) const {
   NewtonSystem s;
@@ -20,9 +23,9 @@ NewtonSystem BeltProblem::static_system(double lambda) const {
       c->add(x, f, K, symmetric);
       cscale = std::max(cscale, c->force_scale());
     }
-    r = lambda * dead_load - f;
+    r = base_load + lambda * dead_load - f;
     // Scale: the larger of the applied load and the internal forces (pretension, contact).
-    scale = std::max({(lambda * dead_load).norm(), f.norm() * 1e-2, cscale});
+    scale = std::max({(base_load + lambda * dead_load).norm(), f.norm() * 1e-2, cscale});
   };
   return s;
 }

@@ -18,8 +18,9 @@ class BeltProblem {
   const BeltModel& model() const { return model_; }
   /// 1 for prescribed dofs (their value is whatever x holds).
   std::vector<char> fixed;
-  /// Dead load (N per dof), scaled by the load factor.
-  Eigen::VectorXd dead_load;
+  /// Dead load (N per dof), scaled by the load factor, on top of the constant base load
+  /// (the loads of earlier phases, e.g. pretension before gravity).
+  Eigen::VectorXd dead_load, base_load;
   /// Non-owning; must outlive the problem's use.
   std::vector<ForceContribution*> contributions;
 

@@ -1,6 +1,8 @@
 #include "newton_solver.hpp"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -100,6 +102,14 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     if (!std::isfinite(rn_trial)) fail("non-finite residual along the Newton direction");
     x = x_trial;
     rn = evaluate(x, r, &K);
+    if (opt_.verbose || std::getenv("BELTLAB_NEWTON_VERBOSE"))
+    {
+      Eigen::Index imax = 0;
+      dx.cwiseAbs().maxCoeff(&imax);
+      std::fprintf(stderr, "newton %s it %d |r| %.3e alpha %.3g |dx| %.3e (dof %ld) %s\n",
+                   label.c_str(), rep.iterations, rn, alpha, dx.lpNorm<Eigen::Infinity>(),
+                   static_cast<long>(imax), linear_.last_method().c_str());
+    }
     // Round-off floor: an increment at the level of the coordinates' round-off with a residual
     // far below where it started is converged (stiff membranes leave |r| ~ eps E t).
     const double step = (alpha * dx).lpNorm<Eigen::Infinity>();

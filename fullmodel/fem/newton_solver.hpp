@@ -23,6 +23,7 @@ struct NewtonOptions {
   double residual_growth_limit = 1e6;   // largest accepted rise of |r| in those iterations
   double increment_tolerance = 1e-13;   // |dx|_inf / (1 + |x|_inf) at round-off level
   double tangent_shift = 0.0;         // mu0 relative to the mean tangent diagonal; 0: off
+  bool verbose = false;                 // print each iteration to stderr (BELTLAB_NEWTON_VERBOSE)
   std::string failure_state_path;     // where a failed solve saves x and r (CSV); empty: none
 };
 

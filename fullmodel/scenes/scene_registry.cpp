@@ -1,12 +1,16 @@
 #include "scene_registry.hpp"
 
+#include "belt_span_scene.hpp"
 #include "packing_scene.hpp"
+#include "trough_empty_scene.hpp"
 
 namespace beltlab::fullmodel::scenes {
 
 std::vector<std::unique_ptr<Scene>> builtin_scenes() {
   std::vector<std::unique_ptr<Scene>> s;
   s.push_back(std::make_unique<PackingScene>());
+  s.push_back(std::make_unique<BeltSpanScene>());
+  s.push_back(std::make_unique<TroughEmptyScene>());
   return s;
 }
 

@@ -1,0 +1,152 @@
+#include "roll_contact.hpp"
+
+#include <cmath>
+
+namespace beltlab::fem {
+
+RollContact::RollContact(const BeltModel& model, std::vector<IdlerRoll> rolls,
+                         ContactParameters params)
+    : model_(model), rolls_(std::move(rolls)), p_(params),
+      half_thickness_(0.5 * model.material().thickness_m) {
+  const size_t nq = model_.quadrature().size();
+  slip_.assign(rolls_.size() * nq, 0.0);
+  committed_ = point_positions(model_.mesh().reference());
+}
+
+std::vector<Vec3> RollContact::point_positions(const Eigen::VectorXd& x) const {
+  const auto& qps = model_.quadrature();
+  const auto& mesh = model_.mesh();
+  std::vector<Vec3> out(qps.size());
+#pragma omp parallel for schedule(static)
+  for (size_t k = 0; k < qps.size(); ++k) {
+    const auto& c = mesh.element_control_points(qps[k].element);
+    Vec3 p = Vec3::Zero();
+    for (size_t a = 0; a < c.size(); ++a) p += qps[k].shape[0][a] * x.segment<3>(3 * c[a]);
+    out[k] = p;
+  }
+  return out;
+}
+
+RollContact::PointForce RollContact::point_force(int r, int k, const Vec3& x) const {
+  PointForce pf;
+  const IdlerRoll& roll = rolls_[r];
+  const Vec3 centre = roll.inner_end + 0.5 * roll.length_m * roll.axis;
+  const double bound = std::hypot(0.5 * roll.length_m, roll.radius_m) + half_thickness_;
+  if ((x - centre).squaredNorm() > bound * bound) return pf;
+  const auto D = roll.distance(x);
+  const double g = D.d - half_thickness_;
+  if (g >= 0) return pf;
+  pf.active = true;
+  pf.s = D.s;
+  const double w = model_.quadrature()[k].area, kn = p_.normal_penalty_Pa_m;
+  const double p = -kn * g;
+  pf.F = w * p * D.n;
+  pf.dF = w * (-kn * D.n * D.n.transpose() + p * D.H);
+  if (p_.friction > 0) {
+    const Vec3& a = roll.axis;
+    const size_t nq = model_.quadrature().size();
+    const double ut = slip_[r * nq + k] + (x - committed_[k]).dot(a);
+    const double kt = p_.tangential_penalty_Pa_m, cap = p_.friction * p;
+    pf.u_t = ut;
+    if (std::abs(kt * ut) <= cap) {
+      pf.F -= w * kt * ut * a;
+      pf.dF -= w * kt * a * a.transpose();
+    } else {
+      const double sg = ut > 0 ? 1.0 : -1.0;
+      pf.slip = true;
+      pf.F -= w * cap * sg * a;
+      pf.dF += w * p_.friction * sg * kn * a * D.n.transpose();
+    }
+  }
+  return pf;
+}
+
+void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K,
+                      bool& symmetric) const {
+  const auto pos = point_positions(x);
+  const auto& qps = model_.quadrature();
+  const auto& mesh = model_.mesh();
+  double scale = 0;
+  bool sym = true;
+  const int nq = static_cast<int>(qps.size());
+  for (size_t r = 0; r < rolls_.size(); ++r) {
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : scale) reduction(&& : sym)
+    for (int k = 0; k < nq; ++k) {
+      const PointForce pf = point_force(static_cast<int>(r), k, pos[k]);
+      if (!pf.active) continue;
+      scale += pf.F.norm();
+      if (pf.slip) sym = false;
+      const auto& q = qps[k];
+      const auto& c = mesh.element_control_points(q.element);
+      const int n = static_cast<int>(c.size());
+      for (int a = 0; a < n; ++a)
+        for (int i = 0; i < 3; ++i) {
+#pragma omp atomic
+          f[3 * c[a] + i] -= q.shape[0][a] * pf.F[i];
+        }
+      if (!K) continue;
+      Eigen::MatrixXd Ke(3 * n, 3 * n);
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b)
+          Ke.block<3, 3>(3 * a, 3 * b) = -q.shape[0][a] * q.shape[0][b] * pf.dF;
+      model_.pattern().add(*K, q.element, Ke);
+    }
+  }
+  if (!sym) symmetric = false;
+  scale_ = scale;
+}
+
+void RollContact::commit(const Eigen::VectorXd& x) {
+  const auto pos = point_positions(x);
+  const size_t nq = pos.size();
+  if (p_.friction > 0)
+    for (size_t r = 0; r < rolls_.size(); ++r)
+      for (size_t k = 0; k < nq; ++k) {
+        const PointForce pf = point_force(static_cast<int>(r), static_cast<int>(k), pos[k]);
+        double& s = slip_[r * nq + k];
+        if (!pf.active) s = 0;
+        else if (!pf.slip) s = pf.u_t;
+        else {
+          const double cap = p_.friction * pf.F.dot(rolls_[r].distance(pos[k]).n) /
+                             model_.quadrature()[k].area;
+          s = (pf.u_t > 0 ? 1.0 : -1.0) * cap / p_.tangential_penalty_Pa_m;
+        }
+      }
+  committed_ = pos;
+}
+
+std::vector<RollForces> RollContact::roll_forces(const Eigen::VectorXd& x) const {
+  const auto pos = point_positions(x);
+  std::vector<RollForces> out(rolls_.size());
+  for (size_t r = 0; r < rolls_.size(); ++r) {
+    const auto& roll = rolls_[r];
+    Vec3 inner = Vec3::Zero(), outer = Vec3::Zero();
+    for (size_t k = 0; k < pos.size(); ++k) {
+      const PointForce pf = point_force(static_cast<int>(r), static_cast<int>(k), pos[k]);
+      if (!pf.active) continue;
+      const Vec3 F = -pf.F;  // on the roll
+      const Vec3 Fr = F - F.dot(roll.axis) * roll.axis;
+      // Lever rule: a force at axial position s loads the bearings as a simply supported shaft.
+      const double xi = std::clamp(pf.s / roll.length_m, 0.0, 1.0);
+      inner += (1 - xi) * Fr;
+      outer += xi * Fr;
+      out[r].total += F;
+      ++out[r].contact_points;
+    }
+    out[r].axial_N = out[r].total.dot(roll.axis);
+    out[r].normal_N = (out[r].total - out[r].axial_N * roll.axis).norm();
+    out[r].bearing_inner_N = inner.norm();
+    out[r].bearing_outer_N = outer.norm();
+  }
+  return out;
+}
+
+std::vector<double> RollContact::min_gaps(const Eigen::VectorXd& x) const {
+  const auto pos = point_positions(x);
+  std::vector<double> out(rolls_.size(), INFINITY);
+  for (size_t r = 0; r < rolls_.size(); ++r)
+    for (const auto& p : pos) out[r] = std::min(out[r], rolls_[r].distance(p).d - half_thickness_);
+  return out;
+}
+
+}  // namespace beltlab::fem

@@ -1,0 +1,69 @@
+#pragma once
+// Frictional penalty contact between the belt and rigid idler rolls, evaluated at the shell's
+// quadrature points (the belt's surface is its mid-surface offset by half the thickness).
+// Normal: pressure p = k_n <-g> (Pa), g the gap. Tangential: the rolls spin freely, so friction
+// acts only along the roll axis: an elastic-slip penalty k_t with a Coulomb cap mu p and
+// return mapping (Wriggers, Computational Contact Mechanics, 2nd ed., sec. 5.2). Sliding makes
+// the tangent unsymmetric (the cap depends on p), which is why UMFPACK is kept for those solves.
+#include <string>
+#include <vector>
+
+#include "belt_model.hpp"
+#include "force_contribution.hpp"
+#include "idler_roll.hpp"
+
+namespace beltlab::fem {
+
+struct ContactParameters {
+  double normal_penalty_Pa_m = 1e9;      // k_n
+  double tangential_penalty_Pa_m = 1e8;  // k_t
+  double friction = 0.0;                 // mu along the roll axis
+};
+
+/// Per roll: the force the belt exerts on it and its split to the bearings (lever rule).
+struct RollForces {
+  Vec3 total = Vec3::Zero();          // N
+  double normal_N = 0;                // |radial part of total|
+  double axial_N = 0;                 // total . axis
+  double bearing_inner_N = 0, bearing_outer_N = 0;  // |radial force at each bearing|
+  int contact_points = 0;
+};
+
+class RollContact : public ForceContribution {
+ public:
+  RollContact(const BeltModel& model, std::vector<IdlerRoll> rolls, ContactParameters params);
+  void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K,
+           bool& symmetric) const override;
+  void commit(const Eigen::VectorXd& x) override;
+  double force_scale() const override { return scale_; }
+
+  const std::vector<IdlerRoll>& rolls() const { return rolls_; }
+  std::vector<IdlerRoll>& rolls() { return rolls_; }
+  ContactParameters& parameters() { return p_; }
+  /// Forces on each roll at x (after the last commit's friction state).
+  std::vector<RollForces> roll_forces(const Eigen::VectorXd& x) const;
+  /// Smallest gap between each roll and the belt at x, m.
+  std::vector<double> min_gaps(const Eigen::VectorXd& x) const;
+
+ private:
+  struct PointForce {
+    bool active = false;
+    Vec3 F = Vec3::Zero();     // force on the belt
+    Eigen::Matrix3d dF = Eigen::Matrix3d::Zero();  // dF/dx (of the belt point)
+    bool slip = false;
+    double s = 0, u_t = 0;
+  };
+  PointForce point_force(int roll, int qp, const Vec3& x) const;
+  std::vector<Vec3> point_positions(const Eigen::VectorXd& x) const;
+
+  const BeltModel& model_;
+  std::vector<IdlerRoll> rolls_;
+  ContactParameters p_;
+  double half_thickness_;
+  // Friction history per (roll, quadrature point): elastic slip and committed position.
+  std::vector<double> slip_;
+  std::vector<Vec3> committed_;
+  mutable double scale_ = 0;
+};
+
+}  // namespace beltlab::fem

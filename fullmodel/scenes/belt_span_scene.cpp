@@ -1,0 +1,110 @@
+#include "belt_span_scene.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "fem_scene_support.hpp"
+#include "fullmodel/core/error.hpp"
+
+namespace beltlab::fullmodel::scenes {
+
+std::string BeltSpanScene::summary() const {
+  return "A flat belt pretensioned over flat idler rolls, loaded by its weight and a uniform line "
+         "load (Eulerian view at belt.speed); sag of each span against the string formula "
+         "q lT^2/(8 (T - m' v^2)) and the roll reactions.";
+}
+
+void BeltSpanScene::declare_keys(io::SceneSchema& s) const {
+  declare_fem_keys(s);
+  s.describe_section("span", "the belt span");
+  s.add(io::int_key("span.spans", 3, 1, 100, "number of spans (stations = spans + 1)"));
+  s.add(io::real_key("span.idler_spacing", "m", 1.0, 0.0, 100.0, "station spacing lT", false));
+  s.add(io::real_key("span.pretension", "N", 10000.0, 0.0, 1e8, "belt tension T at the ends", false));
+  s.add(io::real_key("span.load", "N/m", 0.0, 0.0, 1e6, "uniform load per belt length (bulk), spread over the width"));
+  declare_roll_keys(s, "span.roll", 0.108, 1.0);
+}
+
+void BeltSpanScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+  const auto t_start = std::chrono::steady_clock::now();
+  const auto root = config.root();
+  const auto sp = root.sub("span");
+  const fem::BeltMaterial mat = read_belt_material(root);
+  const double B = root.sub("belt").real("width"), lT = sp.real("idler_spacing");
+  const int spans = static_cast<int>(sp.integer("spans"));
+  const fem::RollSize roll = read_roll_size(sp.sub("roll"));
+  if (roll.length_m < B)
+    rec.warn("span.roll.length is shorter than the belt width: the belt edges overhang the rolls");
+
+  fem::StripSpec spec;
+  spec.length_m = spans * lT;
+  spec.width_m = B;
+  spec.elements_x = elements_along(spec.length_m, root.sub("mesh").real("element_length"));
+  spec.elements_y = elements_along(B, root.sub("mesh").real("element_width"), true);
+  spec.degree = static_cast<int>(root.sub("mesh").integer("degree"));
+  const fem::BeltModel model(fem::BeltMesh(spec), mat, root.sub("belt").real("speed"));
+
+  std::vector<fem::IdlerRoll> rolls;
+  std::vector<double> station_x;
+  for (int k = 0; k <= spans; ++k) {
+    station_x.push_back(k * lT);
+    for (auto& r : fem::flat_station(k, k * lT, roll)) rolls.push_back(r);
+  }
+  fem::RollContact contact(model, rolls, read_contact(root));
+  check_rolls(model, contact, 0.05, "mesh.element_length");
+
+  fem::BeltProblem prob(model);
+  prob.contributions.push_back(&contact);
+  const double T = sp.real("pretension"), Teff = effective_tension(model, T);
+  if (!(Teff > 0))
+    throw InputError("span.pretension = " + std::to_string(T) + " N is below m' v^2 = " +
+                     std::to_string(T - Teff) + " N at belt.speed: the effective tension T - m' v^2 "
+                     "must be positive (allowed T > m' v^2)");
+  const Eigen::VectorXd pull = hold_and_pull_ends(prob, Teff);
+  const Vec3 g = root.sub("loads").vec3("gravity");
+  const double q_load = sp.real("load");
+  const Eigen::VectorXd weight = model.gravity_load(g) + model.traction_load(Vec3(0, 0, -q_load / B));
+
+  // Start: flat, its lower surface on the roll tops (z = 0), pressed into them by
+  // initial_penetration so that contact (and with it a non-singular tangent) exists at once.
+  Eigen::VectorXd x = model.mesh().reference();
+  for (int i = 0; i < model.mesh().control_points(); ++i)
+    x[3 * i + 2] += 0.5 * mat.thickness_m - initial_penetration(model, rolls);
+  fem::NewtonSolver newton(read_solver(root));
+  const int steps = static_cast<int>(root.sub("solver").integer("load_steps"));
+  ctx.progress().begin("belt_span");
+  prob.dead_load = pull;
+  prob.solve_static(newton, x, steps, "pretension");
+  ctx.progress().update(0.5, "pretension applied");
+  prob.base_load = pull;
+  prob.dead_load = weight;
+  prob.solve_static(newton, x, steps, "belt weight and load");
+  ctx.progress().update(1.0, "loaded");
+
+  const auto sag = measure_sag(model, x, station_x, 0.5 * B);
+  const double m_belt = mat.mass_per_area() * B;  // kg/m
+  const double q = m_belt * std::abs(g.z()) + q_load;
+  const double sag_din = q * lT * lT / (8 * Teff);
+  rec.set("sag_max_m", sag.sag_max_m, "m");
+  rec.set("sag_ratio", sag.sag_max_m / lT, "-");
+  rec.set("sag_position_x_over_lT", sag.position_over_span, "-");
+  rec.set("sag_span", static_cast<long long>(sag.span));
+  rec.set("sag_din_m", sag_din, "m");
+  rec.set("sag_relative_to_din", sag.sag_max_m / sag_din, "-");
+  rec.set("effective_tension_N", Teff, "N");
+  const auto forces = contact.roll_forces(x);
+  record_roll_forces(rec, rolls, forces);
+  Vec3 total = Vec3::Zero();
+  for (const auto& f : forces) total += f.total;
+  const double applied = -weight.sum() / 1.0;  // only z components are non-zero
+  rec.set("roll_reaction_sum_N", -total.z(), "N");
+  rec.set("weight_plus_load_N", applied, "N");
+  rec.set("equilibrium_error", std::abs(-total.z() - applied) / applied, "-");
+  record_belt_shape(rec, model, x);
+  record_solver_stats(rec, newton);
+  rec.set("dofs", static_cast<long long>(model.dofs()));
+  rec.set("wall_time_s",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(), "s");
+  ctx.progress().finish();
+}
+
+}  // namespace beltlab::fullmodel::scenes

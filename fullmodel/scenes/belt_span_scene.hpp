@@ -1,0 +1,17 @@
+#pragma once
+// `belt_span`: a straight pretensioned belt over flat idler rolls under its weight and a uniform
+// load (the DIN 22101 sag case); sag against z = q lT^2 / (8 F).
+#include "scene.hpp"
+
+namespace beltlab::fullmodel::scenes {
+
+class BeltSpanScene : public Scene {
+ public:
+  std::string name() const override { return "belt_span"; }
+  std::string summary() const override;
+  void declare_keys(io::SceneSchema& schema) const override;
+  void run(const io::SceneConfig& config, RunContext& context,
+           io::RunRecord& record) const override;
+};
+
+}  // namespace beltlab::fullmodel::scenes

@@ -1,0 +1,246 @@
+#include "fem_scene_support.hpp"
+
+#include <cmath>
+
+#include "fullmodel/core/error.hpp"
+
+namespace beltlab::fullmodel {
+
+using io::int_key;
+using io::real_key;
+using io::string_key;
+using io::vec3_key;
+
+void declare_fem_keys(io::SceneSchema& s) {
+  const double inf = INFINITY;
+  s.describe_section("belt", "the belt: orthotropic shell (x along, y across the belt)");
+  s.add(real_key("belt.width", "m", 0.8, 0.0, 10.0, "belt width B", false));
+  s.add(real_key("belt.thickness", "m", 0.01, 0.0, 0.2, "belt thickness", false));
+  s.add(real_key("belt.density", "kg/m3", 1150.0, 0.0, 2e4, "mean density (mass per area / thickness)", false));
+  s.add(real_key("belt.Ex", "Pa", 6.3e8, 0.0, 1e13, "membrane Young's modulus along the belt (carcass)", false));
+  s.add(real_key("belt.Ey", "Pa", 2.0e8, 0.0, 1e13, "membrane Young's modulus across the belt", false));
+  s.add(real_key("belt.Gxy", "Pa", 3.0e7, 0.0, 1e13, "in-plane shear modulus", false));
+  s.add(real_key("belt.vxy", "-", 0.3, 0.0, 10.0, "major Poisson ratio (vxy^2 < Ex/Ey)"));
+  s.add(string_key("belt.bending", std::string("direct"), {"direct", "layers"},
+                   "bending stiffness from belt.Dx/Dy/Dxy or integrated over belt.layers[]"));
+  s.add(real_key("belt.Dx", "N m", 5.0, 0.0, 1e9, "bending stiffness per width, along the belt", false));
+  s.add(real_key("belt.Dy", "N m", 3.0, 0.0, 1e9, "transverse bending stiffness per length", false));
+  s.add(real_key("belt.Dxy", "N m", 1.0, 0.0, 1e9, "torsional stiffness (Mxy = Dxy 2 kxy)", false));
+  s.add(real_key("belt.edge_width", "m", 0.0, 0.0, inf, "width of each edge zone of reduced Dy (0: none)"));
+  s.add(real_key("belt.edge_factor", "-", 1.0, 0.0, 1.0, "Dy factor in the edge zones", false));
+  s.add(real_key("belt.kelvin_voigt_time", "s", 0.0, 0.0, inf, "Kelvin-Voigt retardation time (stiffness-proportional damping)"));
+  s.add(real_key("belt.mass_damping", "1/s", 0.0, 0.0, inf, "mass-proportional damping factor"));
+  s.add(real_key("belt.speed", "m/s", 0.0, 0.0, 100.0, "belt speed v (Eulerian view: effective tension T - m' v^2)"));
+  s.describe_section("belt.layers[]", "plies from the bottom up (belt.bending = \"layers\")");
+  s.add(real_key("belt.layers[].thickness", "m", std::nullopt, 0.0, 1.0, "ply thickness", false));
+  s.add(real_key("belt.layers[].Ex", "Pa", std::nullopt, 0.0, 1e13, "ply modulus along", false));
+  s.add(real_key("belt.layers[].Ey", "Pa", std::nullopt, 0.0, 1e13, "ply modulus across", false));
+  s.add(real_key("belt.layers[].Gxy", "Pa", std::nullopt, 0.0, 1e13, "ply shear modulus", false));
+  s.add(real_key("belt.layers[].vxy", "-", 0.3, 0.0, 10.0, "ply Poisson ratio"));
+
+  s.describe_section("mesh", "isogeometric shell mesh (B-spline elements)");
+  s.add(real_key("mesh.element_length", "m", 0.025, 0.0, 10.0, "element size along the belt", false));
+  s.add(real_key("mesh.element_width", "m", 0.025, 0.0, 10.0, "element size across the belt", false));
+  s.add(int_key("mesh.degree", 2, 2, 4, "B-spline degree (2: C1 quadratic)"));
+
+  s.describe_section("contact", "belt-roll penalty contact");
+  s.add(real_key("contact.normal_penalty", "Pa/m", 1e9, 0.0, inf, "normal penalty k_n (pressure per penetration)", false));
+  s.add(real_key("contact.tangential_penalty", "Pa/m", 1e8, 0.0, inf, "axial stick penalty k_t", false));
+  s.add(real_key("contact.friction", "-", 0.3, 0.0, 5.0, "belt-roll friction along the roll axis"));
+
+  s.describe_section("solver", "static load stepping / Newton");
+  s.add(real_key("solver.tolerance", "-", 1e-8, 0.0, 1e-2, "Newton tolerance, |r| relative to the forces", false));
+  s.add(int_key("solver.max_iterations", 40, 1, 10000, "Newton iterations per load step"));
+  s.add(int_key("solver.load_steps", 4, 1, 100000, "load steps of each phase"));
+  s.add(real_key("solver.tangent_shift", "-", 1e-6, 0.0, 1.0, "pseudo-transient tangent shift mu0 (x mean diagonal)"));
+  s.add(string_key("solver.failure_state", std::string("fem_failure_state.csv"), {},
+                   "file the state is saved to when Newton fails (empty: none)"));
+
+  s.describe_section("loads", "loads on the belt");
+  s.add(vec3_key("loads.gravity", "m/s2", std::vector<double>{0, 0, -9.81}, "gravity"));
+}
+
+void declare_roll_keys(io::SceneSchema& s, const std::string& p, double diameter, double length) {
+  s.add(real_key(p + ".diameter", "m", diameter, 0.0, 5.0, "roll diameter", false));
+  s.add(real_key(p + ".length", "m", length, 0.0, 10.0, "roll length (bearing span)", false));
+  s.add(real_key(p + ".edge_radius", "m", 0.005, 0.0, 1.0, "rounding radius of the roll edges", false));
+}
+
+fem::BeltMaterial read_belt_material(const io::SceneConfig::View& root) {
+  const auto b = root.sub("belt");
+  fem::BeltMaterial m;
+  m.Ex_Pa = b.real("Ex");
+  m.Ey_Pa = b.real("Ey");
+  m.Gxy_Pa = b.real("Gxy");
+  m.vxy = b.real("vxy");
+  m.thickness_m = b.real("thickness");
+  m.density_kg_m3 = b.real("density");
+  m.Dx_Nm = b.real("Dx");
+  m.Dy_Nm = b.real("Dy");
+  m.Dxy_Nm = b.real("Dxy");
+  m.edge_width_m = b.real("edge_width");
+  m.edge_factor = b.real("edge_factor");
+  m.kelvin_voigt_time_s = b.real("kelvin_voigt_time");
+  m.mass_damping_1_s = b.real("mass_damping");
+  if (b.string("bending") == "layers") {
+    std::vector<fem::BeltLayer> layers;
+    for (const auto& l : b.list("layers"))
+      layers.push_back({l.real("thickness"), l.real("Ex"), l.real("Ey"), l.real("Gxy"), l.real("vxy")});
+    m.set_bending_from_layers(layers, "belt");
+  }
+  m.validate("belt");
+  if (2 * m.edge_width_m >= b.real("width"))
+    throw InputError("belt.edge_width = " + std::to_string(m.edge_width_m) +
+                     " m: the two edge zones must be narrower than the belt, allowed [0, belt.width/2)");
+  return m;
+}
+
+fem::RollSize read_roll_size(const io::SceneConfig::View& s) {
+  fem::RollSize r{s.real("length"), s.real("diameter"), s.real("edge_radius")};
+  if (!(2 * r.edge_radius_m < r.length_m && 2 * r.edge_radius_m < r.diameter_m))
+    throw InputError(s.path_of("edge_radius") + " = " + std::to_string(r.edge_radius_m) +
+                     " m: allowed (0, min(diameter, length)/2)");
+  return r;
+}
+
+fem::ContactParameters read_contact(const io::SceneConfig::View& root) {
+  const auto c = root.sub("contact");
+  return {c.real("normal_penalty"), c.real("tangential_penalty"), c.real("friction")};
+}
+
+fem::NewtonOptions read_solver(const io::SceneConfig::View& root) {
+  const auto s = root.sub("solver");
+  fem::NewtonOptions o;
+  o.relative_tolerance = s.real("tolerance");
+  o.max_iterations = static_cast<int>(s.integer("max_iterations"));
+  o.tangent_shift = s.real("tangent_shift");
+  o.failure_state_path = s.string("failure_state");
+  return o;
+}
+
+int elements_along(double length, double h, bool odd) {
+  int n = std::max(1, static_cast<int>(std::lround(length / h)));
+  if (odd && n % 2 == 0) ++n;
+  return n;
+}
+
+void check_rolls(const fem::BeltModel& model, const fem::RollContact& contact, double max_gap,
+                 const std::string& key) {
+  const auto& mesh = model.mesh();
+  const double h = mesh.length() / mesh.basis_x().elements();
+  const auto gaps = contact.min_gaps(mesh.reference());
+  for (size_t r = 0; r < contact.rolls().size(); ++r) {
+    const auto& roll = contact.rolls()[r];
+    // Three contact points per element along the belt: an element longer than the roll radius
+    // leaves the contact patch over a roll to one or two points, and the reaction jumps as the
+    // belt deforms (the penalty force lumps onto too few points).
+    if (h > roll.radius_m)
+      throw InputError(key + " = " + std::to_string(h) + " m is too coarse for the contact with roll '" +
+                       roll.name + "' (diameter " + std::to_string(2 * roll.radius_m) +
+                       " m): allowed (0, roll radius] = (0, " + std::to_string(roll.radius_m) + "] m");
+    const Vec3 c = roll.inner_end + 0.5 * roll.length_m * roll.axis;
+    const bool outside_x = c.x() + roll.radius_m < mesh.x0() || c.x() - roll.radius_m > mesh.x0() + mesh.length();
+    if (outside_x || gaps[r] > max_gap)
+      throw InputError("roll '" + roll.name + "' cannot touch the belt: " +
+                       (outside_x ? std::string("it lies outside the belt's length") :
+                                    "its gap to the belt is " + std::to_string(gaps[r]) +
+                                        " m, allowed at most " + std::to_string(max_gap) + " m"));
+  }
+}
+
+void record_roll_forces(io::RunRecord& rec, const std::vector<fem::IdlerRoll>& rolls,
+                        const std::vector<fem::RollForces>& f) {
+  toml::array a;
+  for (size_t r = 0; r < rolls.size(); ++r) {
+    toml::table t;
+    t.insert("station", static_cast<int64_t>(rolls[r].station));
+    t.insert("roll", static_cast<int64_t>(rolls[r].position));
+    t.insert("name", rolls[r].name);
+    t.insert("normal_N", f[r].normal_N);
+    t.insert("bearing_inner_N", f[r].bearing_inner_N);
+    t.insert("bearing_outer_N", f[r].bearing_outer_N);
+    t.insert("axial_N", f[r].axial_N);
+    t.insert("contact_points", static_cast<int64_t>(f[r].contact_points));
+    a.push_back(std::move(t));
+  }
+  rec.set_node("roll_forces", std::move(a),
+               {{"normal_N", "N"}, {"bearing_inner_N", "N"}, {"bearing_outer_N", "N"}, {"axial_N", "N"}});
+}
+
+void record_belt_shape(io::RunRecord& rec, const fem::BeltModel& model, const Eigen::VectorXd& x) {
+  const auto& mesh = model.mesh();
+  io::Field cp{"final/belt/control_points", static_cast<size_t>(mesh.control_points()), 3,
+               std::vector<double>(x.data(), x.data() + x.size()), "m"};
+  rec.fields.push_back(std::move(cp));
+  io::Field surf{"final/belt/nodes", 0, 3, {}, "m"};
+  for (double eta : mesh.knot_lines_y())
+    for (double xi : mesh.knot_lines_x()) {
+      const Vec3 p = mesh.point(x, mesh.sample(xi, eta));
+      surf.data.insert(surf.data.end(), {p.x(), p.y(), p.z()});
+      ++surf.rows;
+    }
+  rec.fields.push_back(std::move(surf));
+}
+
+void record_solver_stats(io::RunRecord& rec, fem::NewtonSolver& newton) {
+  const auto& t = newton.linear_solver().timings();
+  rec.set("newton_iterations", newton.total_iterations());
+  rec.set("cholmod_factorisations", t.cholmod_factorisations);
+  rec.set("umfpack_factorisations", t.umfpack_factorisations);
+  rec.set("factorise_time_s", t.factorise_s, "s");
+  rec.set("analyse_time_s", t.analyse_s, "s");
+}
+
+}  // namespace beltlab::fullmodel
+
+namespace beltlab::fullmodel {
+
+SpanSag measure_sag(const fem::BeltModel& model, const Eigen::VectorXd& x,
+                    const std::vector<double>& sx, double eta) {
+  const auto& mesh = model.mesh();
+  auto z_at = [&](double xi) { return mesh.point(x, mesh.sample(xi, eta)).z(); };
+  SpanSag out;
+  for (size_t k = 0; k + 1 < sx.size(); ++k) {
+    const double a = sx[k], b = sx[k + 1], za = z_at(a), zb = z_at(b);
+    double best = 0, pos = 0.5;
+    for (int i = 1; i < 200; ++i) {
+      const double t = i / 200.0, sag = za + t * (zb - za) - z_at(a + t * (b - a));
+      if (sag > best) best = sag, pos = t;
+    }
+    out.per_span_m.push_back(best);
+    if (best > out.sag_max_m) {
+      out.sag_max_m = best;
+      out.position_over_span = pos;
+      out.span = static_cast<int>(k);
+    }
+  }
+  return out;
+}
+
+}  // namespace beltlab::fullmodel
+
+namespace beltlab::fullmodel {
+
+Eigen::VectorXd hold_and_pull_ends(fem::BeltProblem& prob, double force) {
+  const auto& mesh = prob.model().mesh();
+  for (int j = 0; j < mesh.ny(); ++j) prob.fix(mesh.cp(0, j), 0);
+  prob.fix(mesh.cp(0, mesh.ny() / 2), 1);
+  return prob.model().end_line_load(1, Vec3(force / mesh.width(), 0, 0));
+}
+
+double initial_penetration(const fem::BeltModel& model, const std::vector<fem::IdlerRoll>& rolls) {
+  // Gauss points lie at least (1 - 0.7746) h/2 = 0.113 h from a knot (3-point rule); twice
+  // the gap there is enough for every roll.
+  const auto& m = model.mesh();
+  const double h = m.length() / m.basis_x().elements(), dx = 0.1127 * h;
+  double R = INFINITY;
+  for (const auto& r : rolls) R = std::min(R, r.radius_m);
+  return 2.0 * dx * dx / (2.0 * R);
+}
+
+double effective_tension(const fem::BeltModel& model, double T) {
+  const double v = model.belt_speed();
+  return T - model.material().mass_per_area() * model.mesh().width() * v * v;
+}
+
+}  // namespace beltlab::fullmodel

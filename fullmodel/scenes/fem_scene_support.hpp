@@ -1,0 +1,78 @@
+#pragma once
+// What every belt (FEM) scene shares: the belt.*, mesh.*, contact.*, solver.* and loads.* keys,
+// reading them into the fem types, the mesh and contact checks of bad input, and writing roll
+// forces and the belt's final shape into the run record.
+#include <string>
+#include <vector>
+
+#include "fullmodel/fem/belt_model.hpp"
+#include "fullmodel/fem/belt_problem.hpp"
+#include "fullmodel/fem/idler_station.hpp"
+#include "fullmodel/fem/newton_solver.hpp"
+#include "fullmodel/fem/roll_contact.hpp"
+#include "fullmodel/io/run_record.hpp"
+#include "fullmodel/io/scene_config.hpp"
+#include "fullmodel/io/scene_schema.hpp"
+
+namespace beltlab::fullmodel {
+
+/// Declares belt.*, mesh.*, contact.*, solver.* and loads.gravity.
+void declare_fem_keys(io::SceneSchema& schema);
+/// Declares roll size keys under `prefix` (diameter, length, edge_radius) with these defaults.
+void declare_roll_keys(io::SceneSchema& schema, const std::string& prefix, double diameter,
+                       double length);
+
+fem::BeltMaterial read_belt_material(const io::SceneConfig::View& root);
+fem::RollSize read_roll_size(const io::SceneConfig::View& section);
+fem::ContactParameters read_contact(const io::SceneConfig::View& root);
+fem::NewtonOptions read_solver(const io::SceneConfig::View& root);
+/// Elements for a length at the mesh.element_length / element_width of the scene (at least 1;
+/// odd if `odd`, so that a symmetric strip has a control-point row on its centre line).
+int elements_along(double length, double element_size, bool odd = false);
+
+/// Bad input of the contact set-up: stops with InputError if the mesh is too coarse for a roll
+/// (element length along the belt above the roll radius) or if a roll cannot touch the belt
+/// (outside the belt's extent in x, or farther than max_gap from it in the reference state).
+void check_rolls(const fem::BeltModel& model, const fem::RollContact& contact, double max_gap_m,
+                 const std::string& element_length_key);
+
+/// roll_forces: [{station, roll, name, normal_N, bearing_inner_N, bearing_outer_N, axial_N}].
+void record_roll_forces(io::RunRecord& record, const std::vector<fem::IdlerRoll>& rolls,
+                        const std::vector<fem::RollForces>& forces);
+/// Final belt: control points and the surface sampled at the knot lines (fields).
+void record_belt_shape(io::RunRecord& record, const fem::BeltModel& model,
+                       const Eigen::VectorXd& x);
+/// The linear-solver and Newton statistics.
+void record_solver_stats(io::RunRecord& record, fem::NewtonSolver& newton);
+
+}  // namespace beltlab::fullmodel
+
+namespace beltlab::fullmodel {
+
+/// Sag of the belt's centre line between consecutive stations: the chord between the belt's
+/// heights at the stations minus the belt's height, sampled at 200 points per span.
+struct SpanSag {
+  double sag_max_m = 0;
+  double position_over_span = 0;  // of the maximum, from the span's start station
+  int span = 0;                   // index of the span holding the maximum
+  std::vector<double> per_span_m;
+};
+SpanSag measure_sag(const fem::BeltModel& model, const Eigen::VectorXd& x,
+                    const std::vector<double>& station_x, double eta);
+
+}  // namespace beltlab::fullmodel
+
+namespace beltlab::fullmodel {
+
+/// The belt ends of a supported strip: x fixed at the start end (xi = lower), y fixed at the
+/// start end's centre control point (the mesh must have an odd number of elements across),
+/// the other end pulled along +x by `force_N` spread uniformly over the width. Returns the
+/// pretension load vector.
+Eigen::VectorXd hold_and_pull_ends(fem::BeltProblem& problem, double force_N);
+/// Depth by which a belt laid on roll tops is pressed in at the start so that the quadrature
+/// points nearest each roll's top line touch (gap dx^2/(2R) at distance dx), m.
+double initial_penetration(const fem::BeltModel& model, const std::vector<fem::IdlerRoll>& rolls);
+/// Effective end tension of the Eulerian view: T - m' v^2 (docs/fem.md).
+double effective_tension(const fem::BeltModel& model, double tension_N);
+
+}  // namespace beltlab::fullmodel
