@@ -44,13 +44,15 @@ std::vector<Eigen::Vector2d> interpolate(const BSplineBasis& b, const CrossSecti
 
 BeltMesh::BeltMesh(const StripSpec& spec)
     : bx_([&] {
+        if (!spec.breaks_x.empty()) return BSplineBasis(spec.degree, spec.breaks_x);
         std::vector<double> b(spec.elements_x + 1);
         for (int i = 0; i <= spec.elements_x; ++i)
           b[i] = spec.x0_m + spec.length_m * i / spec.elements_x;
         return BSplineBasis(spec.degree, b);
       }()),
-      by_(BSplineBasis::uniform(spec.degree, spec.width_m, spec.elements_y)) {
-  X_ = shaped(spec.cross_section ? spec.cross_section : flat_cross_section(spec.width_m));
+      by_(spec.breaks_y.empty() ? BSplineBasis::uniform(spec.degree, spec.width_m, spec.elements_y)
+                                : BSplineBasis(spec.degree, spec.breaks_y)) {
+  X_ = shaped(spec.cross_section ? spec.cross_section : flat_cross_section(width()));
   const int p = degree();
   element_cps_.resize(elements());
   for (int ey = 0; ey < by_.elements(); ++ey)

@@ -26,6 +26,8 @@ struct StripSpec {
   int degree = 2;
   CrossSection cross_section;  // empty: flat
   double x0_m = 0;             // x of the belt's start
+  // Optional non-uniform breakpoints (override length/elements when given), m.
+  std::vector<double> breaks_x, breaks_y;
 };
 
 /// One quadrature point of the shell: where it is, its element's control points and the shape

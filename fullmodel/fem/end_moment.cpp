@@ -30,8 +30,8 @@ double EndMoment::angle(const Vec3& a1, double ref) const {
   return th;
 }
 
-void EndMoment::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K,
-                    bool&) const {
+void EndMoment::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K, bool&,
+                    double tangent_scale) const {
   const auto& mesh = model_.mesh();
   for (const auto& p : points_) {
     const Vec3 a1 = mesh.point(x, p.sample, 1);
@@ -52,7 +52,7 @@ void EndMoment::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* 
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b)
         Ke.block<3, 3>(3 * a, 3 * b) = -m * p.sample.shape[1][a] * p.sample.shape[1][b] * H;
-    model_.pattern().add(*K, p.sample.element, Ke);
+    model_.pattern().add(*K, p.sample.element, Ke, tangent_scale);
   }
 }
 

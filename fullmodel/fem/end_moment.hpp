@@ -15,8 +15,8 @@ class EndMoment : public ForceContribution {
   /// total_moment: N m about `axis` (right-hand rule), spread uniformly along the edge.
   EndMoment(const BeltModel& model, const Vec3& axis, double total_moment);
   void set_moment(double total_moment) { moment_ = total_moment; }
-  void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K,
-           bool& symmetric) const override;
+  void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K, bool& symmetric,
+           double tangent_scale = 1.0) const override;
   /// Unwraps the end rotation at the converged state (theta may pass +-pi).
   void commit(const Eigen::VectorXd& x) override;
   double force_scale() const override;

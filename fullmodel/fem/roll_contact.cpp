@@ -62,7 +62,7 @@ RollContact::PointForce RollContact::point_force(int r, int k, const Vec3& x) co
 }
 
 void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K,
-                      bool& symmetric) const {
+                      bool& symmetric, double tangent_scale) const {
   const auto pos = point_positions(x);
   const auto& qps = model_.quadrature();
   const auto& mesh = model_.mesh();
@@ -89,7 +89,7 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
       for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b)
           Ke.block<3, 3>(3 * a, 3 * b) = -q.shape[0][a] * q.shape[0][b] * pf.dF;
-      model_.pattern().add(*K, q.element, Ke);
+      model_.pattern().add(*K, q.element, Ke, tangent_scale);
     }
   }
   if (!sym) symmetric = false;

@@ -32,8 +32,8 @@ struct RollForces {
 class RollContact : public ForceContribution {
  public:
   RollContact(const BeltModel& model, std::vector<IdlerRoll> rolls, ContactParameters params);
-  void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K,
-           bool& symmetric) const override;
+  void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K, bool& symmetric,
+           double tangent_scale = 1.0) const override;
   void commit(const Eigen::VectorXd& x) override;
   double force_scale() const override { return scale_; }
 

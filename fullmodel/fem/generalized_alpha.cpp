@@ -1,0 +1,81 @@
+#include "generalized_alpha.hpp"
+
+#include "fullmodel/core/error.hpp"
+
+namespace beltlab::fem {
+
+GeneralizedAlpha::GeneralizedAlpha(BeltProblem& problem, double rho)
+    : prob_(problem) {
+  if (!(rho >= 0 && rho <= 1))
+    throw InputError("generalised-alpha spectral radius rho_inf = " + std::to_string(rho) +
+                     ": allowed [0, 1]");
+  // Chung & Hulbert (1993), eqs. 25 and 17: second order, unconditionally stable.
+  am_ = (2 * rho - 1) / (rho + 1);
+  af_ = rho / (rho + 1);
+  gamma_ = 0.5 - am_ + af_;
+  beta_ = 0.25 * (1 - am_ + af_) * (1 - am_ + af_);
+}
+
+Eigen::VectorXd GeneralizedAlpha::resisting(const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+                                            SparseMatrix* K, double cK, double cC,
+                                            bool& symmetric) const {
+  Eigen::VectorXd f;
+  prob_.model().internal_forces(x, &v, f, K, cK, cC);
+  for (const auto* c : prob_.contributions) c->add(x, f, K, symmetric, cK);
+  return f;
+}
+
+void GeneralizedAlpha::start(const Eigen::VectorXd& x, const Eigen::VectorXd& v, double t) {
+  x_ = x;
+  v_ = v;
+  t_ = t;
+  bool sym = true;
+  const Eigen::VectorXd r = prob_.base_load + prob_.dead_load - resisting(x, v, nullptr, 1, 0, sym);
+  SparseMatrix M = prob_.model().mass();
+  BlockPattern::fix_dofs(M, prob_.fixed);
+  Eigen::VectorXd rf = r;
+  for (Eigen::Index i = 0; i < rf.size(); ++i)
+    if (prob_.fixed[i]) rf[i] = 0;
+  SparseDirectSolver solver;
+  if (!solver.solve(M, rf, a_, true)) throw InstabilityError("mass matrix is singular");
+}
+
+NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lambda) {
+  const Eigen::VectorXd x0 = x_, v0 = v_, a0 = a_;
+  const double b = beta_, g = gamma_, am = am_, af = af_;
+  auto kinematics = [=](const Eigen::VectorXd& x1, Eigen::VectorXd& v1, Eigen::VectorXd& a1) {
+    a1 = (x1 - x0 - dt * v0) / (b * dt * dt) - (0.5 / b - 1.0) * a0;
+    v1 = v0 + dt * ((1 - g) * a0 + g * a1);
+  };
+  NewtonSystem sys;
+  sys.pattern = prob_.model().pattern().zero_matrix();
+  sys.fixed = prob_.fixed;
+  const SparseMatrix& M = prob_.model().mass();
+  sys.evaluate = [&, dt](const Eigen::VectorXd& x1, Eigen::VectorXd& r, SparseMatrix* K,
+                         bool& symmetric, double& scale) {
+    Eigen::VectorXd v1, a1;
+    kinematics(x1, v1, a1);
+    const Eigen::VectorXd xf = (1 - af) * x1 + af * x0, vf = (1 - af) * v1 + af * v0;
+    const Eigen::VectorXd am_acc = (1 - am) * a1 + am * a0;
+    const Eigen::VectorXd f = resisting(xf, vf, K, 1 - af, (1 - af) * g / (b * dt), symmetric);
+    const Eigen::VectorXd inertia = M * am_acc;
+    r = prob_.base_load + lambda * prob_.dead_load - inertia - f;
+    if (K) *K += ((1 - am) / (b * dt * dt)) * M;
+    scale = std::max({inertia.norm(), f.norm() * 1e-2, prob_.dead_load.norm()});
+  };
+  // Predictor: constant velocity.
+  Eigen::VectorXd x1 = x0 + dt * v0;
+  for (Eigen::Index i = 0; i < x1.size(); ++i)
+    if (prob_.fixed[i]) x1[i] = x0[i];
+  const auto rep = newton.solve(sys, x1, "dynamic step at t = " + std::to_string(t_ + dt) + " s");
+  Eigen::VectorXd v1, a1;
+  kinematics(x1, v1, a1);
+  x_ = x1;
+  v_ = v1;
+  a_ = a1;
+  t_ += dt;
+  prob_.commit(x_);
+  return rep;
+}
+
+}  // namespace beltlab::fem

@@ -1,0 +1,36 @@
+#pragma once
+// Implicit dynamics of the belt: the generalised-alpha method (Chung & Hulbert, J. Appl. Mech.
+// 60, 1993) with the high-frequency spectral radius rho_inf as its one parameter
+// (rho_inf = 1: trapezoidal rule, no numerical damping; lower values damp the mesh modes).
+// Equilibrium at the intermediate point: M a(n+1-am) + f_int(x(n+1-af), v(n+1-af))
+// + contributions(x(n+1-af)) = f_ext, solved for x(n+1) by Newton; Kelvin-Voigt and mass-
+// proportional damping enter through f_int (BeltModel::internal_forces).
+#include "belt_problem.hpp"
+
+namespace beltlab::fem {
+
+class GeneralizedAlpha {
+ public:
+  GeneralizedAlpha(BeltProblem& problem, double rho_inf);
+  /// Starts at (x, v); the initial acceleration is solved from M a = f_ext - f(x, v).
+  void start(const Eigen::VectorXd& x, const Eigen::VectorXd& v, double t = 0.0);
+  /// One step of dt with the dead load times `load_factor` (plus the base load).
+  NewtonReport step(NewtonSolver& newton, double dt, double load_factor = 1.0);
+
+  const Eigen::VectorXd& position() const { return x_; }
+  const Eigen::VectorXd& velocity() const { return v_; }
+  const Eigen::VectorXd& acceleration() const { return a_; }
+  double time() const { return t_; }
+  double alpha_m() const { return am_; }
+  double alpha_f() const { return af_; }
+
+ private:
+  Eigen::VectorXd resisting(const Eigen::VectorXd& x, const Eigen::VectorXd& v, SparseMatrix* K,
+                            double cK, double cC, bool& symmetric) const;
+  BeltProblem& prob_;
+  double am_, af_, beta_, gamma_;
+  Eigen::VectorXd x_, v_, a_;
+  double t_ = 0;
+};
+
+}  // namespace beltlab::fem
