@@ -45,6 +45,11 @@ void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::R
     throw InputError("belt.width = " + std::to_string(B) + " m: the belt must be wider than the "
                      "centre roll (trough.roll.length), allowed (roll length, 3 roll lengths]");
 
+  if (0.5 * B <= 0.5 * station.roll.length_m + station.gap_m)
+    throw InputError("rolls 'left' and 'right' of each station cannot touch the belt: the belt's "
+                     "half width " + std::to_string(0.5 * B) + " m ends before the wing rolls start at " +
+                     std::to_string(0.5 * station.roll.length_m + station.gap_m) +
+                     " m (trough.roll_gap, trough.roll.length); allowed belt.width > roll length + 2 gap");
   fem::StripSpec spec;
   spec.length_m = (nst - 1) * lT;
   spec.width_m = B;

@@ -1,0 +1,104 @@
+// The belt scenes end to end on coarse meshes: equilibrium of the roll reactions with the belt
+// weight and loads, symmetry of the trough, and the stops for bad input (issue 3, section 5).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "fullmodel/core/error.hpp"
+#include "fullmodel/fem/belt_material.hpp"
+#include "fullmodel/fullmodel.hpp"
+
+using namespace beltlab;
+
+namespace {
+std::string scene_file(const std::string& name) {
+  return std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/" + name + ".toml";
+}
+io::RunRecord run(const std::string& name, std::vector<io::Override> o) {
+  auto scene = fullmodel::load_scene(scene_file(name), o);
+  fullmodel::RunOptions opt;
+  opt.threads = 1;
+  return fullmodel::run_scene(scene, opt);
+}
+/// Message of the InputError a scene stops with, "" if none.
+template <class E>
+std::string error_of(const std::string& name, std::vector<io::Override> o) {
+  try {
+    run(name, std::move(o));
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "";
+}
+double roll_value(const io::RunRecord& r, size_t k, const char* key) {
+  return r.results["roll_forces"].as_array()->at(k).as_table()->get(key)->value<double>().value();
+}
+}  // namespace
+
+TEST_CASE("belt_span: roll reactions balance weight and load; sag near the string formula", "[fem]") {
+  const auto r = run("belt_span", {{"span.spans", "2"}, {"mesh.element_width", "0.2"}});
+  // 0.1 % (issue 3); Newton converges to 1e-8 of the forces, so the balance holds to ~1e-8.
+  CHECK(r.real("equilibrium_error") < 1e-3);
+  // The continuous two-span belt with bending stiffness and ends on the rolls: the string
+  // formula is a design estimate, within 5 % here (8 EI/(F l^2) = 0.3 % is the bending part).
+  CHECK(r.real("sag_relative_to_din") == Approx(1.0).epsilon(0.05));
+  CHECK(r.real("sag_ratio") > 0);
+}
+
+TEST_CASE("trough_empty: symmetric roll forces and equilibrium", "[fem]") {
+  const auto r = run("trough_empty", {{"mesh.element_width", "0.08"}, {"mesh.element_length", "0.05"}});
+  CHECK(r.real("equilibrium_error") < 1e-3);
+  // Left and right wing rolls of every station carry the same forces: 1e-6 relative (issue 3);
+  // the mesh, loads and supports are mirror symmetric, so only round-off separates them.
+  for (size_t st = 0; st < 3; ++st)
+    for (const char* key : {"normal_N", "bearing_inner_N", "bearing_outer_N"}) {
+      const double left = roll_value(r, 3 * st, key), right = roll_value(r, 3 * st + 2, key);
+      INFO("station " << st << " " << key << ": " << left << " vs " << right);
+      CHECK(std::abs(left - right) <= 1e-6 * std::max(std::abs(left), 1e-9));
+    }
+  CHECK(r.real("load_ratio") > 0);
+  CHECK(r.real("sag_max_m") > 0);
+}
+
+TEST_CASE("bad input: non-positive stiffness, thickness or spacing is refused by name", "[fem]") {
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"belt.Ex", "0.0"}, {"belt.Dy", "-1.0"}, {"belt.thickness", "0.0"}, {"span.idler_spacing", "0.0"}}) {
+    const std::string msg = error_of<InputError>("belt_span", {{key, value}});
+    INFO(key << " = " << value << ": " << msg);
+    CHECK(msg.find(key) != std::string::npos);
+    CHECK(msg.find("allowed") != std::string::npos);
+  }
+  // The C++ API checks the same (callers that bypass the scene schema).
+  fem::BeltMaterial m;
+  m.Ex_Pa = m.Ey_Pa = m.Gxy_Pa = 1e8;
+  m.thickness_m = 0.01;
+  m.density_kg_m3 = 1000;
+  m.Dx_Nm = 0;
+  m.Dy_Nm = m.Dxy_Nm = 1;
+  CHECK_THROWS_WITH(m.validate("belt"), Catch::Contains("belt.Dx"));
+}
+
+TEST_CASE("bad input: rolls that cannot touch the belt, mesh too coarse for the contact", "[fem]") {
+  // Wing rolls beyond the belt edges: 0.8 m belt, centre roll 0.315 m, gap 0.3 m.
+  const std::string far = error_of<InputError>("trough_empty", {{"trough.roll_gap", "0.3"}});
+  INFO(far);
+  CHECK(far.find("cannot touch the belt") != std::string::npos);
+  const std::string coarse = error_of<InputError>("belt_span", {{"mesh.element_length", "0.1"}});
+  INFO(coarse);
+  CHECK(coarse.find("mesh.element_length") != std::string::npos);
+  CHECK(coarse.find("too coarse") != std::string::npos);
+}
+
+TEST_CASE("bad input: a Newton solve that does not converge names step, history and state", "[fem]") {
+  const std::string state = (std::filesystem::temp_directory_path() / "beltlab_fem_failure_test.csv").string();
+  std::filesystem::remove(state);
+  const std::string msg = error_of<InstabilityError>(
+      "belt_span", {{"solver.max_iterations", "1"}, {"solver.load_steps", "1"},
+                    {"mesh.element_width", "0.2"}, {"solver.failure_state", "\"" + state + "\""}});
+  INFO(msg);
+  CHECK(msg.find("did not converge") != std::string::npos);
+  CHECK(msg.find("residual history") != std::string::npos);
+  CHECK(msg.find("step '") != std::string::npos);
+  CHECK(std::filesystem::exists(state));
+}
