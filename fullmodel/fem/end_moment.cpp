@@ -4,22 +4,26 @@
 
 namespace beltlab::fem {
 
-EndMoment::EndMoment(const BeltModel& model, const Vec3& axis, double M)
-    : model_(model), axis_(axis.normalized()), moment_(M) {
+EndMoment::EndMoment(const BeltModel& model, const Vec3& axis, double M, StripEdge edge)
+    : model_(model), axis_(axis.normalized()), moment_(M),
+      slot_(edge == StripEdge::EndUpper ? 1 : 2) {
   const auto& mesh = model.mesh();
-  const auto& by = mesh.basis_y();
+  const bool end = edge == StripEdge::EndUpper;
+  const auto& along = end ? mesh.basis_y() : mesh.basis_x();
   std::vector<double> gp, gw;
-  gauss_legendre(by.degree() + 1, gp, gw);
-  const auto& b = by.breakpoints();
-  const double xi = mesh.basis_x().upper();
-  for (int e = 0; e < by.elements(); ++e)
+  gauss_legendre(along.degree() + 1, gp, gw);
+  const auto& b = along.breakpoints();
+  const double fixed = end ? mesh.basis_x().upper()
+                           : (edge == StripEdge::SideLower ? mesh.basis_y().lower() : mesh.basis_y().upper());
+  const double span = end ? mesh.width() : mesh.length();
+  for (int e = 0; e < along.elements(); ++e)
     for (size_t k = 0; k < gp.size(); ++k) {
       const double h = b[e + 1] - b[e];
-      const double eta = b[e] + 0.5 * h * (gp[k] + 1);
-      points_.push_back({mesh.sample(xi, eta), 0.5 * h * gw[k] / mesh.width(), 0.0});
+      const double s = b[e] + 0.5 * h * (gp[k] + 1);
+      points_.push_back({end ? mesh.sample(fixed, s) : mesh.sample(s, fixed), 0.5 * h * gw[k] / span, 0.0});
     }
-  const Vec3 A1 = mesh.point(mesh.reference(), points_.front().sample, 1);
-  t0_ = (A1 - A1.dot(axis_) * axis_).normalized();
+  const Vec3 A = mesh.point(mesh.reference(), points_.front().sample, slot_);
+  t0_ = (A - A.dot(axis_) * axis_).normalized();
   t1_ = axis_.cross(t0_);
 }
 
@@ -34,7 +38,7 @@ void EndMoment::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* 
                     double tangent_scale) const {
   const auto& mesh = model_.mesh();
   for (const auto& p : points_) {
-    const Vec3 a1 = mesh.point(x, p.sample, 1);
+    const Vec3 a1 = mesh.point(x, p.sample, slot_);
     const double u = a1.dot(t0_), w = a1.dot(t1_), s = u * u + w * w;
     // theta = atan2(w, u): dtheta/da1 = (-w t0 + u t1)/s.
     const Vec3 g = (-w * t0_ + u * t1_) / s;
@@ -42,7 +46,8 @@ void EndMoment::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* 
     const auto& c = mesh.element_control_points(p.sample.element);
     const int n = static_cast<int>(c.size());
     // Potential -m theta: internal-force contribution -m dtheta/dx.
-    for (int a = 0; a < n; ++a) f.segment<3>(3 * c[a]) -= m * p.sample.shape[1][a] * g;
+    const auto& dN = p.sample.shape[slot_];
+    for (int a = 0; a < n; ++a) f.segment<3>(3 * c[a]) -= m * dN[a] * g;
     if (!K) continue;
     // d2theta/d(u,w)2 = [[2uw, w^2-u^2], [w^2-u^2, -2uw]] / s^2.
     const double huu = 2 * u * w / (s * s), hww = -huu, huw = (w * w - u * u) / (s * s);
@@ -51,22 +56,22 @@ void EndMoment::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* 
     Eigen::MatrixXd Ke(3 * n, 3 * n);
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b)
-        Ke.block<3, 3>(3 * a, 3 * b) = -m * p.sample.shape[1][a] * p.sample.shape[1][b] * H;
+        Ke.block<3, 3>(3 * a, 3 * b) = -m * dN[a] * dN[b] * H;
     model_.pattern().add(*K, p.sample.element, Ke, tangent_scale);
   }
 }
 
 void EndMoment::commit(const Eigen::VectorXd& x) {
-  for (auto& p : points_) p.theta = angle(model_.mesh().point(x, p.sample, 1), p.theta);
+  for (auto& p : points_) p.theta = angle(model_.mesh().point(x, p.sample, slot_), p.theta);
 }
 
 double EndMoment::rotation(const Eigen::VectorXd& x) const {
   const auto& p = points_[points_.size() / 2];
-  return angle(model_.mesh().point(x, p.sample, 1), p.theta);
+  return angle(model_.mesh().point(x, p.sample, slot_), p.theta);
 }
 
 double EndMoment::force_scale() const {
-  return std::abs(moment_) / model_.mesh().length();
+  return std::abs(moment_) / (slot_ == 1 ? model_.mesh().length() : model_.mesh().width());
 }
 
 }  // namespace beltlab::fem

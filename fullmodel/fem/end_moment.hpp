@@ -10,10 +10,16 @@
 
 namespace beltlab::fem {
 
+/// Which edge of the strip carries the moment.
+enum class StripEdge { EndUpper, SideLower, SideUpper };
+
 class EndMoment : public ForceContribution {
  public:
-  /// total_moment: N m about `axis` (right-hand rule), spread uniformly along the edge.
-  EndMoment(const BeltModel& model, const Vec3& axis, double total_moment);
+  /// total_moment: N m about `axis` (right-hand rule), spread uniformly along the edge
+  /// (EndUpper: xi = upper, rotation of a1; SideLower/SideUpper: eta = lower/upper, rotation
+  /// of a2, the long edges of a belt being rolled into a pipe).
+  EndMoment(const BeltModel& model, const Vec3& axis, double total_moment,
+            StripEdge edge = StripEdge::EndUpper);
   void set_moment(double total_moment) { moment_ = total_moment; }
   void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K, bool& symmetric,
            double tangent_scale = 1.0) const override;
@@ -28,6 +34,7 @@ class EndMoment : public ForceContribution {
   const BeltModel& model_;
   Vec3 axis_, t0_, t1_;
   double moment_;
+  int slot_;  // derivative slot of the rotated tangent (1: a1, 2: a2)
   struct EdgePoint {
     BeltMesh::Sample sample;
     double weight;  // fraction of the moment

@@ -2,6 +2,7 @@
 
 #include "belt_span_scene.hpp"
 #include "packing_scene.hpp"
+#include "pipe_empty_scene.hpp"
 #include "trough_empty_scene.hpp"
 
 namespace beltlab::fullmodel::scenes {
@@ -11,6 +12,7 @@ std::vector<std::unique_ptr<Scene>> builtin_scenes() {
   s.push_back(std::make_unique<PackingScene>());
   s.push_back(std::make_unique<BeltSpanScene>());
   s.push_back(std::make_unique<TroughEmptyScene>());
+  s.push_back(std::make_unique<PipeEmptyScene>());
   return s;
 }
 
