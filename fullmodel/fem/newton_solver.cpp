@@ -114,7 +114,7 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     // far below where it started is converged (stiff membranes leave |r| ~ eps E t).
     const double step = (alpha * dx).lpNorm<Eigen::Infinity>();
     if (step <= opt_.increment_tolerance * (1.0 + x.lpNorm<Eigen::Infinity>()) &&
-        rn <= 1e-6 * std::max(r0, rep.residuals.front())) {
+        rn <= 1e-3 * std::max(r0, rep.residuals.front())) {
       rep.residuals.push_back(rn);
       break;
     }
