@@ -102,3 +102,22 @@ TEST_CASE("bad input: a Newton solve that does not converge names step, history 
   CHECK(msg.find("step '") != std::string::npos);
   CHECK(std::filesystem::exists(state));
 }
+
+TEST_CASE("pipe_empty: ZG roll forces balance, VF0 roll reactions carry the belt weight", "[fem]") {
+  const std::vector<io::Override> coarse = {{"pipe.panels", "1"}, {"mesh.element_width", "0.035"}};
+  auto zg = coarse;
+  zg.push_back({"pipe.case", "\"ZG\""});
+  const auto r0 = run("pipe_empty", zg);
+  double sum = 0;
+  for (size_t k = 0; k < 6; ++k) sum += roll_value(r0, k, "normal_N");
+  // Without gravity the rolls only hold the belt's spring-back: their resultants cancel (the one
+  // support left, a y restraint against rigid rotation, takes the rest): 1e-3 of the roll forces.
+  CHECK(std::abs(r0.real("roll_reaction_sum_z_N")) < 1e-3 * sum);
+  CHECK(std::abs(r0.real("roll_reaction_sum_y_N")) < 1e-3 * sum);
+  // The two lower side rolls mirror each other up to the spiral of the overlap: within 1 %.
+  CHECK(roll_value(r0, 1, "normal_N") == Approx(roll_value(r0, 5, "normal_N")).epsilon(0.01));
+  auto vf0 = coarse;
+  vf0.push_back({"pipe.case", "\"VF0\""});
+  const auto r1 = run("pipe_empty", vf0);
+  CHECK(r1.real("equilibrium_error") < 1e-3);
+}
