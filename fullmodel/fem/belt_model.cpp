@@ -2,6 +2,14 @@
 
 namespace beltlab::fem {
 
+Vec15 apply_kinematic_map(const ShellQuadraturePoint& q, const Eigen::VectorXd& xl) {
+  Vec15 out = Vec15::Zero();
+  const int n = static_cast<int>(q.shape[0].size());
+  for (int d = 0; d < 5; ++d)
+    for (int a = 0; a < n; ++a) out.segment<3>(3 * d) += q.shape[d + 1][a] * xl.segment<3>(3 * a);
+  return out;
+}
+
 Eigen::MatrixXd kinematic_map(const ShellQuadraturePoint& q) {
   const int n = static_cast<int>(q.shape[0].size());
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(15, 3 * n);
@@ -66,19 +74,31 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
     Eigen::VectorXd fe = Eigen::VectorXd::Zero(3 * n);
     Eigen::MatrixXd Ke;
     if (K) Ke = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+    Eigen::Matrix<double, 15, Eigen::Dynamic> T(15, 3 * n);
+    Eigen::Matrix<double, 3, Eigen::Dynamic> row(3, 3 * n);
     for (int k = 0; k < ppe_; ++k) {
       const auto& qp = qp_[e * ppe_ + k];
-      const Eigen::MatrixXd G = kinematic_map(qp);
-      const Vec15 q = G * xl;
+      // q = G x_e and f_e = G^T g, K_e = G^T H G, with G = [dN_k[a] I3] applied block-wise
+      // (G is 5/6 zeros; the dense product would triple the work).
+      const Vec15 q = apply_kinematic_map(qp, xl);
       const ShellPointState s = evaluate_shell_point(q, qp.reference, K != nullptr || viscous);
       energy += s.energy * qp.area;
       Vec15 g = s.gradient;
-      if (viscous) g += tau * (s.material * (G * vl));
-      fe += qp.area * (G.transpose() * g);
+      if (viscous) g += tau * (s.material * apply_kinematic_map(qp, vl));
+      for (int a = 0; a < n; ++a)
+        for (int d = 0; d < 5; ++d) fe.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g.segment<3>(3 * d);
       if (K) {
         Mat15 H = cK * s.hessian;
         if (cC != 0 && tau > 0) H += (cC * tau) * s.material;
-        Ke += qp.area * (G.transpose() * H * G);
+        for (int b = 0; b < n; ++b) {
+          T.middleCols<3>(3 * b) = qp.shape[1][b] * H.middleCols<3>(0);
+          for (int d = 1; d < 5; ++d) T.middleCols<3>(3 * b) += qp.shape[d + 1][b] * H.middleCols<3>(3 * d);
+        }
+        for (int a = 0; a < n; ++a) {
+          row.noalias() = qp.shape[1][a] * T.middleRows<3>(0);
+          for (int d = 1; d < 5; ++d) row += qp.shape[d + 1][a] * T.middleRows<3>(3 * d);
+          Ke.middleRows<3>(3 * a) += qp.area * row;
+        }
       }
     }
     for (int a = 0; a < n; ++a)

@@ -63,5 +63,7 @@ class BeltModel {
 
 /// Kinematic map of one quadrature point: q = G x_local (15 x 3n).
 Eigen::MatrixXd kinematic_map(const ShellQuadraturePoint& q);
+/// q = G x_local without forming G.
+Vec15 apply_kinematic_map(const ShellQuadraturePoint& q, const Eigen::VectorXd& x_local);
 
 }  // namespace beltlab::fem

@@ -90,18 +90,30 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     // iteration removes it), so a bounded rise is accepted there; later iterations backtrack
     // until |r| decreases (Armijo condition on |r|^2).
     const bool monotone = rep.iterations > opt_.nonmonotone_iterations;
-    double alpha = 1.0, rn_trial = INFINITY;
-    for (int h = 0; h <= opt_.line_search_halvings; ++h) {
-      x_trial = x + alpha * dx;
-      rn_trial = evaluate(x_trial, r_trial, nullptr);
-      if (monotone ? rn_trial < (1.0 - 1e-4 * alpha) * rn
-                   : rn_trial < opt_.residual_growth_limit * std::max(rn, r0))
-        break;
-      alpha *= 0.5;
+    // The full step is evaluated with its tangent: accepted (the usual case), it is the next
+    // iterate's; rejected, the shorter trials need the residual only.
+    auto accept = [&](double rt, double a) {
+      return monotone ? rt < (1.0 - 1e-4 * a) * rn
+                      : rt < opt_.residual_growth_limit * std::max(rn, r0);
+    };
+    double alpha = 1.0;
+    x_trial = x + dx;
+    double rn_trial = evaluate(x_trial, r_trial, &K);
+    if (accept(rn_trial, 1.0)) {
+      x.swap(x_trial);
+      r.swap(r_trial);
+      rn = rn_trial;
+    } else {
+      for (int h = 1; h <= opt_.line_search_halvings; ++h) {
+        alpha *= 0.5;
+        x_trial = x + alpha * dx;
+        rn_trial = evaluate(x_trial, r_trial, nullptr);
+        if (accept(rn_trial, alpha)) break;
+      }
+      if (!std::isfinite(rn_trial)) fail("non-finite residual along the Newton direction");
+      x = x_trial;
+      rn = evaluate(x, r, &K);
     }
-    if (!std::isfinite(rn_trial)) fail("non-finite residual along the Newton direction");
-    x = x_trial;
-    rn = evaluate(x, r, &K);
     if (opt_.verbose || std::getenv("BELTLAB_NEWTON_VERBOSE"))
     {
       Eigen::Index imax = 0;
