@@ -1,0 +1,46 @@
+#include "belt_surface.hpp"
+
+#include <stdexcept>
+
+namespace beltlab::fem {
+
+namespace {
+std::vector<double> refined(const std::vector<double>& b, int r) {
+  std::vector<double> out;
+  for (size_t k = 0; k + 1 < b.size(); ++k)
+    for (int i = 0; i < r; ++i) out.push_back(b[k] + (b[k + 1] - b[k]) * i / r);
+  out.push_back(b.back());
+  return out;
+}
+}  // namespace
+
+BeltSurface::BeltSurface(const BeltMesh& mesh, int refine) : mesh_(mesh) {
+  if (refine < 1) throw std::invalid_argument("BeltSurface: refine must be at least 1");
+  const auto xs = refined(mesh.knot_lines_x(), refine), ys = refined(mesh.knot_lines_y(), refine);
+  const int nx = static_cast<int>(xs.size()), ny = static_cast<int>(ys.size());
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) samples_.push_back(mesh.sample(xs[i], ys[j]));
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const int a = i + nx * j, b = a + 1, c = a + nx + 1, d = a + nx;
+      // Counter-clockwise seen from the side the reference normal A1 x A2 points to.
+      triangles_.push_back({a, b, c});
+      triangles_.push_back({a, c, d});
+    }
+}
+
+std::vector<Vec3> BeltSurface::positions(const Eigen::VectorXd& x) const {
+  std::vector<Vec3> out(samples_.size());
+  for (size_t k = 0; k < samples_.size(); ++k) out[k] = mesh_.point(x, samples_[k]);
+  return out;
+}
+
+std::vector<Vec3> BeltSurface::velocities(const Eigen::VectorXd& v) const { return positions(v); }
+
+Eigen::VectorXd BeltSurface::nodal_loads(const BeltModel& model, const std::vector<Vec3>& f) const {
+  if (f.size() != samples_.size())
+    throw std::invalid_argument("BeltSurface::nodal_loads: one force per surface node expected");
+  return model.point_loads(samples_, f);
+}
+
+}  // namespace beltlab::fem
