@@ -1,16 +1,24 @@
 #include "scene_registry.hpp"
 
+#include "belt_span_scene.hpp"
 #include "impact_scene.hpp"
 #include "packing_scene.hpp"
+#include "pipe_empty_scene.hpp"
 #include "repose_scene.hpp"
+#include "trough_empty_scene.hpp"
 
 namespace beltlab::fullmodel::scenes {
 
 std::vector<std::unique_ptr<Scene>> builtin_scenes() {
   std::vector<std::unique_ptr<Scene>> s;
+  // DEM scenes
   s.push_back(std::make_unique<ImpactScene>());
   s.push_back(std::make_unique<PackingScene>());
   s.push_back(std::make_unique<ReposeScene>());
+  // Belt (FEM) scenes
+  s.push_back(std::make_unique<BeltSpanScene>());
+  s.push_back(std::make_unique<TroughEmptyScene>());
+  s.push_back(std::make_unique<PipeEmptyScene>());
   return s;
 }
 
