@@ -3,6 +3,7 @@
 #include "impact_scene.hpp"
 #include "packing_scene.hpp"
 #include "repose_scene.hpp"
+#include "wall_friction_scene.hpp"
 
 namespace beltlab::fullmodel::scenes {
 
@@ -11,6 +12,7 @@ std::vector<std::unique_ptr<Scene>> builtin_scenes() {
   s.push_back(std::make_unique<ImpactScene>());
   s.push_back(std::make_unique<PackingScene>());
   s.push_back(std::make_unique<ReposeScene>());
+  s.push_back(std::make_unique<WallFrictionScene>());
   return s;
 }
 
