@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "beltlab/version.hpp"
+#include "calibration/calibrate.hpp"
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_files.hpp"
@@ -88,6 +89,25 @@ int main(int argc, char** argv) {
   // beltlab scenes
   auto* scenes = app.add_subcommand("scenes", "list the scene builders");
 
+  // beltlab calibrate CONFIG.toml (logic in calibration/calibrate.hpp)
+  auto* calib = app.add_subcommand(
+      "calibrate", "calibrate DEM friction parameters against angle of repose and wall friction");
+  beltlab::calibration::CalibrateCommand calib_cmd;
+  unsigned long long calib_seed = 0;
+  int calib_budget = 0;
+  calib->add_option("config", calib_cmd.config, "calibration config (TOML)")->required();
+  calib->add_option("--json", calib_cmd.json, "JSON report file")->required();
+  calib->add_option("--runs", calib_cmd.runs,
+                    "HDF5 file of all DEM runs (default: <json stem>_runs.h5); reused on restart");
+  calib->add_option("--threads", calib_cmd.threads, "OpenMP threads per DEM run")
+      ->check(CLI::Range(1, 1024));
+  auto* calib_seed_opt = calib->add_option("--seed", calib_seed, "random seed (design and DEM)");
+  auto* calib_budget_opt =
+      calib->add_option("--budget", calib_budget, "DEM run budget (overrides the config's)");
+  calib->add_flag("--overwrite", calib_cmd.overwrite, "replace an existing JSON report");
+  calib->add_flag("--fresh", calib_cmd.fresh, "ignore runs stored in the runs file");
+  calib->add_flag("--quiet", calib_cmd.quiet, "no progress lines");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,6 +133,12 @@ int main(int argc, char** argv) {
                   f.angle_deg, f.angle_std_error_deg, f.heap_height_m, f.heap_radius_m,
                   f.sectors_used, kept.size());
       return 0;
+    }
+    if (*calib) {
+      if (*calib_seed_opt) calib_cmd.seed = calib_seed;
+      if (*calib_budget_opt) calib_cmd.budget = calib_budget;
+      calib_cmd.command_line = command_line(argc, argv);
+      return beltlab::calibration::run_calibrate_command(calib_cmd);
     }
     if (*scenes) {
       for (const auto& n : beltlab::fullmodel::scene_names())
