@@ -130,10 +130,11 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   const auto diam = psd.diameters_for_count(wf.integer("particles"));
   double solid = 0;
   for (double d : diam) solid += M_PI / 6 * d * d * d;
-  // Poured at a solid fraction of 0.2 (packs easily), settles to about 0.6. The insertion box
+  // Poured at a solid fraction of 0.3 (random sequential addition reaches it easily; a looser
+  // pour falls further and hits harder), settles to about 0.6. The insertion box
   // keeps half a diameter from the periodic faces (the packer does not see periodic images).
   const double inner = L - psd.max_diameter();
-  const double fill_h = std::max(2 * psd.max_diameter(), solid / (0.2 * inner * inner));
+  const double fill_h = std::max(2 * psd.max_diameter(), solid / (0.3 * inner * inner));
 
   dem::DemOptions opt = read_dem_options(root);
   opt.domain_min = Vec3(-0.5 * L, -0.5 * L, -0.01);
