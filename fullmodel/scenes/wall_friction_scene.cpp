@@ -130,15 +130,19 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   const auto diam = psd.diameters_for_count(wf.integer("particles"));
   double solid = 0;
   for (double d : diam) solid += M_PI / 6 * d * d * d;
-  // Poured at a solid fraction of 0.3 (random sequential addition reaches it easily; a looser
-  // pour falls further and hits harder), settles to about 0.6. The insertion box
-  // keeps half a diameter from the periodic faces (the packer does not see periodic images).
+  // Poured at a solid fraction of 0.3 (a looser pour falls further and hits harder), or looser
+  // where random sequential addition cannot reach it in a narrow cell; settles to about 0.6.
+  // The insertion box keeps half a diameter from the periodic faces (the packer does not see
+  // periodic images).
   const double inner = L - psd.max_diameter();
-  const double fill_h = std::max(2 * psd.max_diameter(), solid / (0.3 * inner * inner));
-
+  auto fill_height = [&](double fraction) {
+    return std::max(2 * psd.max_diameter(), solid / (fraction * inner * inner));
+  };
+  const double loosest = 0.1;
+  const double fill_h_max = fill_height(loosest);
   dem::DemOptions opt = read_dem_options(root);
   opt.domain_min = Vec3(-0.5 * L, -0.5 * L, -0.01);
-  opt.domain_max = Vec3(0.5 * L, 0.5 * L, fill_h + 2 * psd.max_diameter() + 0.01);
+  opt.domain_max = Vec3(0.5 * L, 0.5 * L, fill_h_max + 2 * psd.max_diameter() + 0.01);
   opt.periodic = {true, true, false};
   opt.reorder_every = 0;  // the lid's particles are tracked by index
   opt.skin = skin_from(root, psd.min_diameter());
@@ -158,8 +162,12 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
 
   dem::InsertionRegion region;
   region.lo = Vec3(-0.5 * inner, -0.5 * inner, 0.0);
-  region.hi = Vec3(0.5 * inner, 0.5 * inner, fill_h);
-  const auto packed = dem::pack_spheres(region, diam, ctx.rng(), 500);
+  dem::PackResult packed;
+  for (double fraction : {0.3, 0.2, 0.15, loosest}) {
+    region.hi = Vec3(0.5 * inner, 0.5 * inner, fill_height(fraction));
+    packed = dem::pack_spheres(region, diam, ctx.rng(), 500);
+    if (packed.failed == 0) break;
+  }
   if (packed.failed > 0)
     throw InputError("wall_friction: only " + std::to_string(packed.positions.size()) + " of " +
                      std::to_string(packed.requested) + " particles could be inserted");

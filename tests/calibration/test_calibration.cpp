@@ -344,3 +344,117 @@ TEST_CASE("calibration: bad configs give clear errors, unreachable targets an ho
   CHECK(rep["mu_s"]["at_bound"].value_or(false));
   CHECK(rep["dem_runs"].value_or(100LL) < 40);  // it stops instead of spending the budget
 }
+
+TEST_CASE("calibration with DEM: synthetic truth recovered within the reported uncertainty in "
+          "at most 40 DEM runs", "[calibration][dem]") {
+  // Targets made by DEM at a known (mu_r, mu_w) with mu_s held (0.5): the wall friction angle
+  // against the belt and against a rough plate (tests/calibration/wall_rough.toml), tiny cells
+  // (150 beads of 4 mm) so a run takes about a second. The angle of repose is not used here:
+  // heaps small enough for this test (300-600 beads) were measured insensitive to friction
+  // (18.7 / 19.0 / 21.1 deg for mu_s = 0.2 / 0.5 / 0.8, 19.9 deg for mu_r = 0.3, run-to-run
+  // scatter about 1.4 deg), so a heap test needs production-size heaps (docs/calibration.md).
+  const fs::path root(BELTLAB_SOURCE_DIR);
+  const std::vector<std::string> tiny = {"wall_friction.particles=150",
+                                         "wall_friction.cell_size=0.024",
+                                         "wall_friction.shear_time=0.6"};
+  auto make_config = [&](double belt, double belt_u, double rough, double rough_u) {
+    toml::array params;
+    auto param = [&](const char* name, double lo, double hi, std::optional<double> fixed,
+                     std::vector<std::array<std::string, 3>> applies) {
+      toml::array ap;
+      for (const auto& a : applies) ap.push_back(toml::array{a[0], a[1], a[2]});
+      toml::table t{{"name", name}, {"bounds", toml::array{lo, hi}}, {"applies_to", ap}};
+      if (fixed) t.insert("fixed", *fixed);
+      params.push_back(t);
+    };
+    param("mu_s", 0.2, 0.9, 0.5, {{{"grit", "grit", "friction"}}});
+    param("mu_r", 0.0, 0.3, std::nullopt,
+          {{{"grit", "grit", "rolling_friction"}},
+           {{"grit", "belt", "rolling_friction"}},
+           {{"grit", "rough", "rolling_friction"}}});
+    param("mu_w", 0.05, 0.25, std::nullopt, {{{"grit", "belt", "friction"}}});
+    toml::array set;
+    for (const auto& s : tiny) set.push_back(s);
+    toml::array tg;
+    tg.push_back(toml::table{{"name", "wall_belt"},
+                             {"scene", (root / "data/scenes/wall_friction.toml").string()},
+                             {"result", "wall_friction_angle_deg"},
+                             {"value", belt},
+                             {"uncertainty", belt_u},
+                             {"set", set}});
+    tg.push_back(toml::table{{"name", "wall_rough"},
+                             {"scene", (root / "tests/calibration/wall_rough.toml").string()},
+                             {"result", "wall_friction_angle_deg"},
+                             {"value", rough},
+                             {"uncertainty", rough_u}});
+    toml::table cal{{"budget", 40}, {"replicates", 1}, {"seed", 7}, {"threads", 1}};
+    return parse_calibration_config(
+        toml::table{{"calibration", cal}, {"parameters", params}, {"targets", tg}},
+        root / "tests/calibration/synthetic.toml");
+  };
+  // The "measurement": three DEM runs at the truth with seeds the calibration does not use.
+  const std::vector<double> truth = {0.5, 0.15, 0.2};
+  const auto cfg0 = make_config(10, 1, 10, 1);
+  DemSimulator truth_sim(cfg0, {}, 1, true);
+  std::vector<double> mean(2, 0.0), sd(2, 0.0);
+  std::vector<std::vector<double>> vals(2);
+  for (unsigned long long s = 501; s <= 503; ++s)
+    for (int t = 0; t < 2; ++t) vals[t].push_back(truth_sim.run(t, truth, s).value);
+  for (int t = 0; t < 2; ++t) {
+    for (double v : vals[t]) mean[t] += v / 3;
+    for (double v : vals[t]) sd[t] += (v - mean[t]) * (v - mean[t]) / 2;
+    sd[t] = std::sqrt(sd[t]);
+  }
+  // Measurement uncertainty: the standard error of the three runs, at least 0.3 deg (a
+  // realistic floor for a measured wall friction angle; the belt angle in the sliding regime is
+  // atan(mu_w) with almost no scatter).
+  const double ub = std::max(0.3, sd[0] / std::sqrt(3.0)), ur = std::max(0.3, sd[1] / std::sqrt(3.0));
+  const auto cfg = make_config(mean[0], ub, mean[1], ur);
+  const auto dir = scratch("dem");
+  DemSimulator sim(cfg, dir / "runs", 1, true);
+  RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
+  const auto rep = calibrate(cfg, sim, store);
+  INFO(io::to_json(rep));
+  const long long runs = rep["dem_runs"].value_or(1000LL);
+  CHECK(runs <= 40);
+  CHECK(rep["status"].value_or(std::string()) == "converged");
+  CHECK(rep["covariance"]["full_rank"].value_or(false));
+  // Recovery: each free parameter within 2 of its reported standard errors of the truth (95 %
+  // for a Gaussian estimate). The errors come from the targets' uncertainty and the surrogate's
+  // fit, both of which the reported covariance contains.
+  for (const char* nm : {"mu_r", "mu_w"}) {
+    const double v = value_of(rep, nm), se = se_of(rep, nm);
+    const double tv = std::string(nm) == "mu_r" ? truth[1] : truth[2];
+    INFO(nm << " = " << v << " +- " << se << ", truth " << tv);
+    CHECK(rep["identifiable"][nm].value_or(false));
+    CHECK(std::abs(v - tv) <= 2 * se);
+  }
+  CHECK(value_of(rep, "mu_s") == 0.5);  // held
+  std::printf("[calibration] DEM synthetic truth: targets %.3f +- %.2f, %.3f +- %.2f deg; "
+              "mu_r %.4f +- %.4f (truth %.2f), mu_w %.4f +- %.4f (truth %.2f); %lld DEM runs, "
+              "%.1f s\n",
+              mean[0], ub, mean[1], ur, value_of(rep, "mu_r"), se_of(rep, "mu_r"), truth[1],
+              value_of(rep, "mu_w"), se_of(rep, "mu_w"), truth[2], runs,
+              rep["wall_time_s"].value_or(0.0));
+  // Every DEM run is in the HDF5 store (and its full record in runs/), and a second calibration
+  // on the same store runs no DEM at all.
+  RunStore reread(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
+  CHECK(static_cast<long long>(reread.runs().size()) == rep["dem_runs_new"].value_or(-1LL));
+  CHECK(std::distance(fs::directory_iterator(dir / "runs"), fs::directory_iterator{}) ==
+        static_cast<long>(reread.runs().size()));
+  struct Counting : Simulator {
+    Simulator& inner;
+    int calls = 0;
+    explicit Counting(Simulator& s) : inner(s) {}
+    std::string key(int t, const std::vector<double>& p, unsigned long long s) const override {
+      return inner.key(t, p, s);
+    }
+    RunResult run(int t, const std::vector<double>& p, unsigned long long s) override {
+      ++calls;
+      return inner.run(t, p, s);
+    }
+  } counting(sim);
+  const auto rep2 = calibrate(cfg, counting, reread);
+  CHECK(counting.calls == 0);
+  CHECK(value_of(rep2, "mu_w") == value_of(rep, "mu_w"));
+}
