@@ -1023,6 +1023,21 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
       at.insert("met", std::abs(v->mean[t] - ts.value) <= tol);
       at.insert("tolerance", tol);
     }
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& o : obs)
+      if (o.target == t) lo = std::min(lo, o.value), hi = std::max(hi, o.value);
+    if (std::isfinite(lo)) {
+      at.insert("dem_range", arr({lo, hi}));
+      if (ts.value < lo - ts.uncertainty || ts.value > hi + ts.uncertainty) {
+        std::ostringstream os;
+        os << "target " << ts.name << " = " << ts.value << " lies outside every DEM run of this "
+           << "calibration (" << lo << " ... " << hi << "): probably not reachable within the "
+           << "parameter bounds with this test set-up";
+        at.insert("note", os.str());
+        if (status != "converged")
+          status_message += (status_message.empty() ? "" : "; ") + os.str();
+      }
+    }
     at.insert("replicates", R);
     at.insert("surrogate", models[t].predict(xr));
     at.insert("surrogate_std_error", models[t].predict_sd(xr));
@@ -1041,9 +1056,10 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
   out.insert("status", status);
   if (status == "converged")
     status_message = "every target met within its uncertainty (DEM verification)";
-  else if (status == "budget_spent" && status_message.empty())
+  else if (status == "budget_spent")
     status_message = "the DEM run budget was spent before every target was met; the best "
-                     "verified point is reported";
+                     "verified point is reported" +
+                     (status_message.empty() ? std::string() : "; " + status_message);
   out.insert("status_message", status_message);
   if (have_trade) out.insert("trade_off", trade);
   out.insert("dem_runs", used);

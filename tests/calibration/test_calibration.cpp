@@ -270,6 +270,7 @@ TEST_CASE("calibration loop: repose + wall friction alone give a trade-off curve
   RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
   const auto rep = calibrate(cfg, sim, store);
   INFO(io::to_json(rep));
+  io::write_text_atomically(dir / "report.json", io::to_json(rep));  // for scripts/plot_calibration.py
   CHECK_FALSE(rep["covariance"]["full_rank"].value_or(true));
   CHECK(rep["covariance"]["rank"].value_or(0LL) == 2);
   CHECK_FALSE(rep["identifiable"]["mu_s"].value_or(true));
@@ -415,6 +416,7 @@ TEST_CASE("calibration with DEM: synthetic truth recovered within the reported u
   RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
   const auto rep = calibrate(cfg, sim, store);
   INFO(io::to_json(rep));
+  io::write_text_atomically(dir / "report.json", io::to_json(rep));
   const long long runs = rep["dem_runs"].value_or(1000LL);
   CHECK(runs <= 40);
   CHECK(rep["status"].value_or(std::string()) == "converged");
