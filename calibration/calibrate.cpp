@@ -631,7 +631,7 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
   };
 
   std::vector<Obs> obs;
-  int used = 0, reused = 0, fresh = 0, group = 0;
+  int used = 0, reused = 0, fresh = 0, group = 0, failed_runs = 0;
   double dem_wall = 0;
   // Runs every replicate of every target at xn; nullopt when the budget does not allow it.
   auto run_point = [&](const Point& xn, const std::string& phase,
@@ -650,7 +650,6 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
           dem_wall += s->wall_time_s;
           ++reused;
         } else {
-          const RunResult rr = sim.run(t, prm, seed);
           StoredRun s2;
           s2.target = cfg.targets[t].name;
           s2.key = key;
@@ -658,21 +657,38 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
           s2.seed = seed;
           s2.round = round;
           s2.params = prm;
-          s2.value = rr.value;
-          s2.std_error = rr.std_error;
-          s2.wall_time_s = rr.wall_time_s;
-          store.add(s2);
-          value = rr.value;
-          dem_wall += rr.wall_time_s;
-          ++fresh;
           std::ostringstream os;
           os << "DEM run " << used + 1 << "/" << cfg.budget << " (" << phase << "): "
-             << cfg.targets[t].name << " = " << rr.value << " at";
+             << cfg.targets[t].name << " = ";
+          try {
+            const RunResult rr = sim.run(t, prm, seed);
+            s2.value = rr.value;
+            s2.std_error = rr.std_error;
+            s2.wall_time_s = rr.wall_time_s;
+            os << rr.value;
+          } catch (const InstabilityError& e) {
+            // An unstable run is stored as failed (NaN, not rerun on restart) and left out of
+            // the fits; it still counts against the budget.
+            s2.value = NAN;
+            s2.std_error = NAN;
+            s2.phase = phase + " (failed)";
+            os << "FAILED (" << e.what() << ")";
+          }
+          store.add(s2);
+          value = s2.value;
+          dem_wall += s2.wall_time_s;
+          ++fresh;
+          os << " at";
           for (size_t i = 0; i < prm.size(); ++i) os << " " << cfg.parameters[i].name << "=" << prm[i];
-          os << " (" << rr.wall_time_s << " s)";
+          os << " (" << s2.wall_time_s << " s)";
           log(os.str());
         }
         ++used;
+        if (std::isnan(value)) {
+          ++failed_runs;
+          mean[t] = NAN;
+          continue;
+        }
         obs.push_back({t, xn, value, g});
         mean[t] += value / R;
       }
@@ -819,7 +835,14 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
     bool met = true;
     double chi2 = 0;
     toml::table vt;
-    for (int t = 0; t < T; ++t) {
+    bool failed = false;
+    for (int t = 0; t < T; ++t) failed = failed || std::isnan((*mean)[t]);
+    if (failed) {
+      rt.insert("outcome", "verification run failed (unstable DEM run); refining around it");
+      rounds.push_back(rt);
+      log("round " + std::to_string(round) + ": verification run failed");
+    }
+    for (int t = 0; t < T && !failed; ++t) {
       const double tol = std::sqrt(cfg.targets[t].uncertainty * cfg.targets[t].uncertainty +
                                    noise[t] * noise[t] / R);
       const double d = (*mean)[t] - cfg.targets[t].value;
@@ -827,19 +850,21 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
       chi2 += d * d / (tol * tol);
       vt.insert(cfg.targets[t].name, (*mean)[t]);
     }
-    rt.insert("verified_dem_mean", vt);
-    rt.insert("met", met);
-    rounds.push_back(rt);
-    {
-      std::ostringstream os;
-      os << "round " << round << ": verified, chi2 " << chi2 << (met ? " (targets met)" : "");
-      log(os.str());
-    }
-    last_v = Verified{sol.x, *mean, chi2, met};
-    if (!best_v || chi2 < best_v->chi2) best_v = last_v;
-    if (met) {
-      status = "converged";
-      break;
+    if (!failed) {
+      rt.insert("verified_dem_mean", vt);
+      rt.insert("met", met);
+      rounds.push_back(rt);
+      {
+        std::ostringstream os;
+        os << "round " << round << ": verified, chi2 " << chi2 << (met ? " (targets met)" : "");
+        log(os.str());
+      }
+      last_v = Verified{sol.x, *mean, chi2, met};
+      if (!best_v || chi2 < best_v->chi2) best_v = last_v;
+      if (met) {
+        status = "converged";
+        break;
+      }
     }
     // Refine: more points in a shrinking box around the verified optimum, and a surrogate
     // weighted towards it.
@@ -1065,6 +1090,7 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
   out.insert("dem_runs", used);
   out.insert("dem_runs_new", fresh);
   out.insert("dem_runs_reused", reused);
+  out.insert("dem_runs_failed", failed_runs);
   out.insert("budget", cfg.budget);
   out.insert("wall_time_s", wall);
   out.insert("dem_wall_time_s", dem_wall);

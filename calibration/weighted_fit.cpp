@@ -148,7 +148,7 @@ WeightedSolution analyse_weighted(const WeightedProblem& wp, const std::vector<d
   std::vector<const double*> blocks{x.data()};
   Eigen::MatrixXd C(dim, dim);
   bool ok = false;
-  {
+  if (best.full_rank) {  // (Compute on a rank-deficient J would only log an error and refuse)
     ceres::Covariance cov(copt);
     ok = cov.Compute(blocks, &problem);
     if (ok) {
