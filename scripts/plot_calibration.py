@@ -70,9 +70,13 @@ def main():
         B = lo[b] + gb * (hi[b] - lo[b])
         cf = ax.contourf(A, B, Z, levels=20, cmap="viridis")
         fig.colorbar(cf, ax=ax, label=rep["targets"][t]["result"])
-        ax.contour(A, B, Z, levels=[y], colors="tab:red", linewidths=2)
-        ax.contour(A, B, Z, levels=[y - u, y + u], colors="tab:red", linestyles="--",
-                   linewidths=1)
+        if Z.min() <= y + u and Z.max() >= y - u:  # the target level lies on this slice
+            ax.contour(A, B, Z, levels=[y], colors="tab:red", linewidths=2)
+            ax.contour(A, B, Z, levels=[y - u, y + u], colors="tab:red", linestyles="--",
+                       linewidths=1)
+        else:
+            ax.text(0.02, 0.02, f"target {y:g} outside this slice ({Z.min():.1f} ... {Z.max():.1f})",
+                    transform=ax.transAxes, color="w", fontsize=8)
         ax.scatter([r[names[a]] for r in runs], [r[names[b]] for r in runs],
                    c=[r["value"] for r in runs], cmap="viridis", vmin=Z.min(), vmax=Z.max(),
                    edgecolors="k", s=28, zorder=3)
@@ -80,16 +84,17 @@ def main():
             pts = trade["points"]
             ax.plot([q[names[a]] for q in pts], [q[names[b]] for q in pts], "w:", lw=1)
             w = [q for q in pts if q["within_uncertainty"]]
-            ax.plot([q[names[a]] for q in w], [q[names[b]] for q in w], "w-", lw=2,
-                    label="trade-off (within uncertainty)")
-            ax.legend(fontsize=8, loc="upper right")
+            if w:
+                ax.plot([q[names[a]] for q in w], [q[names[b]] for q in w], "w-", lw=2,
+                        label="trade-off (within uncertainty)")
+                ax.legend(fontsize=8, loc="upper right")
         ax.plot(sol[a], sol[b], "r*", ms=16, mec="k", zorder=4)
         others = ", ".join(f"{names[k]} = {sol[k]:.3g}" for k in range(p) if k not in (a, b))
         ax.set_title(f"{t}: target {y:g} +- {u:g}" + (f"\n({others})" if others else ""))
         ax.set_xlabel(names[a])
         ax.set_ylabel(names[b])
-    fig.suptitle(f"beltlab calibrate: {rep['status']}, {rep['dem_runs']} DEM runs, "
-                 f"{rep['wall_time_s']:.0f} s")
+    fig.suptitle(f"beltlab calibrate: {rep['status']}, {rep['dem_runs']} DEM runs "
+                 f"({rep.get('dem_wall_time_s', rep['wall_time_s']):.0f} s of DEM)")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     print(out)
