@@ -336,6 +336,20 @@ DemSimulator::DemSimulator(const CalibrationConfig& config, fs::path runs_dir, i
   if (!runs_dir_.empty()) fs::create_directories(runs_dir_);
 }
 
+bool DemSimulator::affects(int target, int parameter) const {
+  const auto* pairs = templates_[target]["pairs"].as_array();
+  if (!pairs) return false;
+  for (const auto& b : cfg_.parameters[parameter].applies_to)
+    for (const auto& e : *pairs) {
+      const auto* pt = e.as_table();
+      const auto* m = pt ? (*pt)["materials"].as_array() : nullptr;
+      if (!m || m->size() != 2) continue;
+      const auto a0 = (*m)[0].value_or(std::string()), a1 = (*m)[1].value_or(std::string());
+      if ((a0 == b.a && a1 == b.b) || (a0 == b.b && a1 == b.a)) return true;
+    }
+  return false;
+}
+
 toml::table DemSimulator::scene_table(int target, const std::vector<double>& params) const {
   toml::table t = templates_[target];
   const auto& ts = cfg_.targets[target];
@@ -703,6 +717,11 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
   for (const auto& x : latin_hypercube(n0, zeros, ones, rng)) run_point(x, "design", 0);
 
   std::vector<Surrogate> models(T);
+  for (int t = 0; t < T; ++t) {
+    std::vector<bool> active(p);
+    for (int k = 0; k < p; ++k) active[k] = sim.affects(t, free[k]);
+    models[t].set_active(active);
+  }
   std::vector<double> noise(T, 0.0);
   Point centre = mid;
   double h = INFINITY;  // locality radius of the surrogate fit (normalised units)
@@ -1101,6 +1120,10 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
     toml::table s;
     s.insert("basis", basis_name(models[t].basis()));
     s.insert("coefficients", arr(models[t].coefficients()));
+    toml::array act;
+    for (int k = 0; k < p; ++k)
+      act.push_back(models[t].active().empty() || models[t].active()[k]);
+    s.insert("active", act);
     s.insert("noise_sd", noise[t]);
     s.insert("fit", models[t].report().message);
     st.insert(cfg.targets[t].name, s);
@@ -1116,7 +1139,8 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
   sdoc.insert("lower", flo);
   sdoc.insert("upper", fhi);
   sdoc.insert("terms", "x = (value - lower) / (upper - lower); terms 1, x_i, x_i^2 (unless "
-                       "linear), x_i x_j for i < j (quadratic)");
+                       "linear), x_i x_j for i < j (quadratic), over the target's active "
+                       "parameters only");
   sdoc.insert("targets", st);
   out.insert("surrogates", sdoc);
   // Every DEM run used, for plots.

@@ -92,6 +92,8 @@ class Simulator {
                           unsigned long long seed) const = 0;
   virtual RunResult run(int target, const std::vector<double>& params,
                         unsigned long long seed) = 0;
+  /// Whether a parameter can affect a target at all (false: its surrogate ignores it).
+  virtual bool affects(int target, int parameter) const { return true; }
 };
 
 class DemSimulator : public Simulator {
@@ -102,6 +104,8 @@ class DemSimulator : public Simulator {
   std::string key(int target, const std::vector<double>& params,
                   unsigned long long seed) const override;
   RunResult run(int target, const std::vector<double>& params, unsigned long long seed) override;
+  /// True when one of the parameter's pairs is in the target's scene.
+  bool affects(int target, int parameter) const override;
   /// The scene of a target at params, as TOML text (what key() hashes).
   std::string scene_text(int target, const std::vector<double>& params) const;
   toml::table scene_table(int target, const std::vector<double>& params) const;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace beltlab::calibration {
 
@@ -27,16 +28,25 @@ Surrogate::Surrogate(int dim, Basis basis, std::vector<double> coefficients)
   report_.ok = true;
 }
 
+int Surrogate::active_dim() const {
+  int n = 0;
+  for (int i = 0; i < dim_; ++i) n += on(i) ? 1 : 0;
+  return n;
+}
+
 Eigen::VectorXd Surrogate::features(const std::vector<double>& x) const {
-  Eigen::VectorXd f(basis_terms(basis_, dim_));
+  Eigen::VectorXd f(basis_terms(basis_, active_dim()));
   int k = 0;
   f[k++] = 1;
-  for (int i = 0; i < dim_; ++i) f[k++] = x[i];
+  for (int i = 0; i < dim_; ++i)
+    if (on(i)) f[k++] = x[i];
   if (basis_ != Basis::Linear)
-    for (int i = 0; i < dim_; ++i) f[k++] = x[i] * x[i];
+    for (int i = 0; i < dim_; ++i)
+      if (on(i)) f[k++] = x[i] * x[i];
   if (basis_ == Basis::Quadratic)
     for (int i = 0; i < dim_; ++i)
-      for (int j = i + 1; j < dim_; ++j) f[k++] = x[i] * x[j];
+      for (int j = i + 1; j < dim_; ++j)
+        if (on(i) && on(j)) f[k++] = x[i] * x[j];
   return f;
 }
 
@@ -49,6 +59,8 @@ Surrogate::FitReport Surrogate::fit(int dim, const std::vector<std::vector<doubl
                                     const std::vector<double>& y, const std::vector<double>& w,
                                     const std::vector<int>& group) {
   dim_ = dim;
+  if (!active_.empty() && static_cast<int>(active_.size()) != dim) active_.clear();
+  const int adim = active_dim();
   report_ = FitReport{};
   const int n = static_cast<int>(x.size());
   report_.runs = n;
@@ -66,25 +78,33 @@ Surrogate::FitReport Surrogate::fit(int dim, const std::vector<std::vector<doubl
     rdof += static_cast<int>(v.size()) - 1;
   }
   if (rdof > 0) report_.replicate_sd = std::sqrt(ss / rdof);
-  // The richest basis with >= 2 residual degrees of freedom among distinct points.
-  const int distinct = static_cast<int>(groups.size());
+  // The richest basis with >= 2 residual degrees of freedom among distinct points (distinct in
+  // the active parameters).
+  std::set<std::vector<double>> seen;
+  for (int k = 0; k < n; ++k) {
+    std::vector<double> a;
+    for (int i = 0; i < dim; ++i)
+      if (on(i)) a.push_back(x[k][i]);
+    seen.insert(a);
+  }
+  const int distinct = static_cast<int>(seen.size());
   Basis chosen = Basis::Linear;
   bool found = false;
   for (Basis b : {Basis::Quadratic, Basis::Squares, Basis::Linear})
-    if (distinct >= basis_terms(b, dim) + 2) {
+    if (distinct >= basis_terms(b, adim) + 2) {
       chosen = b;
       found = true;
       break;
     }
   if (!found) {
     report_.message = "too few distinct design points (" + std::to_string(distinct) +
-                      ") for even a linear surrogate in " + std::to_string(dim) +
-                      " parameters (needs " + std::to_string(basis_terms(Basis::Linear, dim) + 2) +
+                      ") for even a linear surrogate in " + std::to_string(adim) +
+                      " parameters (needs " + std::to_string(basis_terms(Basis::Linear, adim) + 2) +
                       ")";
     return report_;
   }
   basis_ = chosen;
-  const int m = basis_terms(basis_, dim);
+  const int m = basis_terms(basis_, adim);
   Eigen::MatrixXd F(n, m);
   Eigen::VectorXd Y(n), W(n);
   c_.assign(m, 0.0);

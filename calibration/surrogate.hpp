@@ -18,20 +18,29 @@ class Surrogate {
  public:
   Surrogate() = default;
   Surrogate(int dim, Basis basis, std::vector<double> coefficients);  // known model (tests)
+  /// Parameters that cannot affect this target (none of their pairs is in its scene) get no
+  /// terms: the fit would otherwise read noise as a dependence. Default: all active.
+  void set_active(std::vector<bool> active) { active_ = std::move(active); }
+  const std::vector<bool>& active() const { return active_; }
+  int active_dim() const;
   int dim() const { return dim_; }
   Basis basis() const { return basis_; }
   const std::vector<double>& coefficients() const { return c_; }
   /// Terms: 1, x_i, then x_i^2 (Squares, Quadratic), then x_i x_j for i < j (Quadratic).
+  /// (Over the active parameters only.)
   template <class T>
   T evaluate(const T* x) const {
     T v = T(c_[0]);
     size_t k = 1;
-    for (int i = 0; i < dim_; ++i) v += c_[k++] * x[i];
+    for (int i = 0; i < dim_; ++i)
+      if (on(i)) v += c_[k++] * x[i];
     if (basis_ == Basis::Linear) return v;
-    for (int i = 0; i < dim_; ++i) v += c_[k++] * x[i] * x[i];
+    for (int i = 0; i < dim_; ++i)
+      if (on(i)) v += c_[k++] * x[i] * x[i];
     if (basis_ == Basis::Squares) return v;
     for (int i = 0; i < dim_; ++i)
-      for (int j = i + 1; j < dim_; ++j) v += c_[k++] * x[i] * x[j];
+      for (int j = i + 1; j < dim_; ++j)
+        if (on(i) && on(j)) v += c_[k++] * x[i] * x[j];
     return v;
   }
   double predict(const std::vector<double>& x) const { return evaluate(x.data()); }
@@ -55,7 +64,9 @@ class Surrogate {
   const FitReport& report() const { return report_; }
 
  private:
+  bool on(int i) const { return active_.empty() || active_[i]; }
   int dim_ = 0;
+  std::vector<bool> active_;
   Basis basis_ = Basis::Linear;
   std::vector<double> c_;
   Eigen::MatrixXd cov_;  // covariance of the coefficients

@@ -18,8 +18,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def features(basis, x):
-    """x: (n, p) normalised; the surrogate's terms in the order calibration/surrogate.hpp uses."""
+def features(basis, x, active=None):
+    """x: (n, p) normalised; the surrogate's terms in the order calibration/surrogate.hpp uses,
+    over the target's active parameters."""
+    if active is not None:
+        x = x[:, [i for i, a in enumerate(active) if a]]
     n, p = x.shape
     cols = [np.ones(n)] + [x[:, i] for i in range(p)]
     if basis != "linear":
@@ -50,7 +53,7 @@ def main():
         runs = [r for r in rep["runs"] if r["target"] == t]
         if p == 1:
             g = np.linspace(0, 1, 200)[:, None]
-            ax.plot(lo[0] + g[:, 0] * (hi[0] - lo[0]), features(model["basis"], g) @ c, "k-",
+            ax.plot(lo[0] + g[:, 0] * (hi[0] - lo[0]), features(model["basis"], g, model.get("active")) @ c, "k-",
                     label="surrogate")
             ax.axhspan(y - u, y + u, color="tab:orange", alpha=0.3, label="target +- 1 sigma")
             ax.plot([r[names[0]] for r in runs], [r["value"] for r in runs], "o", ms=4,
@@ -65,7 +68,7 @@ def main():
         ga, gb = np.meshgrid(np.linspace(0, 1, 120), np.linspace(0, 1, 120))
         X = np.tile(xs, (ga.size, 1))
         X[:, a], X[:, b] = ga.ravel(), gb.ravel()
-        Z = (features(model["basis"], X) @ c).reshape(ga.shape)
+        Z = (features(model["basis"], X, model.get("active")) @ c).reshape(ga.shape)
         A = lo[a] + ga * (hi[a] - lo[a])
         B = lo[b] + gb * (hi[b] - lo[b])
         cf = ax.contourf(A, B, Z, levels=20, cmap="viridis")
