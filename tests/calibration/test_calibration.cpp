@@ -455,8 +455,10 @@ TEST_CASE("calibration with DEM: synthetic truth recovered within the reported u
       ++calls;
       return inner.run(t, p, s);
     }
+    bool affects(int t, int k) const override { return inner.affects(t, k); }
   } counting(sim);
   const auto rep2 = calibrate(cfg, counting, reread);
+  io::write_text_atomically(dir / "report2.json", io::to_json(rep2));
   CHECK(counting.calls == 0);
   CHECK(value_of(rep2, "mu_w") == value_of(rep, "mu_w"));
 }
