@@ -6,6 +6,7 @@
 #include "pipe_empty_scene.hpp"
 #include "repose_scene.hpp"
 #include "trough_empty_scene.hpp"
+#include "wall_friction_scene.hpp"
 
 namespace beltlab::fullmodel::scenes {
 
@@ -15,6 +16,7 @@ std::vector<std::unique_ptr<Scene>> builtin_scenes() {
   s.push_back(std::make_unique<ImpactScene>());
   s.push_back(std::make_unique<PackingScene>());
   s.push_back(std::make_unique<ReposeScene>());
+  s.push_back(std::make_unique<WallFrictionScene>());
   // Belt (FEM) scenes
   s.push_back(std::make_unique<BeltSpanScene>());
   s.push_back(std::make_unique<TroughEmptyScene>());

@@ -1,0 +1,464 @@
+// Calibration: the Ceres layer on analytic problems with known optimum and covariance, the
+// surrogate's noise estimate, the calibration loop on analytic "simulators" (identifiable and
+// rank-deficient cases, restart, unreachable targets), config errors, and a synthetic-truth
+// calibration with the DEM scenes (tiny heaps).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <random>
+
+#include "calibration/calibrate.hpp"
+#include "calibration/design.hpp"
+#include "calibration/surrogate.hpp"
+#include "calibration/weighted_fit.hpp"
+#include "fullmodel/core/error.hpp"
+#include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/output_files.hpp"
+
+using namespace beltlab;
+using namespace beltlab::calibration;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("beltlab_calib_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// y_t = f_t(params) + N(0, noise_t^2), the noise drawn from the run's seed and parameters so
+/// that the same run gives the same value (as a stored DEM run does).
+class AnalyticSim : public Simulator {
+ public:
+  using Fn = std::function<double(int, const std::vector<double>&)>;
+  AnalyticSim(Fn f, std::vector<double> noise) : f_(std::move(f)), noise_(std::move(noise)) {}
+  std::string key(int t, const std::vector<double>& p, unsigned long long seed) const override {
+    std::string k = std::to_string(t) + ":" + std::to_string(seed);
+    for (double v : p) k += ":" + std::to_string(v);
+    return k;
+  }
+  RunResult run(int t, const std::vector<double>& p, unsigned long long seed) override {
+    ++calls;
+    std::seed_seq sq{static_cast<unsigned>(t), static_cast<unsigned>(seed),
+                     static_cast<unsigned>(std::hash<std::string>{}(key(t, p, seed)))};
+    std::mt19937_64 rng(sq);
+    std::normal_distribution<double> n(0.0, 1.0);
+    RunResult r;
+    r.value = f_(t, p) + noise_[t] * n(rng);
+    return r;
+  }
+  int calls = 0;
+
+ private:
+  Fn f_;
+  std::vector<double> noise_;
+};
+
+/// A config with the given parameters and targets; scene files are not read by AnalyticSim, so
+/// any existing file serves.
+toml::table analytic_config(int budget, const std::vector<std::array<double, 2>>& bounds,
+                            const std::vector<std::pair<double, double>>& targets,
+                            int replicates = 2) {
+  toml::table cal{{"budget", budget}, {"replicates", replicates}, {"seed", 7}};
+  toml::array params;
+  const char* names[] = {"mu_s", "mu_r", "mu_w", "mu_4"};
+  for (size_t i = 0; i < bounds.size(); ++i) {
+    // (toml::array{toml::array{...}} would copy, not nest.)
+    toml::array applies;
+    applies.push_back(toml::array{"grit", "grit", "friction"});
+    params.push_back(toml::table{{"name", names[i]},
+                                 {"bounds", toml::array{bounds[i][0], bounds[i][1]}},
+                                 {"applies_to", applies}});
+  }
+  toml::array tg;
+  for (size_t t = 0; t < targets.size(); ++t)
+    tg.push_back(toml::table{{"name", "target" + std::to_string(t)},
+                             {"scene", "repose.toml"},
+                             {"result", "angle_of_repose_deg"},
+                             {"value", targets[t].first},
+                             {"uncertainty", targets[t].second}});
+  return toml::table{{"calibration", cal}, {"parameters", params}, {"targets", tg}};
+}
+
+const fs::path kScenes = fs::path(BELTLAB_SOURCE_DIR) / "data" / "scenes";
+
+double value_of(const toml::table& rep, const std::string& p) {
+  return rep[p]["value"].value_or(NAN);
+}
+double se_of(const toml::table& rep, const std::string& p) {
+  return rep[p]["std_error"].value_or(NAN);
+}
+
+}  // namespace
+
+TEST_CASE("Ceres layer: linear-Gaussian model gives the closed-form optimum and covariance",
+          "[calibration]") {
+  // s_t(x) = a_t + b_t . x with 3 targets, 2 parameters, sigma_t given: the weighted least-squares
+  // optimum is x* = (B' W B)^-1 B' W (y - a) and its covariance (B' W B)^-1, W = diag(1/sigma^2).
+  const std::vector<std::vector<double>> coef = {{1.0, 2.0, 0.5}, {-0.5, 0.3, 1.5}, {2.0, 1.0, -1.0}};
+  const std::vector<double> y = {2.1, 1.2, 2.4}, sigma = {0.1, 0.2, 0.05};
+  std::vector<Surrogate> models;
+  for (const auto& c : coef) models.emplace_back(2, Basis::Linear, c);
+  WeightedProblem wp;
+  for (auto& m : models) wp.models.push_back(&m);
+  wp.target = y;
+  wp.sigma = sigma;
+  wp.lower = {-10, -10};
+  wp.upper = {10, 10};
+  const auto sol = solve_weighted(wp, {{0, 0}});
+  Eigen::MatrixXd B(3, 2);
+  Eigen::VectorXd r(3), w(3);
+  for (int t = 0; t < 3; ++t) {
+    B(t, 0) = coef[t][1];
+    B(t, 1) = coef[t][2];
+    r[t] = y[t] - coef[t][0];
+    w[t] = 1 / (sigma[t] * sigma[t]);
+  }
+  const Eigen::MatrixXd A = B.transpose() * w.asDiagonal() * B;
+  const Eigen::VectorXd xs = A.ldlt().solve(B.transpose() * w.asDiagonal() * r);
+  const Eigen::MatrixXd C = A.inverse();
+  // Tolerances: Ceres converges to 1e-12 in function value on a linear problem, so the optimum
+  // agrees to round-off (1e-8 is far above it, far below any meaningful parameter scale); the
+  // covariance is the same matrix inverted two ways (1e-8 relative).
+  REQUIRE(sol.converged);
+  CHECK(sol.x[0] == Approx(xs[0]).margin(1e-8));
+  CHECK(sol.x[1] == Approx(xs[1]).margin(1e-8));
+  REQUIRE(sol.full_rank);
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) CHECK(sol.covariance(a, b) == Approx(C(a, b)).epsilon(1e-8));
+
+  // The same with the optimum outside the box: Ceres stops on the bound.
+  wp.upper = {xs[0] - 0.1, 10};
+  const auto sb = solve_weighted(wp, {{0, 0}});
+  CHECK(sb.x[0] == Approx(xs[0] - 0.1).margin(1e-9));
+  CHECK(sb.at_bound[0]);
+  CHECK_FALSE(sb.at_bound[1]);
+}
+
+TEST_CASE("Ceres layer: nonlinear (quadratic) model, known optimum and covariance",
+          "[calibration]") {
+  // s_1 = x0^2 + x1, s_2 = x0 - x1^2 + 0.5 x0 x1: targets made at x_true, so the optimum is x_true
+  // (zero residual) and C = (J' W J)^-1 with the analytic J at x_true.
+  const double x0 = 0.6, x1 = 0.3;
+  Surrogate m1(2, Basis::Quadratic, {0, 0, 1, 1, 0, 0});   // 1, x0, x1, x0^2, x1^2, x0 x1
+  Surrogate m2(2, Basis::Quadratic, {0, 1, 0, 0, -1, 0.5});
+  const double y1 = x0 * x0 + x1, y2 = x0 - x1 * x1 + 0.5 * x0 * x1;
+  WeightedProblem wp;
+  wp.models = {&m1, &m2};
+  wp.target = {y1, y2};
+  wp.sigma = {0.02, 0.05};
+  wp.lower = {0, 0};
+  wp.upper = {1, 1};
+  const auto sol = solve_weighted(wp, {{0.5, 0.5}, {0.1, 0.9}});
+  // Tolerance: zero-residual problem solved to 1e-12 cost; 1e-7 on x is well above round-off.
+  CHECK(sol.x[0] == Approx(x0).margin(1e-7));
+  CHECK(sol.x[1] == Approx(x1).margin(1e-7));
+  Eigen::Matrix2d J;
+  J << 2 * x0 / 0.02, 1 / 0.02, (1 + 0.5 * x1) / 0.05, (-2 * x1 + 0.5 * x0) / 0.05;
+  const Eigen::Matrix2d C = (J.transpose() * J).inverse();
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) CHECK(sol.covariance(a, b) == Approx(C(a, b)).epsilon(1e-6));
+}
+
+TEST_CASE("Ceres layer: a rank-deficient problem is reported as such", "[calibration]") {
+  // One target, two parameters, s = x0 + x1: only the sum is determined.
+  Surrogate m(2, Basis::Linear, {0, 1, 1});
+  WeightedProblem wp;
+  wp.models = {&m};
+  wp.target = {0.8};
+  wp.sigma = {0.01};
+  wp.lower = {0, 0};
+  wp.upper = {1, 1};
+  const auto sol = solve_weighted(wp, {{0.2, 0.2}});
+  CHECK(sol.x[0] + sol.x[1] == Approx(0.8).margin(1e-8));
+  CHECK_FALSE(sol.full_rank);
+  CHECK(sol.rank == 1);
+  REQUIRE(sol.null_space.cols() == 1);
+  // The unconstrained direction is (1, -1)/sqrt(2) up to sign.
+  CHECK(std::abs(sol.null_space(0, 0)) == Approx(std::sqrt(0.5)).margin(1e-9));
+  CHECK(sol.null_space(0, 0) * sol.null_space(1, 0) < 0);
+  CHECK(sol.covariance_message.find("rank deficient") != std::string::npos);
+}
+
+TEST_CASE("surrogate: quadratic fit recovers coefficients and the replicate noise",
+          "[calibration]") {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double sd = 0.5;
+  auto f = [](double a, double b) { return 10 + 4 * a - 2 * b + 3 * a * a + b * b - 2 * a * b; };
+  const auto pts = latin_hypercube(30, {0, 0}, {1, 1}, rng);
+  std::vector<std::vector<double>> X;
+  std::vector<double> Y, W;
+  std::vector<int> G;
+  for (size_t k = 0; k < pts.size(); ++k)
+    for (int r = 0; r < 3; ++r) {
+      X.push_back(pts[k]);
+      Y.push_back(f(pts[k][0], pts[k][1]) + sd * n(rng));
+      W.push_back(1);
+      G.push_back(static_cast<int>(k));
+    }
+  Surrogate s;
+  const auto rep = s.fit(2, X, Y, W, G);
+  REQUIRE(rep.ok);
+  CHECK(s.basis() == Basis::Quadratic);
+  // 60 replicate degrees of freedom: the sd estimate has a relative error of about
+  // 1/sqrt(2*60) = 9 %; 30 % is more than 3 of those.
+  CHECK(rep.replicate_sd == Approx(sd).epsilon(0.3));
+  // Each prediction within 4 of its own standard errors of the truth (a 4-sigma check on a few
+  // points keeps the false-alarm rate negligible).
+  for (auto x : std::vector<std::vector<double>>{{0.2, 0.3}, {0.5, 0.5}, {0.9, 0.1}})
+    CHECK(std::abs(s.predict(x) - f(x[0], x[1])) < 4 * s.predict_sd(x));
+}
+
+TEST_CASE("calibration loop: three identifiable parameters recovered within their reported "
+          "uncertainty (analytic simulator)", "[calibration]") {
+  // Truth (0.5, 0.2, 0.4); three targets that depend on different combinations, each a smooth
+  // nonlinear function with DEM-like noise (0.5 deg).
+  const std::vector<double> truth = {0.5, 0.2, 0.4};
+  auto f = [](int t, const std::vector<double>& p) {
+    if (t == 0) return 10 + 25 * p[0] - 8 * p[0] * p[0] + 30 * p[1];
+    if (t == 1) return 5 + 35 * p[2] + 6 * p[1];
+    return 20 + 30 * p[0] - 10 * p[1];
+  };
+  std::vector<std::pair<double, double>> tg;
+  for (int t = 0; t < 3; ++t) tg.push_back({f(t, truth), 0.5});
+  const auto tab = analytic_config(80, {{0.1, 0.9}, {0.0, 0.5}, {0.1, 0.9}}, tg);
+  const auto dir = scratch("ident");
+  const auto cfg = parse_calibration_config(tab, kScenes / "calib.toml");
+  AnalyticSim sim(f, {0.5, 0.5, 0.5});
+  RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
+  const auto rep = calibrate(cfg, sim, store);
+  INFO(io::to_json(rep));
+  CHECK(rep["status"].value_or(std::string()) == "converged");
+  CHECK(rep["covariance"]["full_rank"].value_or(false));
+  for (int i = 0; i < 3; ++i) {
+    const std::string nm = i == 0 ? "mu_s" : i == 1 ? "mu_r" : "mu_w";
+    CHECK(rep["identifiable"][nm].value_or(false));
+    // Within 3 reported standard errors (99.7 % for a Gaussian estimate; the noise of the
+    // targets and of the runs is Gaussian here).
+    CHECK(std::abs(value_of(rep, nm) - truth[i]) <= 3 * se_of(rep, nm));
+    CHECK(se_of(rep, nm) < 0.1);  // and the uncertainty is informative, not just large
+  }
+  CHECK(rep["dem_runs"].value_or(0LL) <= 80);
+
+  // Restart: the same calibration on the same store reruns nothing and reports the same answer.
+  RunStore store2(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
+  AnalyticSim sim2(f, {0.5, 0.5, 0.5});
+  const auto rep2 = calibrate(cfg, sim2, store2);
+  CHECK(sim2.calls == 0);
+  CHECK(rep2["dem_runs_new"].value_or(-1LL) == 0);
+  CHECK(value_of(rep2, "mu_s") == value_of(rep, "mu_s"));
+}
+
+TEST_CASE("calibration loop: repose + wall friction alone give a trade-off curve, not a false "
+          "single answer (analytic simulator)", "[calibration]") {
+  // Angle of repose depends on mu_s and mu_r only through 20 mu_s + 30 mu_r (a level set is a
+  // line); the wall friction on mu_w and mu_r. Truth (0.5, 0.2, 0.4).
+  auto f = [](int t, const std::vector<double>& p) {
+    if (t == 0) return 10 + 20 * p[0] + 30 * p[1];
+    return 5 + 35 * p[2] + 6 * p[1];
+  };
+  const std::vector<double> truth = {0.5, 0.2, 0.4};
+  const auto tab = analytic_config(60, {{0.1, 0.9}, {0.0, 0.5}, {0.1, 0.9}},
+                                   {{f(0, truth), 0.5}, {f(1, truth), 0.5}});
+  const auto dir = scratch("trade");
+  const auto cfg = parse_calibration_config(tab, kScenes / "calib.toml");
+  AnalyticSim sim(f, {0.3, 0.3});
+  RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
+  const auto rep = calibrate(cfg, sim, store);
+  INFO(io::to_json(rep));
+  io::write_text_atomically(dir / "report.json", io::to_json(rep));  // for scripts/plot_calibration.py
+  CHECK_FALSE(rep["covariance"]["full_rank"].value_or(true));
+  CHECK(rep["covariance"]["rank"].value_or(0LL) == 2);
+  CHECK_FALSE(rep["identifiable"]["mu_s"].value_or(true));
+  CHECK_FALSE(rep["identifiable"]["mu_r"].value_or(true));
+  REQUIRE(rep["trade_off"].is_table());
+  CHECK(rep["trade_off"]["parameter"].value_or(std::string()) == "mu_s");
+  const auto* pts = rep["trade_off"]["points"].as_array();
+  REQUIRE(pts);
+  // Along the curve, the true angles at each point that is reported as within uncertainty lie
+  // within 3 of its combined standard deviations (target uncertainty and surrogate error at that
+  // point) of the targets: the curve is right within the uncertainty it states. 3 sigma: 21
+  // points are checked, so a 2-sigma bound would fail by chance.
+  int within = 0;
+  for (const auto& e : *pts) {
+    const auto& t = *e.as_table();
+    if (!t["within_uncertainty"].value_or(false)) continue;
+    ++within;
+    const std::vector<double> x = {t["mu_s"].value_or(0.0), t["mu_r"].value_or(0.0),
+                                   t["mu_w"].value_or(0.0)};
+    for (int k = 0; k < 2; ++k) {
+      const std::string nm = "target" + std::to_string(k);
+      const double sd = t["surrogate_std_error"][nm].value_or(0.0);
+      CHECK(std::abs(f(k, x) - f(k, truth)) <= 3 * std::sqrt(0.25 + sd * sd));
+    }
+  }
+  CHECK(within >= 5);
+  const auto* range = rep["mu_s"]["trade_off_range"].as_array();
+  REQUIRE(range);
+  CHECK((*range)[0].value_or(1.0) <= truth[0]);
+  CHECK((*range)[1].value_or(0.0) >= truth[0]);
+}
+
+TEST_CASE("calibration: bad configs give clear errors, unreachable targets an honest report",
+          "[calibration]") {
+  const fs::path src = kScenes / "calib.toml";
+  auto msg = [&](const toml::table& t) {
+    try {
+      parse_calibration_config(t, src);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // Reversed bounds.
+  auto t1 = analytic_config(40, {{0.9, 0.1}}, {{20, 1}});
+  CHECK(msg(t1).find("parameters.mu_s.bounds") != std::string::npos);
+  CHECK(msg(t1).find("reversed") != std::string::npos);
+  // Zero budget.
+  auto t2 = analytic_config(0, {{0.1, 0.9}}, {{20, 1}});
+  CHECK(msg(t2).find("calibration.budget = 0") != std::string::npos);
+  // A budget that cannot cover the design.
+  auto t3 = analytic_config(6, {{0.1, 0.9}, {0.0, 0.5}}, {{20, 1}});
+  CHECK(msg(t3).find("cannot cover the initial design") != std::string::npos);
+  // No uncertainty.
+  auto t4 = analytic_config(40, {{0.1, 0.9}}, {{20, 0}});
+  CHECK(msg(t4).find("uncertainty") != std::string::npos);
+  // Fixed outside bounds.
+  auto t5 = analytic_config(40, {{0.1, 0.9}}, {{20, 1}});
+  (*t5["parameters"].as_array())[0].as_table()->insert("fixed", 2.0);
+  CHECK(msg(t5).find("outside its bounds") != std::string::npos);
+
+  // A target no parameter set within the bounds can reach: reported, not faked.
+  auto f = [](int, const std::vector<double>& p) { return 10 + 20 * p[0]; };
+  const auto t6 = analytic_config(40, {{0.1, 0.9}}, {{45.0, 1.0}});
+  const auto cfg = parse_calibration_config(t6, src);
+  AnalyticSim sim(f, {0.3});
+  const auto dir = scratch("unreach");
+  RunStore store(dir / "runs.h5", {"mu_s"}, false);
+  const auto rep = calibrate(cfg, sim, store);
+  CHECK(rep["status"].value_or(std::string()) == "not_reachable");
+  CHECK(rep["status_message"].value_or(std::string()).find("not reachable") != std::string::npos);
+  CHECK(rep["mu_s"]["at_bound"].value_or(false));
+  CHECK(rep["dem_runs"].value_or(100LL) < 40);  // it stops instead of spending the budget
+}
+
+TEST_CASE("calibration with DEM: synthetic truth recovered within the reported uncertainty in "
+          "at most 40 DEM runs", "[calibration][dem]") {
+  // Targets made by DEM at a known (mu_r, mu_w) with mu_s held (0.5): the wall friction angle
+  // against the belt and against a rough plate (tests/calibration/wall_rough.toml), tiny cells
+  // (150 beads of 4 mm) so a run takes about a second. The angle of repose is not used here:
+  // heaps small enough for this test (300-600 beads) were measured insensitive to friction
+  // (18.7 / 19.0 / 21.1 deg for mu_s = 0.2 / 0.5 / 0.8, 19.9 deg for mu_r = 0.3, run-to-run
+  // scatter about 1.4 deg), so a heap test needs production-size heaps (docs/calibration.md).
+  const fs::path root(BELTLAB_SOURCE_DIR);
+  const std::vector<std::string> tiny = {"wall_friction.particles=150",
+                                         "wall_friction.cell_size=0.024",
+                                         "wall_friction.shear_time=0.6"};
+  auto make_config = [&](double belt, double belt_u, double rough, double rough_u) {
+    toml::array params;
+    auto param = [&](const char* name, double lo, double hi, std::optional<double> fixed,
+                     std::vector<std::array<std::string, 3>> applies) {
+      toml::array ap;
+      for (const auto& a : applies) ap.push_back(toml::array{a[0], a[1], a[2]});
+      toml::table t{{"name", name}, {"bounds", toml::array{lo, hi}}, {"applies_to", ap}};
+      if (fixed) t.insert("fixed", *fixed);
+      params.push_back(t);
+    };
+    param("mu_s", 0.2, 0.9, 0.5, {{{"grit", "grit", "friction"}}});
+    param("mu_r", 0.0, 0.3, std::nullopt,
+          {{{"grit", "grit", "rolling_friction"}},
+           {{"grit", "belt", "rolling_friction"}},
+           {{"grit", "rough", "rolling_friction"}}});
+    param("mu_w", 0.05, 0.25, std::nullopt, {{{"grit", "belt", "friction"}}});
+    toml::array set;
+    for (const auto& s : tiny) set.push_back(s);
+    toml::array tg;
+    tg.push_back(toml::table{{"name", "wall_belt"},
+                             {"scene", (root / "data/scenes/wall_friction.toml").string()},
+                             {"result", "wall_friction_angle_deg"},
+                             {"value", belt},
+                             {"uncertainty", belt_u},
+                             {"set", set}});
+    tg.push_back(toml::table{{"name", "wall_rough"},
+                             {"scene", (root / "tests/calibration/wall_rough.toml").string()},
+                             {"result", "wall_friction_angle_deg"},
+                             {"value", rough},
+                             {"uncertainty", rough_u}});
+    toml::table cal{{"budget", 40}, {"replicates", 1}, {"seed", 7}, {"threads", 1}};
+    return parse_calibration_config(
+        toml::table{{"calibration", cal}, {"parameters", params}, {"targets", tg}},
+        root / "tests/calibration/synthetic.toml");
+  };
+  // The "measurement": three DEM runs at the truth with seeds the calibration does not use.
+  const std::vector<double> truth = {0.5, 0.15, 0.2};
+  const auto cfg0 = make_config(10, 1, 10, 1);
+  DemSimulator truth_sim(cfg0, {}, 1, true);
+  std::vector<double> mean(2, 0.0), sd(2, 0.0);
+  std::vector<std::vector<double>> vals(2);
+  for (unsigned long long s = 501; s <= 503; ++s)
+    for (int t = 0; t < 2; ++t) vals[t].push_back(truth_sim.run(t, truth, s).value);
+  for (int t = 0; t < 2; ++t) {
+    for (double v : vals[t]) mean[t] += v / 3;
+    for (double v : vals[t]) sd[t] += (v - mean[t]) * (v - mean[t]) / 2;
+    sd[t] = std::sqrt(sd[t]);
+  }
+  // Measurement uncertainty: the standard error of the three runs, at least 0.3 deg (a
+  // realistic floor for a measured wall friction angle; the belt angle in the sliding regime is
+  // atan(mu_w) with almost no scatter).
+  const double ub = std::max(0.3, sd[0] / std::sqrt(3.0)), ur = std::max(0.3, sd[1] / std::sqrt(3.0));
+  const auto cfg = make_config(mean[0], ub, mean[1], ur);
+  const auto dir = scratch("dem");
+  DemSimulator sim(cfg, dir / "runs", 1, true);
+  RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
+  const auto rep = calibrate(cfg, sim, store);
+  INFO(io::to_json(rep));
+  io::write_text_atomically(dir / "report.json", io::to_json(rep));
+  const long long runs = rep["dem_runs"].value_or(1000LL);
+  CHECK(runs <= 40);
+  CHECK(rep["status"].value_or(std::string()) == "converged");
+  CHECK(rep["covariance"]["full_rank"].value_or(false));
+  // Recovery: each free parameter within 2 of its reported standard errors of the truth (95 %
+  // for a Gaussian estimate). The errors come from the targets' uncertainty and the surrogate's
+  // fit, both of which the reported covariance contains.
+  for (const char* nm : {"mu_r", "mu_w"}) {
+    const double v = value_of(rep, nm), se = se_of(rep, nm);
+    const double tv = std::string(nm) == "mu_r" ? truth[1] : truth[2];
+    INFO(nm << " = " << v << " +- " << se << ", truth " << tv);
+    CHECK(rep["identifiable"][nm].value_or(false));
+    CHECK(std::abs(v - tv) <= 2 * se);
+  }
+  CHECK(value_of(rep, "mu_s") == 0.5);  // held
+  std::printf("[calibration] DEM synthetic truth: targets %.3f +- %.2f, %.3f +- %.2f deg; "
+              "mu_r %.4f +- %.4f (truth %.2f), mu_w %.4f +- %.4f (truth %.2f); %lld DEM runs, "
+              "%.1f s\n",
+              mean[0], ub, mean[1], ur, value_of(rep, "mu_r"), se_of(rep, "mu_r"), truth[1],
+              value_of(rep, "mu_w"), se_of(rep, "mu_w"), truth[2], runs,
+              rep["wall_time_s"].value_or(0.0));
+  // Every DEM run is in the HDF5 store (and its full record in runs/), and a second calibration
+  // on the same store runs no DEM at all.
+  RunStore reread(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
+  CHECK(static_cast<long long>(reread.runs().size()) == rep["dem_runs_new"].value_or(-1LL));
+  CHECK(std::distance(fs::directory_iterator(dir / "runs"), fs::directory_iterator{}) ==
+        static_cast<long>(reread.runs().size()));
+  struct Counting : Simulator {
+    Simulator& inner;
+    int calls = 0;
+    explicit Counting(Simulator& s) : inner(s) {}
+    std::string key(int t, const std::vector<double>& p, unsigned long long s) const override {
+      return inner.key(t, p, s);
+    }
+    RunResult run(int t, const std::vector<double>& p, unsigned long long s) override {
+      ++calls;
+      return inner.run(t, p, s);
+    }
+    bool affects(int t, int k) const override { return inner.affects(t, k); }
+  } counting(sim);
+  const auto rep2 = calibrate(cfg, counting, reread);
+  io::write_text_atomically(dir / "report2.json", io::to_json(rep2));
+  CHECK(counting.calls == 0);
+  CHECK(value_of(rep2, "mu_w") == value_of(rep, "mu_w"));
+}
