@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <istream>
+#include <ostream>
 #include <numeric>
 
 #include "dem_scene_support.hpp"
@@ -50,6 +52,18 @@ class ShearPlate : public dem::Wall {
   void set_height(double h) { h_ = h; }
   void set_surface_velocity(const Vec3& v) { surface_velocity_ = v; }
   void set_normal_speed(double v) { normal_speed_ = v; }
+
+ protected:
+  // Checkpoint state (dem_checkpoint.hpp): height, speeds and the height at the last build.
+  void save_detail(std::ostream& o) const override {
+    for (double v : {h_, built_h_, normal_speed_}) o.write(reinterpret_cast<const char*>(&v), 8);
+    o.write(reinterpret_cast<const char*>(surface_velocity_.data()), 24);
+  }
+  void load_detail(std::istream& i) override {
+    for (double* v : {&h_, &built_h_, &normal_speed_}) i.read(reinterpret_cast<char*>(v), 8);
+    i.read(reinterpret_cast<char*>(surface_velocity_.data()), 24);
+    if (!i) throw InputError("DEM checkpoint: file is truncated (shear plate)");
+  }
 
  private:
   Vec3 normal() const { return up_ ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ()); }
