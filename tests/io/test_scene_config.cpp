@@ -93,7 +93,7 @@ TEST_CASE("wrong types and out-of-range values name the key and the range", "[io
   }
 }
 
-TEST_CASE("--set overrides any key, including bare words and array elements", "[io]") {
+TEST_CASE("overrides (--set) reach any key, including bare words and array elements", "[io]") {
   auto s = fullmodel::make_scene(packing_table(), {{"dem.dt", "1e-5"},
                                                    {"dem.contact.rolling", "epsd"},
                                                    {"pairs.0.friction", "0.25"},
