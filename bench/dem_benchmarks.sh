@@ -38,9 +38,10 @@ liggghts)
   ;;
 threads)
   machine
+  # The settled bed with a shorter settling (0.4 s) so that the pair of runs takes minutes.
   for t in 1 2; do
     $BELTLAB run bench/scenes/settled_bed.toml --threads $t --quiet --overwrite \
-      --json "$WORK/threads_$t.json"
+      --set packing.settle_time=0.4 --json "$WORK/threads_$t.json"
     echo "threads $t: $(json "$WORK/threads_$t.json" settled_particle_steps_per_s) particle-steps/s (settled bed)"
   done
   /usr/bin/python3 -c "
