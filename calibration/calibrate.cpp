@@ -28,7 +28,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string where(const fs::path& source) { return source.string() + ": "; }
+std::string where(const fs::path& source) {
+  return source.string() + ": ";
+}
 
 double need_real(const toml::table& t, const std::string& key, const std::string& path,
                  const fs::path& src) {
@@ -67,8 +69,8 @@ long long int_in(const toml::table& t, const std::string& key, long long dflt, l
   return *v;
 }
 
-std::vector<double> real_list(const toml::table& t, const std::string& key,
-                              const std::string& path, const fs::path& src) {
+std::vector<double> real_list(const toml::table& t, const std::string& key, const std::string& path,
+                              const fs::path& src) {
   std::vector<double> out;
   const auto* n = t.get(key);
   if (!n) return out;
@@ -81,8 +83,8 @@ std::vector<double> real_list(const toml::table& t, const std::string& key,
   return out;
 }
 
-void check_keys(const toml::table& t, const std::set<std::string>& allowed,
-                const std::string& path, const fs::path& src) {
+void check_keys(const toml::table& t, const std::set<std::string>& allowed, const std::string& path,
+                const fs::path& src) {
   for (auto&& [k, v] : t)
     if (!allowed.count(std::string(k.str()))) {
       std::string all;
@@ -100,8 +102,9 @@ MaterialSpec read_material(const fs::path& file) {
   check_keys(t, {"material", "measured"}, "", file);
   const auto* mt = t["material"].as_table();
   if (!mt) throw InputError(where(file) + "[material] table is required");
-  check_keys(*mt, {"name", "density", "youngs_modulus", "poisson_ratio", "restitution",
-                   "diameters", "mass_fractions", "doc"},
+  check_keys(*mt,
+             {"name", "density", "youngs_modulus", "poisson_ratio", "restitution", "diameters",
+              "mass_fractions", "doc"},
              "material", file);
   m.name = need_string(*mt, "name", "material.name", file);
   m.density = need_real(*mt, "density", "material.density", file);
@@ -119,9 +122,9 @@ MaterialSpec read_material(const fs::path& file) {
   if (!(m.restitution > 0 && m.restitution <= 1))
     throw InputError(where(file) + "material.restitution (-) must be in (0, 1]");
   if (m.diameters.size() != m.mass_fractions.size())
-    throw InputError(where(file) + "material.mass_fractions: " +
-                     std::to_string(m.mass_fractions.size()) + " values for " +
-                     std::to_string(m.diameters.size()) + " diameters");
+    throw InputError(where(file) +
+                     "material.mass_fractions: " + std::to_string(m.mass_fractions.size()) +
+                     " values for " + std::to_string(m.diameters.size()) + " diameters");
   for (double d : m.diameters)
     if (!(d > 0)) throw InputError(where(file) + "material.diameters (m) must be > 0");
   if (const auto* ms = t["measured"].as_table()) m.measured = *ms;
@@ -150,20 +153,24 @@ CalibrationConfig parse_calibration_config(const toml::table& t, const fs::path&
   check_keys(t, {"calibration", "parameters", "targets"}, "", src);
   const auto* cal = t["calibration"].as_table();
   if (!cal) throw InputError(where(src) + "[calibration] table is required");
-  check_keys(*cal, {"title", "material", "replicates", "budget", "initial_points",
-                    "refine_points", "max_rounds", "seed", "threads"},
+  check_keys(*cal,
+             {"title", "material", "replicates", "budget", "initial_points", "refine_points",
+              "max_rounds", "seed", "threads"},
              "calibration", src);
   if (const auto* n = cal->get("title")) c.title = n->value_or(std::string());
   if (cal->get("material"))
     c.material = read_material(base / need_string(*cal, "material", "calibration.material", src));
-  c.replicates = static_cast<int>(int_in(*cal, "replicates", 1, 1, 100, "calibration.replicates", src));
+  c.replicates =
+      static_cast<int>(int_in(*cal, "replicates", 1, 1, 100, "calibration.replicates", src));
   c.budget = static_cast<int>(int_in(*cal, "budget", 40, 0, 1000000, "calibration.budget", src));
-  c.initial_points =
-      static_cast<int>(int_in(*cal, "initial_points", 0, 0, 10000, "calibration.initial_points", src));
-  c.refine_points =
-      static_cast<int>(int_in(*cal, "refine_points", 0, 0, 10000, "calibration.refine_points", src));
-  c.max_rounds = static_cast<int>(int_in(*cal, "max_rounds", 20, 1, 1000, "calibration.max_rounds", src));
-  c.seed = static_cast<unsigned long long>(int_in(*cal, "seed", 1, 0, 1LL << 62, "calibration.seed", src));
+  c.initial_points = static_cast<int>(
+      int_in(*cal, "initial_points", 0, 0, 10000, "calibration.initial_points", src));
+  c.refine_points = static_cast<int>(
+      int_in(*cal, "refine_points", 0, 0, 10000, "calibration.refine_points", src));
+  c.max_rounds =
+      static_cast<int>(int_in(*cal, "max_rounds", 20, 1, 1000, "calibration.max_rounds", src));
+  c.seed = static_cast<unsigned long long>(
+      int_in(*cal, "seed", 1, 0, 1LL << 62, "calibration.seed", src));
   c.threads = static_cast<int>(int_in(*cal, "threads", 1, 1, 1024, "calibration.threads", src));
 
   const auto* params = t["parameters"].as_array();
@@ -185,7 +192,8 @@ CalibrationConfig parse_calibration_config(const toml::table& t, const fs::path&
     p.upper = b[1];
     if (!(p.lower >= 0) || !(p.upper <= 10))
       throw InputError(where(src) + pp + ".bounds = [" + std::to_string(p.lower) + ", " +
-                       std::to_string(p.upper) + "] must lie within [0, 10] (friction coefficients)");
+                       std::to_string(p.upper) +
+                       "] must lie within [0, 10] (friction coefficients)");
     if (!(p.lower < p.upper))
       throw InputError(where(src) + pp + ".bounds = [" + std::to_string(p.lower) + ", " +
                        std::to_string(p.upper) + "]: lower bound must be below the upper bound" +
@@ -219,7 +227,8 @@ CalibrationConfig parse_calibration_config(const toml::table& t, const fs::path&
 
   const auto* targets = t["targets"].as_array();
   if (!targets || targets->empty())
-    throw InputError(where(src) + "[[targets]] (name, scene, result, value, uncertainty) is required");
+    throw InputError(where(src) +
+                     "[[targets]] (name, scene, result, value, uncertainty) is required");
   for (size_t i = 0; i < targets->size(); ++i) {
     const std::string path = "targets[" + std::to_string(i) + "]";
     const auto* tt = (*targets)[i].as_table();
@@ -238,11 +247,14 @@ CalibrationConfig parse_calibration_config(const toml::table& t, const fs::path&
     ts.uncertainty = need_real(*tt, "uncertainty", tp + ".uncertainty", src);
     if (!std::isfinite(ts.value)) throw InputError(where(src) + tp + ".value must be finite");
     if (!(ts.uncertainty > 0) || !std::isfinite(ts.uncertainty))
-      throw InputError(where(src) + tp + ".uncertainty (1 sigma, same unit as the result) must be > 0");
+      throw InputError(where(src) + tp +
+                       ".uncertainty (1 sigma, same unit as the result) must be > 0");
     if (const auto* s = tt->get("set")) {
-      if (!s->is_array()) throw InputError(where(src) + tp + ".set must be an array of \"key=value\"");
+      if (!s->is_array())
+        throw InputError(where(src) + tp + ".set must be an array of \"key=value\"");
       for (const auto& e : *s->as_array()) {
-        if (!e.is_string()) throw InputError(where(src) + tp + ".set must be an array of \"key=value\"");
+        if (!e.is_string())
+          throw InputError(where(src) + tp + ".set must be an array of \"key=value\"");
         ts.overrides.push_back(io::parse_override(*e.value<std::string>()));
       }
     }
@@ -264,8 +276,9 @@ CalibrationConfig parse_calibration_config(const toml::table& t, const fs::path&
     throw InputError(where(src) + "calibration.budget = " + std::to_string(c.budget) +
                      " DEM runs cannot cover the initial design and one verification: (" +
                      std::to_string(n0) + " points + 1) x " + std::to_string(c.replicates) +
-                     " replicates x " + std::to_string(c.targets.size()) + " targets = " +
-                     std::to_string(need) + " runs; raise the budget or lower "
+                     " replicates x " + std::to_string(c.targets.size()) +
+                     " targets = " + std::to_string(need) +
+                     " runs; raise the budget or lower "
                      "calibration.initial_points / calibration.replicates");
   return c;
 }
@@ -321,8 +334,10 @@ DemSimulator::DemSimulator(const CalibrationConfig& config, fs::path runs_dir, i
             if ((a0 == b.a && a1 == b.b) || (a0 == b.b && a1 == b.a)) found = true;
           }
       if (!found)
-        throw InputError(where(cfg_.source) + "parameters." + p.name + ".applies_to: no target "
-                         "scene has a [[pairs]] entry for materials '" + b.a + "' and '" + b.b + "'");
+        throw InputError(where(cfg_.source) + "parameters." + p.name +
+                         ".applies_to: no target "
+                         "scene has a [[pairs]] entry for materials '" +
+                         b.a + "' and '" + b.b + "'");
     }
   for (size_t t = 0; t < cfg_.targets.size(); ++t) {
     try {
@@ -369,7 +384,8 @@ toml::table DemSimulator::scene_table(int target, const std::vector<double>& par
         auto* pt = e.as_table();
         const auto* mm = pt ? (*pt)["materials"].as_array() : nullptr;
         if (!mm || mm->size() != 2) continue;
-        if ((*mm)[0].value_or(std::string()) == m.name || (*mm)[1].value_or(std::string()) == m.name)
+        if ((*mm)[0].value_or(std::string()) == m.name ||
+            (*mm)[1].value_or(std::string()) == m.name)
           pt->insert_or_assign("restitution", m.restitution);
       }
     if (!m.diameters.empty()) {
@@ -401,8 +417,8 @@ toml::table DemSimulator::scene_table(int target, const std::vector<double>& par
 }
 
 std::string DemSimulator::scene_text(int target, const std::vector<double>& params) const {
-  auto scene = fullmodel::make_scene(scene_table(target, params), {},
-                                     cfg_.targets[target].scene.string());
+  auto scene =
+      fullmodel::make_scene(scene_table(target, params), {}, cfg_.targets[target].scene.string());
   return scene->to_toml();
 }
 
@@ -560,8 +576,8 @@ void RunStore::add(const StoredRun& run) {
 }
 
 void RunStore::write() const {
-  const fs::path tmp = file_.parent_path() /
-                       ("." + file_.filename().string() + ".tmp-" + std::to_string(getpid()));
+  const fs::path tmp =
+      file_.parent_path() / ("." + file_.filename().string() + ".tmp-" + std::to_string(getpid()));
   {
     H5::Exception::dontPrint();
     H5File f(tmp.string(), H5F_ACC_TRUNC);
@@ -672,8 +688,8 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
           s2.round = round;
           s2.params = prm;
           std::ostringstream os;
-          os << "DEM run " << used + 1 << "/" << cfg.budget << " (" << phase << "): "
-             << cfg.targets[t].name << " = ";
+          os << "DEM run " << used + 1 << "/" << cfg.budget << " (" << phase
+             << "): " << cfg.targets[t].name << " = ";
           try {
             const RunResult rr = sim.run(t, prm, seed);
             s2.value = rr.value;
@@ -693,7 +709,8 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
           dem_wall += s2.wall_time_s;
           ++fresh;
           os << " at";
-          for (size_t i = 0; i < prm.size(); ++i) os << " " << cfg.parameters[i].name << "=" << prm[i];
+          for (size_t i = 0; i < prm.size(); ++i)
+            os << " " << cfg.parameters[i].name << "=" << prm[i];
           os << " (" << s2.wall_time_s << " s)";
           log(os.str());
         }
@@ -746,13 +763,15 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
           X.push_back(o.xn);
           Y.push_back(o.value);
           const double d = dist(o.xn, c);
-          W.push_back(std::isfinite(radius) ? std::max(1e-3, std::exp(-0.5 * d * d / (radius * radius)))
-                                            : 1.0);
+          W.push_back(std::isfinite(radius)
+                          ? std::max(1e-3, std::exp(-0.5 * d * d / (radius * radius)))
+                          : 1.0);
           G.push_back(o.group);
         }
       const auto rep = models[t].fit(p, X, Y, W, G);
       if (!rep.ok)
-        throw InputError("targets." + cfg.targets[t].name + ": surrogate fit failed: " + rep.message);
+        throw InputError("targets." + cfg.targets[t].name +
+                         ": surrogate fit failed: " + rep.message);
       noise[t] = rep.noise_sd;
     }
   };
@@ -788,7 +807,8 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
     for (auto& [g, e] : chi) ranked.push_back({e.second, e.first});
     std::sort(ranked.begin(), ranked.end(),
               [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (size_t k = 0; k < std::min<size_t>(3, ranked.size()); ++k) starts.push_back(ranked[k].second);
+    for (size_t k = 0; k < std::min<size_t>(3, ranked.size()); ++k)
+      starts.push_back(ranked[k].second);
     set_sigma(start);
     auto wp = make_problem();
     WeightedSolution sol = solve_weighted(wp, starts);
@@ -806,8 +826,7 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
     rt.insert("round", round);
     rt.insert("surrogate_locality_radius", std::isfinite(h) ? h : -1.0);
     toml::table surr;
-    for (int t = 0; t < T; ++t)
-      surr.insert(cfg.targets[t].name, models[t].report().message);
+    for (int t = 0; t < T; ++t) surr.insert(cfg.targets[t].name, models[t].report().message);
     rt.insert("surrogates", surr);
     {
       const auto ph = phys(sol.x);
@@ -830,11 +849,11 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
       if (r > 3 && any_bound && (y > hi + m || y < lo - m)) {
         unreachable = true;
         std::ostringstream os;
-        os << "target " << cfg.targets[t].name << " = " << y << " +- "
-           << cfg.targets[t].uncertainty << " is not reachable within the parameter bounds: "
+        os << "target " << cfg.targets[t].name << " = " << y << " +- " << cfg.targets[t].uncertainty
+           << " is not reachable within the parameter bounds: "
            << "the DEM runs over the whole design gave " << lo << " ... " << hi
-           << ", and the surrogate's closest value (at a bound) is "
-           << models[t].predict(sol.x) << "; widen the bounds or check the target";
+           << ", and the surrogate's closest value (at a bound) is " << models[t].predict(sol.x)
+           << "; widen the bounds or check the target";
         status_message += (status_message.empty() ? "" : "; ") + os.str();
       }
     }
@@ -905,7 +924,8 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
 
   // ---------------- the report
   toml::table out;
-  const auto wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const auto wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   const Point xr = best_v ? (status == "converged" ? last_v->xn : best_v->xn) : sol.x;
   // Final surrogates with every run, local around the reported point; covariance there.
   if (!obs.empty()) fit_models(xr, h);
@@ -923,7 +943,8 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
     identifiable[free[k]] = ok;
   }
   toml::table trade;
-  std::vector<double> range_lo(cfg.parameters.size(), INFINITY), range_hi(cfg.parameters.size(), -INFINITY);
+  std::vector<double> range_lo(cfg.parameters.size(), INFINITY),
+      range_hi(cfg.parameters.size(), -INFINITY);
   bool have_trade = false;
   if (!fin.full_rank && p >= 2) {
     int sweep = -1;
@@ -982,14 +1003,15 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
             range_lo[i] = std::min(range_lo[i], ph[i]), range_hi[i] = std::max(range_hi[i], ph[i]);
       }
       trade.insert("parameter", cfg.parameters[free[sweep]].name);
-      trade.insert("note",
-                   "the targets do not pin every parameter: along this curve (the other free "
-                   "parameters solved on the surrogate for each value of '" +
-                   cfg.parameters[free[sweep]].name +
-                   "') the surrogate meets the targets equally well; points with "
-                   "within_uncertainty = true meet every target within its combined uncertainty. "
-                   "Fix one parameter (a direct measurement) or add a target (a second repose "
-                   "test) to pin a single set.");
+      trade.insert(
+          "note",
+          "the targets do not pin every parameter: along this curve (the other free "
+          "parameters solved on the surrogate for each value of '" +
+              cfg.parameters[free[sweep]].name +
+              "') the surrogate meets the targets equally well; points with "
+              "within_uncertainty = true meet every target within its combined uncertainty. "
+              "Fix one parameter (a direct measurement) or add a target (a second repose "
+              "test) to pin a single set.");
       trade.insert("points", pts);
     }
   }
@@ -1047,9 +1069,10 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
     }
     cov.insert("null_space", ns);
     cov.insert("message", fin.covariance_message);
-    cov.insert("note", "covariance of the free parameters (physical units) of the weighted "
-                       "least-squares problem on the surrogates, sigma_t^2 = measurement "
-                       "uncertainty^2 + surrogate prediction variance, from ceres::Covariance");
+    cov.insert("note",
+               "covariance of the free parameters (physical units) of the weighted "
+               "least-squares problem on the surrogates, sigma_t^2 = measurement "
+               "uncertainty^2 + surrogate prediction variance, from ceres::Covariance");
     out.insert("covariance", cov);
   }
   toml::table achieved, targets;
@@ -1057,8 +1080,10 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
     const auto& ts = cfg.targets[t];
     toml::table at;
     const Verified* v = nullptr;
-    if (status == "converged" && last_v) v = &*last_v;
-    else if (best_v) v = &*best_v;
+    if (status == "converged" && last_v)
+      v = &*last_v;
+    else if (best_v)
+      v = &*best_v;
     if (v) {
       at.insert("dem_mean", v->mean[t]);
       at.insert("dem_std_error", noise[t] / std::sqrt(double(R)));
@@ -1101,9 +1126,10 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
   if (status == "converged")
     status_message = "every target met within its uncertainty (DEM verification)";
   else if (status == "budget_spent")
-    status_message = "the DEM run budget was spent before every target was met; the best "
-                     "verified point is reported" +
-                     (status_message.empty() ? std::string() : "; " + status_message);
+    status_message =
+        "the DEM run budget was spent before every target was met; the best "
+        "verified point is reported" +
+        (status_message.empty() ? std::string() : "; " + status_message);
   out.insert("status_message", status_message);
   if (have_trade) out.insert("trade_off", trade);
   out.insert("dem_runs", used);
@@ -1121,8 +1147,7 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
     s.insert("basis", basis_name(models[t].basis()));
     s.insert("coefficients", arr(models[t].coefficients()));
     toml::array act;
-    for (int k = 0; k < p; ++k)
-      act.push_back(models[t].active().empty() || models[t].active()[k]);
+    for (int k = 0; k < p; ++k) act.push_back(models[t].active().empty() || models[t].active()[k]);
     s.insert("active", act);
     s.insert("noise_sd", noise[t]);
     s.insert("fit", models[t].report().message);
@@ -1138,9 +1163,10 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
   sdoc.insert("parameters", fnames);
   sdoc.insert("lower", flo);
   sdoc.insert("upper", fhi);
-  sdoc.insert("terms", "x = (value - lower) / (upper - lower); terms 1, x_i, x_i^2 (unless "
-                       "linear), x_i x_j for i < j (quadratic), over the target's active "
-                       "parameters only");
+  sdoc.insert("terms",
+              "x = (value - lower) / (upper - lower); terms 1, x_i, x_i^2 (unless "
+              "linear), x_i x_j for i < j (quadratic), over the target's active "
+              "parameters only");
   sdoc.insert("targets", st);
   out.insert("surrogates", sdoc);
   // Every DEM run used, for plots.
@@ -1208,8 +1234,8 @@ int run_calibrate_command(const CalibrateCommand& cmd) {
       std::printf("  %s = %.4g", p.name.c_str(), (*t)["value"].value_or(0.0));
       if (auto se = (*t)["std_error"].value<double>()) std::printf(" +- %.2g", *se);
       if (const auto* r = (*t)["trade_off_range"].as_array())
-        std::printf("  (not identifiable; trade-off range %.3g ... %.3g)",
-                    (*r)[0].value_or(0.0), (*r)[1].value_or(0.0));
+        std::printf("  (not identifiable; trade-off range %.3g ... %.3g)", (*r)[0].value_or(0.0),
+                    (*r)[1].value_or(0.0));
       if (p.fixed) std::printf("  (fixed)");
       std::printf("\n");
     }

@@ -6,13 +6,13 @@
 //   -> DEM verification of the optimum -> a design refined around it (local weights, smaller
 //   box) until every target is met within its uncertainty or the DEM run budget is spent.
 // Every DEM run is stored (RunStore) as it finishes; a restarted calibration reuses stored runs.
+#include <toml++/toml.h>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "fullmodel/io/scene_config.hpp"
@@ -20,8 +20,8 @@
 namespace beltlab::calibration {
 
 struct PairBinding {
-  std::string a, b;   // the two materials of a [[pairs]] entry (either order)
-  std::string key;    // friction | rolling_friction
+  std::string a, b;  // the two materials of a [[pairs]] entry (either order)
+  std::string key;   // friction | rolling_friction
 };
 
 struct ParameterSpec {
@@ -34,10 +34,10 @@ struct ParameterSpec {
 
 struct TargetSpec {
   std::string name;
-  std::filesystem::path scene;   // scene template (resolved path)
-  std::string result;            // result key of the scene, e.g. angle_of_repose_deg
-  double value = 0;              // measured
-  double uncertainty = 0;        // measured, 1 sigma, > 0
+  std::filesystem::path scene;  // scene template (resolved path)
+  std::string result;           // result key of the scene, e.g. angle_of_repose_deg
+  double value = 0;             // measured
+  double uncertainty = 0;       // measured, 1 sigma, > 0
   std::vector<io::Override> overrides;
 };
 
@@ -77,7 +77,7 @@ CalibrationConfig parse_calibration_config(const toml::table& table,
 
 struct RunResult {
   double value = 0;
-  double std_error = 0;   // the run's own error estimate if the scene gives one (else 0)
+  double std_error = 0;  // the run's own error estimate if the scene gives one (else 0)
   double wall_time_s = 0;
   std::vector<std::string> warnings;
 };
@@ -90,8 +90,7 @@ class Simulator {
   /// An identity of the run: equal keys mean the same run (reused from the store).
   virtual std::string key(int target, const std::vector<double>& params,
                           unsigned long long seed) const = 0;
-  virtual RunResult run(int target, const std::vector<double>& params,
-                        unsigned long long seed) = 0;
+  virtual RunResult run(int target, const std::vector<double>& params, unsigned long long seed) = 0;
   /// Whether a parameter can affect a target at all (false: its surrogate ignores it).
   virtual bool affects(int target, int parameter) const { return true; }
 };

@@ -19,8 +19,7 @@ std::vector<Point> latin_hypercube(int n, const Point& lo, const Point& hi, std:
       std::vector<int> perm(n);
       std::iota(perm.begin(), perm.end(), 0);
       std::shuffle(perm.begin(), perm.end(), rng);
-      for (int i = 0; i < n; ++i)
-        pts[i][d] = lo[d] + (hi[d] - lo[d]) * (perm[i] + u(rng)) / n;
+      for (int i = 0; i < n; ++i) pts[i][d] = lo[d] + (hi[d] - lo[d]) * (perm[i] + u(rng)) / n;
     }
     double score = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i)

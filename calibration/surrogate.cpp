@@ -8,17 +8,23 @@ namespace beltlab::calibration {
 
 const char* basis_name(Basis b) {
   switch (b) {
-    case Basis::Linear: return "linear";
-    case Basis::Squares: return "linear+squares";
-    default: return "quadratic";
+    case Basis::Linear:
+      return "linear";
+    case Basis::Squares:
+      return "linear+squares";
+    default:
+      return "quadratic";
   }
 }
 
 int basis_terms(Basis b, int dim) {
   switch (b) {
-    case Basis::Linear: return 1 + dim;
-    case Basis::Squares: return 1 + 2 * dim;
-    default: return 1 + 2 * dim + dim * (dim - 1) / 2;
+    case Basis::Linear:
+      return 1 + dim;
+    case Basis::Squares:
+      return 1 + 2 * dim;
+    default:
+      return 1 + 2 * dim + dim * (dim - 1) / 2;
   }
 }
 

@@ -76,8 +76,7 @@ WeightedSolution solve_weighted(const WeightedProblem& wp,
     if (summary.final_cost < best.cost) {
       best.x = x;
       best.cost = summary.final_cost;
-      best.converged = summary.IsSolutionUsable() &&
-                       summary.termination_type == ceres::CONVERGENCE;
+      best.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
       best.solver_message = summary.message;
     }
   }

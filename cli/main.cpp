@@ -41,8 +41,8 @@ void print_summary(const beltlab::io::RunRecord& r) {
 
 int main(int argc, char** argv) {
   CLI::App app{"beltlab: belt conveyor design with coupled FEM/DEM"};
-  app.set_version_flag("--version", std::string("beltlab ") + beltlab::kVersion + " (" +
-                                        beltlab::kGitVersion + ")");
+  app.set_version_flag(
+      "--version", std::string("beltlab ") + beltlab::kVersion + " (" + beltlab::kGitVersion + ")");
   app.require_subcommand(1);
 
   // beltlab run SCENE.toml
@@ -117,8 +117,10 @@ int main(int argc, char** argv) {
   try {
     if (*keys) {
       const std::string md = beltlab::fullmodel::key_reference_markdown();
-      if (keys_out.empty()) std::cout << md;
-      else beltlab::io::write_text_atomically(keys_out, md);
+      if (keys_out.empty())
+        std::cout << md;
+      else
+        beltlab::io::write_text_atomically(keys_out, md);
       return 0;
     }
     if (*fit) {
@@ -128,10 +130,11 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i < pos.size(); ++i)
         if (pos[i].z() < fit_max_z) kept.push_back(pos[i]), kept_r.push_back(rad[i]);
       const auto f = beltlab::fullmodel::fit_repose_angle(kept, kept_r, fit_opt);
-      std::printf("angle_of_repose_deg %.3f\nangle_of_repose_std_error_deg %.3f\n"
-                  "heap_height_m %.5f\nheap_radius_m %.5f\nsectors_used %d\nparticles %zu\n",
-                  f.angle_deg, f.angle_std_error_deg, f.heap_height_m, f.heap_radius_m,
-                  f.sectors_used, kept.size());
+      std::printf(
+          "angle_of_repose_deg %.3f\nangle_of_repose_std_error_deg %.3f\n"
+          "heap_height_m %.5f\nheap_radius_m %.5f\nsectors_used %d\nparticles %zu\n",
+          f.angle_deg, f.angle_std_error_deg, f.heap_height_m, f.heap_radius_m, f.sectors_used,
+          kept.size());
       return 0;
     }
     if (*calib) {

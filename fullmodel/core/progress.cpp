@@ -14,7 +14,9 @@ ProgressReporter::ProgressReporter(bool quiet, double min_seconds)
   tty_ = isatty(fileno(stderr)) != 0;
 }
 
-void ProgressReporter::begin(const std::string& label) { label_ = label; }
+void ProgressReporter::begin(const std::string& label) {
+  label_ = label;
+}
 
 double ProgressReporter::elapsed_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -40,9 +42,9 @@ void ProgressReporter::update(double fraction, const std::string& detail) {
   if (elapsed < min_seconds_ || since_last < (tty_ ? 0.5 : 10.0)) return;
   last_print_ = now;
   const double eta = fraction > 1e-9 ? elapsed * (1.0 - fraction) / fraction : -1.0;
-  std::fprintf(stderr, "%s[%s] %5.1f%%  elapsed %s  ETA %s  %s%s", tty_ ? "\r" : "",
-               label_.c_str(), 100.0 * fraction, format_hms(elapsed).c_str(),
-               format_hms(eta).c_str(), detail.c_str(), tty_ ? "\033[K" : "\n");
+  std::fprintf(stderr, "%s[%s] %5.1f%%  elapsed %s  ETA %s  %s%s", tty_ ? "\r" : "", label_.c_str(),
+               100.0 * fraction, format_hms(elapsed).c_str(), format_hms(eta).c_str(),
+               detail.c_str(), tty_ ? "\033[K" : "\n");
   std::fflush(stderr);
   printed_ = true;
 }

@@ -64,8 +64,10 @@ int CellGrid::neighbour_cells(int c, int out[27]) const {
         bool ok = true;
         for (int a = 0; a < 3; ++a) {
           if (j[a] < 0 || j[a] >= n_[a]) {
-            if (!periodic_[a]) ok = false;
-            else j[a] = (j[a] + n_[a]) % n_[a];
+            if (!periodic_[a])
+              ok = false;
+            else
+              j[a] = (j[a] + n_[a]) % n_[a];
           }
         }
         if (!ok) continue;

@@ -21,13 +21,13 @@ namespace beltlab::dem {
 
 /// Geometry and kinematics of one contact between body i and body j (a particle or a wall).
 struct ContactInput {
-  Vec3 n;                  // unit normal, from j towards i
-  double overlap = 0;      // delta > 0, m
-  double r_eff = 0;        // R*, m
-  double m_eff = 0;        // m*, kg
-  double r_i = 0, r_j = 0; // lever arms from the centres to the contact point, m (wall: r_j = 0)
-  Vec3 v_rel;              // v_i - v_j of the body centres (wall: of the wall at the contact), m/s
-  Vec3 omega_i, omega_j;   // angular velocities, rad/s (wall: its spin)
+  Vec3 n;                   // unit normal, from j towards i
+  double overlap = 0;       // delta > 0, m
+  double r_eff = 0;         // R*, m
+  double m_eff = 0;         // m*, kg
+  double r_i = 0, r_j = 0;  // lever arms from the centres to the contact point, m (wall: r_j = 0)
+  Vec3 v_rel;               // v_i - v_j of the body centres (wall: of the wall at the contact), m/s
+  Vec3 omega_i, omega_j;    // angular velocities, rad/s (wall: its spin)
   double rolling_inertia = 0;  // Ir = 1/(1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)), kg m^2
   double dt = 0;
   const PairCoefficients* c = nullptr;
@@ -216,8 +216,7 @@ BELTLAB_HOT void evaluate_contact(const ContactInput& in, ContactHistory& h, Con
   out.tangential_force.setZero();
   if constexpr (Tangential::kFriction) {
     // slip velocity of the contact point: v_i - v_j - (r_i w_i + r_j w_j) x n
-    const Vec3 vt =
-        in.v_rel - vn * in.n - (in.r_i * in.omega_i + in.r_j * in.omega_j).cross(in.n);
+    const Vec3 vt = in.v_rel - vn * in.n - (in.r_i * in.omega_i + in.r_j * in.omega_j).cross(in.n);
     const double gt = 2.0 * Normal::kDashpotFactor * beta * std::sqrt(s.St * in.m_eff);
     const Vec3 ft = Tangential::force(in, s, fn, gt, vt, h.shear);
     out.tangential_force = ft;

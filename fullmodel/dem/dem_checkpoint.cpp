@@ -102,9 +102,9 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
   get_vec(i, p.id);
   p.next_id_ = get<int64_t>(i);
   const size_t n = p.position.size();
-  for (const size_t m : {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(),
-                         p.radius.size(), p.mass.size(), p.inv_mass.size(), p.inv_inertia.size(),
-                         p.material.size(), p.id.size()})
+  for (const size_t m :
+       {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(), p.radius.size(),
+        p.mass.size(), p.inv_mass.size(), p.inv_inertia.size(), p.material.size(), p.id.size()})
     if (m != n) throw InputError("DEM checkpoint: particle arrays differ in length");
   for (int m : p.material)
     if (m < 0 || m >= s.materials_.size())
@@ -124,7 +124,8 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
     if (off.size() != n + 1 || off.front() != 0 || static_cast<size_t>(off.back()) != entries)
       throw InputError(std::string("DEM checkpoint: inconsistent ") + what + " list");
     for (size_t k = 0; k < n; ++k)
-      if (off[k + 1] < off[k]) throw InputError(std::string("DEM checkpoint: inconsistent ") + what + " list");
+      if (off[k + 1] < off[k])
+        throw InputError(std::string("DEM checkpoint: inconsistent ") + what + " list");
   };
   check_csr(s.pair_offset_, s.pair_j_.size(), "pair");
   check_csr(s.wall_offset_, s.wall_id_.size(), "wall");

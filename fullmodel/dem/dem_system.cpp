@@ -10,7 +10,6 @@
 
 namespace beltlab::dem {
 
-
 DemSystem::DemSystem(DemOptions options, MaterialTable materials)
     : opt_(std::move(options)), materials_(std::move(materials)) {
   materials_.finalise(opt_.law.normal);
@@ -63,7 +62,8 @@ bool DemSystem::needs_rebuild() const {
   if (!forces_valid_ || built_position_.size() != p_.size()) return true;
   const int n = static_cast<int>(p_.size());
   double dmax2 = 0;
-#pragma omp parallel for reduction(max : dmax2) schedule(static) if (n >= opt_.min_parallel_particles)
+#pragma omp parallel for reduction(max \
+                                   : dmax2) schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
     const double d2 = displacement(p_.position[i], built_position_[i]).squaredNorm();
     dmax2 = std::max(dmax2, d2);
@@ -81,9 +81,9 @@ void DemSystem::rebuild() {
   const double cutoff = 2 * max_radius_ + opt_.skin;
   for (int a = 0; a < 3; ++a)
     if (opt_.periodic[a] && box_[a] < 2 * cutoff)
-      throw InputError("periodic length on axis " + std::to_string(a) + " (" +
-                       std::to_string(box_[a]) + " m) must be at least twice the neighbour cutoff (" +
-                       std::to_string(2 * cutoff) + " m)");
+      throw InputError(
+          "periodic length on axis " + std::to_string(a) + " (" + std::to_string(box_[a]) +
+          " m) must be at least twice the neighbour cutoff (" + std::to_string(2 * cutoff) + " m)");
 
   // 1. Histories of touching contacts, by the particle's current (old) index.
   struct Kept {
@@ -106,7 +106,8 @@ void DemSystem::rebuild() {
     for (int i = 0; i < n; ++i) {
       for (int k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
         if (wall_touch_[k])
-          wkept.push_back({(int64_t(wall_id_[k]) << 32) | int64_t(wall_feature_[k]), wall_hist_[k]});
+          wkept.push_back(
+              {(int64_t(wall_id_[k]) << 32) | int64_t(wall_feature_[k]), wall_hist_[k]});
       wkept_off[i + 1] = static_cast<int>(wkept.size());
     }
   }
@@ -220,8 +221,8 @@ void DemSystem::rebuild() {
         walls_[w]->near_features(p_.position[i], p_.radius[i], opt_.skin, feats);
         for (int f : feats) {
           ContactHistory h;
-          const bool found = !wkept.empty() &&
-                             find_kept(wkept_off, wkept, old_of[i], (int64_t(w) << 32) | int64_t(f), h);
+          const bool found = !wkept.empty() && find_kept(wkept_off, wkept, old_of[i],
+                                                         (int64_t(w) << 32) | int64_t(f), h);
           wid[t].push_back(w);
           wfeat[t].push_back(f);
           wh[t].push_back(h);
@@ -423,9 +424,12 @@ void DemSystem::compute_forces_impl() {
 DemSystem::Kernel DemSystem::select_kernel(const ContactLawSpec& law) {
   auto pick_rolling = [&]<class N, class D, class T>() -> Kernel {
     switch (law.rolling) {
-      case RollingModel::None: return &DemSystem::compute_forces_impl<N, D, T, NoRolling>;
-      case RollingModel::Epsd: return &DemSystem::compute_forces_impl<N, D, T, EpsdRolling>;
-      case RollingModel::Epsd2: return &DemSystem::compute_forces_impl<N, D, T, Epsd2Rolling>;
+      case RollingModel::None:
+        return &DemSystem::compute_forces_impl<N, D, T, NoRolling>;
+      case RollingModel::Epsd:
+        return &DemSystem::compute_forces_impl<N, D, T, EpsdRolling>;
+      case RollingModel::Epsd2:
+        return &DemSystem::compute_forces_impl<N, D, T, Epsd2Rolling>;
     }
     return nullptr;
   };
@@ -440,15 +444,18 @@ DemSystem::Kernel DemSystem::select_kernel(const ContactLawSpec& law) {
         return pick_tangential.template operator()<N, RestitutionDamping>();
       case DampingModel::Viscoelastic:
         return pick_tangential.template operator()<N, ViscoelasticDamping>();
-      case DampingModel::None: return pick_tangential.template operator()<N, NoDamping>();
+      case DampingModel::None:
+        return pick_tangential.template operator()<N, NoDamping>();
     }
     return nullptr;
   };
   return law.normal == NormalModel::Hertz ? pick_damping.template operator()<HertzNormal>()
-                                             : pick_damping.template operator()<HookeNormal>();
+                                          : pick_damping.template operator()<HookeNormal>();
 }
 
-void DemSystem::compute_forces() { (this->*kernel_)(); }
+void DemSystem::compute_forces() {
+  (this->*kernel_)();
+}
 
 void DemSystem::step() {
   if (!(opt_.dt > 0)) throw std::logic_error("DemSystem::step: dt not set");
@@ -597,8 +604,7 @@ void DemSystem::check_state() const {
     std::ostringstream os;
     os << "overlap blow-up at step " << steps_ << " (t = " << time_ << " s): an overlap reached "
        << ratio << " of R* (limit dem.max_overlap_ratio = " << opt_.max_overlap_ratio
-       << "). The particles are too soft for the load, or dt = " << opt_.dt
-       << " s is too large.";
+       << "). The particles are too soft for the load, or dt = " << opt_.dt << " s is too large.";
     throw InstabilityError(os.str());
   }
 }
@@ -630,7 +636,8 @@ TimeStepReport time_step_report(const DemSystem& s, double dt, double impact_spe
   const auto& mt = s.materials();
   const int nm = mt.size();
   std::vector<double> rmin(nm, INFINITY);
-  for (size_t i = 0; i < p.size(); ++i) rmin[p.material[i]] = std::min(rmin[p.material[i]], p.radius[i]);
+  for (size_t i = 0; i < p.size(); ++i)
+    rmin[p.material[i]] = std::min(rmin[p.material[i]], p.radius[i]);
   r.rayleigh_s = INFINITY;
   r.hertz_s = INFINITY;
   std::vector<char> wall_mat(nm, 0);
@@ -669,9 +676,8 @@ TimeStepReport time_step_report(const DemSystem& s, double dt, double impact_spe
   r.fraction_hertz = r.dt_s / r.hertz_s;
   std::ostringstream os;
   if (r.fraction_rayleigh > kSafeRayleighFraction) {
-    os << "time step " << r.dt_s << " s is " << r.fraction_rayleigh
-       << " of the Rayleigh time " << r.rayleigh_s << " s (safe: <= " << kSafeRayleighFraction
-       << ")";
+    os << "time step " << r.dt_s << " s is " << r.fraction_rayleigh << " of the Rayleigh time "
+       << r.rayleigh_s << " s (safe: <= " << kSafeRayleighFraction << ")";
     r.warnings.push_back(os.str());
     os.str("");
   }

@@ -22,14 +22,14 @@
 namespace beltlab::dem {
 
 struct DemOptions {
-  Vec3 gravity = Vec3(0, 0, -9.81);  // m/s2
-  double dt = 0;                      // s (> 0 before the first step)
-  double skin = 1e-3;                 // neighbour-list skin, m
+  Vec3 gravity = Vec3(0, 0, -9.81);                                // m/s2
+  double dt = 0;                                                   // s (> 0 before the first step)
+  double skin = 1e-3;                                              // neighbour-list skin, m
   Vec3 domain_min = Vec3(-1, -1, -1), domain_max = Vec3(1, 1, 1);  // m
   std::array<bool, 3> periodic = {false, false, false};
   ContactLawSpec law;
-  int reorder_every = 10;       // neighbour rebuilds between spatial reorders (0: never)
-  int guard_every = 1000;       // steps between state checks (NaN, overlap blow-up)
+  int reorder_every = 10;          // neighbour rebuilds between spatial reorders (0: never)
+  int guard_every = 1000;          // steps between state checks (NaN, overlap blow-up)
   double max_overlap_ratio = 0.2;  // overlap / R* above which the run stops (a blow-up)
   // Below this many particles the step runs on one thread: waking the team costs more than the
   // work (a two-particle scene was 80x slower with two threads on a busy machine).
@@ -52,8 +52,8 @@ struct EnergyReport {
 
 struct NeighbourStats {
   long long rebuilds = 0;
-  long long pairs = 0;      // entries of the pair list
-  long long contacts = 0;   // pairs touching at the last force evaluation
+  long long pairs = 0;     // entries of the pair list
+  long long contacts = 0;  // pairs touching at the last force evaluation
   long long wall_entries = 0;
 };
 
@@ -139,9 +139,9 @@ class DemSystem {
 
 /// Time-step limits after DESIGN.md section 3.
 struct TimeStepReport {
-  double rayleigh_s = 0;        // dt_R = pi R sqrt(rho/G) / (0.1631 v + 0.8766), smallest sphere
-  double hertz_s = 0;           // contact time at the largest expected impact speed
-  double dt_s = 0;              // the step used
+  double rayleigh_s = 0;  // dt_R = pi R sqrt(rho/G) / (0.1631 v + 0.8766), smallest sphere
+  double hertz_s = 0;     // contact time at the largest expected impact speed
+  double dt_s = 0;        // the step used
   double fraction_rayleigh = 0, fraction_hertz = 0;
   std::vector<std::string> warnings;
 };

@@ -24,8 +24,12 @@ SizeDistribution::SizeDistribution(std::vector<SizeClass> classes) : classes_(st
             [](const SizeClass& a, const SizeClass& b) { return a.diameter_m > b.diameter_m; });
 }
 
-double SizeDistribution::min_diameter() const { return classes_.back().diameter_m; }
-double SizeDistribution::max_diameter() const { return classes_.front().diameter_m; }
+double SizeDistribution::min_diameter() const {
+  return classes_.back().diameter_m;
+}
+double SizeDistribution::max_diameter() const {
+  return classes_.front().diameter_m;
+}
 
 double SizeDistribution::mean_volume_m3() const {
   // number fractions n_k = (w_k/d_k^3) / sum(w/d^3); mean volume = sum n_k pi/6 d_k^3
@@ -59,10 +63,13 @@ SizeDistribution SizeDistribution::lump_fines_below(double d_min) const {
   std::vector<SizeClass> kept;
   double fines = 0;
   for (const auto& c : classes_) {
-    if (c.diameter_m < d_min) fines += c.mass_fraction;
-    else kept.push_back(c);
+    if (c.diameter_m < d_min)
+      fines += c.mass_fraction;
+    else
+      kept.push_back(c);
   }
-  if (kept.empty()) throw InputError("size distribution: no class at or above " + std::to_string(d_min));
+  if (kept.empty())
+    throw InputError("size distribution: no class at or above " + std::to_string(d_min));
   kept.back().mass_fraction += fines;  // the smallest kept class (sorted largest first)
   return SizeDistribution(kept);
 }
@@ -113,7 +120,8 @@ PackResult pack_spheres(const InsertionRegion& region, const std::vector<double>
       for (int dz = -1; dz <= 1 && free; ++dz)
         for (int dy = -1; dy <= 1 && free; ++dy)
           for (int dx = -1; dx <= 1 && free; ++dx) {
-            auto it = grid.find(base + (static_cast<long long>(dx) << 42) + (static_cast<long long>(dy) << 21) + dz);
+            auto it = grid.find(base + (static_cast<long long>(dx) << 42) +
+                                (static_cast<long long>(dy) << 21) + dz);
             if (it == grid.end()) continue;
             for (int q : it->second) {
               const double s = r + rad[q];

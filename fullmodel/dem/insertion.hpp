@@ -41,8 +41,8 @@ class SizeDistribution {
 struct InsertionRegion {
   enum class Shape { Box, Cylinder } shape = Shape::Box;
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // box; cylinder: z range from lo.z() to hi.z()
-  Vec3 centre = Vec3::Zero();                  // cylinder axis (x, y)
-  double radius = 0;                           // cylinder
+  Vec3 centre = Vec3::Zero();                 // cylinder axis (x, y)
+  double radius = 0;                          // cylinder
   double volume() const;
 };
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <istream>
-#include <ostream>
 #include <map>
+#include <ostream>
 
 #include <Eigen/Geometry>
 
@@ -77,8 +77,10 @@ MeshWall::MeshWall(std::vector<Vec3> nodes, std::vector<std::array<int, 3>> tria
     for (int k = 0; k < 3; ++k) {
       const auto key = std::minmax(ends[k][0], ends[k][1]);
       auto [it, fresh] = edge_id.emplace(key, static_cast<int>(edge_triangles_.size()));
-      if (fresh) edge_triangles_.push_back({static_cast<int>(t), -1});
-      else edge_triangles_[it->second][1] = static_cast<int>(t);
+      if (fresh)
+        edge_triangles_.push_back({static_cast<int>(t), -1});
+      else
+        edge_triangles_[it->second][1] = static_cast<int>(t);
       tri_edges_[t][k] = it->second;
     }
   }
@@ -126,8 +128,8 @@ void MeshWall::near_features(const Vec3& c, double r, double range, std::vector<
           int region;
           double w[3];
           const auto& tri = triangles_[t];
-          const Vec3 cp =
-              closest_point_on_triangle(c, nodes_[tri[0]], nodes_[tri[1]], nodes_[tri[2]], region, w);
+          const Vec3 cp = closest_point_on_triangle(c, nodes_[tri[0]], nodes_[tri[1]],
+                                                    nodes_[tri[2]], region, w);
           if ((c - cp).squaredNorm() < reach * reach) out.push_back(t);
         }
       }
@@ -162,7 +164,8 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
     if (dist > 1e-14) {
       normal = d / dist;
     } else {
-      normal = (nodes_[tri[1]] - nodes_[tri[0]]).cross(nodes_[tri[2]] - nodes_[tri[0]]).normalized();
+      normal =
+          (nodes_[tri[1]] - nodes_[tri[0]]).cross(nodes_[tri[2]] - nodes_[tri[0]]).normalized();
     }
     cd.contact.entry = e;
     cd.contact.feature = t;
@@ -176,9 +179,12 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
     v += surface_velocity_ - surface_velocity_.dot(fn) * fn;
     cd.contact.wall_velocity = v;
     cd.contact.wall_omega = Vec3::Zero();
-    if (cd.region == 0) cd.feature_id = t;
-    else if (cd.region <= 3) cd.feature_id = tri_edges_[t][cd.region - 1];
-    else cd.feature_id = tri[cd.region - 4];
+    if (cd.region == 0)
+      cd.feature_id = t;
+    else if (cd.region <= 3)
+      cd.feature_id = tri_edges_[t][cd.region - 1];
+    else
+      cd.feature_id = tri[cd.region - 4];
     cands.push_back(cd);
     ++nc;
   }
@@ -225,8 +231,7 @@ void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,
       if (q == k || !cands[q].keep) continue;
       const double dq = cands[q].contact.overlap, dk = cands[k].contact.overlap;
       const int cq = cls(cands[q].region), ck = cls(cands[k].region);
-      const bool q_wins = dq > dk + tol_d ||
-                          (dq >= dk - tol_d && (cq < ck || (cq == ck && q < k)));
+      const bool q_wins = dq > dk + tol_d || (dq >= dk - tol_d && (cq < ck || (cq == ck && q < k)));
       if (q_wins && (cands[q].contact.point - cands[k].contact.point).norm() <= tol_p)
         cands[k].keep = false;
     }

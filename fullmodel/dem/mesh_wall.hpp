@@ -51,8 +51,8 @@ class MeshWall : public Wall {
  private:
   std::vector<Vec3> nodes_, velocities_, built_nodes_;
   std::vector<std::array<int, 3>> triangles_;
-  std::vector<std::array<int, 3>> tri_edges_;          // global edge ids of each triangle
-  std::vector<std::array<int, 2>> edge_triangles_;     // up to two triangles per edge (-1: none)
+  std::vector<std::array<int, 3>> tri_edges_;       // global edge ids of each triangle
+  std::vector<std::array<int, 2>> edge_triangles_;  // up to two triangles per edge (-1: none)
   std::vector<std::vector<int>> vertex_triangles_;
   Vec3 surface_velocity_ = Vec3::Zero();
   double max_displacement_ = 0;

@@ -12,7 +12,7 @@ class DemCheckpoint;
 
 struct ParticleArrays {
   std::vector<Vec3> position, velocity, omega, force, torque;  // m, m/s, rad/s, N, N m
-  std::vector<double> radius, mass, inv_mass, inv_inertia;    // m, kg, 1/kg, 1/(kg m^2)
+  std::vector<double> radius, mass, inv_mass, inv_inertia;     // m, kg, 1/kg, 1/(kg m^2)
   std::vector<int> material;
   std::vector<int64_t> id;  // stable identity; indices change when particles are reordered
 

@@ -6,8 +6,9 @@
 // equally exact for the unclipped Hertz law with the damping coefficient 2 sqrt(5/6) beta
 // sqrt(Sn m*), Sn ~ delta^1/2 (tests/dem/test_restitution.cpp checks both). Once the normal force
 // is clipped at zero, the rebound restitution differs from e (hertz: e = 0.2 gives 0.325;
-// Schwager & Poeschel, PRE 75, 2007; Thornton, Cummins & Cleary, Powder Technol. 233, 2013). The rebound restitution depends on beta alone, not
-// on the impact speed or the stiffness, because the contact ODE has a dimensionless form:
+// Schwager & Poeschel, PRE 75, 2007; Thornton, Cummins & Cleary, Powder Technol. 233, 2013). The
+// rebound restitution depends on beta alone, not on the impact speed or the stiffness, because the
+// contact ODE has a dimensionless form:
 //   hertz: x'' = -x^(3/2) - sqrt(5) b x^(1/4) x'      (b = |beta|; x = delta/delta0, x'(0) = 1)
 //   hooke: x'' = -x - 2 b x'
 // with the force clipped at zero. We integrate it (RK4) and invert e(b) by bisection.

@@ -32,7 +32,9 @@ void Wall::end_step() {
 }
 
 namespace {
-void put_vec3(std::ostream& o, const Vec3& v) { o.write(reinterpret_cast<const char*>(v.data()), 24); }
+void put_vec3(std::ostream& o, const Vec3& v) {
+  o.write(reinterpret_cast<const char*>(v.data()), 24);
+}
 Vec3 get_vec3(std::istream& i) {
   Vec3 v;
   i.read(reinterpret_cast<char*>(v.data()), 24);
@@ -113,7 +115,9 @@ void PlaneWall::contacts(const Vec3& c, double r, const int*, int n,
   out.push_back(k);
 }
 
-void PlaneWall::advance(double dt) { point_ += velocity_ * dt; }
+void PlaneWall::advance(double dt) {
+  point_ += velocity_ * dt;
+}
 
 void PlaneWall::append_geometry(io::PolyData& out, double extent) const {
   // A square of side 2*extent centred on the plane's point.
@@ -194,7 +198,9 @@ void CylinderWall::contacts(const Vec3& c, double r, const int*, int n,
   out.push_back(k);
 }
 
-void CylinderWall::advance(double dt) { base_ += velocity_ * dt; }
+void CylinderWall::advance(double dt) {
+  base_ += velocity_ * dt;
+}
 
 void CylinderWall::append_geometry(io::PolyData& out, double) const {
   const int segments = 32;

@@ -14,14 +14,14 @@
 namespace beltlab::dem {
 
 struct WallContact {
-  int entry = 0;          // index of the candidate among those passed to contacts()
-  Vec3 normal;            // unit normal from the wall towards the particle centre
-  double overlap = 0;     // m
-  Vec3 point;             // contact point on the wall surface, m
-  Vec3 wall_velocity;     // velocity of the wall material at the contact point, m/s
-  Vec3 wall_omega;        // angular velocity of the wall body, rad/s (rolling resistance)
+  int entry = 0;                  // index of the candidate among those passed to contacts()
+  Vec3 normal;                    // unit normal from the wall towards the particle centre
+  double overlap = 0;             // m
+  Vec3 point;                     // contact point on the wall surface, m
+  Vec3 wall_velocity;             // velocity of the wall material at the contact point, m/s
+  Vec3 wall_omega;                // angular velocity of the wall body, rad/s (rolling resistance)
   double weights[3] = {1, 0, 0};  // mesh: barycentric weights of the contact point
-  int feature = 0;        // mesh: triangle index
+  int feature = 0;                // mesh: triangle index
 };
 
 class Wall {

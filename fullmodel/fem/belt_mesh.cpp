@@ -59,7 +59,8 @@ BeltMesh::BeltMesh(const StripSpec& spec)
     for (int ex = 0; ex < bx_.elements(); ++ex) {
       auto& c = element_cps_[ex + bx_.elements() * ey];
       for (int b = 0; b <= p; ++b)
-        for (int a = 0; a <= p; ++a) c.push_back(cp(bx_.first_function(ex) + a, by_.first_function(ey) + b));
+        for (int a = 0; a <= p; ++a)
+          c.push_back(cp(bx_.first_function(ex) + a, by_.first_function(ey) + b));
     }
 }
 

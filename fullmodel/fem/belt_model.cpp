@@ -57,8 +57,7 @@ Eigen::VectorXd BeltModel::gather(const Eigen::VectorXd& x, int e) const {
 }
 
 double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorXd* v,
-                                  Eigen::VectorXd& f, SparseMatrix* K, double cK,
-                                  double cC) const {
+                                  Eigen::VectorXd& f, SparseMatrix* K, double cK, double cC) const {
   f.setZero(dofs());
   const double tau = material_.kelvin_voigt_time_s;
   const bool viscous = v && tau > 0;
@@ -86,13 +85,15 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
       Vec15 g = s.gradient;
       if (viscous) g += tau * (s.material * apply_kinematic_map(qp, vl));
       for (int a = 0; a < n; ++a)
-        for (int d = 0; d < 5; ++d) fe.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g.segment<3>(3 * d);
+        for (int d = 0; d < 5; ++d)
+          fe.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g.segment<3>(3 * d);
       if (K) {
         Mat15 H = cK * s.hessian;
         if (cC != 0 && tau > 0) H += (cC * tau) * s.material;
         for (int b = 0; b < n; ++b) {
           T.middleCols<3>(3 * b) = qp.shape[1][b] * H.middleCols<3>(0);
-          for (int d = 1; d < 5; ++d) T.middleCols<3>(3 * b) += qp.shape[d + 1][b] * H.middleCols<3>(3 * d);
+          for (int d = 1; d < 5; ++d)
+            T.middleCols<3>(3 * b) += qp.shape[d + 1][b] * H.middleCols<3>(3 * d);
         }
         for (int a = 0; a < n; ++a) {
           row.noalias() = qp.shape[1][a] * T.middleRows<3>(0);
@@ -158,7 +159,8 @@ Eigen::VectorXd BeltModel::end_line_load(int end, const Vec3& fpl) const {
       const double eta = b[e] + 0.5 * h * (gp[k] + 1);
       const auto v = by.evaluate(e, eta);
       for (int a = 0; a <= by.degree(); ++a)
-        f.segment<3>(3 * mesh_.cp(i, by.first_function(e) + a)) += 0.5 * h * gw[k] * v.d[0][a] * fpl;
+        f.segment<3>(3 * mesh_.cp(i, by.first_function(e) + a)) +=
+            0.5 * h * gw[k] * v.d[0][a] * fpl;
     }
   }
   return f;

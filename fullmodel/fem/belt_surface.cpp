@@ -35,7 +35,9 @@ std::vector<Vec3> BeltSurface::positions(const Eigen::VectorXd& x) const {
   return out;
 }
 
-std::vector<Vec3> BeltSurface::velocities(const Eigen::VectorXd& v) const { return positions(v); }
+std::vector<Vec3> BeltSurface::velocities(const Eigen::VectorXd& v) const {
+  return positions(v);
+}
 
 Eigen::VectorXd BeltSurface::nodal_loads(const BeltModel& model, const std::vector<Vec3>& f) const {
   if (f.size() != samples_.size())

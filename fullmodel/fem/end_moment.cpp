@@ -5,7 +5,9 @@
 namespace beltlab::fem {
 
 EndMoment::EndMoment(const BeltModel& model, const Vec3& axis, double M, StripEdge edge)
-    : model_(model), axis_(axis.normalized()), moment_(M),
+    : model_(model),
+      axis_(axis.normalized()),
+      moment_(M),
       slot_(edge == StripEdge::EndUpper ? 1 : 2) {
   const auto& mesh = model.mesh();
   const bool end = edge == StripEdge::EndUpper;
@@ -13,14 +15,16 @@ EndMoment::EndMoment(const BeltModel& model, const Vec3& axis, double M, StripEd
   std::vector<double> gp, gw;
   gauss_legendre(along.degree() + 1, gp, gw);
   const auto& b = along.breakpoints();
-  const double fixed = end ? mesh.basis_x().upper()
-                           : (edge == StripEdge::SideLower ? mesh.basis_y().lower() : mesh.basis_y().upper());
+  const double fixed =
+      end ? mesh.basis_x().upper()
+          : (edge == StripEdge::SideLower ? mesh.basis_y().lower() : mesh.basis_y().upper());
   const double span = end ? mesh.width() : mesh.length();
   for (int e = 0; e < along.elements(); ++e)
     for (size_t k = 0; k < gp.size(); ++k) {
       const double h = b[e + 1] - b[e];
       const double s = b[e] + 0.5 * h * (gp[k] + 1);
-      points_.push_back({end ? mesh.sample(fixed, s) : mesh.sample(s, fixed), 0.5 * h * gw[k] / span, 0.0});
+      points_.push_back(
+          {end ? mesh.sample(fixed, s) : mesh.sample(s, fixed), 0.5 * h * gw[k] / span, 0.0});
     }
   const Vec3 A = mesh.point(mesh.reference(), points_.front().sample, slot_);
   t0_ = (A - A.dot(axis_) * axis_).normalized();
@@ -55,8 +59,7 @@ void EndMoment::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* 
                               huw * (t0_ * t1_.transpose() + t1_ * t0_.transpose());
     Eigen::MatrixXd Ke(3 * n, 3 * n);
     for (int a = 0; a < n; ++a)
-      for (int b = 0; b < n; ++b)
-        Ke.block<3, 3>(3 * a, 3 * b) = -m * dN[a] * dN[b] * H;
+      for (int b = 0; b < n; ++b) Ke.block<3, 3>(3 * a, 3 * b) = -m * dN[a] * dN[b] * H;
     model_.pattern().add(*K, p.sample.element, Ke, tangent_scale);
   }
 }

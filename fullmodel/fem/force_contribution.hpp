@@ -12,8 +12,8 @@ class ForceContribution {
   virtual ~ForceContribution() = default;
   /// Adds the force at x to f (same sign as the internal force: r = f_ext - f) and, if K is
   /// given, tangent_scale df/dx to K. Clears `symmetric` if its tangent is unsymmetric.
-  virtual void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K,
-                   bool& symmetric, double tangent_scale = 1.0) const = 0;
+  virtual void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K, bool& symmetric,
+                   double tangent_scale = 1.0) const = 0;
   /// Called when a step has converged at x (history variables such as friction slip).
   virtual void commit(const Eigen::VectorXd& x) {}
   /// Scale of its force for the Newton tolerance, N.

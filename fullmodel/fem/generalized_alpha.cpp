@@ -4,8 +4,7 @@
 
 namespace beltlab::fem {
 
-GeneralizedAlpha::GeneralizedAlpha(BeltProblem& problem, double rho)
-    : prob_(problem) {
+GeneralizedAlpha::GeneralizedAlpha(BeltProblem& problem, double rho) : prob_(problem) {
   if (!(rho >= 0 && rho <= 1))
     throw InputError("generalised-alpha spectral radius rho_inf = " + std::to_string(rho) +
                      ": allowed [0, 1]");

@@ -10,8 +10,8 @@ namespace beltlab::fem {
 
 struct IdlerRoll {
   std::string name;
-  int station = 0;        // station / panel index
-  int position = 0;       // roll index within the station
+  int station = 0;                // station / panel index
+  int position = 0;               // roll index within the station
   Vec3 inner_end = Vec3::Zero();  // centre of the end face at the inner bearing, m
   Vec3 axis = Vec3::UnitY();      // unit vector from the inner to the outer bearing
   double length_m = 0.315, radius_m = 0.054, edge_radius_m = 0.005;

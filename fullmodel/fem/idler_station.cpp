@@ -47,9 +47,9 @@ std::vector<IdlerRoll> TroughedStation::rolls(int station, double x) const {
 CrossSection TroughedStation::cross_section(double width, double t) const {
   // Offset of the trough line by t/2 along its upward normal; corners where offset lines meet.
   const double l = roll.length_m, b = troughing_angle_rad, h = 0.5 * t;
-  const double yk = 0.5 * l + gap_m;              // kink of the trough line
+  const double yk = 0.5 * l + gap_m;                 // kink of the trough line
   const double yk_off = yk - h * std::tan(0.5 * b);  // kink of the offset line
-  const double wing = 0.5 * width - yk_off;       // arc length left for each wing
+  const double wing = 0.5 * width - yk_off;          // arc length left for each wing
   std::vector<Eigen::Vector2d> pts;
   const Eigen::Vector2d kink(yk_off, h);
   const Eigen::Vector2d edge = kink + wing * Eigen::Vector2d(std::cos(b), std::sin(b));
@@ -70,8 +70,8 @@ std::vector<IdlerRoll> PipePanel::rolls(int panel, double x) const {
     const double xk = x + (k % 2 == 0 ? -0.5 : 0.5) * stagger_m;
     // Axis along the circle's tangent (counter-clockwise): inner end = the clockwise end.
     const Eigen::Vector2d start = c - 0.5 * l * et;
-    out.push_back(make_roll(panel, k, Vec3(xk, start.x(), start.y()), Vec3(0, et.x(), et.y()),
-                            roll, "panel" + std::to_string(panel) + "_roll" + std::to_string(k)));
+    out.push_back(make_roll(panel, k, Vec3(xk, start.x(), start.y()), Vec3(0, et.x(), et.y()), roll,
+                            "panel" + std::to_string(panel) + "_roll" + std::to_string(k)));
   }
   return out;
 }

@@ -32,9 +32,9 @@ struct TroughedStation {
 struct PipePanel {
   double pipe_diameter_m = 0.2;  // circle touched by the six roll surfaces
   RollSize roll;
-  double stagger_m = 0.15;       // x distance between the panel's two planes of three rolls
-  double rotation_rad = 0;       // the panel rotated about the pipe axis (pipe rotation angle)
-  double axis_z_m = 0.1;         // height of the pipe axis
+  double stagger_m = 0.15;  // x distance between the panel's two planes of three rolls
+  double rotation_rad = 0;  // the panel rotated about the pipe axis (pipe rotation angle)
+  double axis_z_m = 0.1;    // height of the pipe axis
   /// Six rolls tangent to the pipe circle at angles -90 + 60 k deg (k = 0 bottom, counter-
   /// clockwise seen along +x) plus the rotation; even k in the plane x - stagger/2, odd in
   /// x + stagger/2 (staggered panels, so the rolls do not intersect).

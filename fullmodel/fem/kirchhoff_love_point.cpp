@@ -16,8 +16,8 @@ M3 skew(const V3& v) {
 
 /// Gradient and Hessian of b = c . n(a1, a2) with respect to q, for the curvature slot `slot`
 /// (0: a1,1, 1: a2,2, 2: a1,2). n = m/|m|, m = a1 x a2; w = (I - n n^T) c / |m| = db/dm.
-void curvature_derivatives(const V3& a1, const V3& a2, const V3& c, int slot, const V3& n,
-                           double j, const M3& P, bool need_hessian, Vec15& g, Mat15& H) {
+void curvature_derivatives(const V3& a1, const V3& a2, const V3& c, int slot, const V3& n, double j,
+                           const M3& P, bool need_hessian, Vec15& g, Mat15& H) {
   const V3 w = P * c / j;
   g.setZero();
   g.segment<3>(0) = a2.cross(w);
@@ -27,8 +27,9 @@ void curvature_derivatives(const V3& a1, const V3& a2, const V3& c, int slot, co
   H.setZero();
   // d2b/dm2 = -(c n^T + n c^T + (c.n)(I - 3 n n^T)) / |m|^2 (second derivative of c.m/|m|).
   const double cn = c.dot(n);
-  const M3 Hmm = -(c * n.transpose() + n * c.transpose() +
-                   cn * (M3::Identity() - 3.0 * n * n.transpose())) / (j * j);
+  const M3 Hmm =
+      -(c * n.transpose() + n * c.transpose() + cn * (M3::Identity() - 3.0 * n * n.transpose())) /
+      (j * j);
   Eigen::Matrix<double, 3, 6> Jm;
   Jm.leftCols<3>() = -skew(a2);
   Jm.rightCols<3>() = skew(a1);

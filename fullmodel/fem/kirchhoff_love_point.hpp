@@ -17,8 +17,8 @@ using Mat15 = Eigen::Matrix<double, 15, 15>;
 
 /// What a quadrature point knows of the reference configuration.
 struct ShellPointReference {
-  double A11 = 0, A22 = 0, A12 = 0;  // reference metric
-  double B11 = 0, B22 = 0, B12 = 0;  // reference curvature
+  double A11 = 0, A22 = 0, A12 = 0;              // reference metric
+  double B11 = 0, B22 = 0, B12 = 0;              // reference curvature
   Eigen::Matrix3d Am = Eigen::Matrix3d::Zero();  // membrane law in covariant Voigt, N/m
   Eigen::Matrix3d Db = Eigen::Matrix3d::Zero();  // bending law in covariant Voigt, N m
   double transport = 0;  // rho h v^2 / |A1|^2 (Eulerian axial-transport term), N/m

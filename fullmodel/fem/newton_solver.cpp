@@ -1,9 +1,9 @@
 #include "newton_solver.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -114,8 +114,7 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
       x = x_trial;
       rn = evaluate(x, r, &K);
     }
-    if (opt_.verbose || std::getenv("BELTLAB_NEWTON_VERBOSE"))
-    {
+    if (opt_.verbose || std::getenv("BELTLAB_NEWTON_VERBOSE")) {
       Eigen::Index imax = 0;
       dx.cwiseAbs().maxCoeff(&imax);
       std::fprintf(stderr, "newton %s it %d |r| %.3e alpha %.3g |dx| %.3e (dof %ld) %s\n",

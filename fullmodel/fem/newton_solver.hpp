@@ -16,23 +16,23 @@ namespace beltlab::fem {
 
 struct NewtonOptions {
   int max_iterations = 40;
-  double relative_tolerance = 1e-9;   // |r| <= tol * force scale
-  double absolute_tolerance = 1e-9;   // N: |r| floor (problems with no net load)
+  double relative_tolerance = 1e-9;  // |r| <= tol * force scale
+  double absolute_tolerance = 1e-9;  // N: |r| floor (problems with no net load)
   int line_search_halvings = 10;
-  int nonmonotone_iterations = 4;       // iterations allowed to raise |r| (bounded below)
-  double residual_growth_limit = 1e6;   // largest accepted rise of |r| in those iterations
-  double increment_tolerance = 1e-13;   // |dx|_inf / (1 + |x|_inf) at round-off level
-  double tangent_shift = 0.0;         // mu0 relative to the mean tangent diagonal; 0: off
-  bool verbose = false;                 // print each iteration to stderr (BELTLAB_NEWTON_VERBOSE)
-  std::string failure_state_path;     // where a failed solve saves x and r (CSV); empty: none
+  int nonmonotone_iterations = 4;      // iterations allowed to raise |r| (bounded below)
+  double residual_growth_limit = 1e6;  // largest accepted rise of |r| in those iterations
+  double increment_tolerance = 1e-13;  // |dx|_inf / (1 + |x|_inf) at round-off level
+  double tangent_shift = 0.0;          // mu0 relative to the mean tangent diagonal; 0: off
+  bool verbose = false;                // print each iteration to stderr (BELTLAB_NEWTON_VERBOSE)
+  std::string failure_state_path;      // where a failed solve saves x and r (CSV); empty: none
 };
 
 /// Evaluates the residual r = f_ext - f_int at x and, if K is not null, the tangent -dr/dx into
 /// K (which has the system's pattern). Sets `symmetric` (false: UMFPACK) and `force_scale`
 /// (a magnitude of the forces in play for the relative tolerance).
 struct NewtonSystem {
-  std::function<void(const Eigen::VectorXd& x, Eigen::VectorXd& r, SparseMatrix* K,
-                     bool& symmetric, double& force_scale)>
+  std::function<void(const Eigen::VectorXd& x, Eigen::VectorXd& r, SparseMatrix* K, bool& symmetric,
+                     double& force_scale)>
       evaluate;
   SparseMatrix pattern;
   std::vector<char> fixed;  // 1: dof prescribed (its value stays as given in x)

@@ -6,7 +6,9 @@ namespace beltlab::fem {
 
 RollContact::RollContact(const BeltModel& model, std::vector<IdlerRoll> rolls,
                          ContactParameters params)
-    : model_(model), rolls_(std::move(rolls)), p_(params),
+    : model_(model),
+      rolls_(std::move(rolls)),
+      p_(params),
       half_thickness_(0.5 * model.material().thickness_m) {
   const size_t nq = model_.quadrature().size();
   slip_.assign(rolls_.size() * nq, 0.0);
@@ -104,11 +106,13 @@ void RollContact::commit(const Eigen::VectorXd& x) {
       for (size_t k = 0; k < nq; ++k) {
         const PointForce pf = point_force(static_cast<int>(r), static_cast<int>(k), pos[k]);
         double& s = slip_[r * nq + k];
-        if (!pf.active) s = 0;
-        else if (!pf.slip) s = pf.u_t;
+        if (!pf.active)
+          s = 0;
+        else if (!pf.slip)
+          s = pf.u_t;
         else {
-          const double cap = p_.friction * pf.F.dot(rolls_[r].distance(pos[k]).n) /
-                             model_.quadrature()[k].area;
+          const double cap =
+              p_.friction * pf.F.dot(rolls_[r].distance(pos[k]).n) / model_.quadrature()[k].area;
           s = (pf.u_t > 0 ? 1.0 : -1.0) * cap / p_.tangential_penalty_Pa_m;
         }
       }

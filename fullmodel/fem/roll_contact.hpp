@@ -22,9 +22,9 @@ struct ContactParameters {
 
 /// Per roll: the force the belt exerts on it and its split to the bearings (lever rule).
 struct RollForces {
-  Vec3 total = Vec3::Zero();          // N
-  double normal_N = 0;                // |radial part of total|
-  double axial_N = 0;                 // total . axis
+  Vec3 total = Vec3::Zero();                        // N
+  double normal_N = 0;                              // |radial part of total|
+  double axial_N = 0;                               // total . axis
   double bearing_inner_N = 0, bearing_outer_N = 0;  // |radial force at each bearing|
   int contact_points = 0;
 };
@@ -48,7 +48,7 @@ class RollContact : public ForceContribution {
  private:
   struct PointForce {
     bool active = false;
-    Vec3 F = Vec3::Zero();     // force on the belt
+    Vec3 F = Vec3::Zero();                         // force on the belt
     Eigen::Matrix3d dF = Eigen::Matrix3d::Zero();  // dF/dx (of the belt point)
     bool slip = false;
     double s = 0, u_t = 0;

@@ -15,8 +15,8 @@ SparseDirectSolver::SparseDirectSolver() {
   llt_.cholmod().print = 0;
 }
 
-bool SparseDirectSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& b,
-                               Eigen::VectorXd& x, bool symmetric) {
+bool SparseDirectSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                               bool symmetric) {
   using clock = std::chrono::steady_clock;
   if (symmetric) {
     if (!llt_analysed_) {

@@ -1,9 +1,9 @@
 #pragma once
 // Output files of a run: HDF5 results, JSON summary. Both are written atomically (a temporary
 // file in the same folder, then rename), and neither replaces an existing file unless asked to.
+#include <toml++/toml.h>
 #include <filesystem>
 #include <string>
-#include <toml++/toml.h>
 
 #include "run_record.hpp"
 

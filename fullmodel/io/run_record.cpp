@@ -72,6 +72,8 @@ const TimeSeries& RunRecord::series_named(const std::string& name) const {
   throw std::out_of_range("no time series named " + name);
 }
 
-void RunRecord::warn(const std::string& message) { warnings.push_back(message); }
+void RunRecord::warn(const std::string& message) {
+  warnings.push_back(message);
+}
 
 }  // namespace beltlab::io

@@ -1,12 +1,12 @@
 #pragma once
 // Everything a run produces: the scene's results, time series, final fields and run statistics.
 // This is what fullmodel's public API returns and what the HDF5 and JSON writers consume.
+#include <toml++/toml.h>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <string>
-#include <toml++/toml.h>
-#include <deque>
 #include <vector>
 
 #include "scene_config.hpp"
@@ -52,8 +52,8 @@ struct RunStats {
 
 struct RunRecord {
   std::string scene;
-  std::shared_ptr<const SceneConfig> config;  // the resolved inputs
-  toml::table results;                        // the scene's own results
+  std::shared_ptr<const SceneConfig> config;        // the resolved inputs
+  toml::table results;                              // the scene's own results
   std::map<std::string, std::string> result_units;  // dotted result key -> unit
   std::deque<TimeSeries> series;  // deque: references stay valid as series are added
   std::vector<Field> fields;

@@ -9,7 +9,9 @@ namespace beltlab::io {
 
 namespace {
 
-std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+std::string join(const std::string& a, const std::string& b) {
+  return a.empty() ? b : a + "." + b;
+}
 
 std::string where(const toml::node& n) {
   const auto& src = n.source();
@@ -162,8 +164,8 @@ void resolve(toml::table& t, const SceneSchema::Node& sn, const std::string& con
       check_leaf(*child->leaf, path, node, source);
     } else if (sn.children.count(name + "[]")) {
       if (!is_array_of_tables(node))
-        fail(source, "key '" + path + "'" + where(node) +
-                         " must be an array of tables ([[" + path + "]] blocks)");
+        fail(source, "key '" + path + "'" + where(node) + " must be an array of tables ([[" + path +
+                         "]] blocks)");
       int i = 0;
       for (auto& e : *node.as_array())
         resolve(*e.as_table(), *child, path + "[" + std::to_string(i++) + "]", source);
@@ -337,7 +339,9 @@ const toml::node& SceneConfig::View::node(const std::string& key) const {
   return *n;
 }
 
-bool SceneConfig::View::has(const std::string& key) const { return table_->contains(key); }
+bool SceneConfig::View::has(const std::string& key) const {
+  return table_->contains(key);
+}
 
 double SceneConfig::View::real(const std::string& key) const {
   return *as_number(node(key));

@@ -2,9 +2,9 @@
 // A scene file read, overridden (--set key=value), validated against its SceneSchema and resolved
 // (every default filled in). After construction every accessor returns a value that has passed
 // the schema's type and range checks.
+#include <toml++/toml.h>
 #include <filesystem>
 #include <string>
-#include <toml++/toml.h>
 #include <utility>
 #include <vector>
 

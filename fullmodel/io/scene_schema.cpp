@@ -8,13 +8,20 @@ namespace beltlab::io {
 
 const char* key_type_name(KeyType t) {
   switch (t) {
-    case KeyType::Real: return "real";
-    case KeyType::Integer: return "integer";
-    case KeyType::Boolean: return "boolean";
-    case KeyType::String: return "string";
-    case KeyType::Vec3: return "[x, y, z]";
-    case KeyType::RealList: return "list of reals";
-    case KeyType::StringList: return "list of strings";
+    case KeyType::Real:
+      return "real";
+    case KeyType::Integer:
+      return "integer";
+    case KeyType::Boolean:
+      return "boolean";
+    case KeyType::String:
+      return "string";
+    case KeyType::Vec3:
+      return "[x, y, z]";
+    case KeyType::RealList:
+      return "list of reals";
+    case KeyType::StringList:
+      return "list of strings";
   }
   return "?";
 }
@@ -127,9 +134,8 @@ KeySpec vec3_key(std::string path, std::string unit, std::optional<std::vector<d
   return k;
 }
 
-KeySpec real_list_key(std::string path, std::string unit,
-                      std::optional<std::vector<double>> dflt, double min, double max,
-                      std::string doc, int size) {
+KeySpec real_list_key(std::string path, std::string unit, std::optional<std::vector<double>> dflt,
+                      double min, double max, std::string doc, int size) {
   KeySpec k;
   k.path = std::move(path);
   k.type = KeyType::RealList;

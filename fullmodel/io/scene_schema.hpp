@@ -50,9 +50,8 @@ KeySpec string_key(std::string path, std::optional<std::string> dflt,
 KeySpec vec3_key(std::string path, std::string unit, std::optional<std::vector<double>> dflt,
                  std::string doc, double min = -std::numeric_limits<double>::infinity(),
                  double max = std::numeric_limits<double>::infinity());
-KeySpec real_list_key(std::string path, std::string unit,
-                      std::optional<std::vector<double>> dflt, double min, double max,
-                      std::string doc, int size = -1);
+KeySpec real_list_key(std::string path, std::string unit, std::optional<std::vector<double>> dflt,
+                      double min, double max, std::string doc, int size = -1);
 KeySpec string_list_key(std::string path, std::optional<std::vector<std::string>> dflt,
                         std::string doc, int size = -1);
 

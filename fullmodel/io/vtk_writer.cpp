@@ -69,8 +69,13 @@ void VtkSeriesWriter::write(const std::string& stream, double time_s, const Poly
   };
   if (nverts)
     cells(
-        "Verts", nverts, [&] { for (size_t i = 0; i < np; ++i) os << i << ' '; },
-        [&] { for (size_t i = 0; i < np; ++i) os << i + 1 << ' '; });
+        "Verts", nverts,
+        [&] {
+          for (size_t i = 0; i < np; ++i) os << i << ' ';
+        },
+        [&] {
+          for (size_t i = 0; i < np; ++i) os << i + 1 << ' ';
+        });
   if (!d.polygons.empty())
     cells(
         "Polys", d.polygons.size(),

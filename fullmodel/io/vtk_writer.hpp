@@ -12,8 +12,8 @@ namespace beltlab::io {
 
 struct PolyData {
   std::vector<Vec3> points;
-  bool points_as_vertices = false;          // particles: one vertex cell per point
-  std::vector<std::vector<int>> polygons;   // walls and meshes
+  bool points_as_vertices = false;         // particles: one vertex cell per point
+  std::vector<std::vector<int>> polygons;  // walls and meshes
   struct Array {
     std::string name;
     int components = 1;

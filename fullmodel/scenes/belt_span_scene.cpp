@@ -19,8 +19,10 @@ void BeltSpanScene::declare_keys(io::SceneSchema& s) const {
   s.describe_section("span", "the belt span");
   s.add(io::int_key("span.spans", 3, 1, 100, "number of spans (stations = spans + 1)"));
   s.add(io::real_key("span.idler_spacing", "m", 1.0, 0.0, 100.0, "station spacing lT", false));
-  s.add(io::real_key("span.pretension", "N", 10000.0, 0.0, 1e8, "belt tension T at the ends", false));
-  s.add(io::real_key("span.load", "N/m", 0.0, 0.0, 1e6, "uniform load per belt length (bulk), spread over the width"));
+  s.add(
+      io::real_key("span.pretension", "N", 10000.0, 0.0, 1e8, "belt tension T at the ends", false));
+  s.add(io::real_key("span.load", "N/m", 0.0, 0.0, 1e6,
+                     "uniform load per belt length (bulk), spread over the width"));
   declare_roll_keys(s, "span.roll", 0.108, 1.0);
 }
 
@@ -56,13 +58,15 @@ void BeltSpanScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunR
   prob.contributions.push_back(&contact);
   const double T = sp.real("pretension"), Teff = effective_tension(model, T);
   if (!(Teff > 0))
-    throw InputError("span.pretension = " + std::to_string(T) + " N is below m' v^2 = " +
-                     std::to_string(T - Teff) + " N at belt.speed: the effective tension T - m' v^2 "
+    throw InputError("span.pretension = " + std::to_string(T) +
+                     " N is below m' v^2 = " + std::to_string(T - Teff) +
+                     " N at belt.speed: the effective tension T - m' v^2 "
                      "must be positive (allowed T > m' v^2)");
   const Eigen::VectorXd pull = hold_and_pull_ends(prob, Teff);
   const Vec3 g = root.sub("loads").vec3("gravity");
   const double q_load = sp.real("load");
-  const Eigen::VectorXd weight = model.gravity_load(g) + model.traction_load(Vec3(0, 0, -q_load / B));
+  const Eigen::VectorXd weight =
+      model.gravity_load(g) + model.traction_load(Vec3(0, 0, -q_load / B));
 
   // Start: flat, its lower surface on the roll tops (z = 0), pressed into them by
   // initial_penetration so that contact (and with it a non-singular tangent) exists at once.

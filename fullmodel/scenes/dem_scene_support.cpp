@@ -44,7 +44,8 @@ void declare_dem_keys(io::SceneSchema& s) {
                  "overlap / R* at which the run stops as a blow-up", false));
 
   s.describe_section("materials", "materials by name: [materials.NAME]");
-  s.add(real_key("materials.*.density", "kg/m3", std::nullopt, 0.0, 1e5, "particle density", false));
+  s.add(
+      real_key("materials.*.density", "kg/m3", std::nullopt, 0.0, 1e5, "particle density", false));
   s.add(real_key("materials.*.youngs_modulus", "Pa", std::nullopt, 0.0, 1e13, "Young's modulus E",
                  false));
   s.add(real_key("materials.*.poisson_ratio", "-", 0.3, 0.0, 0.5, "Poisson's ratio", true, false));
@@ -158,7 +159,8 @@ void add_explicit_walls(const io::SceneConfig::View& root, dem::DemSystem& syste
   };
   int k = 0;
   for (const auto& w : root.sub("walls").list("planes")) {
-    auto p = std::make_unique<dem::PlaneWall>(w.vec3("point"), w.vec3("normal"), w.vec3("velocity"));
+    auto p =
+        std::make_unique<dem::PlaneWall>(w.vec3("point"), w.vec3("normal"), w.vec3("velocity"));
     p->set_material(mat(w));
     p->set_name("plane" + std::to_string(k++));
     system.add_wall(std::move(p));
@@ -181,7 +183,8 @@ void choose_time_step(const io::SceneConfig::View& root, dem::DemSystem& system,
   const auto rep = dem::time_step_report(system, d.real("dt"), d.real("impact_speed"),
                                          d.real("rayleigh_fraction"));
   if (!(rep.dt_s > 0))
-    throw InputError("dem.dt: cannot choose a time step automatically without particles; set dem.dt");
+    throw InputError(
+        "dem.dt: cannot choose a time step automatically without particles; set dem.dt");
   system.set_dt(rep.dt_s);
   record.stats.dt_s = rep.dt_s;
   record.set("dt_s", rep.dt_s, "s");
@@ -205,10 +208,10 @@ DemDriver::DemDriver(dem::DemSystem& system, RunContext& context, io::RunRecord&
   vtk_every_ = context.options().vtk_every > 0 ? context.options().vtk_every
                : o.integer("vtk_every") > 0    ? o.integer("vtk_every")
                                                : std::max(1LL, planned_steps / 100);
-  series_ = &rec_.add_series(
-      "dem", {"time", "kinetic_energy", "rotational_energy", "potential_energy", "elastic_energy",
-              "max_speed", "contacts"},
-      {"s", "J", "J", "J", "J", "m/s", "-"});
+  series_ = &rec_.add_series("dem",
+                             {"time", "kinetic_energy", "rotational_energy", "potential_energy",
+                              "elastic_energy", "max_speed", "contacts"},
+                             {"s", "J", "J", "J", "J", "m/s", "-"});
 }
 
 void DemDriver::sample() {
@@ -285,8 +288,7 @@ void DemDriver::finish() {
   const auto ns = s_.neighbour_stats();
   rec_.set("neighbour_rebuilds", ns.rebuilds);
   rec_.set("lost_particles", s_.particles_outside_domain());
-  rec_.set("memory_bytes_per_particle",
-           n ? static_cast<double>(s_.memory_bytes()) / n : 0.0, "B");
+  rec_.set("memory_bytes_per_particle", n ? static_cast<double>(s_.memory_bytes()) / n : 0.0, "B");
   write_vtk_frame();
 }
 

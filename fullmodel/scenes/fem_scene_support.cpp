@@ -16,21 +16,29 @@ void declare_fem_keys(io::SceneSchema& s) {
   s.describe_section("belt", "the belt: orthotropic shell (x along, y across the belt)");
   s.add(real_key("belt.width", "m", 0.8, 0.0, 10.0, "belt width B", false));
   s.add(real_key("belt.thickness", "m", 0.01, 0.0, 0.2, "belt thickness", false));
-  s.add(real_key("belt.density", "kg/m3", 1150.0, 0.0, 2e4, "mean density (mass per area / thickness)", false));
-  s.add(real_key("belt.Ex", "Pa", 6.3e8, 0.0, 1e13, "membrane Young's modulus along the belt (carcass)", false));
-  s.add(real_key("belt.Ey", "Pa", 2.0e8, 0.0, 1e13, "membrane Young's modulus across the belt", false));
+  s.add(real_key("belt.density", "kg/m3", 1150.0, 0.0, 2e4,
+                 "mean density (mass per area / thickness)", false));
+  s.add(real_key("belt.Ex", "Pa", 6.3e8, 0.0, 1e13,
+                 "membrane Young's modulus along the belt (carcass)", false));
+  s.add(real_key("belt.Ey", "Pa", 2.0e8, 0.0, 1e13, "membrane Young's modulus across the belt",
+                 false));
   s.add(real_key("belt.Gxy", "Pa", 3.0e7, 0.0, 1e13, "in-plane shear modulus", false));
   s.add(real_key("belt.vxy", "-", 0.3, 0.0, 10.0, "major Poisson ratio (vxy^2 < Ex/Ey)"));
   s.add(string_key("belt.bending", std::string("direct"), {"direct", "layers"},
                    "bending stiffness from belt.Dx/Dy/Dxy or integrated over belt.layers[]"));
-  s.add(real_key("belt.Dx", "N m", 5.0, 0.0, 1e9, "bending stiffness per width, along the belt", false));
-  s.add(real_key("belt.Dy", "N m", 3.0, 0.0, 1e9, "transverse bending stiffness per length", false));
+  s.add(real_key("belt.Dx", "N m", 5.0, 0.0, 1e9, "bending stiffness per width, along the belt",
+                 false));
+  s.add(
+      real_key("belt.Dy", "N m", 3.0, 0.0, 1e9, "transverse bending stiffness per length", false));
   s.add(real_key("belt.Dxy", "N m", 1.0, 0.0, 1e9, "torsional stiffness (Mxy = Dxy 2 kxy)", false));
-  s.add(real_key("belt.edge_width", "m", 0.0, 0.0, inf, "width of each edge zone of reduced Dy (0: none)"));
+  s.add(real_key("belt.edge_width", "m", 0.0, 0.0, inf,
+                 "width of each edge zone of reduced Dy (0: none)"));
   s.add(real_key("belt.edge_factor", "-", 1.0, 0.0, 1.0, "Dy factor in the edge zones", false));
-  s.add(real_key("belt.kelvin_voigt_time", "s", 0.0, 0.0, inf, "Kelvin-Voigt retardation time (stiffness-proportional damping)"));
+  s.add(real_key("belt.kelvin_voigt_time", "s", 0.0, 0.0, inf,
+                 "Kelvin-Voigt retardation time (stiffness-proportional damping)"));
   s.add(real_key("belt.mass_damping", "1/s", 0.0, 0.0, inf, "mass-proportional damping factor"));
-  s.add(real_key("belt.speed", "m/s", 0.0, 0.0, 100.0, "belt speed v (Eulerian view: effective tension T - m' v^2)"));
+  s.add(real_key("belt.speed", "m/s", 0.0, 0.0, 100.0,
+                 "belt speed v (Eulerian view: effective tension T - m' v^2)"));
   s.describe_section("belt.layers[]", "plies from the bottom up (belt.bending = \"layers\")");
   s.add(real_key("belt.layers[].thickness", "m", std::nullopt, 0.0, 1.0, "ply thickness", false));
   s.add(real_key("belt.layers[].Ex", "Pa", std::nullopt, 0.0, 1e13, "ply modulus along", false));
@@ -39,20 +47,26 @@ void declare_fem_keys(io::SceneSchema& s) {
   s.add(real_key("belt.layers[].vxy", "-", 0.3, 0.0, 10.0, "ply Poisson ratio"));
 
   s.describe_section("mesh", "isogeometric shell mesh (B-spline elements)");
-  s.add(real_key("mesh.element_length", "m", 0.025, 0.0, 10.0, "element size along the belt", false));
-  s.add(real_key("mesh.element_width", "m", 0.025, 0.0, 10.0, "element size across the belt", false));
+  s.add(
+      real_key("mesh.element_length", "m", 0.025, 0.0, 10.0, "element size along the belt", false));
+  s.add(
+      real_key("mesh.element_width", "m", 0.025, 0.0, 10.0, "element size across the belt", false));
   s.add(int_key("mesh.degree", 2, 2, 4, "B-spline degree (2: C1 quadratic)"));
 
   s.describe_section("contact", "belt-roll penalty contact");
-  s.add(real_key("contact.normal_penalty", "Pa/m", 1e9, 0.0, inf, "normal penalty k_n (pressure per penetration)", false));
-  s.add(real_key("contact.tangential_penalty", "Pa/m", 1e8, 0.0, inf, "axial stick penalty k_t", false));
+  s.add(real_key("contact.normal_penalty", "Pa/m", 1e9, 0.0, inf,
+                 "normal penalty k_n (pressure per penetration)", false));
+  s.add(real_key("contact.tangential_penalty", "Pa/m", 1e8, 0.0, inf, "axial stick penalty k_t",
+                 false));
   s.add(real_key("contact.friction", "-", 0.3, 0.0, 5.0, "belt-roll friction along the roll axis"));
 
   s.describe_section("solver", "static load stepping / Newton");
-  s.add(real_key("solver.tolerance", "-", 1e-8, 0.0, 1e-2, "Newton tolerance, |r| relative to the forces", false));
+  s.add(real_key("solver.tolerance", "-", 1e-8, 0.0, 1e-2,
+                 "Newton tolerance, |r| relative to the forces", false));
   s.add(int_key("solver.max_iterations", 40, 1, 10000, "Newton iterations per load step"));
   s.add(int_key("solver.load_steps", 4, 1, 100000, "load steps of each phase"));
-  s.add(real_key("solver.tangent_shift", "-", 1e-6, 0.0, 1.0, "pseudo-transient tangent shift mu0 (x mean diagonal)"));
+  s.add(real_key("solver.tangent_shift", "-", 1e-6, 0.0, 1.0,
+                 "pseudo-transient tangent shift mu0 (x mean diagonal)"));
   s.add(string_key("solver.failure_state", std::string("fem_failure_state.csv"), {},
                    "file the state is saved to when Newton fails (empty: none)"));
 
@@ -63,7 +77,8 @@ void declare_fem_keys(io::SceneSchema& s) {
 void declare_roll_keys(io::SceneSchema& s, const std::string& p, double diameter, double length) {
   s.add(real_key(p + ".diameter", "m", diameter, 0.0, 5.0, "roll diameter", false));
   s.add(real_key(p + ".length", "m", length, 0.0, 10.0, "roll length (bearing span)", false));
-  s.add(real_key(p + ".edge_radius", "m", 0.005, 0.0, 1.0, "rounding radius of the roll edges", false));
+  s.add(real_key(p + ".edge_radius", "m", 0.005, 0.0, 1.0, "rounding radius of the roll edges",
+                 false));
 }
 
 fem::BeltMaterial read_belt_material(const io::SceneConfig::View& root) {
@@ -85,13 +100,15 @@ fem::BeltMaterial read_belt_material(const io::SceneConfig::View& root) {
   if (b.string("bending") == "layers") {
     std::vector<fem::BeltLayer> layers;
     for (const auto& l : b.list("layers"))
-      layers.push_back({l.real("thickness"), l.real("Ex"), l.real("Ey"), l.real("Gxy"), l.real("vxy")});
+      layers.push_back(
+          {l.real("thickness"), l.real("Ex"), l.real("Ey"), l.real("Gxy"), l.real("vxy")});
     m.set_bending_from_layers(layers, "belt");
   }
   m.validate("belt");
   if (2 * m.edge_width_m >= b.real("width"))
-    throw InputError("belt.edge_width = " + std::to_string(m.edge_width_m) +
-                     " m: the two edge zones must be narrower than the belt, allowed [0, belt.width/2)");
+    throw InputError(
+        "belt.edge_width = " + std::to_string(m.edge_width_m) +
+        " m: the two edge zones must be narrower than the belt, allowed [0, belt.width/2)");
   return m;
 }
 
@@ -135,15 +152,17 @@ void check_rolls(const fem::BeltModel& model, const fem::RollContact& contact, d
     // leaves the contact patch over a roll to one or two points, and the reaction jumps as the
     // belt deforms (the penalty force lumps onto too few points).
     if (h > roll.radius_m)
-      throw InputError(key + " = " + std::to_string(h) + " m is too coarse for the contact with roll '" +
-                       roll.name + "' (diameter " + std::to_string(2 * roll.radius_m) +
-                       " m): allowed (0, roll radius] = (0, " + std::to_string(roll.radius_m) + "] m");
+      throw InputError(key + " = " + std::to_string(h) +
+                       " m is too coarse for the contact with roll '" + roll.name + "' (diameter " +
+                       std::to_string(2 * roll.radius_m) + " m): allowed (0, roll radius] = (0, " +
+                       std::to_string(roll.radius_m) + "] m");
     const Vec3 c = roll.inner_end + 0.5 * roll.length_m * roll.axis;
-    const bool outside_x = c.x() + roll.radius_m < mesh.x0() || c.x() - roll.radius_m > mesh.x0() + mesh.length();
+    const bool outside_x =
+        c.x() + roll.radius_m < mesh.x0() || c.x() - roll.radius_m > mesh.x0() + mesh.length();
     if (outside_x || gaps[r] > max_gap)
       throw InputError("roll '" + roll.name + "' cannot touch the belt: " +
-                       (outside_x ? std::string("it lies outside the belt's length") :
-                                    "its gap to the belt is " + std::to_string(gaps[r]) +
+                       (outside_x ? std::string("it lies outside the belt's length")
+                                  : "its gap to the belt is " + std::to_string(gaps[r]) +
                                         " m, allowed at most " + std::to_string(max_gap) + " m"));
   }
 }
@@ -163,8 +182,9 @@ void record_roll_forces(io::RunRecord& rec, const std::vector<fem::IdlerRoll>& r
     t.insert("contact_points", static_cast<int64_t>(f[r].contact_points));
     a.push_back(std::move(t));
   }
-  rec.set_node("roll_forces", std::move(a),
-               {{"normal_N", "N"}, {"bearing_inner_N", "N"}, {"bearing_outer_N", "N"}, {"axial_N", "N"}});
+  rec.set_node(
+      "roll_forces", std::move(a),
+      {{"normal_N", "N"}, {"bearing_inner_N", "N"}, {"bearing_outer_N", "N"}, {"axial_N", "N"}});
 }
 
 void record_belt_shape(io::RunRecord& rec, const fem::BeltModel& model, const Eigen::VectorXd& x) {

@@ -111,7 +111,9 @@ class ContactRecorder : public dem::ContactObserver {
   std::map<int, Vec3> wall_velocity_, wall_omega_;
 };
 
-toml::array vec_array(const Vec3& v) { return toml::array{v.x(), v.y(), v.z()}; }
+toml::array vec_array(const Vec3& v) {
+  return toml::array{v.x(), v.y(), v.z()};
+}
 
 }  // namespace
 
@@ -129,9 +131,10 @@ void ImpactScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::vec3_key("impact.particles[].position", "m", std::nullopt, "centre"));
   s.add(io::vec3_key("impact.particles[].velocity", "m/s", std::vector<double>{0, 0, 0},
                      "initial velocity"));
-  s.add(io::vec3_key("impact.particles[].angular_velocity", "rad/s",
-                     std::vector<double>{0, 0, 0}, "initial angular velocity"));
-  s.add(io::real_key("impact.particles[].radius", "m", std::nullopt, 0.0, INFINITY, "radius", false));
+  s.add(io::vec3_key("impact.particles[].angular_velocity", "rad/s", std::vector<double>{0, 0, 0},
+                     "initial angular velocity"));
+  s.add(
+      io::real_key("impact.particles[].radius", "m", std::nullopt, 0.0, INFINITY, "radius", false));
   s.add(io::string_key("impact.particles[].material", std::nullopt, {}, "material name"));
 }
 
@@ -177,8 +180,8 @@ void ImpactScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   for (const auto& e : recorder.events()) {
     toml::table t;
     t.insert("body_a", "particle " + std::to_string(e.i));
-    t.insert("body_b", e.j >= 0 ? "particle " + std::to_string(e.j)
-                                : "wall " + sys.wall(-e.j - 1).name());
+    t.insert("body_b",
+             e.j >= 0 ? "particle " + std::to_string(e.j) : "wall " + sys.wall(-e.j - 1).name());
     t.insert("ended", e.ended);
     t.insert("max_overlap_m", e.max_overlap);
     t.insert("max_normal_force_N", e.max_force);
@@ -198,9 +201,13 @@ void ImpactScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   }
   rec.set("contacts_recorded", static_cast<long long>(contacts.size()));
   rec.set_node("contacts", std::move(contacts),
-               {{"max_overlap_m", "m"}, {"max_normal_force_N", "N"}, {"contact_duration_s", "s"},
-                {"impact_normal_speed_m_s", "m/s"}, {"impact_tangential_speed_m_s", "m/s"},
-                {"rebound_velocity_m_s", "m/s"}, {"rebound_angular_velocity_rad_s", "rad/s"}});
+               {{"max_overlap_m", "m"},
+                {"max_normal_force_N", "N"},
+                {"contact_duration_s", "s"},
+                {"impact_normal_speed_m_s", "m/s"},
+                {"impact_tangential_speed_m_s", "m/s"},
+                {"rebound_velocity_m_s", "m/s"},
+                {"rebound_angular_velocity_rad_s", "rad/s"}});
   driver.finish();
 }
 

@@ -59,7 +59,8 @@ void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRe
   const dem::SizeDistribution psd = read_size_distribution(pk);
   const double margin = pk.real("fill_margin");
   if (pk.real("fill_top") <= pk.real("fill_bottom") || pk.real("fill_top") > box.z())
-    throw InputError(pk.path_of("fill_top") + " must lie between packing.fill_bottom and the box height");
+    throw InputError(pk.path_of("fill_top") +
+                     " must lie between packing.fill_bottom and the box height");
   if (2 * margin + psd.max_diameter() >= std::min(box.x(), box.y()))
     throw InputError(pk.path_of("fill_margin") + ": the box is too narrow for the particles");
 
@@ -75,10 +76,11 @@ void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRe
 
   // Floor and side walls.
   const double hx = 0.5 * box.x(), hy = 0.5 * box.y();
-  const std::pair<Vec3, Vec3> planes[] = {
-      {Vec3(0, 0, 0), Vec3(0, 0, 1)},  {Vec3(-hx, 0, 0), Vec3(1, 0, 0)},
-      {Vec3(hx, 0, 0), Vec3(-1, 0, 0)}, {Vec3(0, -hy, 0), Vec3(0, 1, 0)},
-      {Vec3(0, hy, 0), Vec3(0, -1, 0)}};
+  const std::pair<Vec3, Vec3> planes[] = {{Vec3(0, 0, 0), Vec3(0, 0, 1)},
+                                          {Vec3(-hx, 0, 0), Vec3(1, 0, 0)},
+                                          {Vec3(hx, 0, 0), Vec3(-1, 0, 0)},
+                                          {Vec3(0, -hy, 0), Vec3(0, 1, 0)},
+                                          {Vec3(0, hy, 0), Vec3(0, -1, 0)}};
   const char* names[] = {"floor", "wall_x_min", "wall_x_max", "wall_y_min", "wall_y_max"};
   for (int k = 0; k < 5; ++k) {
     auto w = std::make_unique<dem::PlaneWall>(planes[k].first, planes[k].second);
@@ -97,7 +99,8 @@ void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRe
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_ins).count();
   sys.particles().reserve(packed.positions.size());
   for (size_t i = 0; i < packed.positions.size(); ++i)
-    sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density, pm);
+    sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density,
+                        pm);
   if (packed.failed > 0)
     rec.warn(std::to_string(packed.failed) + " of " + std::to_string(packed.requested) +
              " particles could not be inserted without overlap (region too small)");

@@ -19,14 +19,19 @@ std::string PipeEmptyScene::summary() const {
 void PipeEmptyScene::declare_keys(io::SceneSchema& s) const {
   declare_fem_keys(s);
   s.describe_section("pipe", "the pipe conveyor section");
-  s.add(io::string_key("pipe.case", std::string("VF0"), {"ZG", "VF0"}, "ZG: zero gravity; VF0: belt weight"));
-  s.add(io::real_key("pipe.diameter", "m", 0.2, 0.0, 2.0, "pipe diameter (circle touched by the rolls)", false));
+  s.add(io::string_key("pipe.case", std::string("VF0"), {"ZG", "VF0"},
+                       "ZG: zero gravity; VF0: belt weight"));
+  s.add(io::real_key("pipe.diameter", "m", 0.2, 0.0, 2.0,
+                     "pipe diameter (circle touched by the rolls)", false));
   s.add(io::int_key("pipe.panels", 3, 1, 100, "number of 6-roll panels"));
   s.add(io::real_key("pipe.panel_spacing", "m", 1.2, 0.0, 100.0, "panel spacing", false));
-  s.add(io::real_key("pipe.stagger", "m", 0.15, 0.0, 10.0, "x offset of the panel's two planes of rolls"));
-  s.add(io::real_key("pipe.rotation_angle", "deg", 0.0, -180.0, 180.0, "pipe rotation: overlap position from the top, about +x"));
+  s.add(io::real_key("pipe.stagger", "m", 0.15, 0.0, 10.0,
+                     "x offset of the panel's two planes of rolls"));
+  s.add(io::real_key("pipe.rotation_angle", "deg", 0.0, -180.0, 180.0,
+                     "pipe rotation: overlap position from the top, about +x"));
   s.add(io::real_key("pipe.pretension", "N", 10000.0, 0.0, 1e8, "belt tension T", false));
-  s.add(io::real_key("pipe.clearance", "m", 0.002, 0.0, 0.1, "radial clearance of the formed belt inside the rolls before release"));
+  s.add(io::real_key("pipe.clearance", "m", 0.002, 0.0, 0.1,
+                     "radial clearance of the formed belt inside the rolls before release"));
   declare_roll_keys(s, "pipe.roll", 0.108, 0.15);
 }
 
@@ -39,7 +44,8 @@ void PipeEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
   const double t = mat.thickness_m;
   const double r_mid = 0.5 * D - 0.5 * t - pp.real("clearance");  // formed mid-surface radius
   if (!(r_mid > 0))
-    throw InputError("pipe.diameter = " + std::to_string(D) + " m is too small for the belt "
+    throw InputError("pipe.diameter = " + std::to_string(D) +
+                     " m is too small for the belt "
                      "thickness and pipe.clearance: allowed diameter > thickness + 2 clearance");
   const double wrap = W / r_mid;  // wrap angle of the formed belt, rad
   if (wrap <= 2 * M_PI)
@@ -98,7 +104,8 @@ void PipeEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
     prob.fix(mesh.cp(i, jc), 2);
   }
   const double Teff = effective_tension(model, pp.real("pretension"));
-  if (!(Teff > 0)) throw InputError("pipe.pretension: the effective tension T - m' v^2 must be positive");
+  if (!(Teff > 0))
+    throw InputError("pipe.pretension: the effective tension T - m' v^2 must be positive");
   const Eigen::VectorXd pull = hold_and_pull_ends(prob, Teff);
   fem::NewtonSolver newton(read_solver(root));
   const int steps = static_cast<int>(root.sub("solver").integer("load_steps"));
@@ -114,7 +121,8 @@ void PipeEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
     const double f = 1.0 - double(k) / release_steps;
     close_hi.set_moment(f * m_hold * mesh.length());
     close_lo.set_moment(-f * m_hold * mesh.length());
-    newton.solve(prob.static_system(0.0), x, "forming: release of the closing moments " + std::to_string(k));
+    newton.solve(prob.static_system(0.0), x,
+                 "forming: release of the closing moments " + std::to_string(k));
     prob.commit(x);
     ctx.progress().update(0.6 * k / release_steps, "forming");
   }

@@ -66,7 +66,8 @@ ReposeFit fit_repose_angle(const std::vector<Vec3>& x, const std::vector<double>
     // low top that would otherwise fall inside the height window.
     int peak = 0;
     for (int b = 0; b < nbins; ++b)
-      if (!std::isnan(top[q][b]) && (std::isnan(top[q][peak]) || top[q][b] > top[q][peak])) peak = b;
+      if (!std::isnan(top[q][b]) && (std::isnan(top[q][peak]) || top[q][b] > top[q][peak]))
+        peak = b;
     for (int b = peak + 1; b < nbins; ++b) {
       const double h = top[q][b];
       if (std::isnan(h) || h < hlo || h > hhi) continue;
@@ -79,11 +80,12 @@ ReposeFit fit_repose_angle(const std::vector<Vec3>& x, const std::vector<double>
   }
   f.sectors_used = static_cast<int>(f.sector_angles_deg.size());
   if (f.sectors_used < 3)
-    throw InputError("repose fit: the heap flank spans fewer than 3 bins in most sectors (heap "
-                     "height " + std::to_string(f.heap_height_m) +
-                     " m); use more particles or a narrower bin");
-  const double mean = std::accumulate(f.sector_angles_deg.begin(), f.sector_angles_deg.end(), 0.0) /
-                      f.sectors_used;
+    throw InputError(
+        "repose fit: the heap flank spans fewer than 3 bins in most sectors (heap "
+        "height " +
+        std::to_string(f.heap_height_m) + " m); use more particles or a narrower bin");
+  const double mean =
+      std::accumulate(f.sector_angles_deg.begin(), f.sector_angles_deg.end(), 0.0) / f.sectors_used;
   double var = 0;
   for (double a : f.sector_angles_deg) var += (a - mean) * (a - mean);
   var /= (f.sectors_used - 1);
@@ -163,8 +165,10 @@ void read_particles(const std::string& file, std::vector<Vec3>& positions,
   if (!probe) throw InputError("cannot read '" + file + "'");
   char sig[8] = {0};
   probe.read(sig, 8);
-  if (std::string(sig, 4) == "\x89HDF") read_beltlab_h5(file, positions, radii);
-  else read_liggghts_dump(file, positions, radii);
+  if (std::string(sig, 4) == "\x89HDF")
+    read_beltlab_h5(file, positions, radii);
+  else
+    read_liggghts_dump(file, positions, radii);
 }
 
 }  // namespace beltlab::fullmodel

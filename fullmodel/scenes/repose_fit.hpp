@@ -8,8 +8,9 @@
 // each (sector, bin) the surface height is the top (z + r) of the highest particle. In each sector
 // a straight line h = a - s r is fitted by least squares to the bins outside the sector's highest
 // bin whose surface height lies between `lower` and `upper` fractions of the heap height (this
-// skips the rounded apex and the toe); the sector's angle is atan(s). The reported angle is the mean over sectors, its
-// uncertainty the standard error of that mean (sector-to-sector scatter / sqrt(sectors)).
+// skips the rounded apex and the toe); the sector's angle is atan(s). The reported angle is the
+// mean over sectors, its uncertainty the standard error of that mean (sector-to-sector scatter /
+// sqrt(sectors)).
 #include <string>
 #include <vector>
 
@@ -21,8 +22,8 @@ struct ReposeFitOptions {
   double centre_x = 0, centre_y = 0;  // heap axis, m
   double floor_z = 0;                 // floor height, m
   int sectors = 8;
-  double lower = 0.2, upper = 0.8;    // fraction of heap height bounding the fitted flank
-  double bin_width = 0;               // m; 0: the mean particle diameter
+  double lower = 0.2, upper = 0.8;  // fraction of heap height bounding the fitted flank
+  double bin_width = 0;             // m; 0: the mean particle diameter
 };
 
 struct ReposeFit {

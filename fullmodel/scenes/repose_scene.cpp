@@ -19,8 +19,10 @@ std::string ReposeScene::summary() const {
 void ReposeScene::declare_keys(io::SceneSchema& s) const {
   declare_dem_keys(s);
   s.describe_section("repose", "the lifting-cylinder test");
-  s.add(io::real_key("repose.cylinder_radius", "m", 0.025, 0.0, INFINITY, "inner radius of the tube", false));
-  s.add(io::real_key("repose.cylinder_height", "m", 0.1, 0.0, INFINITY, "height of the tube", false));
+  s.add(io::real_key("repose.cylinder_radius", "m", 0.025, 0.0, INFINITY,
+                     "inner radius of the tube", false));
+  s.add(
+      io::real_key("repose.cylinder_height", "m", 0.1, 0.0, INFINITY, "height of the tube", false));
   s.add(io::int_key("repose.particles", 1500, 50, 100000000, "number of particles"));
   s.add(io::real_list_key("repose.diameters", "m", std::vector<double>{0.004}, 0.0, INFINITY,
                           "size classes (diameters)"));
@@ -37,8 +39,10 @@ void ReposeScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::real_key("repose.rest_speed", "m/s", 0.01, 0.0, INFINITY,
                      "the bulk is at rest when no particle moves faster", false));
   s.add(io::int_key("repose.fit_sectors", 8, 3, 360, "azimuthal sectors of the fit"));
-  s.add(io::real_key("repose.fit_lower", "-", 0.2, 0.0, 1.0, "lower end of the fitted flank (fraction of heap height)"));
-  s.add(io::real_key("repose.fit_upper", "-", 0.8, 0.0, 1.0, "upper end of the fitted flank (fraction of heap height)"));
+  s.add(io::real_key("repose.fit_lower", "-", 0.2, 0.0, 1.0,
+                     "lower end of the fitted flank (fraction of heap height)"));
+  s.add(io::real_key("repose.fit_upper", "-", 0.8, 0.0, 1.0,
+                     "upper end of the fitted flank (fraction of heap height)"));
 }
 
 void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
@@ -85,12 +89,14 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   region.hi = Vec3(0, 0, std::max(Hc, solid / (0.2 * M_PI * region.radius * region.radius)));
   const auto packed = dem::pack_spheres(region, diam, ctx.rng(), 500);
   if (packed.failed > 0)
-    throw InputError("repose: only " + std::to_string(packed.positions.size()) + " of " +
-                     std::to_string(packed.requested) +
-                     " particles fit into the tube region; lower repose.particles or enlarge the tube");
+    throw InputError(
+        "repose: only " + std::to_string(packed.positions.size()) + " of " +
+        std::to_string(packed.requested) +
+        " particles fit into the tube region; lower repose.particles or enlarge the tube");
   const double density = mt.material(pm).density_kg_m3;
   for (size_t i = 0; i < packed.positions.size(); ++i)
-    sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density, pm);
+    sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density,
+                        pm);
   choose_time_step(root, sys, rec);
 
   const double lift_time = Hc / rp.real("lift_speed");

@@ -13,12 +13,12 @@ namespace beltlab::fullmodel {
 
 /// How to run (not what): threads, seed, output options. Scene physics lives in the scene file.
 struct RunOptions {
-  int threads = 0;                 // 0: OpenMP default (OMP_NUM_THREADS or all cores)
-  unsigned long long seed = 1;     // random seed for insertion and any stochastic step
-  bool quiet = true;               // no progress line
-  std::string vtk_dir;             // empty: no VTK output
-  long long vtk_every = 0;         // steps between VTK frames; 0: the scene's output.vtk_every
-  bool overwrite = false;          // replace existing VTK output
+  int threads = 0;              // 0: OpenMP default (OMP_NUM_THREADS or all cores)
+  unsigned long long seed = 1;  // random seed for insertion and any stochastic step
+  bool quiet = true;            // no progress line
+  std::string vtk_dir;          // empty: no VTK output
+  long long vtk_every = 0;      // steps between VTK frames; 0: the scene's output.vtk_every
+  bool overwrite = false;       // replace existing VTK output
 };
 
 class RunContext {

@@ -17,15 +17,18 @@ std::string TroughEmptyScene::summary() const {
 void TroughEmptyScene::declare_keys(io::SceneSchema& s) const {
   declare_fem_keys(s);
   s.describe_section("trough", "the troughed idler stations");
-  s.add(io::int_key("trough.stations", 3, 2, 100, "number of stations (belt length (stations-1) lT)"));
+  s.add(io::int_key("trough.stations", 3, 2, 100,
+                    "number of stations (belt length (stations-1) lT)"));
   s.add(io::real_key("trough.idler_spacing", "m", 1.0, 0.0, 100.0, "station spacing lT", false));
   s.add(io::real_key("trough.troughing_angle", "deg", 36.0, 0.0, 80.0, "wing-roll angle"));
-  s.add(io::real_key("trough.roll_gap", "m", 0.01, 0.0, 1.0, "clearance between centre and wing roll ends"));
+  s.add(io::real_key("trough.roll_gap", "m", 0.01, 0.0, 1.0,
+                     "clearance between centre and wing roll ends"));
   s.add(io::real_key("trough.pretension", "N", 10000.0, 0.0, 1e8, "belt tension T (Fpre)", false));
   declare_roll_keys(s, "trough.roll", 0.108, 0.315);
 }
 
-void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx,
+                           io::RunRecord& rec) const {
   const auto t_start = std::chrono::steady_clock::now();
   const auto root = config.root();
   const auto tr = root.sub("trough");
@@ -38,18 +41,24 @@ void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::R
   station.gap_m = tr.real("roll_gap");
   const double reach = station.roll.length_m * 2 + 2 * station.gap_m + station.roll.length_m;
   if (B > reach)
-    throw InputError("belt.width = " + std::to_string(B) + " m is wider than the station's three "
-                     "rolls (" + std::to_string(reach) + " m): the belt edges would hang free; "
+    throw InputError("belt.width = " + std::to_string(B) +
+                     " m is wider than the station's three "
+                     "rolls (" +
+                     std::to_string(reach) +
+                     " m): the belt edges would hang free; "
                      "allowed at most 3 trough.roll.length + 2 trough.roll_gap");
   if (B < station.roll.length_m)
-    throw InputError("belt.width = " + std::to_string(B) + " m: the belt must be wider than the "
+    throw InputError("belt.width = " + std::to_string(B) +
+                     " m: the belt must be wider than the "
                      "centre roll (trough.roll.length), allowed (roll length, 3 roll lengths]");
 
   if (0.5 * B <= 0.5 * station.roll.length_m + station.gap_m)
-    throw InputError("rolls 'left' and 'right' of each station cannot touch the belt: the belt's "
-                     "half width " + std::to_string(0.5 * B) + " m ends before the wing rolls start at " +
-                     std::to_string(0.5 * station.roll.length_m + station.gap_m) +
-                     " m (trough.roll_gap, trough.roll.length); allowed belt.width > roll length + 2 gap");
+    throw InputError(
+        "rolls 'left' and 'right' of each station cannot touch the belt: the belt's "
+        "half width " +
+        std::to_string(0.5 * B) + " m ends before the wing rolls start at " +
+        std::to_string(0.5 * station.roll.length_m + station.gap_m) +
+        " m (trough.roll_gap, trough.roll.length); allowed belt.width > roll length + 2 gap");
   fem::StripSpec spec;
   spec.length_m = (nst - 1) * lT;
   spec.width_m = B;
@@ -86,8 +95,9 @@ void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::R
   fem::NewtonSolver newton(read_solver(root));
   const int steps = static_cast<int>(root.sub("solver").integer("load_steps"));
   ctx.progress().begin("trough_empty");
-  auto& series = rec.add_series("steps", {"load_factor_weight", "load_factor_pretension", "sag_max_m",
-                                          "middle_normal_N", "side_normal_N"},
+  auto& series = rec.add_series("steps",
+                                {"load_factor_weight", "load_factor_pretension", "sag_max_m",
+                                 "middle_normal_N", "side_normal_N"},
                                 {"-", "-", "m", "N", "N"});
   const int mid = nst / 2;
   auto sample = [&](double lw, double lp) {
@@ -100,13 +110,17 @@ void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::R
   // from folding while the weight comes on.
   prob.base_load = 0.01 * pull;
   prob.dead_load = weight;
-  prob.solve_static(newton, x, steps, "belt weight (steps a-c)", 0.0,
-                    [&](double l) { sample(l, 0.01); ctx.progress().update(0.5 * l, "weight"); });
+  prob.solve_static(newton, x, steps, "belt weight (steps a-c)", 0.0, [&](double l) {
+    sample(l, 0.01);
+    ctx.progress().update(0.5 * l, "weight");
+  });
   // Step d: pretension.
   prob.base_load = weight + 0.01 * pull;
   prob.dead_load = 0.99 * pull;
-  prob.solve_static(newton, x, steps, "pretension (step d)", 0.0,
-                    [&](double l) { sample(1.0, 0.01 + 0.99 * l); ctx.progress().update(0.5 + 0.5 * l, "pretension"); });
+  prob.solve_static(newton, x, steps, "pretension (step d)", 0.0, [&](double l) {
+    sample(1.0, 0.01 + 0.99 * l);
+    ctx.progress().update(0.5 + 0.5 * l, "pretension");
+  });
 
   const auto sag = measure_sag(model, x, station_x, 0.5 * B);
   rec.set("sag_max_m", sag.sag_max_m, "m");

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <istream>
-#include <ostream>
 #include <numeric>
+#include <ostream>
 
 #include "dem_scene_support.hpp"
 #include "fullmodel/core/error.hpp"
@@ -78,7 +78,8 @@ class ShearPlate : public dem::Wall {
 
 std::string WallFrictionScene::summary() const {
   return "Wall friction test (after Jenike): a layer of bulk, periodic in x and y, on a plate of "
-         "belt material under a lid (the layer's own top grains, held rigid) that a servo holds at a "
+         "belt material under a lid (the layer's own top grains, held rigid) that a servo holds at "
+         "a "
          "normal stress; the plate's "
          "surface slides in x at constant speed; the effective wall friction angle is "
          "atan(shear / normal force on the plate) averaged over the steady window (batch-means "
@@ -94,14 +95,15 @@ void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::int_key("wall_friction.particles", 400, 10, 100000000, "number of particles"));
   s.add(io::real_list_key("wall_friction.diameters", "m", std::vector<double>{0.004}, 0.0, inf,
                           "size classes (diameters)"));
-  s.add(io::real_list_key("wall_friction.mass_fractions", "-", std::vector<double>{1.0}, 0.0,
-                          1.0, "mass fraction of each size class (sum 1)"));
+  s.add(io::real_list_key("wall_friction.mass_fractions", "-", std::vector<double>{1.0}, 0.0, 1.0,
+                          "mass fraction of each size class (sum 1)"));
   s.add(io::string_key("wall_friction.material", std::nullopt, {}, "particle material"));
   s.add(io::string_key("wall_friction.plate_material", std::nullopt, {},
                        "material of the plate (the belt cover)"));
   s.add(io::real_key("wall_friction.lid_thickness", "-", 1.5, 0.0, 100.0,
                      "particles within this many largest diameters of the settled top form the "
-                     "rigid lid", false));
+                     "rigid lid",
+                     false));
   s.add(io::real_key("wall_friction.normal_stress", "Pa", 500.0, 0.0, 1e9,
                      "normal stress the lid applies", false));
   s.add(io::real_key("wall_friction.servo_rate", "1/s", 5.0, 0.0, 1e4,
@@ -116,8 +118,8 @@ void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
                      "loading by the lid before shearing"));
   s.add(io::real_key("wall_friction.shear_speed", "m/s", 0.05, 0.0, 100.0,
                      "sliding speed of the plate surface (x)", false));
-  s.add(io::real_key("wall_friction.shear_time", "s", 0.5, 0.0, inf, "duration of shearing",
-                     false));
+  s.add(
+      io::real_key("wall_friction.shear_time", "s", 0.5, 0.0, inf, "duration of shearing", false));
   s.add(io::real_key("wall_friction.measure_fraction", "-", 0.6, 0.0, 1.0,
                      "the last fraction of the shear phase that is averaged", false));
   s.add(io::int_key("wall_friction.batches", 8, 2, 1000,
@@ -264,9 +266,10 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   std::vector<double> fx, fz, lid_fz;
   double bulk_vx = 0;
   long long bulk_n = 0, k_step = 0;
-  auto& series = rec.add_series("shear", {"time", "plate_shear_force", "plate_normal_force",
-                                          "lid_normal_force", "lid_offset"},
-                                {"s", "N", "N", "N", "m"});
+  auto& series = rec.add_series(
+      "shear",
+      {"time", "plate_shear_force", "plate_normal_force", "lid_normal_force", "lid_offset"},
+      {"s", "N", "N", "N", "m"});
   run_steps("shear", shear, [&] {
     // Force on the plate: the bulk drags against the plate's motion (-x), presses on it (-z).
     const double sx = -plate.force().x(), sz = -plate.force().z();
@@ -288,13 +291,14 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   const long long batches = wf.integer("batches");
   if (n < static_cast<size_t>(2 * batches))
     throw InputError(wf.path_of("shear_time") + ": the measuring window holds only " +
-                     std::to_string(n) + " samples; need at least " +
-                     std::to_string(2 * batches) + " (lengthen shear_time or measure_fraction)");
+                     std::to_string(n) + " samples; need at least " + std::to_string(2 * batches) +
+                     " (lengthen shear_time or measure_fraction)");
   auto mean = [](const std::vector<double>& v, size_t a, size_t b) {
     return std::accumulate(v.begin() + a, v.begin() + b, 0.0) / static_cast<double>(b - a);
   };
   const double Fs = mean(fx, 0, n), Fn = mean(fz, 0, n);
-  if (!(Fn > 0)) throw InstabilityError("wall_friction: no normal force on the plate in the window");
+  if (!(Fn > 0))
+    throw InstabilityError("wall_friction: no normal force on the plate in the window");
   const double angle = std::atan2(Fs, Fn) * 180 / M_PI;
   // Batch means: the samples are correlated; the angle of each batch is close to independent.
   std::vector<double> ba;

@@ -98,7 +98,8 @@ TEST_CASE("Ceres layer: linear-Gaussian model gives the closed-form optimum and 
           "[calibration]") {
   // s_t(x) = a_t + b_t . x with 3 targets, 2 parameters, sigma_t given: the weighted least-squares
   // optimum is x* = (B' W B)^-1 B' W (y - a) and its covariance (B' W B)^-1, W = diag(1/sigma^2).
-  const std::vector<std::vector<double>> coef = {{1.0, 2.0, 0.5}, {-0.5, 0.3, 1.5}, {2.0, 1.0, -1.0}};
+  const std::vector<std::vector<double>> coef = {
+      {1.0, 2.0, 0.5}, {-0.5, 0.3, 1.5}, {2.0, 1.0, -1.0}};
   const std::vector<double> y = {2.1, 1.2, 2.4}, sigma = {0.1, 0.2, 0.05};
   std::vector<Surrogate> models;
   for (const auto& c : coef) models.emplace_back(2, Basis::Linear, c);
@@ -143,7 +144,7 @@ TEST_CASE("Ceres layer: nonlinear (quadratic) model, known optimum and covarianc
   // s_1 = x0^2 + x1, s_2 = x0 - x1^2 + 0.5 x0 x1: targets made at x_true, so the optimum is x_true
   // (zero residual) and C = (J' W J)^-1 with the analytic J at x_true.
   const double x0 = 0.6, x1 = 0.3;
-  Surrogate m1(2, Basis::Quadratic, {0, 0, 1, 1, 0, 0});   // 1, x0, x1, x0^2, x1^2, x0 x1
+  Surrogate m1(2, Basis::Quadratic, {0, 0, 1, 1, 0, 0});  // 1, x0, x1, x0^2, x1^2, x0 x1
   Surrogate m2(2, Basis::Quadratic, {0, 1, 0, 0, -1, 0.5});
   const double y1 = x0 * x0 + x1, y2 = x0 - x1 * x1 + 0.5 * x0 * x1;
   WeightedProblem wp;
@@ -213,8 +214,10 @@ TEST_CASE("surrogate: quadratic fit recovers coefficients and the replicate nois
     CHECK(std::abs(s.predict(x) - f(x[0], x[1])) < 4 * s.predict_sd(x));
 }
 
-TEST_CASE("calibration loop: three identifiable parameters recovered within their reported "
-          "uncertainty (analytic simulator)", "[calibration]") {
+TEST_CASE(
+    "calibration loop: three identifiable parameters recovered within their reported "
+    "uncertainty (analytic simulator)",
+    "[calibration]") {
   // Truth (0.5, 0.2, 0.4); three targets that depend on different combinations, each a smooth
   // nonlinear function with DEM-like noise (0.5 deg).
   const std::vector<double> truth = {0.5, 0.2, 0.4};
@@ -253,8 +256,10 @@ TEST_CASE("calibration loop: three identifiable parameters recovered within thei
   CHECK(value_of(rep2, "mu_s") == value_of(rep, "mu_s"));
 }
 
-TEST_CASE("calibration loop: repose + wall friction alone give a trade-off curve, not a false "
-          "single answer (analytic simulator)", "[calibration]") {
+TEST_CASE(
+    "calibration loop: repose + wall friction alone give a trade-off curve, not a false "
+    "single answer (analytic simulator)",
+    "[calibration]") {
   // Angle of repose depends on mu_s and mu_r only through 20 mu_s + 30 mu_r (a level set is a
   // line); the wall friction on mu_w and mu_r. Truth (0.5, 0.2, 0.4).
   auto f = [](int t, const std::vector<double>& p) {
@@ -270,7 +275,8 @@ TEST_CASE("calibration loop: repose + wall friction alone give a trade-off curve
   RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
   const auto rep = calibrate(cfg, sim, store);
   INFO(io::to_json(rep));
-  io::write_text_atomically(dir / "report.json", io::to_json(rep));  // for scripts/plot_calibration.py
+  io::write_text_atomically(dir / "report.json",
+                            io::to_json(rep));  // for scripts/plot_calibration.py
   CHECK_FALSE(rep["covariance"]["full_rank"].value_or(true));
   CHECK(rep["covariance"]["rank"].value_or(0LL) == 2);
   CHECK_FALSE(rep["identifiable"]["mu_s"].value_or(true));
@@ -346,8 +352,10 @@ TEST_CASE("calibration: bad configs give clear errors, unreachable targets an ho
   CHECK(rep["dem_runs"].value_or(100LL) < 40);  // it stops instead of spending the budget
 }
 
-TEST_CASE("calibration with DEM: synthetic truth recovered within the reported uncertainty in "
-          "at most 40 DEM runs", "[calibration][dem]") {
+TEST_CASE(
+    "calibration with DEM: synthetic truth recovered within the reported uncertainty in "
+    "at most 40 DEM runs",
+    "[calibration][dem]") {
   // Targets made by DEM at a known (mu_r, mu_w) with mu_s held (0.5): the wall friction angle
   // against the belt and against a rough plate (tests/calibration/wall_rough.toml), tiny cells
   // (150 beads of 4 mm) so a run takes about a second. The angle of repose is not used here:
@@ -409,7 +417,8 @@ TEST_CASE("calibration with DEM: synthetic truth recovered within the reported u
   // Measurement uncertainty: the standard error of the three runs, at least 0.3 deg (a
   // realistic floor for a measured wall friction angle; the belt angle in the sliding regime is
   // atan(mu_w) with almost no scatter).
-  const double ub = std::max(0.3, sd[0] / std::sqrt(3.0)), ur = std::max(0.3, sd[1] / std::sqrt(3.0));
+  const double ub = std::max(0.3, sd[0] / std::sqrt(3.0)),
+               ur = std::max(0.3, sd[1] / std::sqrt(3.0));
   const auto cfg = make_config(mean[0], ub, mean[1], ur);
   const auto dir = scratch("dem");
   DemSimulator sim(cfg, dir / "runs", 1, true);
@@ -432,18 +441,20 @@ TEST_CASE("calibration with DEM: synthetic truth recovered within the reported u
     CHECK(std::abs(v - tv) <= 2 * se);
   }
   CHECK(value_of(rep, "mu_s") == 0.5);  // held
-  std::printf("[calibration] DEM synthetic truth: targets %.3f +- %.2f, %.3f +- %.2f deg; "
-              "mu_r %.4f +- %.4f (truth %.2f), mu_w %.4f +- %.4f (truth %.2f); %lld DEM runs, "
-              "%.1f s\n",
-              mean[0], ub, mean[1], ur, value_of(rep, "mu_r"), se_of(rep, "mu_r"), truth[1],
-              value_of(rep, "mu_w"), se_of(rep, "mu_w"), truth[2], runs,
-              rep["wall_time_s"].value_or(0.0));
+  std::printf(
+      "[calibration] DEM synthetic truth: targets %.3f +- %.2f, %.3f +- %.2f deg; "
+      "mu_r %.4f +- %.4f (truth %.2f), mu_w %.4f +- %.4f (truth %.2f); %lld DEM runs, "
+      "%.1f s\n",
+      mean[0], ub, mean[1], ur, value_of(rep, "mu_r"), se_of(rep, "mu_r"), truth[1],
+      value_of(rep, "mu_w"), se_of(rep, "mu_w"), truth[2], runs, rep["wall_time_s"].value_or(0.0));
   // Every DEM run is in the HDF5 store (and its full record in runs/), and a second calibration
   // on the same store runs no DEM at all.
   RunStore reread(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
   CHECK(static_cast<long long>(reread.runs().size()) == rep["dem_runs_new"].value_or(-1LL));
-  CHECK(std::distance(fs::directory_iterator(dir / "runs"), fs::directory_iterator{}) ==
-        static_cast<long>(reread.runs().size()));
+  // A run that went unstable is stored as failed (NaN value) and has no record file.
+  long ok_runs = 0;
+  for (const auto& run : reread.runs()) ok_runs += std::isfinite(run.value) ? 1 : 0;
+  CHECK(std::distance(fs::directory_iterator(dir / "runs"), fs::directory_iterator{}) == ok_runs);
   struct Counting : Simulator {
     Simulator& inner;
     int calls = 0;

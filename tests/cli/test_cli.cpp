@@ -36,13 +36,15 @@ TEST_CASE("a bad --set value exits 2 naming the key", "[cli]") {
   CHECK_THAT(r.output, Catch::Contains("dem.dt") && Catch::Contains("out of range"));
 }
 
-TEST_CASE("run writes HDF5 and JSON, refuses to overwrite them, replaces with --overwrite", "[cli]") {
+TEST_CASE("run writes HDF5 and JSON, refuses to overwrite them, replaces with --overwrite",
+          "[cli]") {
   const fs::path dir = fs::temp_directory_path() / "beltlab_cli_out";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string out = (dir / "r.h5").string(), json = (dir / "r.json").string();
-  const std::string base = "run " + scenes + "impact.toml --set impact.duration=5e-5 --quiet --out " +
-                           out + " --json " + json + " --vtk " + (dir / "vtk").string();
+  const std::string base = "run " + scenes +
+                           "impact.toml --set impact.duration=5e-5 --quiet --out " + out +
+                           " --json " + json + " --vtk " + (dir / "vtk").string();
   REQUIRE(run(base).code == 0);
   CHECK(fs::exists(out));
   CHECK(fs::exists(dir / "vtk" / "particles.pvd"));
@@ -56,8 +58,11 @@ TEST_CASE("run writes HDF5 and JSON, refuses to overwrite them, replaces with --
   // with units on results and the inputs echoed.
   const std::string py =
       "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File(sys.argv[1]); "
-      "assert f.attrs['scene']=='impact'; assert 'dem.dt' in [k.decode() for k in f['inputs/keys'][:]]; "
-      "assert f['results/dt_s'].attrs['unit']=='s'; assert f['fields/final/particles/position'].shape[1]==3\" " + out;
+      "assert f.attrs['scene']=='impact'; assert 'dem.dt' in [k.decode() for k in "
+      "f['inputs/keys'][:]]; "
+      "assert f['results/dt_s'].attrs['unit']=='s'; assert "
+      "f['fields/final/particles/position'].shape[1]==3\" " +
+      out;
   CHECK(std::system(py.c_str()) == 0);
   const auto mtime = fs::last_write_time(out);
   const auto again = run(base);

@@ -17,8 +17,8 @@ struct Mat {
   double density, E, nu;
 };
 // A few materials spanning four decades of stiffness.
-inline constexpr Mat kSoft{"soft", 1100, 5e6, 0.45};   // rubber-like
-inline constexpr Mat kGrit{"grit", 2600, 5e7, 0.25};   // coarse-grained rock
+inline constexpr Mat kSoft{"soft", 1100, 5e6, 0.45};  // rubber-like
+inline constexpr Mat kGrit{"grit", 2600, 5e7, 0.25};  // coarse-grained rock
 inline constexpr Mat kSteel{"steel", 7800, 2e11, 0.3};
 inline constexpr Mat kMats[3] = {kSoft, kGrit, kSteel};
 
@@ -28,7 +28,9 @@ inline double E_eff(const Mat& a, const Mat& b) {
 inline double G_eff(const Mat& a, const Mat& b) {
   return 1.0 / (2 * (2 - a.nu) * (1 + a.nu) / a.E + 2 * (2 - b.nu) * (1 + b.nu) / b.E);
 }
-inline double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * M_PI * r * r * r; }
+inline double sphere_mass(double r, double rho) {
+  return rho * 4.0 / 3.0 * M_PI * r * r * r;
+}
 
 /// Hertz theory of an elastic impact at relative normal speed v.
 struct HertzTheory {

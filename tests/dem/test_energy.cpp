@@ -29,8 +29,7 @@ void fill_lattice(DemSystem& sys, int n, double r, double density, int mat, cons
                        0.15 * r * Vec3(u(rng), u(rng), u(rng)) + Vec3::Constant(0.1 * r);
         REQUIRE(x.z() + r < hi.z());
         sys.particles().add(x, drift + v * Vec3(u(rng), u(rng), u(rng)),
-                            w * Vec3(u(rng), u(rng), u(rng)), r * (1 + 0.1 * u(rng)), density,
-                            mat);
+                            w * Vec3(u(rng), u(rng), u(rng)), r * (1 + 0.1 * u(rng)), density, mat);
       }
 }
 
@@ -59,8 +58,8 @@ TEST_CASE("energy: elastic frictionless spheres in a closed box", "[dem][energy]
   o.law.damping = DampingModel::None;
   o.law.tangential = TangentialModel::History;  // with mu = 0: no tangential force
   DemSystem sys(o, t);
-  const Vec3 normals[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                           Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  const Vec3 normals[6] = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                           Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   for (const Vec3& nrm : normals) {
     auto w = std::make_unique<PlaneWall>(nrm.sum() > 0 ? lo : hi, nrm);
     w->set_material(ia);

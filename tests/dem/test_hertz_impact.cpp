@@ -22,7 +22,9 @@ constexpr double kStepsPerContact = 500;
 // Tolerance of the issue: 1 %.
 constexpr double kTol = 0.01;
 
-DampingModel damping_for(int k) { return k == 0 ? DampingModel::None : DampingModel::Restitution; }
+DampingModel damping_for(int k) {
+  return k == 0 ? DampingModel::None : DampingModel::Restitution;
+}
 
 }  // namespace
 

@@ -118,11 +118,11 @@ TEST_CASE("mesh wall: fine flat mesh under a large sphere = plane", "[dem][mesh]
     const Vec3 c(u(rng), u(rng), r - 2e-4);
     const Sum mesh = evaluate(flat_mesh(L, n), c, r);
     const Sum plane = evaluate(std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1)), c, r);
-    const bool ok = mesh.contacts == 1 &&
-                    (mesh.force - plane.force).norm() <= 1e-9 * plane.force.norm();
+    const bool ok =
+        mesh.contacts == 1 && (mesh.force - plane.force).norm() <= 1e-9 * plane.force.norm();
     if (!ok && bad++ < 3)
-      WARN("at (" << c.x() << ", " << c.y() << "): mesh contacts " << mesh.contacts
-                  << " force " << mesh.force.transpose() << " plane " << plane.force.transpose());
+      WARN("at (" << c.x() << ", " << c.y() << "): mesh contacts " << mesh.contacts << " force "
+                  << mesh.force.transpose() << " plane " << plane.force.transpose());
   }
   CHECK(bad == 0);
 }
@@ -130,7 +130,8 @@ TEST_CASE("mesh wall: fine flat mesh under a large sphere = plane", "[dem][mesh]
 TEST_CASE("mesh wall: impact rebound equals the plane's", "[dem][mesh]") {
   ThreadScope one_thread(1);
   const double r = 5e-3, L = 0.02, h = 2 * L / 8;
-  for (const Vec3& xy : {Vec3(0, 0, 0), Vec3(0.5 * h, 0, 0), Vec3(2.0 / 3.0 * h, 1.0 / 3.0 * h, 0)}) {
+  for (const Vec3& xy :
+       {Vec3(0, 0, 0), Vec3(0.5 * h, 0, 0), Vec3(2.0 / 3.0 * h, 1.0 / 3.0 * h, 0)}) {
     Vec3 v_after[2];
     for (int k = 0; k < 2; ++k) {
       const double m = sphere_mass(r, kGrit.density);
@@ -138,8 +139,10 @@ TEST_CASE("mesh wall: impact rebound equals the plane's", "[dem][mesh]") {
       Scene sc(0.5, Vec3::Zero(), th.duration / 200);
       DemSystem sys(sc.o, sc.table);
       std::unique_ptr<Wall> w;
-      if (k == 0) w = flat_mesh(L, 8);
-      else w = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
+      if (k == 0)
+        w = flat_mesh(L, 8);
+      else
+        w = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
       w->set_material(sc.iw);
       sys.add_wall(std::move(w));
       sys.particles().add(xy + Vec3(0, 0, r + 1e-6), Vec3(0, 0, -1.0), Vec3::Zero(), r,
@@ -173,18 +176,21 @@ TEST_CASE("mesh wall: 90-degree concave corner touches both faces", "[dem][mesh]
 
 // The reduction must not lose real edge and vertex contacts: a convex ridge, a convex apex and
 // the free boundary edge of the flat square, against the analytic overlap r - distance.
-TEST_CASE("mesh wall: convex edge, convex vertex and boundary edge keep one contact", "[dem][mesh]") {
+TEST_CASE("mesh wall: convex edge, convex vertex and boundary edge keep one contact",
+          "[dem][mesh]") {
   ThreadScope one_thread(1);
   const double r = 5e-3, L = 0.02, delta = 1e-5;
   const double hertz_k = 4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(r);
   const double f_expected = hertz_k * std::pow(delta, 1.5);  // at rest: no damping force
   {  // ridge along y at height 0 with faces sloping down by 30 degrees on both sides
     const double s = std::tan(M_PI / 6) * L;
-    std::vector<Vec3> nodes = {{-L, -L, -s}, {0, -L, 0}, {L, -L, -s}, {-L, L, -s}, {0, L, 0}, {L, L, -s}};
+    std::vector<Vec3> nodes = {{-L, -L, -s}, {0, -L, 0}, {L, -L, -s},
+                               {-L, L, -s},  {0, L, 0},  {L, L, -s}};
     std::vector<std::array<int, 3>> tris = {{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}};
     // centre above the ridge, tilted 10 degrees (inside the ridge's 60-degree normal cone)
     const Vec3 dir(std::sin(M_PI / 18), 0, std::cos(M_PI / 18));
-    const Sum m = evaluate(std::make_unique<MeshWall>(nodes, tris), Vec3(0, 0.001, 0) + (r - delta) * dir, r);
+    const Sum m =
+        evaluate(std::make_unique<MeshWall>(nodes, tris), Vec3(0, 0.001, 0) + (r - delta) * dir, r);
     INFO("ridge: contacts " << m.contacts << " force " << m.force.transpose());
     CHECK(m.contacts == 1);
     CHECK((m.force - f_expected * dir).norm() <= 1e-9 * f_expected);
@@ -225,12 +231,15 @@ TEST_CASE("mesh wall: sliding and rolling across a fine mesh = plane", "[dem][me
     sc.o.skin = skin;
     DemSystem sys(sc.o, sc.table);
     std::unique_ptr<Wall> w;
-    if (k == 0) w = flat_mesh(L, 60);  // h = 1 mm
-    else w = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
+    if (k == 0)
+      w = flat_mesh(L, 60);  // h = 1 mm
+    else
+      w = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
     w->set_material(sc.iw);
     sys.add_wall(std::move(w));
     const double m = sphere_mass(r, kGrit.density);
-    const double delta = std::pow(m * 9.81 / (4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(r)), 2.0 / 3.0);
+    const double delta =
+        std::pow(m * 9.81 / (4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(r)), 2.0 / 3.0);
     sys.particles().add(Vec3(-0.01, -0.003, r - delta), Vec3(0.4, 0.1, 0), Vec3::Zero(), r,
                         kGrit.density, sc.ia);
     for (int s = 0; s < 5000; ++s) sys.step();  // 50 ms: slides ~ 15 ms, then rolls ~ 20 mm
@@ -238,8 +247,8 @@ TEST_CASE("mesh wall: sliding and rolling across a fine mesh = plane", "[dem][me
     w_end[k] = sys.particles().omega[0];
     x_end[k] = sys.particles().position[0];
   }
-  INFO("skin " << skin << ": mesh v " << v_end[0].transpose() << " w " << w_end[0].transpose() << "; plane v "
-                 << v_end[1].transpose() << " w " << w_end[1].transpose());
+  INFO("skin " << skin << ": mesh v " << v_end[0].transpose() << " w " << w_end[0].transpose()
+               << "; plane v " << v_end[1].transpose() << " w " << w_end[1].transpose());
   // Round-off only: the mesh contact point and normal differ from the plane's in the last bits
   // (1e-16 relative), and 5000 steps of a non-chaotic single-sphere motion amplify that little.
   CHECK((v_end[0] - v_end[1]).norm() <= 1e-9 * v_end[1].norm());

@@ -16,7 +16,7 @@ namespace {
 
 struct State {
   std::map<int64_t, std::array<Vec3, 3>> by_id;  // x, v, omega
-  long long rebuilds = 0, contacts = 0;  // contacts: pair contacts summed over the steps
+  long long rebuilds = 0, contacts = 0;          // contacts: pair contacts summed over the steps
 };
 
 // 343 grit spheres on a 7^3 lattice, spacing 1.99 r (every neighbour pair touching, so that
@@ -52,9 +52,10 @@ State run(bool confined, double skin, int reorder_every, int threads, int steps)
   // the cell order of touching neighbours flips now and then, so that a reorder turns a pair
   // (i, j) of the half list into (j, i) with a loaded tangential and rolling spring.
   const Vec3 drift = confined ? Vec3(0, 0.5, 0) : Vec3::Zero();
-  const Vec3 lo = Vec3::Constant(x0 - 0.995 * r - gap), hi = Vec3::Constant(x0 + 6 * a + 0.995 * r + gap);
-  const Vec3 normals[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                           Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  const Vec3 lo = Vec3::Constant(x0 - 0.995 * r - gap),
+             hi = Vec3::Constant(x0 + 6 * a + 0.995 * r + gap);
+  const Vec3 normals[6] = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                           Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   for (const Vec3& nrm : normals) {
     auto w = std::make_unique<PlaneWall>(nrm.sum() > 0 ? lo : hi, nrm, drift);
     w->set_material(ia);
@@ -71,8 +72,8 @@ State run(bool confined, double skin, int reorder_every, int threads, int steps)
   std::shuffle(xs.begin(), xs.end(), rng);
   for (Vec3 x : xs) {
     if (confined) x.y() += 0.05 * r * u(rng);
-    sys.particles().add(x, drift + vscale * Vec3(u(rng), u(rng), u(rng)), wscale * Vec3(u(rng), u(rng), u(rng)),
-                        r, kGrit.density, ia);
+    sys.particles().add(x, drift + vscale * Vec3(u(rng), u(rng), u(rng)),
+                        wscale * Vec3(u(rng), u(rng), u(rng)), r, kGrit.density, ia);
   }
   State st;
   for (int s = 0; s < steps; ++s) {
@@ -80,7 +81,8 @@ State run(bool confined, double skin, int reorder_every, int threads, int steps)
     st.contacts += sys.neighbour_stats().contacts;
   }
   const auto& p = sys.particles();
-  for (size_t i = 0; i < p.size(); ++i) st.by_id[p.id[i]] = {p.position[i], p.velocity[i], p.omega[i]};
+  for (size_t i = 0; i < p.size(); ++i)
+    st.by_id[p.id[i]] = {p.position[i], p.velocity[i], p.omega[i]};
   st.rebuilds = sys.neighbour_stats().rebuilds;
   return st;
 }
@@ -91,8 +93,8 @@ double difference(const State& a, const State& b) {
   double d = 0;
   for (const auto& [id, s] : a.by_id) {
     const auto& q = b.by_id.at(id);
-    d = std::max({d, (s[0] - q[0]).norm() / 2e-3, (s[1] - q[1]).norm() / 0.05,
-                  (s[2] - q[2]).norm() / 20});
+    d = std::max(
+        {d, (s[0] - q[0]).norm() / 2e-3, (s[1] - q[1]).norm() / 0.05, (s[2] - q[2]).norm() / 20});
   }
   return d;
 }
@@ -107,13 +109,12 @@ TEST_CASE("neighbour list: skin and reordering do not change results", "[dem][ne
   const State b = run(confined, 1e-3, 0, 1, kSteps);
   const State c = run(confined, 1e-5, 1, 1, kSteps);
   const State d = run(confined, 1e-5, 10, 1, kSteps);
-  INFO((confined ? "confined" : "gas") << ": rebuilds skin 1e-5 " << a.rebuilds << ", skin 1e-3 "
-                                       << b.rebuilds << "; contact-steps " << a.contacts
-                                       << "; diff skin " << difference(a, b)
-                                       << ", reorder every rebuild " << difference(a, c)
-                                       << ", every 10 " << difference(a, d));
-  REQUIRE(a.rebuilds >= 3);              // the history really crosses rebuilds (and reorders)
-  REQUIRE(a.contacts > 100 * kSteps);    // with many contacts throughout
+  INFO((confined ? "confined" : "gas")
+       << ": rebuilds skin 1e-5 " << a.rebuilds << ", skin 1e-3 " << b.rebuilds
+       << "; contact-steps " << a.contacts << "; diff skin " << difference(a, b)
+       << ", reorder every rebuild " << difference(a, c) << ", every 10 " << difference(a, d));
+  REQUIRE(a.rebuilds >= 3);            // the history really crosses rebuilds (and reorders)
+  REQUIRE(a.contacts > 100 * kSteps);  // with many contacts throughout
   // Without reordering the force sums run in the same order whatever the skin (pairs out of
   // reach contribute nothing, the list is sorted by j): bitwise identical.
   CHECK(difference(a, b) == 0.0);

@@ -94,8 +94,8 @@ TEST_CASE("oblique impact: sticking/sliding transition", "[dem][oblique]") {
     const double en = r.vn / vn;
     const double omega_slide = 5 * mu * (1 + en) * vn / (2 * R);
     const double ratio = r.omega / omega_slide;
-    INFO("q=" << q << " omega'/omega_slide " << ratio << " vt'/vt " << r.vt / vt
-              << " R omega'/vt " << R * r.omega / vt);
+    INFO("q=" << q << " omega'/omega_slide " << ratio << " vt'/vt " << r.vt / vt << " R omega'/vt "
+              << R * r.omega / vt);
     if (q >= 1.0) {
       // gross sliding up to the critical angle itself: 2 % as above
       CHECK(std::abs(ratio - 1) < 0.02);

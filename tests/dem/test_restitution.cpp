@@ -84,9 +84,9 @@ TEST_CASE("restitution damping recovers the input e", "[dem][restitution]") {
   const double v = GENERATE(0.5, 2.0);
   const Rebound r = impact(nm, DampingModel::Restitution, e, wall, v);
   REQUIRE(r.separated);
-  INFO((nm == NormalModel::Hertz ? "hertz" : "hooke") << (wall ? " wall" : " pair") << " v=" << v
-                                                      << " e=" << e << " measured " << r.e
-                                                      << " rel err " << rel_err(r.e, e));
+  INFO((nm == NormalModel::Hertz ? "hertz" : "hooke")
+       << (wall ? " wall" : " pair") << " v=" << v << " e=" << e << " measured " << r.e
+       << " rel err " << rel_err(r.e, e));
   // Tolerance of the issue: 1 %.
   CHECK(rel_err(r.e, e) < 0.01);
 }
@@ -122,10 +122,11 @@ TEST_CASE("clipped hooke restitution matches Schwager-Poeschel", "[dem][restitut
   for (double b : {0.05, 0.2, 0.4, 0.6, 0.69}) {
     const double w = std::sqrt(1 - b * b);
     double phase = std::atan2(-2 * b * w, 1 - 2 * b * b);  // in (-pi, 0]
-    if (phase < 0) phase += M_PI;                           // the root in (0, pi)
+    if (phase < 0) phase += M_PI;                          // the root in (0, pi)
     const double t = phase / w;
     const double xd = std::exp(-b * t) * (w * std::cos(w * t) - b * std::sin(w * t)) / w;
-    INFO("b=" << b << " analytic " << -xd << " code " << restitution_of_damping(NormalModel::Hooke, b));
+    INFO("b=" << b << " analytic " << -xd << " code "
+              << restitution_of_damping(NormalModel::Hooke, b));
     // RK4 with h = 2e-4 of a smooth ODE: 1e-5 absolute leaves room for the step straddling
     // the separation instant (an O(h^2) ~ 4e-8 kink error).
     CHECK(std::abs(restitution_of_damping(NormalModel::Hooke, b) - (-xd)) < 1e-5);

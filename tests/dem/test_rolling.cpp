@@ -43,7 +43,8 @@ TEST_CASE("rolling resistance: deceleration 5/7 mu_r g", "[dem][rolling]") {
   sys.add_wall(std::move(plane));
   // Start at the static Hertz overlap m g = 4/3 E* sqrt(R) delta^1.5 and rolling.
   const double m = sphere_mass(R, kGrit.density);
-  const double delta = std::pow(m * g / (4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(R)), 2.0 / 3.0);
+  const double delta =
+      std::pow(m * g / (4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(R)), 2.0 / 3.0);
   sys.particles().add(Vec3(0, 0, R - delta), Vec3(v0, 0, 0), Vec3(0, v0 / R, 0), R, kGrit.density,
                       ia);
   const double a_th = -5.0 / 7.0 * mu_r * g;

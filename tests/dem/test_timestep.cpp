@@ -42,8 +42,8 @@ TEST_CASE("time_step_report: limits, automatic step and warnings", "[dem][timest
   // radii 2 and 3 mm: the limits come from the smallest (2 mm) sphere
   sys.particles().add(Vec3(0, 0, 0), Vec3::Zero(), Vec3::Zero(), 2e-3, 2600, ia);
   sys.particles().add(Vec3(0.01, 0, 0), Vec3::Zero(), Vec3::Zero(), 3e-3, 2600, ia);
-  // Hand values at v = 2 m/s: grit-grit (m* = m/2, R* = 1 mm, E* = 2.6667e7) 1.917054388630626e-4 s,
-  // grit-steel (m* = m, R* = 2 mm) 1.6690547599590457e-4 s: the smaller one is reported.
+  // Hand values at v = 2 m/s: grit-grit (m* = m/2, R* = 1 mm, E* = 2.6667e7) 1.917054388630626e-4
+  // s, grit-steel (m* = m, R* = 2 mm) 1.6690547599590457e-4 s: the smaller one is reported.
   const double tR = 7.809165803068691e-05, tH = 1.6690547599590457e-04;
   SECTION("automatic") {
     const TimeStepReport r = time_step_report(sys, 0.0, 2.0, 0.2);

@@ -76,13 +76,18 @@ TEST_CASE("bench: trough_empty static Newton step against a bare CHOLMOD solve",
   }
   const double bare = since(tb) / reps;
   const int it = std::max(rep.iterations, 1);
-  std::printf("trough_empty Newton benchmark: %d dofs, %ld nonzeros, %d iterations, %lld CHOLMOD / %lld UMFPACK factorisations\n",
-              model.dofs(), static_cast<long>(K.nonZeros()), rep.iterations,
-              lt.cholmod_factorisations, lt.umfpack_factorisations);
-  std::printf("  per Newton iteration: total %.4f s = assembly (incl. line search) %.4f s + linear solve %.4f s (factorise %.4f s)\n",
-              total / it, rep.assemble_s / it, rep.solve_s / it, lt.factorise_s / it);
+  std::printf(
+      "trough_empty Newton benchmark: %d dofs, %ld nonzeros, %d iterations, %lld CHOLMOD / %lld "
+      "UMFPACK factorisations\n",
+      model.dofs(), static_cast<long>(K.nonZeros()), rep.iterations, lt.cholmod_factorisations,
+      lt.umfpack_factorisations);
+  std::printf(
+      "  per Newton iteration: total %.4f s = assembly (incl. line search) %.4f s + linear solve "
+      "%.4f s (factorise %.4f s)\n",
+      total / it, rep.assemble_s / it, rep.solve_s / it, lt.factorise_s / it);
   std::printf("  one assembly (residual + tangent): %.4f s\n", assemble_one);
-  std::printf("  bare CHOLMOD on the same matrix: factorise + solve %.4f s (analyse once %.4f s)\n", bare, bare_analyse);
+  std::printf("  bare CHOLMOD on the same matrix: factorise + solve %.4f s (analyse once %.4f s)\n",
+              bare, bare_analyse);
   std::printf("  ratio Newton iteration / bare solve: %.2f\n", (total / it) / bare);
 }
 
@@ -116,5 +121,7 @@ TEST_CASE("bench: simply supported isotropic strip for the CalculiX comparison",
   prob.solve_static(newton, x, 1, "ccx strip");
   for (double eta : {0.5 * b, 0.0})
     std::printf("beltlab_deflection eta=%.4f w=%.9e\n", eta,
-                -(mesh.point(x, mesh.sample(0.5 * l, eta)) - mesh.point(mesh.reference(), mesh.sample(0.5 * l, eta))).z());
+                -(mesh.point(x, mesh.sample(0.5 * l, eta)) -
+                  mesh.point(mesh.reference(), mesh.sample(0.5 * l, eta)))
+                     .z());
 }

@@ -6,8 +6,8 @@
 namespace beltlab::fem::test {
 
 /// An orthotropic material with given bending stiffness and a stiff, thin membrane.
-inline BeltMaterial material(double Dx, double Dy, double Dxy, double vxy = 0.0,
-                             double E = 1e9, double t = 0.01, double rho = 1000.0) {
+inline BeltMaterial material(double Dx, double Dy, double Dxy, double vxy = 0.0, double E = 1e9,
+                             double t = 0.01, double rho = 1000.0) {
   BeltMaterial m;
   m.Ex_Pa = E;
   m.Ey_Pa = 0.5 * E;

@@ -36,7 +36,8 @@ double roll_value(const io::RunRecord& r, size_t k, const char* key) {
 }
 }  // namespace
 
-TEST_CASE("belt_span: roll reactions balance weight and load; sag near the string formula", "[fem]") {
+TEST_CASE("belt_span: roll reactions balance weight and load; sag near the string formula",
+          "[fem]") {
   const auto r = run("belt_span", {{"span.spans", "2"}, {"mesh.element_width", "0.2"}});
   // 0.1 % (issue 3); Newton converges to 1e-8 of the forces, so the balance holds to ~1e-8.
   CHECK(r.real("equilibrium_error") < 1e-3);
@@ -47,7 +48,8 @@ TEST_CASE("belt_span: roll reactions balance weight and load; sag near the strin
 }
 
 TEST_CASE("trough_empty: symmetric roll forces and equilibrium", "[fem]") {
-  const auto r = run("trough_empty", {{"mesh.element_width", "0.08"}, {"mesh.element_length", "0.05"}});
+  const auto r =
+      run("trough_empty", {{"mesh.element_width", "0.08"}, {"mesh.element_length", "0.05"}});
   CHECK(r.real("equilibrium_error") < 1e-3);
   // Left and right wing rolls of every station carry the same forces: 1e-6 relative (issue 3);
   // the mesh, loads and supports are mirror symmetric, so only round-off separates them.
@@ -62,8 +64,11 @@ TEST_CASE("trough_empty: symmetric roll forces and equilibrium", "[fem]") {
 }
 
 TEST_CASE("bad input: non-positive stiffness, thickness or spacing is refused by name", "[fem]") {
-  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
-           {"belt.Ex", "0.0"}, {"belt.Dy", "-1.0"}, {"belt.thickness", "0.0"}, {"span.idler_spacing", "0.0"}}) {
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, std::string>>{{"belt.Ex", "0.0"},
+                                                        {"belt.Dy", "-1.0"},
+                                                        {"belt.thickness", "0.0"},
+                                                        {"span.idler_spacing", "0.0"}}) {
     const std::string msg = error_of<InputError>("belt_span", {{key, value}});
     INFO(key << " = " << value << ": " << msg);
     CHECK(msg.find(key) != std::string::npos);
@@ -90,12 +95,16 @@ TEST_CASE("bad input: rolls that cannot touch the belt, mesh too coarse for the 
   CHECK(coarse.find("too coarse") != std::string::npos);
 }
 
-TEST_CASE("bad input: a Newton solve that does not converge names step, history and state", "[fem]") {
-  const std::string state = (std::filesystem::temp_directory_path() / "beltlab_fem_failure_test.csv").string();
+TEST_CASE("bad input: a Newton solve that does not converge names step, history and state",
+          "[fem]") {
+  const std::string state =
+      (std::filesystem::temp_directory_path() / "beltlab_fem_failure_test.csv").string();
   std::filesystem::remove(state);
-  const std::string msg = error_of<InstabilityError>(
-      "belt_span", {{"solver.max_iterations", "1"}, {"solver.load_steps", "1"},
-                    {"mesh.element_width", "0.2"}, {"solver.failure_state", "\"" + state + "\""}});
+  const std::string msg =
+      error_of<InstabilityError>("belt_span", {{"solver.max_iterations", "1"},
+                                               {"solver.load_steps", "1"},
+                                               {"mesh.element_width", "0.2"},
+                                               {"solver.failure_state", "\"" + state + "\""}});
   INFO(msg);
   CHECK(msg.find("did not converge") != std::string::npos);
   CHECK(msg.find("residual history") != std::string::npos);

@@ -40,8 +40,9 @@ TEST_CASE("large rotation: an end moment rolls a cantilever into a full circle",
     const double xe = std::sin(kappa * L) / kappa, ze = (1 - std::cos(kappa * L)) / kappa;
     max_err = std::max(max_err, std::hypot(p.x() - xe, p.z() - ze) / L);
     if (k % 10 == 0)
-      std::printf("M/M_circle = %.2f: tip (%.5f, %.5f) m, exact (%.5f, %.5f) m, rotation %.1f deg\n",
-                  double(k) / steps, p.x(), p.z(), xe, ze, moment.rotation(x) * 180 / M_PI);
+      std::printf(
+          "M/M_circle = %.2f: tip (%.5f, %.5f) m, exact (%.5f, %.5f) m, rotation %.1f deg\n",
+          double(k) / steps, p.x(), p.z(), xe, ze, moment.rotation(x) * 180 / M_PI);
   }
   std::printf("large rotation: max tip error / L = %.3e, Newton iterations %lld\n", max_err,
               newton.total_iterations());

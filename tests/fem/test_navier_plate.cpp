@@ -22,7 +22,8 @@ double navier_centre(double a, double b, double q, double Dx, double Dy, double 
     for (int n = 1; n < 400; n += 2) {
       const double s = std::sin(m * M_PI / 2) * std::sin(n * M_PI / 2);
       const double am = m / a, bn = n / b;
-      w += s / (m * n * (Dx * am * am * am * am + 2 * H * am * am * bn * bn + Dy * bn * bn * bn * bn));
+      w += s /
+           (m * n * (Dx * am * am * am * am + 2 * H * am * am * bn * bn + Dy * bn * bn * bn * bn));
     }
   return 16 * q / std::pow(M_PI, 6) * w;
 }
@@ -52,7 +53,8 @@ TEST_CASE("Navier plate: orthotropic simply supported plate converges to the ser
     prob.solve_static(newton, x, 1, "navier");
     const auto s = mesh.sample(0.5 * a, 0.5 * b);
     const double w = -(mesh.point(x, s) - mesh.point(mesh.reference(), s)).z();
-    const double time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     err = std::abs(w - w_ref) / w_ref;
     const double h = 1.0 / ne;
     const double rate = prev_err > 0 ? std::log(prev_err / err) / std::log(prev_h / h) : 0.0;

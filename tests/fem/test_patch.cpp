@@ -4,8 +4,8 @@
 // Bending: the linearised plate problem with a quadratic deflection (constant curvature)
 // imposed on the two outer rings of control points (deflection and slope) must be reproduced
 // inside. Both to round-off: quadratic B-splines contain linear and quadratic fields exactly.
-#include <catch2/catch.hpp>
 #include <Eigen/Dense>
+#include <catch2/catch.hpp>
 
 #include "fem_test_support.hpp"
 #include "fullmodel/fem/belt_problem.hpp"
@@ -57,7 +57,9 @@ TEST_CASE("patch test: bending, constant curvature (linearised plate)", "[fem]")
   BeltModel model(BeltMesh(distorted()), test::material(2.0, 1.0, 0.4, 0.3, 1e6, 0.01));
   const auto& mesh = model.mesh();
   const double kx = 0.3, ky = -0.2, kxy = 0.1;
-  auto w = [&](double X, double Y) { return 0.5 * kx * X * X + 0.5 * ky * Y * Y + kxy * X * Y + 0.1 * X - 0.2 * Y; };
+  auto w = [&](double X, double Y) {
+    return 0.5 * kx * X * X + 0.5 * ky * Y * Y + kxy * X * Y + 0.1 * X - 0.2 * Y;
+  };
   // Control values of the quadratic w: tensor-product interpolation at the Greville points.
   auto collocation = [](const BSplineBasis& b) {
     const auto g = b.greville();
@@ -74,7 +76,8 @@ TEST_CASE("patch test: bending, constant curvature (linearised plate)", "[fem]")
   for (int i = 0; i < mesh.nx(); ++i)
     for (int j = 0; j < mesh.ny(); ++j) W(i, j) = w(gx[i], gy[j]);
   const Eigen::MatrixXd Cx = collocation(mesh.basis_x()), Cy = collocation(mesh.basis_y());
-  const Eigen::MatrixXd Z = Cx.partialPivLu().solve(Cy.partialPivLu().solve(W.transpose()).transpose());
+  const Eigen::MatrixXd Z =
+      Cx.partialPivLu().solve(Cy.partialPivLu().solve(W.transpose()).transpose());
   Eigen::VectorXd u = Eigen::VectorXd::Zero(mesh.dofs());
   for (int i = 0; i < mesh.nx(); ++i)
     for (int j = 0; j < mesh.ny(); ++j) u[3 * mesh.cp(i, j) + 2] = Z(i, j);

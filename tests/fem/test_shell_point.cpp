@@ -7,7 +7,6 @@
 
 using namespace beltlab::fem;
 
-
 TEST_CASE("shell point: gradient and Hessian match finite differences", "[fem]") {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
@@ -31,6 +30,7 @@ TEST_CASE("shell point: gradient and Hessian match finite differences", "[fem]")
     const auto sp = evaluate_shell_point(qp, ref, false), sm = evaluate_shell_point(qm, ref, false);
     CHECK(s.gradient[i] == Approx((sp.energy - sm.energy) / (2 * h)).epsilon(1e-6).margin(1e-8));
     const Vec15 col = (sp.gradient - sm.gradient) / (2 * h);
-    for (int j = 0; j < 15; ++j) CHECK(s.hessian(j, i) == Approx(col[j]).epsilon(1e-5).margin(1e-6));
+    for (int j = 0; j < 15; ++j)
+      CHECK(s.hessian(j, i) == Approx(col[j]).epsilon(1e-5).margin(1e-6));
   }
 }

@@ -16,7 +16,8 @@ namespace {
 /// Mid-span sag, span length between the supports, for bending stiffness Dx.
 std::pair<double, double> span_sag(double Dx, double F, double q, double b) {
   // vxy = 0: no plate (anticlastic) coupling, so the strip is the beam of the formula.
-  BeltModel model(BeltMesh(test::strip(1.0, b, 40, 1)), test::material(Dx, Dx, 0.5 * Dx, 0.0, 6e8, 0.01));
+  BeltModel model(BeltMesh(test::strip(1.0, b, 40, 1)),
+                  test::material(Dx, Dx, 0.5 * Dx, 0.0, 6e8, 0.01));
   const auto& mesh = model.mesh();
   BeltProblem prob(model);
   for (int j = 0; j < mesh.ny(); ++j) {
@@ -30,7 +31,8 @@ std::pair<double, double> span_sag(double Dx, double F, double q, double b) {
   Eigen::VectorXd x = mesh.reference();
   NewtonSolver newton;
   prob.solve_static(newton, x, 2, "span");
-  const double L = mesh.point(x, mesh.sample(1.0, 0.5 * b)).x() - mesh.point(x, mesh.sample(0.0, 0.5 * b)).x();
+  const double L =
+      mesh.point(x, mesh.sample(1.0, 0.5 * b)).x() - mesh.point(x, mesh.sample(0.0, 0.5 * b)).x();
   const double z = -mesh.point(x, mesh.sample(0.5, 0.5 * b)).z();
   return {z, L};
 }

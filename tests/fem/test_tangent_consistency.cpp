@@ -54,8 +54,10 @@ TEST_CASE("tangent: shell and end moment match finite differences", "[fem]") {
 #include "fullmodel/fem/idler_station.hpp"
 #include "fullmodel/fem/roll_contact.hpp"
 
-TEST_CASE("tangent: roll contact (normal and sticking friction) matches finite differences", "[fem]") {
-  BeltModel model(BeltMesh(test::strip(0.4, 0.3, 4, 3)), test::material(2.0, 1.0, 0.5, 0.1, 1e5, 0.01));
+TEST_CASE("tangent: roll contact (normal and sticking friction) matches finite differences",
+          "[fem]") {
+  BeltModel model(BeltMesh(test::strip(0.4, 0.3, 4, 3)),
+                  test::material(2.0, 1.0, 0.5, 0.1, 1e5, 0.01));
   BeltProblem prob(model);
   RollSize size{0.2, 0.1, 0.01};
   std::vector<IdlerRoll> rolls = flat_station(0, 0.2, size, 0.0);

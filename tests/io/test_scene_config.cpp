@@ -75,7 +75,8 @@ TEST_CASE("wrong types and out-of-range values name the key and the range", "[io
   }
   SECTION("NaN") {
     auto t = packing_table();
-    t["pairs"][0].as_table()->insert_or_assign("friction", std::numeric_limits<double>::quiet_NaN());
+    t["pairs"][0].as_table()->insert_or_assign("friction",
+                                               std::numeric_limits<double>::quiet_NaN());
     CHECK_THAT(error_of(t), Catch::Contains("pairs[0].friction") && Catch::Contains("finite"));
   }
   SECTION("choice") {
@@ -114,7 +115,8 @@ TEST_CASE("unknown scene and TOML syntax errors", "[io]") {
 
 TEST_CASE("every shipped scene file validates", "[io]") {
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes")) {
     if (e.path().extension() != ".toml") continue;
     INFO(e.path().string());
     CHECK_NOTHROW(fullmodel::load_scene(e.path()));

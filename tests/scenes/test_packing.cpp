@@ -47,7 +47,8 @@ TEST_CASE("random sequential packing places spheres without overlap inside the r
       outside += res.positions[i][a] - res.radii[i] < box.lo[a] - 1e-15 ||
                  res.positions[i][a] + res.radii[i] > box.hi[a] + 1e-15;
     for (size_t j = 0; j < i; ++j)
-      overlapping += (res.positions[i] - res.positions[j]).norm() < res.radii[i] + res.radii[j] - 1e-15;
+      overlapping +=
+          (res.positions[i] - res.positions[j]).norm() < res.radii[i] + res.radii[j] - 1e-15;
   }
   CHECK(res.positions.size() > 500);
   CHECK(outside == 0);
@@ -55,16 +56,19 @@ TEST_CASE("random sequential packing places spheres without overlap inside the r
 }
 
 TEST_CASE("density scaling gives the target bulk density of the settled bed", "[packing]") {
-  auto scene = fullmodel::load_scene(
-      std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/packing.toml",
-      {{"packing.particles", "400"}, {"packing.box_size", "[0.04, 0.04, 0.1]"},
-       {"packing.fill_top", "0.06"}, {"packing.settle_time", "0.25"},
-       {"packing.measure_time", "0.01"}, {"packing.target_bulk_density", "1400"}});
+  auto scene = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/packing.toml",
+                                     {{"packing.particles", "400"},
+                                      {"packing.box_size", "[0.04, 0.04, 0.1]"},
+                                      {"packing.fill_top", "0.06"},
+                                      {"packing.settle_time", "0.25"},
+                                      {"packing.measure_time", "0.01"},
+                                      {"packing.target_bulk_density", "1400"}});
   const auto r = fullmodel::run_scene(scene, {.threads = 2});
   CHECK(r.real("particles_inserted") == 400);
   // The bed's mass is scaled by target/measured: exact up to round-off.
   CHECK(r.real("scaled_bulk_density_kg_m3") == Approx(1400).epsilon(1e-12));
-  CHECK(r.real("density_scale_factor") == Approx(1400 / r.real("bulk_density_kg_m3")).epsilon(1e-12));
+  CHECK(r.real("density_scale_factor") ==
+        Approx(1400 / r.real("bulk_density_kg_m3")).epsilon(1e-12));
   // A settled frictional bed of spheres is far from both a dilute gas and the densest packing:
   // its packing fraction (with the wall and top-surface layers counted) is 0.4-0.64.
   CHECK(r.real("packing_fraction") > 0.4);

@@ -40,11 +40,13 @@ namespace {
 double repose_angle(double mu_s, double mu_r) {
   // A smaller heap than data/scenes/repose.toml (1500 beads of 4 mm from a 40 mm tube lifted at
   // 0.1 m/s) so that each run takes seconds; the same seed and thread count for every run.
-  auto scene = fullmodel::load_scene(
-      std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
-      {{"repose.particles", "1500"}, {"repose.cylinder_radius", "0.02"},
-       {"repose.lift_speed", "0.1"}, {"repose.heap_settle_time", "0.5"},
-       {"pairs.0.friction", std::to_string(mu_s)}, {"pairs.0.rolling_friction", std::to_string(mu_r)}});
+  auto scene = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
+                                     {{"repose.particles", "1500"},
+                                      {"repose.cylinder_radius", "0.02"},
+                                      {"repose.lift_speed", "0.1"},
+                                      {"repose.heap_settle_time", "0.5"},
+                                      {"pairs.0.friction", std::to_string(mu_s)},
+                                      {"pairs.0.rolling_friction", std::to_string(mu_r)}});
   return fullmodel::run_scene(scene, {.threads = 2, .seed = 7}).real("angle_of_repose_deg");
 }
 }  // namespace
