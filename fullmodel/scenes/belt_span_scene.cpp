@@ -97,17 +97,12 @@ void BeltSpanScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunR
   rec.set("effective_tension_N", Teff, "N");
   const auto forces = contact.roll_forces(x);
   record_roll_forces(rec, rolls, forces);
-  Vec3 total = Vec3::Zero();
-  for (const auto& f : forces) total += f.total;
+  const Vec3 total = total_roll_force(forces);
   const double applied = -weight.sum() / 1.0;  // only z components are non-zero
   rec.set("roll_reaction_sum_N", -total.z(), "N");
   rec.set("weight_plus_load_N", applied, "N");
   rec.set("equilibrium_error", std::abs(-total.z() - applied) / applied, "-");
-  record_belt_shape(rec, model, x);
-  record_solver_stats(rec, newton);
-  rec.set("dofs", static_cast<long long>(model.dofs()));
-  rec.set("wall_time_s",
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(), "s");
+  record_belt_run_end(rec, model, x, newton, t_start);
   ctx.progress().finish();
 }
 

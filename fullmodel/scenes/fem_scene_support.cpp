@@ -211,6 +211,21 @@ void record_solver_stats(io::RunRecord& rec, fem::NewtonSolver& newton) {
   rec.set("analyse_time_s", t.analyse_s, "s");
 }
 
+void record_belt_run_end(io::RunRecord& rec, const fem::BeltModel& model, const Eigen::VectorXd& x,
+                         fem::NewtonSolver& newton, std::chrono::steady_clock::time_point start) {
+  record_belt_shape(rec, model, x);
+  record_solver_stats(rec, newton);
+  rec.set("dofs", static_cast<long long>(model.dofs()));
+  rec.set("wall_time_s",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), "s");
+}
+
+Vec3 total_roll_force(const std::vector<fem::RollForces>& forces) {
+  Vec3 total = Vec3::Zero();
+  for (const auto& f : forces) total += f.total;
+  return total;
+}
+
 }  // namespace beltlab::fullmodel
 
 namespace beltlab::fullmodel {

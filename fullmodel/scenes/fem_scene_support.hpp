@@ -2,6 +2,7 @@
 // What every belt (FEM) scene shares: the belt.*, mesh.*, contact.*, solver.* and loads.* keys,
 // reading them into the fem types, the mesh and contact checks of bad input, and writing roll
 // forces and the belt's final shape into the run record.
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,13 @@ void record_belt_shape(io::RunRecord& record, const fem::BeltModel& model,
                        const Eigen::VectorXd& x);
 /// The linear-solver and Newton statistics.
 void record_solver_stats(io::RunRecord& record, fem::NewtonSolver& newton);
+/// The closing results every belt scene writes: final shape, solver statistics, `dofs` and
+/// `wall_time_s` since `start`.
+void record_belt_run_end(io::RunRecord& record, const fem::BeltModel& model,
+                         const Eigen::VectorXd& x, fem::NewtonSolver& newton,
+                         std::chrono::steady_clock::time_point start);
+/// Sum of the forces of all rolls on the belt, N.
+Vec3 total_roll_force(const std::vector<fem::RollForces>& forces);
 
 }  // namespace beltlab::fullmodel
 

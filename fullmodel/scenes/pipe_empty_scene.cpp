@@ -153,8 +153,7 @@ void PipeEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
   }
   rec.set_node("middle_panel_normal_N", std::move(mid_normals), {{"", "N"}});
   rec.set("middle_panel_normal_sum_N", sum_mid, "N");
-  Vec3 total = Vec3::Zero();
-  for (const auto& f : forces) total += f.total;
+  const Vec3 total = total_roll_force(forces);
   const double w = -weight.sum();
   rec.set("roll_reaction_sum_z_N", -total.z(), "N");
   rec.set("roll_reaction_sum_y_N", -total.y(), "N");
@@ -162,11 +161,7 @@ void PipeEmptyScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
   if (gravity) rec.set("equilibrium_error", std::abs(-total.z() - w) / w, "-");
   rec.set("overlap_m", W - 2 * M_PI * r_mid, "m");
   rec.set("rotation_angle_deg", pp.real("rotation_angle"), "deg");
-  record_belt_shape(rec, model, x);
-  record_solver_stats(rec, newton);
-  rec.set("dofs", static_cast<long long>(model.dofs()));
-  rec.set("wall_time_s",
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(), "s");
+  record_belt_run_end(rec, model, x, newton, t_start);
   ctx.progress().finish();
 }
 

@@ -130,17 +130,12 @@ void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx,
   record_roll_forces(rec, rolls, forces);
   const double side = 0.5 * (forces[3 * mid].normal_N + forces[3 * mid + 2].normal_N);
   rec.set("load_ratio", side > 0 ? forces[3 * mid + 1].normal_N / side : 0.0, "-");
-  Vec3 total = Vec3::Zero();
-  for (const auto& f : forces) total += f.total;
+  const Vec3 total = total_roll_force(forces);
   const double w = -weight.sum();
   rec.set("roll_reaction_sum_N", -total.z(), "N");
   rec.set("belt_weight_N", w, "N");
   rec.set("equilibrium_error", std::abs(-total.z() - w) / w, "-");
-  record_belt_shape(rec, model, x);
-  record_solver_stats(rec, newton);
-  rec.set("dofs", static_cast<long long>(model.dofs()));
-  rec.set("wall_time_s",
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(), "s");
+  record_belt_run_end(rec, model, x, newton, t_start);
   ctx.progress().finish();
 }
 
