@@ -16,6 +16,7 @@
 #include "design.hpp"
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/hdf5_datasets.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "surrogate.hpp"
 #include "weighted_fit.hpp"
@@ -471,53 +472,10 @@ namespace {
 
 using namespace H5;
 
-void write_strings(H5File& f, const std::string& name, const std::vector<std::string>& v) {
-  StrType type(PredType::C_S1, H5T_VARIABLE);
-  hsize_t n = v.size();
-  DataSpace space(1, &n);
-  DataSet d = f.createDataSet(name, type, space);
-  std::vector<const char*> c;
-  for (const auto& s : v) c.push_back(s.c_str());
-  if (n) d.write(c.data(), type);
-}
-
-std::vector<std::string> read_strings(H5File& f, const std::string& name) {
-  DataSet d = f.openDataSet(name);
-  hsize_t n = 0;
-  d.getSpace().getSimpleExtentDims(&n);
-  std::vector<std::string> out;
-  if (!n) return out;
-  StrType type(PredType::C_S1, H5T_VARIABLE);
-  std::vector<char*> c(n);
-  d.read(c.data(), type);
-  for (auto* s : c) out.emplace_back(s ? s : "");
-  DataSet::vlenReclaim(c.data(), type, d.getSpace());
-  return out;
-}
-
-template <class T>
-void write_numbers(H5File& f, const std::string& name, const std::vector<T>& v, size_t cols,
-                   const PredType& type, const std::string& unit) {
-  hsize_t dims[2] = {cols ? v.size() / cols : 0, cols};
-  DataSpace space(cols > 1 ? 2 : 1, dims);
-  DataSet d = f.createDataSet(name, type, space);
-  if (!v.empty()) d.write(v.data(), type);
-  StrType st(PredType::C_S1, H5T_VARIABLE);
-  Attribute a = d.createAttribute("unit", st, DataSpace(H5S_SCALAR));
-  const char* u = unit.c_str();
-  a.write(st, &u);
-}
-
-template <class T>
-std::vector<T> read_numbers(H5File& f, const std::string& name, const PredType& type) {
-  DataSet d = f.openDataSet(name);
-  hsize_t dims[2] = {0, 0};
-  const int r = d.getSpace().getSimpleExtentDims(dims);
-  const size_t n = r == 2 ? dims[0] * dims[1] : dims[0];
-  std::vector<T> out(n);
-  if (n) d.read(out.data(), type);
-  return out;
-}
+using io::read_numbers;
+using io::read_strings;
+using io::write_numbers;
+using io::write_strings;
 
 }  // namespace
 

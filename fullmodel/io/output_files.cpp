@@ -10,6 +10,7 @@
 
 #include "beltlab/version.hpp"
 #include "fullmodel/core/error.hpp"
+#include "hdf5_datasets.hpp"
 
 namespace beltlab::io {
 
@@ -57,13 +58,6 @@ namespace {
 
 using namespace H5;
 
-void string_attribute(H5Object& obj, const std::string& name, const std::string& value) {
-  StrType type(PredType::C_S1, H5T_VARIABLE);
-  Attribute a = obj.createAttribute(name, type, DataSpace(H5S_SCALAR));
-  const char* c = value.c_str();
-  a.write(type, &c);
-}
-
 void double_attribute(H5Object& obj, const std::string& name, double value) {
   Attribute a = obj.createAttribute(name, PredType::NATIVE_DOUBLE, DataSpace(H5S_SCALAR));
   a.write(PredType::NATIVE_DOUBLE, &value);
@@ -74,16 +68,6 @@ void int_attribute(H5Object& obj, const std::string& name, long long value) {
   a.write(PredType::NATIVE_LLONG, &value);
 }
 
-void string_dataset(Group& g, const std::string& name, const std::vector<std::string>& values) {
-  StrType type(PredType::C_S1, H5T_VARIABLE);
-  hsize_t n = values.size();
-  DataSpace space(1, &n);
-  DataSet ds = g.createDataSet(name, type, space);
-  std::vector<const char*> ptrs;
-  for (const auto& s : values) ptrs.push_back(s.c_str());
-  if (n) ds.write(ptrs.data(), type);
-}
-
 void scalar_string_dataset(Group& g, const std::string& name, const std::string& value) {
   StrType type(PredType::C_S1, H5T_VARIABLE);
   DataSet ds = g.createDataSet(name, type, DataSpace(H5S_SCALAR));
@@ -91,14 +75,9 @@ void scalar_string_dataset(Group& g, const std::string& name, const std::string&
   ds.write(&c, type);
 }
 
-DataSet double_dataset(Group& g, const std::string& name, const std::vector<double>& data,
-                       size_t rows, size_t cols, const std::string& unit) {
-  hsize_t dims[2] = {rows, cols};
-  DataSpace space(cols == 1 ? 1 : 2, dims);
-  DataSet ds = g.createDataSet(name, PredType::NATIVE_DOUBLE, space);
-  if (!data.empty()) ds.write(data.data(), PredType::NATIVE_DOUBLE);
-  if (!unit.empty()) string_attribute(ds, "unit", unit);
-  return ds;
+void double_dataset(Group& g, const std::string& name, const std::vector<double>& data, size_t cols,
+                    const std::string& unit) {
+  write_numbers(g, name, data, cols, PredType::NATIVE_DOUBLE, unit);
 }
 
 Group ensure_group(Group& parent, const std::string& name) {
@@ -146,7 +125,7 @@ void write_node(Group& g, const std::string& name, const toml::node& n, const Ru
       for (const auto& e : *a)
         v.push_back(e.is_integer() ? static_cast<double>(e.as_integer()->get())
                                    : e.as_floating_point()->get());
-      double_dataset(g, name, v, v.size(), 1, unit_of(r, key));
+      double_dataset(g, name, v, 1, unit_of(r, key));
     } else if (tables) {
       Group sub = g.createGroup(name);
       int i = 0;
@@ -159,7 +138,7 @@ void write_node(Group& g, const std::string& name, const toml::node& n, const Ru
       for (const auto& e : *a) {
         v.push_back(e.is_string() ? std::string(e.as_string()->get()) : node_text(e));
       }
-      string_dataset(g, name, v);
+      write_strings(g, name, v);
     }
     return;
   }
@@ -174,7 +153,7 @@ void write_node(Group& g, const std::string& name, const toml::node& n, const Ru
   DataSet ds = g.createDataSet(name, PredType::NATIVE_DOUBLE, DataSpace(H5S_SCALAR));
   ds.write(&v, PredType::NATIVE_DOUBLE);
   const std::string u = unit_of(r, key);
-  if (!u.empty()) string_attribute(ds, "unit", u);
+  if (!u.empty()) write_string_attribute(ds, "unit", u);
 }
 
 }  // namespace
@@ -185,12 +164,12 @@ void write_hdf5(const RunRecord& record, const RunMeta& meta, const fs::path& fi
     H5::Exception::dontPrint();
     H5File f(tmp.string(), H5F_ACC_TRUNC);
     Group root = f.openGroup("/");
-    string_attribute(root, "format", "beltlab-run-1");
-    string_attribute(root, "scene", record.scene);
-    string_attribute(root, "code_version", kVersion);
-    string_attribute(root, "git_version", kGitVersion);
-    string_attribute(root, "created_utc", meta.created_utc);
-    string_attribute(root, "command_line", meta.command_line);
+    write_string_attribute(root, "format", "beltlab-run-1");
+    write_string_attribute(root, "scene", record.scene);
+    write_string_attribute(root, "code_version", kVersion);
+    write_string_attribute(root, "git_version", kGitVersion);
+    write_string_attribute(root, "created_utc", meta.created_utc);
+    write_string_attribute(root, "command_line", meta.command_line);
     int_attribute(root, "seed", static_cast<long long>(record.stats.seed));
     int_attribute(root, "threads", record.stats.threads);
 
@@ -203,9 +182,9 @@ void write_hdf5(const RunRecord& record, const RunMeta& meta, const fs::path& fi
         values.push_back(e.value);
         units.push_back(e.unit);
       }
-      string_dataset(inputs, "keys", keys);
-      string_dataset(inputs, "values", values);
-      string_dataset(inputs, "units", units);
+      write_strings(inputs, "keys", keys);
+      write_strings(inputs, "values", values);
+      write_strings(inputs, "units", units);
     }
 
     Group stats = root.createGroup("stats");
@@ -217,22 +196,22 @@ void write_hdf5(const RunRecord& record, const RunMeta& meta, const fs::path& fi
 
     Group results = root.createGroup("results");
     write_table(results, record.results, record, "");
-    string_dataset(results, "warnings", record.warnings);
+    write_strings(results, "warnings", record.warnings);
 
     Group series = root.createGroup("time_series");
     for (const auto& s : record.series) {
       Group g = series.createGroup(s.name());
       for (size_t c = 0; c < s.columns().size(); ++c)
-        double_dataset(g, s.columns()[c], s.column(c), s.rows(), 1, s.units()[c]);
+        double_dataset(g, s.columns()[c], s.column(c), 1, s.units()[c]);
     }
     Group fields = root.createGroup("fields");
     for (const auto& fld : record.fields) {
       const auto slash = fld.path.rfind('/');
       if (slash == std::string::npos) {
-        double_dataset(fields, fld.path, fld.data, fld.rows, fld.cols, fld.unit);
+        double_dataset(fields, fld.path, fld.data, fld.cols, fld.unit);
       } else {
         Group g = ensure_path(fields, fld.path.substr(0, slash));
-        double_dataset(g, fld.path.substr(slash + 1), fld.data, fld.rows, fld.cols, fld.unit);
+        double_dataset(g, fld.path.substr(slash + 1), fld.data, fld.cols, fld.unit);
       }
     }
     f.close();
