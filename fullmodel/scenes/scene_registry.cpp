@@ -4,6 +4,7 @@
 #include "impact_scene.hpp"
 #include "packing_scene.hpp"
 #include "pipe_empty_scene.hpp"
+#include "pipe_scene.hpp"
 #include "repose_scene.hpp"
 #include "trough_empty_scene.hpp"
 #include "trough_scene.hpp"
@@ -24,6 +25,7 @@ std::vector<std::unique_ptr<Scene>> builtin_scenes() {
   s.push_back(std::make_unique<PipeEmptyScene>());
   // Coupled scenes
   s.push_back(std::make_unique<TroughScene>());
+  s.push_back(std::make_unique<PipeScene>());
   return s;
 }
 

@@ -6,6 +6,7 @@
 
 #include "baselines/krause_hettler.hpp"
 #include "baselines/trough_cross_section.hpp"
+#include "coupled_scene_support.hpp"
 #include "dem_scene_support.hpp"
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/coupling/belt_bulk_coupling.hpp"
@@ -23,20 +24,8 @@ std::string TroughScene::summary() const {
 void TroughScene::declare_keys(io::SceneSchema& s) const {
   declare_trough_keys(s);
   declare_dem_keys(s);
-  s.describe_section("bulk", "the bulk load (seed 001: Hettler's grit)");
-  s.add(io::string_key("bulk.material", std::string("grit"), {}, "particle material name"));
-  s.add(io::string_key("bulk.belt_material", std::string("belt"), {},
-                       "material of the belt's top cover (for the particle-belt pair)"));
-  s.add(io::real_list_key("bulk.diameters", "m", std::vector<double>{0.015, 0.0175, 0.02}, 0.0, 1.0,
-                          "particle size classes (seed 001: 15 ... 20 mm, fines lumped)"));
-  s.add(io::real_list_key("bulk.mass_fractions", "-", std::vector<double>{0.3, 0.4, 0.3}, 0.0, 1.0,
-                          "mass fraction of each size class"));
-  s.add(io::real_key("bulk.bulk_density", "kg/m3", 1400.0, 0.0, 2e4,
-                     "bulk density of the real material", false));
-  s.add(io::real_key("bulk.solid_fraction", "-", 0.55, 0.0, 0.74,
-                     "solid fraction of the settled DEM bed; particle density = bulk density / "
-                     "solid fraction, so the cross section carries the real bulk weight",
-                     false));
+  declare_bulk_keys(s, {0.015, 0.0175, 0.02}, {0.3, 0.4, 0.3},
+                    "the bulk load (seed 001: Hettler's grit, 15 ... 20 mm, fines lumped)");
   s.add(io::real_key("bulk.surcharge_angle", "deg", 15.0, 0.0, 45.0,
                      "slope of the bulk surface of the DIN 22101 cross section (dynamic angle of "
                      "repose)"));
@@ -48,11 +37,7 @@ void TroughScene::declare_keys(io::SceneSchema& s) const {
                      "angle of internal friction, for the Krause-Hettler baseline only"));
   s.add(io::real_key("bulk.wall_friction_angle", "deg", 27.0, 0.0, 89.0,
                      "wall friction angle against the belt, for the Krause-Hettler baseline only"));
-  s.describe_section("coupling", "the FEM/DEM coupling (fullmodel/coupling)");
-  s.add(io::real_key("coupling.fem_dt", "s", 2e-4, 0.0, 0.1,
-                     "FEM step; the DEM sub-cycles ceil(fem_dt / dem dt) steps in it", false));
-  s.add(io::real_key("coupling.rho_infinity", "-", 1.0, 0.0, 1.0,
-                     "generalised-alpha spectral radius of the coupled belt steps"));
+  declare_coupling_keys(s);
   s.describe_section("run", "phases of the coupled run (seed 001 fig. 2 e-f)");
   s.add(io::real_key("run.settle_time", "s", 0.6, 0.0, 1e4,
                      "loading (e): the inserted bulk falls and settles on the belt at rest"));
@@ -65,32 +50,12 @@ void TroughScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::int_key("run.series_every", 5, 1, 1000000, "FEM steps between time-series rows"));
 }
 
-namespace {
-
-/// Mean and standard deviation of samples, one pass (Welford).
-struct RunningStats {
-  long long n = 0;
-  double mean = 0, m2 = 0;
-  void add(double x) {
-    ++n;
-    const double d = x - mean;
-    mean += d / n;
-    m2 += d * (x - mean);
-  }
-  double std() const { return n > 1 ? std::sqrt(m2 / (n - 1)) : 0.0; }
-};
-
-}  // namespace
-
 void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
   const auto t_start = std::chrono::steady_clock::now();
   const auto root = config.root();
+  check_one_gravity(root);
   const Vec3 g = root.sub("loads").vec3("gravity");
-  if ((root.sub("dem").vec3("gravity") - g).norm() > 1e-12 * (1 + g.norm()))
-    throw InputError(
-        "dem.gravity and loads.gravity differ: a coupled scene has one gravity; "
-        "set loads.gravity (dem.gravity must equal it)");
-  const auto bk = root.sub("bulk"), run_keys = root.sub("run"), cp = root.sub("coupling");
+  const auto bk = root.sub("bulk"), run_keys = root.sub("run");
   if (run_keys.real("measure_time") > run_keys.real("transport_time"))
     throw InputError("run.measure_time = " + std::to_string(run_keys.real("measure_time")) +
                      " s: the window lies in the transport, allowed at most run.transport_time");
@@ -190,18 +155,12 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
 
   // The coupled belt.
   fem::BeltProblem& prob = *rig->problem;
-  fem::GeneralizedAlpha belt(prob, cp.real("rho_infinity"));
+  fem::GeneralizedAlpha belt(prob, root.sub("coupling").real("rho_infinity"));
   belt.start(rig->x, Eigen::VectorXd::Zero(rig->x.size()));
-  coupling::CouplingOptions co;
-  co.fem_dt_s = cp.real("fem_dt");
-  co.max_dem_dt_s = bulk.options().dt;
-  co.rho_infinity = cp.real("rho_infinity");
+  const coupling::CouplingOptions co = read_coupling_options(root, bulk.options().dt);
   coupling::BeltBulkCoupling coupled(prob, belt, newton, transfer, bulk, wi, co);
   coupled.start();
-  rec.set("subcycles", static_cast<long long>(coupled.subcycles()));
-  rec.set("dem_dt_s", coupled.dem_dt(), "s");
-  rec.set("fem_dt_s", co.fem_dt_s, "s");
-  rec.stats.dt_s = coupled.dem_dt();
+  record_coupling_setup(coupled, co.fem_dt_s, rec);
 
   const double t_settle = run_keys.real("settle_time"),
                t_transport = run_keys.real("transport_time");
@@ -220,7 +179,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   const long long vtk_every = std::max<long long>(1, n_total / 50);
   const int mid = rig->measured;
   const size_t nrolls = rig->rolls.size();
-  std::vector<RunningStats> normal(nrolls), inner(nrolls), outer(nrolls);
+  std::vector<RollForceWindow> roll_window(nrolls);
   RunningStats ratio, sag, sag_pos, drive, roll_sum, bulk_fx;
   long long newton_total = 0;
   for (long long k = 0; k < n_total; ++k) {
@@ -241,11 +200,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
       const double side = 0.5 * (f[3 * mid].normal_N + f[3 * mid + 2].normal_N);
       const Vec3 total = total_roll_force(f);
       if (measuring) {
-        for (size_t r = 0; r < nrolls; ++r) {
-          normal[r].add(f[r].normal_N);
-          inner[r].add(f[r].bearing_inner_N);
-          outer[r].add(f[r].bearing_outer_N);
-        }
+        for (size_t r = 0; r < nrolls; ++r) roll_window[r].add(f[r]);
         ratio.add(load_ratio(*rig, f));
         sag.add(s.sag_max_m);
         sag_pos.add(s.position_over_span);
@@ -268,25 +223,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   rig->x = belt.position();
 
   // Stationary results over the window.
-  toml::array rolls;
-  for (size_t r = 0; r < nrolls; ++r) {
-    toml::table t;
-    t.insert("station", static_cast<int64_t>(rig->rolls[r].station));
-    t.insert("roll", static_cast<int64_t>(rig->rolls[r].position));
-    t.insert("name", rig->rolls[r].name);
-    t.insert("normal_N", normal[r].mean);
-    t.insert("normal_std_N", normal[r].std());
-    t.insert("bearing_inner_N", inner[r].mean);
-    t.insert("bearing_inner_std_N", inner[r].std());
-    t.insert("bearing_outer_N", outer[r].mean);
-    t.insert("bearing_outer_std_N", outer[r].std());
-    rolls.push_back(std::move(t));
-  }
-  const std::map<std::string, std::string> roll_units = {
-      {"normal_N", "N"},        {"normal_std_N", "N"},
-      {"bearing_inner_N", "N"}, {"bearing_inner_std_N", "N"},
-      {"bearing_outer_N", "N"}, {"bearing_outer_std_N", "N"}};
-  rec.set_node("roll_forces", std::move(rolls), roll_units);
+  record_roll_force_windows(rig->rolls, roll_window, rec);
   rec.set("load_ratio", ratio.mean, "-");
   // The analytic baseline of seed 001's comparison (baselines/krause_hettler.hpp), with the belt
   // weight, for the full DIN cross section (compare at bulk.fill = 1).
@@ -306,9 +243,11 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     rec.set("krause_hettler_side_inner_bearing_N", k.side_inner_bearing_n, "N");
     rec.set("krause_hettler_load_ratio", k.load_ratio, "-");
     const size_t c = 3 * mid + 1, l = 3 * mid, r = 3 * mid + 2;
-    rec.set("middle_normal_over_krause_hettler", normal[c].mean / k.middle_roll_normal_n, "-");
+    rec.set("middle_normal_over_krause_hettler",
+            roll_window[c].normal.mean / k.middle_roll_normal_n, "-");
     rec.set("side_inner_bearing_over_krause_hettler",
-            0.5 * (inner[l].mean + inner[r].mean) / k.side_inner_bearing_n, "-");
+            0.5 * (roll_window[l].inner.mean + roll_window[r].inner.mean) / k.side_inner_bearing_n,
+            "-");
   }
   rec.set("load_ratio_std", ratio.std(), "-");
   rec.set("sag_max_m", sag.mean, "m");
@@ -344,30 +283,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     rec.warn("belt.speed = 0: no flexure resistance (it is a force against the belt's motion)");
   }
   rec.set("bulk_force_x_mean_N", bulk_fx.mean, "N");
-  const Vec3 sent = bal.impulse_sent_N_s, received = bal.impulse_received_N_s;
-  rec.set("force_balance_error", bal.max_force_transfer_error, "-");
-  rec.set("impulse_balance_error", sent.norm() > 0 ? (sent - received).norm() / sent.norm() : 0.0,
-          "-");
-  rec.set("energy_balance_error", bal.energy_error(), "-");
-  rec.set("energy_transfer_error", bal.energy_transfer_error(), "-");
-  rec.set("energy_work_in_J", bal.work_in_J(), "J");
-  rec.set("energy_stored_change_J", bal.stored_change_J(), "J");
-  rec.set("energy_dissipated_J", bal.dissipated_J(), "J");
-  rec.set("energy_bulk_dissipated_J", bal.bulk_dissipated_J, "J");
-  rec.set("energy_transfer_loss_J", bal.transfer_loss_J(), "J");
-  rec.set("newton_iterations_coupled", newton_total);
-  rec.set("contact_mode_omega_dt", coupled.max_contact_omega_dt(), "-");
-  // Stable at 0.94, chattering at 4.7 in the single-particle test (belt_bulk_coupling.hpp).
-  if (coupled.max_contact_omega_dt() > 2.0)
-    rec.warn("coupling.fem_dt = " + std::to_string(co.fem_dt_s) +
-             " s does not resolve the bulk-on-belt contact mode (omega dt_F = " +
-             std::to_string(coupled.max_contact_omega_dt()) +
-             " > 2): expect chatter; lower coupling.fem_dt (docs/coupling.md)");
-  const double fem_s = coupled.fem_seconds(), dem_s = coupled.dem_seconds(),
-               xfer_s = coupled.transfer_seconds(), all = fem_s + dem_s + xfer_s;
-  rec.set("time_share_fem", all > 0 ? fem_s / all : 0.0, "-");
-  rec.set("time_share_dem", all > 0 ? dem_s / all : 0.0, "-");
-  rec.set("time_share_transfer", all > 0 ? xfer_s / all : 0.0, "-");
+  record_coupling_balances(coupled, co.fem_dt_s, newton_total, rec);
   record_period(rec, model, rig->x);
   vtk_frames.finish();
   record_belt_run_end(rec, model, rig->x, newton, t_start);

@@ -1,0 +1,346 @@
+#include "pipe_scene.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <optional>
+#include <sstream>
+
+#include "coupled_scene_support.hpp"
+#include "dem_scene_support.hpp"
+#include "fullmodel/core/error.hpp"
+#include "pipe_rig.hpp"
+
+namespace beltlab::fullmodel::scenes {
+
+std::string PipeScene::summary() const {
+  return "Seed 000's pipe conveyor: a belt formed into a pipe by hexagonal 6-roll panels, cases "
+         "ZG and VF0 (belt only, no DEM) and VF40 / VF80 (bulk filled to that fraction of the "
+         "pipe's inner cross section over the middle panel, settled, coupled to the belt); "
+         "per-roll forces (mean, std over the window) against the pipe rotation angle, roll "
+         "reactions against belt + bulk weight, force and energy balances.";
+}
+
+void PipeScene::declare_keys(io::SceneSchema& s) const {
+  declare_pipe_keys(s, {"VF40", "ZG", "VF0", "VF80"},
+                    "ZG: zero gravity; VF0: belt weight; VF40, VF80: bulk filled to 40 % / 80 % "
+                    "of the pipe's inner cross section");
+  declare_dem_keys(s);
+  declare_bulk_keys(s, {0.015, 0.0175, 0.02}, {0.3, 0.4, 0.3},
+                    "the bulk in the VF cases (over the middle panel, between two frictionless "
+                    "planes at the half spacings: mirror planes of a long, uniformly filled pipe)");
+  declare_coupling_keys(s);
+  s.describe_section("run", "phases of the filled pipe (VF40, VF80)");
+  s.add(io::int_key("run.insertion_rounds", 3, 1, 20,
+                    "rounds of insertion, each followed by a settling on the formed belt held "
+                    "still (a closed pipe cannot take a dense fill in one loose insertion)"));
+  s.add(io::real_key("run.settle_time", "s", 0.5, 0.0, 1e4,
+                     "longest DEM-only settling on the belt held still, over all rounds (each "
+                     "round stops once the bed is at rest)",
+                     false));
+  s.add(io::real_key("run.rest_speed", "m/s", 0.01, 0.0, 10.0,
+                     "the bed is at rest when its rms particle speed is below this", false));
+  s.add(io::real_key("run.preload_window", "s", 0.01, 0.0, 10.0,
+                     "DEM time over which the settled bed's forces on the still belt are averaged "
+                     "for the belt's static preload"));
+  s.add(io::real_key("run.couple_time", "s", 0.1, 0.0, 1e4,
+                     "coupled belt and bulk before the window (the belt takes the bulk load)"));
+  s.add(io::real_key("run.measure_time", "s", 0.05, 0.0, 1e4,
+                     "coupled window of the mean and std of the roll forces", false));
+  s.add(io::int_key("run.series_every", 5, 1, 1000000, "FEM steps between time-series rows"));
+}
+
+namespace {
+
+/// Volume fraction of the inner cross section in case VF40 / VF80.
+double volume_fraction(const std::string& load_case) {
+  if (load_case == "VF40") return 0.4;
+  if (load_case == "VF80") return 0.8;
+  throw std::logic_error("volume_fraction: no bulk in case " + load_case);
+}
+
+}  // namespace
+
+void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+  const auto root = config.root();
+  const std::string load_case = root.sub("pipe").string("case");
+  if (load_case == "ZG" || load_case == "VF0") {
+    // A scene builds only what it needs: no particles in the empty pipe.
+    run_pipe_without_bulk(root, ctx, rec, "pipe " + load_case);
+    return;
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  check_one_gravity(root);
+  const Vec3 g = root.sub("loads").vec3("gravity");
+  if (!(g.norm() > 0))
+    throw InputError("loads.gravity = 0 in case " + load_case +
+                     ": the filled cases carry the bulk's weight; use case ZG for zero gravity");
+  const auto bk = root.sub("bulk"), run_keys = root.sub("run");
+  auto rig = build_pipe_rig(root);
+  const fem::BeltModel& model = *rig->model;
+  fem::NewtonSolver newton(read_solver(root));
+  ctx.progress().begin("pipe " + load_case);
+  form_pipe(*rig, newton, static_cast<int>(root.sub("solver").integer("load_steps")), true, g, ctx,
+            0.0, 0.1);
+
+  // The bulk: VF of the pipe's inner cross section (circle of the rolls' diameter less two belt
+  // thicknesses) over the middle panel's pitch, between two frictionless planes at the half
+  // spacings. In a long pipe filled uniformly these are mirror planes of the bulk (the panels
+  // are symmetric about their centre), so the middle panel carries what it carries in the long
+  // pipe; its neighbours carry only belt (they hold the ends of the loaded pitch).
+  const double vf = volume_fraction(load_case);
+  const double t = model.material().thickness_m;
+  const double R_in = 0.5 * rig->panel.pipe_diameter_m - t;
+  const double lp = rig->panel_spacing_m;
+  const double xa = rig->panel_x(rig->measured) - 0.5 * lp, xb = xa + lp;
+  const double area = vf * M_PI * R_in * R_in;
+  const double phi = bk.real("solid_fraction"), rho_bulk = bk.real("bulk_density");
+  const double rho_particle = rho_bulk / phi;
+  rec.set("volume_fraction", vf, "-");
+  rec.set("bulk_cross_section_m2", area, "m2");
+  rec.set("bulk_load_N_per_m", rho_bulk * area * g.norm(), "N/m");
+  rec.set("particle_density_kg_m3", rho_particle, "kg/m3");
+  rec.set("bulk_zone_x_m", xa, "m");
+  rec.set("bulk_zone_length_m", lp, "m");
+
+  dem::MaterialTable mt = read_materials(root);
+  const int pm = material_id(mt, bk, "material"), bm = material_id(mt, bk, "belt_material");
+  // The mirror planes: frictionless (no tangential or rolling resistance), restitution of the
+  // bulk's own pair.
+  dem::Material mirror_material = mt.material(pm);
+  mirror_material.name = "pipe_mirror_plane";
+  const int mirror = mt.add_material(mirror_material);
+  if (!mt.has_pair(pm, pm))
+    throw InputError("pairs[]: no pair for bulk.material '" + bk.string("material") +
+                     "' with itself; add one");
+  dem::PairProperties mirror_pair = mt.properties(pm, pm);
+  mirror_pair.friction = 0;
+  mirror_pair.rolling_friction = 0;
+  mt.set_pair(pm, mirror, mirror_pair);
+  const dem::SizeDistribution psd = read_size_distribution(bk);
+  const double dmax = psd.max_diameter();
+  if (dmax > 0.5 * R_in)
+    throw InputError("bulk.diameters: the largest particle (" + std::to_string(dmax) +
+                     " m) is more than half the pipe's inner radius (" + std::to_string(R_in) +
+                     " m); allowed at most (pipe.diameter / 2 - belt.thickness) / 2");
+
+  const fem::BeltSurface surface(model.mesh());
+  coupling::SurfaceTransferOptions to;
+  to.offset_m = 0.5 * t;
+  const coupling::SurfaceTransfer transfer(surface, rig->x, to);
+  std::vector<Vec3> nodes, node_v;
+  transfer.dem_nodes(rig->x, Eigen::VectorXd::Zero(rig->x.size()), nodes, node_v);
+
+  dem::DemOptions opt = read_dem_options(root);
+  opt.gravity = g;
+  opt.periodic = {false, false, false};
+  const double reach = 0.5 * rig->panel.pipe_diameter_m + 0.1;
+  opt.domain_min = Vec3(-0.05, -reach, -reach);
+  opt.domain_max = Vec3(model.mesh().length() + 0.05, reach, reach);
+  opt.skin = skin_from(root, psd.min_diameter());
+  dem::DemSystem bulk(opt, mt);
+  auto wall = std::make_unique<dem::MeshWall>(nodes, transfer.triangles());
+  wall->set_material(bm);
+  wall->set_name("belt");
+  const int wi = bulk.add_wall(std::move(wall));
+  for (const auto& [x0, n] :
+       {std::pair<double, Vec3>{xa, Vec3::UnitX()}, std::pair<double, Vec3>{xb, -Vec3::UnitX()}}) {
+    auto plane = std::make_unique<dem::PlaneWall>(Vec3(x0, 0, 0), n);
+    plane->set_material(mirror);
+    plane->set_name("mirror_plane");
+    bulk.add_wall(std::move(plane));
+  }
+
+  // Insertion in rounds (random sequential addition in the free part of the pipe, then a
+  // settling on the still belt): a loose insertion fills about 0.3 of a volume, the settled bed
+  // VF times the solid fraction (up to 0.44 at VF80), so one round cannot place a dense fill
+  // in a closed pipe.
+  const double solid_target = phi * area * lp;
+  const int rounds = static_cast<int>(run_keys.integer("insertion_rounds"));
+  const double t_settle = run_keys.real("settle_time");
+  const double clearance = 0.25 * dmax;  // off the belt's offset surface at insertion
+  long long failed = 0;
+  std::optional<DemDriver> settle;
+  const double rest_speed = run_keys.real("rest_speed");
+  const auto rms_speed = [&] {
+    const double m = bulk.particles().total_mass();
+    return m > 0 ? std::sqrt(2 * bulk.energy().kinetic / m) : 0.0;
+  };
+  for (int round = 0; round < rounds; ++round) {
+    double solid = 0, z_top = -R_in;
+    const auto& p = bulk.particles();
+    for (size_t i = 0; i < p.size(); ++i) {
+      solid += 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
+      z_top = std::max(z_top, p.position[i].z() + p.radius[i]);
+    }
+    const double missing = solid_target - solid;
+    if (missing < 0.5 * psd.mean_volume_m3()) break;
+    dem::InsertionRegion region;
+    const double z_lo = std::min(z_top, R_in - dmax);
+    region.lo = Vec3(xa + 0.5 * dmax, -R_in, z_lo);
+    region.hi = Vec3(xb - 0.5 * dmax, R_in, R_in);
+    // Candidates are packed in the box over the free part and kept inside the pipe, so ask for
+    // the missing volume times box over usable cross section (the circular segment above z_lo
+    // of the radius that a mean particle's centre can reach), and stop at the target.
+    const double Rc = R_in - 0.5 * (dmax + psd.min_diameter()) * 0.5 - clearance;
+    const double zc = std::clamp(z_lo, -Rc, Rc);
+    const double segment = Rc * Rc * std::acos(zc / Rc) - zc * std::sqrt(Rc * Rc - zc * zc);
+    const double box = 2 * R_in * (R_in - z_lo);
+    const double ask = missing * (segment > 0 ? std::min(box / segment, 10.0) : 10.0);
+    const auto packed = dem::pack_spheres(region, psd.diameters_for_volume(ask), ctx.rng(), 200,
+                                          p.position, p.radius);
+    // Added in random order (the packing places the largest first), so that stopping at the
+    // target keeps the mass fractions.
+    std::vector<size_t> order(packed.positions.size());
+    std::iota(order.begin(), order.end(), size_t{0});
+    std::shuffle(order.begin(), order.end(), ctx.rng());
+    double added = 0;
+    for (size_t i : order) {
+      const Vec3& q = packed.positions[i];
+      const double r = packed.radii[i];
+      if (std::hypot(q.y(), q.z()) > R_in - r - clearance) continue;
+      if (added >= missing) break;
+      bulk.particles().add(q, Vec3::Zero(), Vec3::Zero(), r, rho_particle, pm);
+      added += 4.0 / 3.0 * M_PI * r * r * r;
+    }
+    failed = packed.failed;
+    if (!settle) {
+      // Every size class is in the first round (largest first, all classes by volume), so its
+      // time step holds for the later rounds too.
+      choose_time_step(root, bulk, rec);
+      settle.emplace(bulk, ctx, rec, root, t_settle);
+    }
+    // Each round settles until the bed is at rest (rms speed below run.rest_speed), but at
+    // least for twice the free-fall time across the pipe (the inserted particles start at rest),
+    // and for at most its share of run.settle_time.
+    const double round_start = bulk.time();
+    const double t_fall = 2 * std::sqrt(4 * R_in / g.norm());
+    settle->run("settling " + std::to_string(round + 1) + "/" + std::to_string(rounds),
+                t_settle / rounds,
+                [&] { return bulk.time() - round_start > t_fall && rms_speed() < rest_speed; });
+  }
+  if (rms_speed() >= rest_speed)
+    rec.warn("the bed is not at rest after run.settle_time (rms speed " +
+             std::to_string(rms_speed()) + " m/s, run.rest_speed " + std::to_string(rest_speed) +
+             " m/s): the roll forces include its motion; raise run.settle_time");
+  rec.set("bed_rms_speed_m_s", rms_speed(), "m/s");
+  if (!settle) throw std::logic_error("pipe: no particles inserted");
+  double solid = 0;
+  for (size_t i = 0; i < bulk.particles().size(); ++i)
+    solid += 4.0 / 3.0 * M_PI * std::pow(bulk.particles().radius[i], 3);
+  const double placed = solid / solid_target;
+  rec.set("fill_achieved", placed * vf, "-");
+  if (placed < 0.98)
+    rec.warn("the bulk reaches " + std::to_string(100 * placed) + " % of the case's volume (" +
+             std::to_string(failed) +
+             " particles of the last round not placed): raise run.insertion_rounds or "
+             "run.settle_time");
+  const double bulk_weight = bulk.particles().total_mass() * g.norm();
+  rec.set("particles_inserted", static_cast<long long>(bulk.particles().size()));
+  rec.set("bulk_weight_N", bulk_weight, "N");
+
+  // Preload: the belt takes the settled bed's load statically (its contact forces on the still
+  // belt, averaged over `preload_steps` DEM steps), and the DEM belt moves to that shape. The
+  // coupled run then starts near the loaded equilibrium instead of from the empty belt's: the
+  // belt does not have to swing into the load (a transient of tens of ms, slow to die out under
+  // the light Kelvin-Voigt damping), and the bed re-settles by the small change of shape only.
+  fem::BeltProblem& prob = *rig->problem;
+  {
+    auto& belt_wall = dynamic_cast<dem::MeshWall&>(bulk.wall(wi));
+    std::vector<Vec3> mean(nodes.size(), Vec3::Zero());
+    const long long n_avg =
+        std::max<long long>(1, std::llround(run_keys.real("preload_window") / bulk.options().dt));
+    for (long long i = 0; i < n_avg; ++i) {
+      bulk.step();
+      const auto& f = belt_wall.nodal_forces();
+      for (size_t n = 0; n < mean.size(); ++n) mean[n] += f[n] / static_cast<double>(n_avg);
+    }
+    const Eigen::VectorXd own = rig->pull + rig->weight;
+    prob.base_load = own;
+    prob.dead_load = transfer.belt_loads(model, mean);
+    prob.solve_static(newton, rig->x, static_cast<int>(root.sub("solver").integer("load_steps")),
+                      "bulk preload (" + load_case + ")");
+    // The static load path DEM -> transfer -> belt -> rolls: the rolls carry the belt and the
+    // bed's mean contact forces; equal to belt + bulk weight where the bed is at rest.
+    const double preload_sum = -total_roll_force(rig->contact->roll_forces(rig->x)).z();
+    const double carried = -rig->weight.sum() + bulk.particles().total_mass() * g.norm();
+    rec.set("preload_roll_reaction_sum_z_N", preload_sum, "N");
+    rec.set("preload_roll_reaction_error", (preload_sum - carried) / carried, "-");
+    prob.base_load = rig->pull;
+    prob.dead_load = rig->weight;
+    transfer.dem_nodes(rig->x, Eigen::VectorXd::Zero(rig->x.size()), nodes, node_v);
+    belt_wall.set_nodes(nodes, node_v);
+  }
+
+  // The coupled belt and bulk.
+  fem::GeneralizedAlpha belt(prob, root.sub("coupling").real("rho_infinity"));
+  belt.start(rig->x, Eigen::VectorXd::Zero(rig->x.size()));
+  const coupling::CouplingOptions co = read_coupling_options(root, bulk.options().dt);
+  coupling::BeltBulkCoupling coupled(prob, belt, newton, transfer, bulk, wi, co);
+  coupled.start();
+  record_coupling_setup(coupled, co.fem_dt_s, rec);
+  const long long n_couple = std::llround(run_keys.real("couple_time") / co.fem_dt_s);
+  const long long n_measure = std::llround(run_keys.real("measure_time") / co.fem_dt_s);
+  const long long n_total = n_couple + n_measure;
+  const long long series_every = run_keys.integer("series_every");
+  const int mid = rig->measured;
+  auto& series = rec.add_series(
+      "coupled",
+      {"time", "roll_0", "roll_1", "roll_2", "roll_3", "roll_4", "roll_5", "roll_force_sum_z",
+       "bulk_force_z", "bulk_kinetic_energy", "newton_iterations"},
+      {"s", "N", "N", "N", "N", "N", "N", "N", "N", "J", "-"});
+  const size_t nrolls = rig->rolls.size();
+  std::vector<RollForceWindow> window(nrolls);
+  RunningStats roll_sum_z, roll_sum_y;
+  long long newton_total = 0;
+  for (long long k = 0; k < n_total; ++k) {
+    if (k == n_couple) coupled.reset_balance();
+    const auto step = coupled.step();
+    newton_total += step.newton_iterations;
+    const bool measuring = k >= n_couple;
+    if (measuring || (k + 1) % series_every == 0) {
+      const auto f = rig->contact->roll_forces(belt.position());
+      const Vec3 total = total_roll_force(f);
+      if (measuring) {
+        for (size_t r = 0; r < nrolls; ++r) window[r].add(f[r]);
+        roll_sum_z.add(-total.z());
+        roll_sum_y.add(-total.y());
+      }
+      if ((k + 1) % series_every == 0) {
+        std::vector<double> row = {belt.time()};
+        for (int r = 0; r < 6; ++r) row.push_back(f[6 * mid + r].normal_N);
+        row.insert(row.end(), {-total.z(), coupled.bulk_force().z(), bulk.energy().kinetic,
+                               static_cast<double>(step.newton_iterations)});
+        series.append(row);
+      }
+    }
+    std::ostringstream os;
+    os.precision(3);
+    os << (measuring ? "window" : "coupling") << " t=" << belt.time() << " s";
+    ctx.progress().update(0.1 + 0.9 * static_cast<double>(k + 1) / n_total, os.str());
+  }
+  rig->x = belt.position();
+
+  record_roll_force_windows(rig->rolls, window, rec);
+  std::vector<double> mid_normals;
+  for (int r = 0; r < 6; ++r) mid_normals.push_back(window[6 * mid + r].normal.mean);
+  record_pipe_panel(*rig, mid_normals, root, rec);
+  const double belt_weight = -rig->weight.sum();
+  rec.set("belt_weight_N", belt_weight, "N");
+  rec.set("roll_reaction_sum_z_N", roll_sum_z.mean, "N");
+  rec.set("roll_reaction_sum_y_N", roll_sum_y.mean, "N");
+  rec.set("roll_reaction_error",
+          (roll_sum_z.mean - (belt_weight + bulk_weight)) / (belt_weight + bulk_weight), "-");
+  record_coupling_balances(coupled, co.fem_dt_s, newton_total, rec);
+  settle->finish();
+  record_belt_run_end(rec, model, rig->x, newton, t_start);
+  const double wall_s = rec.real("wall_time_s");
+  rec.stats.wall_time_s = wall_s;
+  if (wall_s > 0)
+    rec.stats.particle_steps_per_s =
+        static_cast<double>(bulk.particles().size()) * bulk.step_count() / wall_s;
+  ctx.progress().finish();
+}
+
+}  // namespace beltlab::fullmodel::scenes

@@ -1,0 +1,63 @@
+// The `pipe` scene (issue 4 section 2): the empty cases build no DEM, and a filled pipe's rolls
+// carry the belt and the bulk. The shipped data/scenes/pipe.toml made cheap: one panel (the bulk
+// over its whole pitch), 35 mm elements across, 30 mm particles (about 500 at VF 40 %).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "fullmodel/fullmodel.hpp"
+
+using namespace beltlab;
+
+namespace {
+
+io::RunRecord run_small_pipe(const std::string& load_case, std::vector<io::Override> extra = {}) {
+  std::vector<io::Override> o = {{"pipe.case", "\"" + load_case + "\""},
+                                 {"pipe.panels", "1"},
+                                 {"mesh.element_width", "0.035"},
+                                 {"bulk.diameters", "[0.03]"},
+                                 {"bulk.mass_fractions", "[1.0]"}};
+  o.insert(o.end(), extra.begin(), extra.end());
+  auto s = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/pipe.toml", o);
+  return fullmodel::run_scene(s, {.threads = 2});
+}
+
+}  // namespace
+
+TEST_CASE("pipe: the zero-gravity case builds no particles and its roll forces balance",
+          "[coupling][pipe]") {
+  const io::RunRecord r = run_small_pipe("ZG");
+  // A scene builds only what it needs: no DEM system, no particles, no DEM time step.
+  CHECK(r.stats.particles == 0);
+  CHECK_FALSE(r.results.contains("particles_inserted"));
+  CHECK_FALSE(r.results.contains("dem_dt_s"));
+  // Without gravity the rolls only hold the belt's own forming stress: the resultants of the
+  // six roll forces cancel. Vertically to the Newton tolerance (1e-9 of the force scale);
+  // sideways up to the reaction of the one control point held in y against the rigid rotation
+  // (measured 2.4e-5 of the sum): 1e-4.
+  const double sum = r.real("middle_panel_normal_sum_N");
+  REQUIRE(sum > 0);
+  CHECK(std::abs(r.real("roll_reaction_sum_z_N")) < 1e-6 * sum);
+  CHECK(std::abs(r.real("roll_reaction_sum_y_N")) < 1e-4 * sum);
+}
+
+TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[coupling][pipe]") {
+  const io::RunRecord r = run_small_pipe(
+      "VF40",
+      {{"run.settle_time", "1.5"}, {"run.couple_time", "0.01"}, {"run.measure_time", "0.01"}});
+  INFO("rolls at preload " << r.real("preload_roll_reaction_sum_z_N") << " N, belt "
+                           << r.real("belt_weight_N") << " N, bulk " << r.real("bulk_weight_N")
+                           << " N, particles " << r.stats.particles << ", bed rms speed "
+                           << r.real("bed_rms_speed_m_s") << " m/s");
+  CHECK(r.real("particles_inserted") > 300);
+  // The fill reaches the case's volume within 3 % (insertion in rounds).
+  CHECK(std::abs(r.real("fill_achieved") / 0.4 - 1) < 0.03);
+  CHECK(r.real("lost_particles") == 0);
+  // The static load path: the belt preloaded with the settled bed's mean contact forces puts
+  // belt + bulk weight on the rolls, up to the bed's residual motion (rms speed about 0.02 m/s
+  // after the settling; the forces are averaged over 10 ms only): within 2 % (measured 0.16 %).
+  CHECK(std::abs(r.real("preload_roll_reaction_error")) < 0.02);
+  // Both lumpings are partitions of unity: round-off only.
+  CHECK(r.real("force_balance_error") < 1e-12);
+}
