@@ -34,6 +34,7 @@ add_subdirectory(fullmodel)
 add_subdirectory(batch)
 add_subdirectory(calibration)
 add_subdirectory(baselines)
+add_subdirectory(studies)
 add_subdirectory(cli)
 
 if(BELTLAB_FUZZ)

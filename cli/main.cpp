@@ -10,6 +10,7 @@
 #include "beltlab/version.hpp"
 #include "calibration/calibrate.hpp"
 #include "cli/estimate_command.hpp"
+#include "cli/study_command.hpp"
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_files.hpp"
@@ -122,6 +123,10 @@ int main(int argc, char** argv) {
   beltlab::cli::EstimateArgs estimate_args;
   beltlab::cli::add_estimate_command(app, estimate_args);
 
+  // beltlab study NAME (cli/study_command.hpp)
+  beltlab::cli::StudyArgs study_args;
+  beltlab::cli::add_study_command(app, study_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -159,6 +164,12 @@ int main(int argc, char** argv) {
       if (*calib_budget_opt) calib_cmd.budget = calib_budget;
       calib_cmd.command_line = command_line(argc, argv);
       return beltlab::calibration::run_calibrate_command(calib_cmd);
+    }
+    if (*study_args.command) {
+      // Under mpirun rank 0 runs the study and the other ranks run its points.
+      beltlab::batch::Session session(argc, argv);
+      if (!session.is_root()) return session.serve();
+      return beltlab::cli::run_study_command(study_args, command_line(argc, argv));
     }
     if (*estimate_args.command)
       return beltlab::cli::run_estimate(estimate_args, command_line(argc, argv));

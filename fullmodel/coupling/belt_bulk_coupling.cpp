@@ -132,8 +132,20 @@ void BeltBulkCoupling::start() {
   bulk_load_ = Eigen::VectorXd::Zero(own_load_.size());
   const std::size_t ns = transfer_.surface().node_count();
   window_node_forces_.assign(ns, Vec3::Zero());
-  load_.set(window_node_forces_, std::vector<Eigen::Matrix3d>(ns, Eigen::Matrix3d::Zero()),
-            transfer_.surface().positions(belt_.position()));
+  window_force_ = Vec3::Zero();
+  std::vector<Eigen::Matrix3d> stiffness(ns, Eigen::Matrix3d::Zero());
+  // A bed already resting on the still belt (the scene stepped the DEM on this mesh before
+  // start): its last step's forces and contact stiffness are the first window's load, so that
+  // the belt does not start unloaded under it (the pipe scene measured a +-30 % swing of the
+  // roll forces, lightly damped, when it did). Zero where no particle touches the belt yet.
+  if (wall_.nodal_forces().size() == transfer_.node_count() &&
+      wall_.nodal_stiffness().size() == transfer_.node_count()) {
+    for (const auto& f : wall_.nodal_forces()) window_force_ += f;
+    window_node_forces_ = transfer_.fold(wall_.nodal_forces());
+    stiffness = transfer_.fold(wall_.nodal_stiffness());
+    bulk_load_ = transfer_.surface().nodal_loads(prob_.model(), window_node_forces_);
+  }
+  load_.set(window_node_forces_, stiffness, transfer_.surface().positions(belt_.position()));
   // Belt mass per surface node: a third of the areas of the triangles around it times the
   // mass per area (rho h), in the current shape.
   {

@@ -41,13 +41,16 @@ void PipeScene::declare_keys(io::SceneSchema& s) const {
                      false));
   s.add(io::real_key("run.rest_speed", "m/s", 0.01, 0.0, 10.0,
                      "the bed is at rest when its rms particle speed is below this", false));
-  s.add(io::real_key("run.preload_window", "s", 0.01, 0.0, 10.0,
+  s.add(io::real_key("run.preload_window", "s", 0.05, 0.0, 10.0,
                      "DEM time over which the settled bed's forces on the still belt are averaged "
-                     "for the belt's static preload"));
+                     "for each static coupling round (and the bed re-settles after it)"));
+  s.add(io::int_key("run.static_iterations", 3, 1, 100,
+                    "rounds of static coupling (bed forces -> static belt -> bed re-settles)"));
   s.add(io::real_key("run.couple_time", "s", 0.1, 0.0, 1e4,
                      "coupled belt and bulk before the window (the belt takes the bulk load)"));
   s.add(io::real_key("run.measure_time", "s", 0.05, 0.0, 1e4,
-                     "coupled window of the mean and std of the roll forces", false));
+                     "coupled window of the mean and std of the roll forces; 0: no dynamic "
+                     "coupling, the static coupling's roll forces are the results"));
   s.add(io::int_key("run.series_every", 5, 1, 1000000, "FEM steps between time-series rows"));
 }
 
@@ -240,37 +243,83 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   rec.set("particles_inserted", static_cast<long long>(bulk.particles().size()));
   rec.set("bulk_weight_N", bulk_weight, "N");
 
-  // Preload: the belt takes the settled bed's load statically (its contact forces on the still
-  // belt, averaged over `preload_steps` DEM steps), and the DEM belt moves to that shape. The
-  // coupled run then starts near the loaded equilibrium instead of from the empty belt's: the
-  // belt does not have to swing into the load (a transient of tens of ms, slow to die out under
-  // the light Kelvin-Voigt damping), and the bed re-settles by the small change of shape only.
+  // Static coupling (the bed at rest on the belt at rest, as seed 000's load cases): the belt
+  // takes the settled bed's mean contact forces (over run.preload_window) in a static solve, the
+  // DEM belt moves to that shape, the bed re-settles on it for another window, and again, for
+  // run.static_iterations rounds (a staggered fixed-point iteration of the two static
+  // equilibria). `static_coupling_change` is the last round's largest change of a middle-panel
+  // roll force over the panel's sum: the iteration's convergence. The dynamic coupling, if any,
+  // then starts from this loaded equilibrium instead of from the empty belt's.
   fem::BeltProblem& prob = *rig->problem;
+  const int mid = rig->measured;
+  std::vector<fem::RollForces> static_forces;
   {
     auto& belt_wall = dynamic_cast<dem::MeshWall&>(bulk.wall(wi));
-    std::vector<Vec3> mean(nodes.size(), Vec3::Zero());
     const long long n_avg =
         std::max<long long>(1, std::llround(run_keys.real("preload_window") / bulk.options().dt));
-    for (long long i = 0; i < n_avg; ++i) {
-      bulk.step();
-      const auto& f = belt_wall.nodal_forces();
-      for (size_t n = 0; n < mean.size(); ++n) mean[n] += f[n] / static_cast<double>(n_avg);
+    const int iterations = static_cast<int>(run_keys.integer("static_iterations"));
+    std::vector<double> last_mid;
+    double change = NAN;
+    for (int it = 0; it < iterations; ++it) {
+      std::vector<Vec3> mean(nodes.size(), Vec3::Zero());
+      for (long long i = 0; i < n_avg; ++i) {
+        bulk.step();
+        const auto& f = belt_wall.nodal_forces();
+        for (size_t n = 0; n < mean.size(); ++n) mean[n] += f[n] / static_cast<double>(n_avg);
+      }
+      prob.base_load = rig->pull + rig->weight;
+      prob.dead_load = transfer.belt_loads(model, mean);
+      prob.solve_static(newton, rig->x, static_cast<int>(root.sub("solver").integer("load_steps")),
+                        "static coupling " + std::to_string(it + 1) + " (" + load_case + ")");
+      prob.base_load = rig->pull;
+      prob.dead_load = rig->weight;
+      static_forces = rig->contact->roll_forces(rig->x);
+      std::vector<double> m;
+      double sum_mid = 0;
+      for (int r = 0; r < 6; ++r) {
+        m.push_back(static_forces[6 * mid + r].normal_N);
+        sum_mid += m.back();
+      }
+      if (!last_mid.empty()) {
+        change = 0;
+        for (int r = 0; r < 6; ++r)
+          change = std::max(change, std::abs(m[r] - last_mid[r]) / sum_mid);
+      }
+      last_mid = m;
+      // The bed follows the belt's change of shape (re-settles) before the next round.
+      transfer.dem_nodes(rig->x, Eigen::VectorXd::Zero(rig->x.size()), nodes, node_v);
+      belt_wall.set_nodes(nodes, node_v);
+      bulk.invalidate();
+      for (long long i = 0; i < n_avg; ++i) bulk.step();
+      ctx.progress().update(0.1 + 0.1 * (it + 1) / iterations, "static coupling");
     }
-    const Eigen::VectorXd own = rig->pull + rig->weight;
-    prob.base_load = own;
-    prob.dead_load = transfer.belt_loads(model, mean);
-    prob.solve_static(newton, rig->x, static_cast<int>(root.sub("solver").integer("load_steps")),
-                      "bulk preload (" + load_case + ")");
     // The static load path DEM -> transfer -> belt -> rolls: the rolls carry the belt and the
     // bed's mean contact forces; equal to belt + bulk weight where the bed is at rest.
-    const double preload_sum = -total_roll_force(rig->contact->roll_forces(rig->x)).z();
+    const double sum_z = -total_roll_force(static_forces).z();
     const double carried = -rig->weight.sum() + bulk.particles().total_mass() * g.norm();
-    rec.set("preload_roll_reaction_sum_z_N", preload_sum, "N");
-    rec.set("preload_roll_reaction_error", (preload_sum - carried) / carried, "-");
-    prob.base_load = rig->pull;
-    prob.dead_load = rig->weight;
-    transfer.dem_nodes(rig->x, Eigen::VectorXd::Zero(rig->x.size()), nodes, node_v);
-    belt_wall.set_nodes(nodes, node_v);
+    toml::array sm;
+    for (double f : last_mid) sm.push_back(f);
+    rec.set_node("static_middle_panel_normal_N", std::move(sm), {{"", "N"}});
+    rec.set("static_roll_reaction_sum_z_N", sum_z, "N");
+    rec.set("static_roll_reaction_error", (sum_z - carried) / carried, "-");
+    if (iterations > 1) rec.set("static_coupling_change", change, "-");
+    rec.set("static_iterations", static_cast<long long>(iterations));
+  }
+  const double belt_weight = -rig->weight.sum();
+  rec.set("belt_weight_N", belt_weight, "N");
+  if (!(run_keys.real("measure_time") > 0)) {
+    // Static coupling only: its roll forces are the results.
+    record_roll_forces(rec, rig->rolls, static_forces);
+    std::vector<double> m;
+    for (int r = 0; r < 6; ++r) m.push_back(static_forces[6 * mid + r].normal_N);
+    record_pipe_panel(*rig, m, root, rec);
+    rec.set("roll_reaction_sum_z_N", rec.real("static_roll_reaction_sum_z_N"), "N");
+    rec.set("roll_reaction_error", rec.real("static_roll_reaction_error"), "-");
+    settle->finish();
+    record_belt_run_end(rec, model, rig->x, newton, t_start);
+    rec.stats.wall_time_s = rec.real("wall_time_s");
+    ctx.progress().finish();
+    return;
   }
 
   // The coupled belt and bulk.
@@ -284,7 +333,6 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   const long long n_measure = std::llround(run_keys.real("measure_time") / co.fem_dt_s);
   const long long n_total = n_couple + n_measure;
   const long long series_every = run_keys.integer("series_every");
-  const int mid = rig->measured;
   auto& series = rec.add_series(
       "coupled",
       {"time", "roll_0", "roll_1", "roll_2", "roll_3", "roll_4", "roll_5", "roll_force_sum_z",
@@ -326,8 +374,6 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   std::vector<double> mid_normals;
   for (int r = 0; r < 6; ++r) mid_normals.push_back(window[6 * mid + r].normal.mean);
   record_pipe_panel(*rig, mid_normals, root, rec);
-  const double belt_weight = -rig->weight.sum();
-  rec.set("belt_weight_N", belt_weight, "N");
   rec.set("roll_reaction_sum_z_N", roll_sum_z.mean, "N");
   rec.set("roll_reaction_sum_y_N", roll_sum_y.mean, "N");
   rec.set("roll_reaction_error",

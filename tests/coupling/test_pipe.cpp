@@ -43,21 +43,26 @@ TEST_CASE("pipe: the zero-gravity case builds no particles and its roll forces b
 }
 
 TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[coupling][pipe]") {
-  const io::RunRecord r = run_small_pipe(
-      "VF40",
-      {{"run.settle_time", "1.5"}, {"run.couple_time", "0.01"}, {"run.measure_time", "0.01"}});
-  INFO("rolls at preload " << r.real("preload_roll_reaction_sum_z_N") << " N, belt "
-                           << r.real("belt_weight_N") << " N, bulk " << r.real("bulk_weight_N")
-                           << " N, particles " << r.stats.particles << ", bed rms speed "
-                           << r.real("bed_rms_speed_m_s") << " m/s");
+  const io::RunRecord r = run_small_pipe("VF40", {{"run.settle_time", "1.5"},
+                                                  {"run.couple_time", "0.01"},
+                                                  {"run.measure_time", "0.01"},
+                                                  {"run.static_iterations", "2"}});
+  INFO("rolls after the static coupling "
+       << r.real("static_roll_reaction_sum_z_N") << " N, belt " << r.real("belt_weight_N")
+       << " N, bulk " << r.real("bulk_weight_N") << " N, particles " << r.stats.particles
+       << ", bed rms speed " << r.real("bed_rms_speed_m_s") << " m/s");
   CHECK(r.real("particles_inserted") > 300);
   // The fill reaches the case's volume within 3 % (insertion in rounds).
   CHECK(std::abs(r.real("fill_achieved") / 0.4 - 1) < 0.03);
   CHECK(r.real("lost_particles") == 0);
-  // The static load path: the belt preloaded with the settled bed's mean contact forces puts
+  // The static load path: the belt loaded with the settled bed's mean contact forces puts
   // belt + bulk weight on the rolls, up to the bed's residual motion (rms speed about 0.02 m/s
-  // after the settling; the forces are averaged over 10 ms only): within 2 % (measured 0.16 %).
-  CHECK(std::abs(r.real("preload_roll_reaction_error")) < 0.02);
+  // after the settling, and the re-settling after the belt's deflection; the forces are averaged
+  // over 50 ms windows): within 3 % (measured 0.16 % after one round, 1.4 % after two).
+  CHECK(std::abs(r.real("static_roll_reaction_error")) < 0.03);
   // Both lumpings are partitions of unity: round-off only.
   CHECK(r.real("force_balance_error") < 1e-12);
+  // The static coupling converges: the second round moves a middle-panel roll force by a few
+  // per cent of the panel's sum at most (the bed re-settling by the belt's small deflection).
+  CHECK(r.real("static_coupling_change") < 0.05);
 }

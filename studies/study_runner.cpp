@@ -1,0 +1,252 @@
+#include "study_runner.hpp"
+
+#include <hdf5.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+#include "batch/batch.hpp"
+#include "fullmodel/core/error.hpp"
+#include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/output_files.hpp"
+#include "fullmodel/io/run_reader.hpp"
+
+namespace beltlab::studies {
+
+namespace fs = std::filesystem;
+
+bool StudyOptions::IsValid(std::string* why) const {
+  const auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (out_dir.empty()) return fail("--out: give the study's output folder");
+  if (threads < 0) return fail("--threads must be >= 1");
+  if (plots && plot_script.empty()) return fail("plots asked for but no plot script given");
+  return true;
+}
+
+namespace {
+
+std::string error_text(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return x.what();
+  } catch (...) {
+    return "unknown error";
+  }
+}
+
+/// Copies every object of the root group of `file` into group `dst` (HDF5 H5Ocopy: datasets,
+/// groups and their attributes as they are).
+void copy_root_into(const fs::path& file, hid_t dst) {
+  const hid_t src = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (src < 0) throw OutputError("study.h5: cannot open the point file " + file.string());
+  struct Ctx {
+    hid_t src, dst;
+    bool ok = true;
+  } ctx{src, dst};
+  H5Literate(
+      src, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        auto* c = static_cast<Ctx*>(data);
+        if (H5Ocopy(c->src, name, c->dst, name, H5P_DEFAULT, H5P_DEFAULT) < 0) c->ok = false;
+        return 0;
+      },
+      &ctx);
+  H5Fclose(src);
+  if (!ctx.ok) throw OutputError("study.h5: copying " + file.string() + " failed");
+}
+
+void write_string_dataset(hid_t file, const char* name, const std::string& text) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, text.size() + 1);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t d = H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str());
+  H5Dclose(d);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+/// study.h5: /points/<label>/ from each stored point file, /table_json the study table.
+void write_study_hdf5(const fs::path& file,
+                      const std::vector<std::pair<std::string, fs::path>>& pts,
+                      const std::string& table_json) {
+  const fs::path tmp = file.string() + ".tmp";
+  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw OutputError("cannot create " + tmp.string());
+  const hid_t g = H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  try {
+    for (const auto& [label, path] : pts) {
+      const hid_t pg = H5Gcreate2(g, label.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      copy_root_into(path, pg);
+      H5Gclose(pg);
+    }
+    write_string_dataset(f, "table_json", table_json);
+  } catch (...) {
+    H5Gclose(g);
+    H5Fclose(f);
+    fs::remove(tmp);
+    throw;
+  }
+  H5Gclose(g);
+  H5Fclose(f);
+  fs::rename(tmp, file);
+}
+
+}  // namespace
+
+StudySummary run_study(const StudyDefinition& study, const StudyOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string why;
+  if (!opt.IsValid(&why)) throw InputError(why);
+  StudySummary sum;
+  sum.json_file = opt.out_dir / "study.json";
+  sum.hdf5_file = opt.out_dir / "study.h5";
+  fs::create_directories(opt.out_dir / "points");
+  io::check_output_path(sum.json_file, opt.overwrite, "study.json");
+  io::check_output_path(sum.hdf5_file, opt.overwrite, "study.h5");
+
+  // Every point's scene, resolved and checked before anything runs.
+  const size_t n = study.points.size();
+  std::vector<std::shared_ptr<const io::SceneConfig>> scenes(n);
+  std::vector<fs::path> files(n);
+  for (size_t i = 0; i < n; ++i) {
+    const StudyPoint& p = study.points[i];
+    toml::table t = io::read_toml_file(p.scene_file);
+    auto o = p.overrides;
+    o.insert(o.end(), opt.overrides.begin(), opt.overrides.end());
+    try {
+      scenes[i] = fullmodel::make_scene(std::move(t), o, p.scene_file.string());
+    } catch (const InputError& e) {
+      throw InputError("study " + study.name + ", point " + p.label + ": " + e.what());
+    }
+    files[i] = opt.out_dir / "points" / (p.label + ".h5");
+  }
+
+  // Stored points with the same inputs and seed are reused; others are refused unless
+  // overwrite.
+  std::vector<io::RunRecord> records(n);
+  std::vector<char> have(n, 0);
+  sum.points.resize(n);
+  std::vector<batch::Job> jobs;
+  std::vector<size_t> job_point;
+  for (size_t i = 0; i < n; ++i) {
+    sum.points[i].label = study.points[i].label;
+    const unsigned long long seed = batch::job_seed(opt.seed, i);
+    if (fs::exists(files[i]) && !opt.overwrite) {
+      io::RunRecord r = io::read_hdf5(files[i]);
+      if (!(r.config && r.config->table() == scenes[i]->table()) || r.stats.seed != seed)
+        throw InputError("study " + study.name + ": " + files[i].string() +
+                         " holds a run with other inputs or seed than point " +
+                         study.points[i].label +
+                         "; give another --out, or --overwrite to run it again");
+      records[i] = std::move(r);
+      have[i] = 1;
+      sum.points[i].reused = true;
+      sum.points[i].wall_time_s = records[i].stats.wall_time_s;
+      continue;
+    }
+    batch::Job j;
+    j.scene = scenes[i]->table();
+    j.source = study.points[i].scene_file.string();
+    j.options.threads = opt.threads;
+    j.options.seed = seed;
+    j.options.quiet = true;
+    jobs.push_back(std::move(j));
+    job_point.push_back(i);
+  }
+  if (!opt.quiet)
+    std::fprintf(stderr, "study %s: %zu points, %zu to run, %zu stored\n", study.name.c_str(), n,
+                 jobs.size(), n - jobs.size());
+  size_t done = 0;
+  batch::run_batch(jobs, [&](batch::Outcome&& o) {
+    const size_t i = job_point[o.index];
+    PointReport& pr = sum.points[i];
+    pr.rank = o.rank;
+    ++done;
+    if (o.error) {
+      pr.error = error_text(o.error);
+      if (!opt.quiet)
+        std::fprintf(stderr, "[%zu/%zu] %s failed: %s\n", done, jobs.size(), pr.label.c_str(),
+                     pr.error.c_str());
+      return;
+    }
+    pr.wall_time_s = o.record.stats.wall_time_s;
+    io::write_hdf5(o.record, {opt.command_line, io::utc_now_iso8601()}, files[i]);
+    records[i] = std::move(o.record);
+    have[i] = 1;
+    if (!opt.quiet)
+      std::fprintf(stderr, "[%zu/%zu] %s: %.1f s (rank %d)\n", done, jobs.size(), pr.label.c_str(),
+                   pr.wall_time_s, pr.rank);
+  });
+
+  // The table.
+  toml::table table;
+  table.insert("study", study.name);
+  table.insert("summary", study.summary);
+  table.insert("variant", opt.variant);
+  table.insert("command_line", opt.command_line);
+  table.insert("created_utc", io::utc_now_iso8601());
+  toml::array points;
+  std::vector<std::pair<std::string, fs::path>> stored;
+  double run_time_sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const StudyPoint& p = study.points[i];
+    toml::table t;
+    t.insert("label", p.label);
+    t.insert("case", p.case_name);
+    toml::table c;
+    for (const auto& [k, v] : p.coordinates) c.insert(k, v);
+    t.insert("coordinates", std::move(c));
+    t.insert("wall_time_s", sum.points[i].wall_time_s);
+    t.insert("rank", static_cast<int64_t>(sum.points[i].rank));
+    t.insert("reused", sum.points[i].reused);
+    run_time_sum += sum.points[i].wall_time_s;
+    if (!have[i]) {
+      t.insert("error", sum.points[i].error);
+      sum.termination = StudySummary::Termination::kSomePointsFailed;
+    } else {
+      toml::table out;
+      for (const auto& key : study.outputs)
+        if (const toml::node* v = records[i].results.get(key)) out.insert(key, *v);
+      if (study.derive) study.derive(records[i], out);
+      t.insert("outputs", std::move(out));
+      t.insert("warnings", [&] {
+        toml::array w;
+        for (const auto& s : records[i].warnings) w.push_back(s);
+        return w;
+      }());
+      stored.emplace_back(p.label, files[i]);
+    }
+    points.push_back(std::move(t));
+  }
+  table.insert("points", std::move(points));
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  table.insert("wall_time_s", sum.wall_time_s);
+  table.insert("point_run_time_sum_s", run_time_sum);
+  const std::string json = io::to_json(table);
+  io::write_text_atomically(sum.json_file, json);
+  write_study_hdf5(sum.hdf5_file, stored, json);
+  if (sum.termination == StudySummary::Termination::kSomePointsFailed)
+    sum.message = "some points failed (their errors are in study.json)";
+  // Plots of the points that ran (the script skips failed ones).
+  if (opt.plots && !stored.empty()) {
+    const std::string cmd = opt.python + " \"" + opt.plot_script.string() + "\" \"" +
+                            sum.json_file.string() + "\" \"" + (opt.out_dir / "plots").string() +
+                            "\"";
+    if (std::system(cmd.c_str()) != 0) {
+      if (sum.termination == StudySummary::Termination::kAllPointsRan)
+        sum.termination = StudySummary::Termination::kPlotsFailed;
+      sum.message += (sum.message.empty() ? "" : "; ") + std::string("the plot script failed: ") +
+                     cmd + " (needs python3-matplotlib; the data are written)";
+    }
+  }
+  return sum;
+}
+
+}  // namespace beltlab::studies
