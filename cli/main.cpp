@@ -9,6 +9,7 @@
 #include "batch/session.hpp"
 #include "beltlab/version.hpp"
 #include "calibration/calibrate.hpp"
+#include "cli/check_command.hpp"
 #include "cli/estimate_command.hpp"
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
@@ -122,6 +123,10 @@ int main(int argc, char** argv) {
   beltlab::cli::EstimateArgs estimate_args;
   beltlab::cli::add_estimate_command(app, estimate_args);
 
+  // beltlab check stability (cli/check_command.hpp)
+  beltlab::cli::CheckArgs check_args;
+  beltlab::cli::add_check_command(app, check_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -162,6 +167,7 @@ int main(int argc, char** argv) {
     }
     if (*estimate_args.command)
       return beltlab::cli::run_estimate(estimate_args, command_line(argc, argv));
+    if (*check_args.command) return beltlab::cli::run_check(check_args, command_line(argc, argv));
     if (*scenes) {
       for (const auto& n : beltlab::fullmodel::scene_names())
         std::cout << n << ": " << beltlab::fullmodel::scene_builder(n).summary() << "\n";

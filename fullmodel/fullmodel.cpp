@@ -8,6 +8,7 @@
 
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/scenes/scene_registry.hpp"
+#include "fullmodel/stability/output_guard.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -133,6 +134,7 @@ io::RunRecord run_scene(std::shared_ptr<const io::SceneConfig> scene, const RunO
   if (record.stats.wall_time_s > 0 && record.stats.particles > 0)
     record.stats.particle_steps_per_s =
         static_cast<double>(record.stats.particles) * record.stats.steps / record.stats.wall_time_s;
+  check_outputs_finite(record);  // never NaN or Inf in any output
   return record;
 }
 

@@ -591,9 +591,8 @@ void DemSystem::check_state() const {
   for (size_t i = 0; i < p_.size(); ++i) {
     if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !p_.omega[i].allFinite()) {
       std::ostringstream os;
-      os << "DEM state became non-finite at step " << steps_ << " (t = " << time_
-         << " s): particle id " << p_.id[i] << " (radius " << p_.radius[i]
-         << " m). The time step dt = " << opt_.dt
+      os << "non-finite state at step " << steps_ << " (t = " << time_ << " s): particle id "
+         << p_.id[i] << " (radius " << p_.radius[i] << " m). The time step dt = " << opt_.dt
          << " s is likely too large for the contact stiffness; see the time-step report "
             "(fraction of the Rayleigh time) and reduce dem.dt.";
       throw InstabilityError(os.str());
@@ -606,6 +605,18 @@ void DemSystem::check_state() const {
        << ratio << " of R* (limit dem.max_overlap_ratio = " << opt_.max_overlap_ratio
        << "). The particles are too soft for the load, or dt = " << opt_.dt << " s is too large.";
     throw InstabilityError(os.str());
+  }
+  if (opt_.max_lost_fraction < 1.0 && p_.size() > 0) {
+    const long long lost = particles_outside_domain();
+    if (static_cast<double>(lost) > opt_.max_lost_fraction * static_cast<double>(p_.size())) {
+      std::ostringstream os;
+      os << "lost particles at step " << steps_ << " (t = " << time_ << " s): " << lost << " of "
+         << p_.size()
+         << " particles left the domain (limit dem.max_lost_fraction = " << opt_.max_lost_fraction
+         << "). Nothing holds them (a missing wall or floor), or they passed through a wall "
+            "(dt too large for the stiffness).";
+      throw InstabilityError(os.str());
+    }
   }
 }
 
@@ -669,11 +680,33 @@ TimeStepReport time_step_report(const DemSystem& s, double dt, double impact_spe
   }
   if (!std::isfinite(r.rayleigh_s)) {
     r.dt_s = dt;
+    r.criterion = dt > 0 ? "given" : "";
     return r;
   }
-  r.dt_s = dt > 0 ? dt : std::min(rayleigh_fraction * r.rayleigh_s, kSafeHertzFraction * r.hertz_s);
+  if (dt > 0) {
+    r.dt_s = dt;
+    r.criterion = "given";
+  } else {
+    const double by_rayleigh = rayleigh_fraction * r.rayleigh_s,
+                 by_hertz = kSafeHertzFraction * r.hertz_s;
+    r.dt_s = std::min(by_rayleigh, by_hertz);
+    r.criterion = by_rayleigh <= by_hertz ? "rayleigh" : "hertz";
+  }
   r.fraction_rayleigh = r.dt_s / r.rayleigh_s;
   r.fraction_hertz = r.dt_s / r.hertz_s;
+  if (r.fraction_rayleigh > kMaxRayleighFraction || r.fraction_hertz > kMaxHertzFraction) {
+    std::ostringstream os;
+    os << "time step too large for the stiffness: dem.dt = " << r.dt_s << " s is "
+       << r.fraction_rayleigh << " of the Rayleigh time " << r.rayleigh_s << " s and "
+       << r.fraction_hertz << " of the Hertz contact time " << r.hertz_s << " s at " << impact_speed
+       << " m/s; allowed (0, "
+       << std::min(kMaxRayleighFraction * r.rayleigh_s, kMaxHertzFraction * r.hertz_s)
+       << "] s (at most " << kMaxRayleighFraction << " dt_R and t_contact/"
+       << 1.0 / kMaxHertzFraction << "), safe at most "
+       << std::min(kSafeRayleighFraction * r.rayleigh_s, kSafeHertzFraction * r.hertz_s)
+       << " s, or 0: automatic";
+    r.too_large = os.str();
+  }
   std::ostringstream os;
   if (r.fraction_rayleigh > kSafeRayleighFraction) {
     os << "time step " << r.dt_s << " s is " << r.fraction_rayleigh << " of the Rayleigh time "

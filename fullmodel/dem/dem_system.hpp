@@ -31,6 +31,9 @@ struct DemOptions {
   int reorder_every = 10;          // neighbour rebuilds between spatial reorders (0: never)
   int guard_every = 1000;          // steps between state checks (NaN, overlap blow-up)
   double max_overlap_ratio = 0.2;  // overlap / R* above which the run stops (a blow-up)
+  // Share of the particles outside the domain (non-periodic axes) above which the run stops
+  // with "lost particles"; 1: never.
+  double max_lost_fraction = 1.0;
   // Below this many particles the step runs on one thread: waking the team costs more than the
   // work (a two-particle scene was 80x slower with two threads on a busy machine).
   int min_parallel_particles = 1000;
@@ -85,7 +88,9 @@ class DemSystem {
   NeighbourStats neighbour_stats() const;
   /// Particles outside the domain on a non-periodic axis.
   long long particles_outside_domain() const;
-  /// Throws InstabilityError with a diagnosis if any state is non-finite or an overlap blew up.
+  /// Throws InstabilityError with a named diagnosis ("non-finite state", "overlap blow-up",
+  /// "lost particles") if any state is non-finite, an overlap blew up or too many particles
+  /// left the domain (DemOptions::max_lost_fraction).
   void check_state() const;
   /// Largest overlap / R* over current contacts.
   double max_overlap_ratio() const;
@@ -143,11 +148,23 @@ struct TimeStepReport {
   double hertz_s = 0;     // contact time at the largest expected impact speed
   double dt_s = 0;        // the step used
   double fraction_rayleigh = 0, fraction_hertz = 0;
+  // What set the step: "rayleigh" or "hertz" (automatic, the smaller limit), "given" (dem.dt).
+  std::string criterion;
   std::vector<std::string> warnings;
+  // Non-empty when a given step exceeds the stop limits below: the diagnosis, starting with
+  // "time step too large for the stiffness".
+  std::string too_large;
 };
 /// Safe fractions: dt <= 0.2 dt_R and dt <= t_contact / 20 (at least 20 steps per contact).
 inline constexpr double kSafeRayleighFraction = 0.2;
 inline constexpr double kSafeHertzFraction = 0.05;
+/// Stop limits of a given step. Above one Rayleigh time the step is longer than an elastic
+/// (Rayleigh) wave takes to cross the smallest sphere; above t_contact / 10 fewer than 10 steps
+/// resolve the stiffest binary contact at the impact speed (velocity Verlet on a linear spring
+/// is unstable above t_contact / 1.57; at 10 steps the rebound energy is already off by
+/// several percent). Between the safe and the stop limits the run warns.
+inline constexpr double kMaxRayleighFraction = 1.0;
+inline constexpr double kMaxHertzFraction = 0.1;
 /// Computes the limits for the particles and walls of `system`. dt > 0: that step, reported;
 /// dt = 0: automatic, min(rayleigh_fraction * dt_R, kSafeHertzFraction * t_contact).
 TimeStepReport time_step_report(const DemSystem& system, double dt, double impact_speed,

@@ -1,10 +1,13 @@
 #include "dem_scene_support.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/dem/dem_checkpoint.hpp"
+#include "fullmodel/fem/newton_solver.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -43,6 +46,12 @@ void declare_dem_keys(io::SceneSchema& s) {
                 "steps between state checks (NaN/Inf, overlap blow-up)"));
   s.add(real_key("dem.max_overlap_ratio", "-", 0.2, 0.0, 1.0,
                  "overlap / R* at which the run stops as a blow-up", false));
+  s.add(real_key("dem.max_lost_fraction", "-", 0.05, 0.0, 1.0,
+                 "share of the particles outside the domain at which the run stops (lost "
+                 "particles); 1: never"));
+  s.add(string_key("dem.failure_state", std::string("dem_failure_state.csv"), {},
+                   "file the particle state is saved to when the run stops unstable (CSV; "
+                   "empty: none)"));
 
   s.describe_section("materials", "materials by name: [materials.NAME]");
   s.add(
@@ -146,6 +155,7 @@ dem::DemOptions read_dem_options(const io::SceneConfig::View& root) {
   o.reorder_every = static_cast<int>(d.integer("reorder_every"));
   o.guard_every = static_cast<int>(d.integer("guard_every"));
   o.max_overlap_ratio = d.real("max_overlap_ratio");
+  o.max_lost_fraction = d.real("max_lost_fraction");
   return o;
 }
 
@@ -178,6 +188,28 @@ void add_explicit_walls(const io::SceneConfig::View& root, dem::DemSystem& syste
   }
 }
 
+std::string save_dem_state(const dem::DemSystem& system, const std::string& path,
+                           const std::string& why) {
+  if (path.empty()) return "; no state saved (dem.failure_state is empty)";
+  const std::filesystem::path file = std::filesystem::absolute(path);
+  std::ofstream f(file);
+  if (!f) return "; the state could not be saved to " + file.string() + " (not writable)";
+  const auto& p = system.particles();
+  f << "# beltlab DEM state at step " << system.step_count() << ", t = " << system.time()
+    << " s: " << why.substr(0, why.find('.')) << "\n"
+    << "# id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,radius_m,material\n";
+  f.precision(17);
+  for (size_t i = 0; i < p.size(); ++i) {
+    f << p.id[i];
+    for (const Vec3* v : {&p.position[i], &p.velocity[i], &p.omega[i]})
+      f << "," << v->x() << "," << v->y() << "," << v->z();
+    f << "," << p.radius[i] << "," << p.material[i] << "\n";
+  }
+  f.close();
+  if (!f) return "; the state could not be saved to " + file.string() + " (write failed)";
+  return "; DEM state (" + std::to_string(p.size()) + " particles) saved to " + file.string();
+}
+
 void choose_time_step(const io::SceneConfig::View& root, dem::DemSystem& system,
                       io::RunRecord& record) {
   const auto d = root.sub("dem");
@@ -186,9 +218,15 @@ void choose_time_step(const io::SceneConfig::View& root, dem::DemSystem& system,
   if (!(rep.dt_s > 0))
     throw InputError(
         "dem.dt: cannot choose a time step automatically without particles; set dem.dt");
+  // A given step beyond the stop limits would blow up (or give wrong contacts): refused before
+  // the first step, with the initial state saved like any other stop.
+  if (!rep.too_large.empty())
+    throw InstabilityError(rep.too_large +
+                           save_dem_state(system, d.string("failure_state"), rep.too_large));
   system.set_dt(rep.dt_s);
   record.stats.dt_s = rep.dt_s;
   record.set("dt_s", rep.dt_s, "s");
+  record.set("dt_criterion", rep.criterion);
   if (std::isfinite(rep.rayleigh_s)) {
     record.set("dt_rayleigh_s", rep.rayleigh_s, "s");
     record.set("dt_hertz_s", rep.hertz_s, "s");
@@ -200,7 +238,12 @@ void choose_time_step(const io::SceneConfig::View& root, dem::DemSystem& system,
 
 DemDriver::DemDriver(dem::DemSystem& system, RunContext& context, io::RunRecord& record,
                      const io::SceneConfig::View& root, double planned_time_s)
-    : s_(system), ctx_(context), rec_(record), planned_(planned_time_s), t_start_(system.time()) {
+    : s_(system),
+      ctx_(context),
+      rec_(record),
+      planned_(planned_time_s),
+      t_start_(system.time()),
+      failure_state_(root.sub("dem").string("failure_state")) {
   const auto o = root.sub("output");
   const double dt = system.options().dt;
   const long long planned_steps = std::max(1LL, static_cast<long long>(planned_time_s / dt));
@@ -249,7 +292,25 @@ double DemDriver::run(const std::string& phase, double duration_s,
   return advance(Phase(phase, duration_s, stop), -1, 0, s_.time());
 }
 
+void DemDriver::rethrow_with_state(const InstabilityError& e) const {
+  std::string msg = e.what();
+  if (!msg.empty() && msg.back() == '.') msg.pop_back();  // the note follows after "; "
+  msg += save_dem_state(s_, failure_state_, e.what());
+  if (const auto* nf = dynamic_cast<const fem::NewtonFailure*>(&e))
+    throw fem::NewtonFailure(msg, nf->report());
+  throw InstabilityError(msg);
+}
+
 double DemDriver::advance(const Phase& ph, int phase_index, long long first, double phase_start_s) {
+  try {
+    return advance_unguarded(ph, phase_index, first, phase_start_s);
+  } catch (const InstabilityError& e) {
+    rethrow_with_state(e);
+  }
+}
+
+double DemDriver::advance_unguarded(const Phase& ph, int phase_index, long long first,
+                                    double phase_start_s) {
   const double t0 = s_.time();
   const long long steps = std::llround(ph.duration_s / s_.options().dt);
   auto& checkpoints = ctx_.checkpoints();
@@ -300,7 +361,11 @@ void DemDriver::run_phases(const std::vector<Phase>& phases) {
 }
 
 void DemDriver::finish() {
-  s_.check_state();
+  try {
+    s_.check_state();
+  } catch (const InstabilityError& e) {
+    rethrow_with_state(e);
+  }
   sample();
   const auto& p = s_.particles();
   const size_t n = p.size();

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "fullmodel/core/error.hpp"
 #include "fullmodel/dem/dem_system.hpp"
 #include "fullmodel/dem/insertion.hpp"
 #include "fullmodel/io/run_record.hpp"
@@ -31,9 +32,17 @@ dem::DemOptions read_dem_options(const io::SceneConfig::View& root);
 void add_explicit_walls(const io::SceneConfig::View& root, dem::DemSystem& system);
 
 /// Sets dt from dem.dt (or automatically) and records the time-step report in the results:
-/// dt_s, dt_rayleigh_s, dt_hertz_s, dt_fraction_rayleigh, dt_fraction_hertz (+ warnings).
+/// dt_s, dt_criterion (rayleigh, hertz or given), dt_rayleigh_s, dt_hertz_s, dt_fraction_rayleigh,
+/// dt_fraction_hertz (+ warnings). A given dt above the stop limits (dem::kMaxRayleighFraction,
+/// dem::kMaxHertzFraction) throws InstabilityError "time step too large for the stiffness"
+/// before the first step, with the state saved (save_dem_state).
 void choose_time_step(const io::SceneConfig::View& root, dem::DemSystem& system,
                       io::RunRecord& record);
+/// Writes the particle state (id, position, velocity, angular velocity, radius, material; CSV)
+/// to `path` (dem.failure_state) and returns the note for the diagnosis, naming the absolute
+/// path ("; DEM state (N particles) saved to /abs/path"), or why nothing was saved.
+std::string save_dem_state(const dem::DemSystem& system, const std::string& path,
+                           const std::string& why);
 /// The skin from dem.skin (0: 0.2 x the smallest particle diameter).
 double skin_from(const io::SceneConfig::View& root, double min_diameter);
 
@@ -53,12 +62,18 @@ class DemDriver {
   /// Writes the final particle state to the record (fields final/particles/*) and stats.
   void finish();
   void write_vtk_frame();
+  /// Saves the DEM state to dem.failure_state and throws `e` again with the file named in its
+  /// message (a NewtonFailure stays one). Every stop of run/run_phases/finish goes through it;
+  /// scenes that step the system themselves (the coupled trough) call it from their catch.
+  [[noreturn]] void rethrow_with_state(const InstabilityError& e) const;
 
  private:
   void sample();
   /// Steps of `phase` from step `first` on; phase_index < 0: outside a phase sequence (no
   /// restart files). Returns the simulated time advanced.
   double advance(const Phase& phase, int phase_index, long long first, double phase_start_s);
+  double advance_unguarded(const Phase& phase, int phase_index, long long first,
+                           double phase_start_s);
   dem::DemSystem& s_;
   RunContext& ctx_;
   io::RunRecord& rec_;
@@ -66,6 +81,7 @@ class DemDriver {
   long long series_every_, vtk_every_;
   double planned_;
   double t_start_;
+  std::string failure_state_;
 };
 
 }  // namespace beltlab::fullmodel

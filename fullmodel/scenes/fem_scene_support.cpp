@@ -1,6 +1,7 @@
 #include "fem_scene_support.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "fullmodel/core/error.hpp"
@@ -132,7 +133,9 @@ fem::NewtonOptions read_solver(const io::SceneConfig::View& root) {
   o.relative_tolerance = s.real("tolerance");
   o.max_iterations = static_cast<int>(s.integer("max_iterations"));
   o.tangent_shift = s.real("tangent_shift");
-  o.failure_state_path = s.string("failure_state");
+  // Absolute, so that the diagnosis names the file wherever the run was started.
+  const std::string state = s.string("failure_state");
+  o.failure_state_path = state.empty() ? state : std::filesystem::absolute(state).string();
   return o;
 }
 

@@ -231,7 +231,15 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
       for (auto& pv : bulk.particles().velocity) pv.x() += v;
     }
     if (k == n_total - n_measure) coupled.reset_balance();
-    const auto step = coupled.step();
+    // A stop inside the coupled step (DEM guard, Newton failure: its FEM state is saved by the
+    // solver) also saves the DEM state and names both files.
+    const auto step = [&] {
+      try {
+        return coupled.step();
+      } catch (const InstabilityError& e) {
+        vtk_frames.rethrow_with_state(e);
+      }
+    }();
     newton_total += step.newton_iterations;
     const Eigen::VectorXd& x = belt.position();
     const bool measuring = k >= n_total - n_measure;
