@@ -1,4 +1,4 @@
-add_executable(beltlab main.cpp estimate_command.cpp study_command.cpp)
+add_executable(beltlab main.cpp estimate_command.cpp study_command.cpp check_command.cpp)
 target_link_libraries(beltlab PRIVATE beltlab_fullmodel beltlab_calibration beltlab_baselines
   beltlab_batch beltlab_studies CLI11::CLI11)
 target_compile_definitions(beltlab PRIVATE BELTLAB_DATA_DIR="${CMAKE_SOURCE_DIR}/data"

@@ -9,6 +9,7 @@
 #include "batch/session.hpp"
 #include "beltlab/version.hpp"
 #include "calibration/calibrate.hpp"
+#include "cli/check_command.hpp"
 #include "cli/estimate_command.hpp"
 #include "cli/study_command.hpp"
 #include "fullmodel/core/error.hpp"
@@ -127,6 +128,10 @@ int main(int argc, char** argv) {
   beltlab::cli::StudyArgs study_args;
   beltlab::cli::add_study_command(app, study_args);
 
+  // beltlab check stability (cli/check_command.hpp)
+  beltlab::cli::CheckArgs check_args;
+  beltlab::cli::add_check_command(app, check_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -173,6 +178,7 @@ int main(int argc, char** argv) {
     }
     if (*estimate_args.command)
       return beltlab::cli::run_estimate(estimate_args, command_line(argc, argv));
+    if (*check_args.command) return beltlab::cli::run_check(check_args, command_line(argc, argv));
     if (*scenes) {
       for (const auto& n : beltlab::fullmodel::scene_names())
         std::cout << n << ": " << beltlab::fullmodel::scene_builder(n).summary() << "\n";

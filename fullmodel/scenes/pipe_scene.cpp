@@ -344,7 +344,15 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   long long newton_total = 0;
   for (long long k = 0; k < n_total; ++k) {
     if (k == n_couple) coupled.reset_balance();
-    const auto step = coupled.step();
+    // A stop inside the coupled step (DEM guard, Newton failure: its FEM state is saved by the
+    // solver) also saves the DEM state and names both files.
+    const auto step = [&] {
+      try {
+        return coupled.step();
+      } catch (const InstabilityError& e) {
+        settle->rethrow_with_state(e);
+      }
+    }();
     newton_total += step.newton_iterations;
     const bool measuring = k >= n_couple;
     if (measuring || (k + 1) % series_every == 0) {
