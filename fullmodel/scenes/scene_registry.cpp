@@ -6,6 +6,7 @@
 #include "pipe_empty_scene.hpp"
 #include "pipe_scene.hpp"
 #include "repose_scene.hpp"
+#include "slice_scene.hpp"
 #include "trough_empty_scene.hpp"
 #include "trough_scene.hpp"
 #include "wall_friction_scene.hpp"
@@ -26,6 +27,8 @@ std::vector<std::unique_ptr<Scene>> builtin_scenes() {
   // Coupled scenes
   s.push_back(std::make_unique<TroughScene>());
   s.push_back(std::make_unique<PipeScene>());
+  // Coupled-study DEM scenes: DEM over a belt shape stored by a coupled run (no FEM)
+  s.push_back(std::make_unique<SliceScene>());
   return s;
 }
 

@@ -21,6 +21,35 @@ void declare_trough_keys(io::SceneSchema& s) {
   declare_roll_keys(s, "trough.roll", 0.108, 0.315);
 }
 
+fem::TroughedStation trough_station(const io::SceneConfig::View& root) {
+  const auto tr = root.sub("trough");
+  fem::TroughedStation station;
+  station.troughing_angle_rad = tr.real("troughing_angle") * M_PI / 180.0;
+  station.roll = read_roll_size(tr.sub("roll"));
+  station.gap_m = tr.real("roll_gap");
+  return station;
+}
+
+fem::StripSpec trough_strip_spec(const io::SceneConfig::View& root) {
+  const auto tr = root.sub("trough");
+  const fem::BeltMaterial mat = read_belt_material(root);
+  const double B = root.sub("belt").real("width"), lT = tr.real("idler_spacing");
+  const int nst = static_cast<int>(tr.integer("stations"));
+  const bool periodic = tr.boolean("periodic");
+  fem::StripSpec spec;
+  spec.periodic_x = periodic;
+  spec.length_m =
+      periodic ? unstretched_period(mat, B, tr.real("pretension"), (nst - 1) * lT) : (nst - 1) * lT;
+  const double spacing = periodic ? spec.length_m / (nst - 1) : lT;  // reference spacing
+  spec.width_m = B;
+  const double h = root.sub("mesh").real("element_length");
+  spec.degree = static_cast<int>(root.sub("mesh").integer("degree"));
+  spec.elements_x = periodic ? periodic_elements_along(nst - 1, spacing, h, spec.degree)
+                             : elements_along(spec.length_m, h);
+  spec.elements_y = elements_along(B, root.sub("mesh").real("element_width"), true);
+  return spec;
+}
+
 std::unique_ptr<TroughRig> build_trough_rig(const io::SceneConfig::View& root) {
   auto rig = std::make_unique<TroughRig>();
   const auto tr = root.sub("trough");
@@ -28,9 +57,7 @@ std::unique_ptr<TroughRig> build_trough_rig(const io::SceneConfig::View& root) {
   const double B = root.sub("belt").real("width"), lT = tr.real("idler_spacing");
   const int nst = static_cast<int>(tr.integer("stations"));
   fem::TroughedStation& station = rig->station;
-  station.troughing_angle_rad = tr.real("troughing_angle") * M_PI / 180.0;
-  station.roll = read_roll_size(tr.sub("roll"));
-  station.gap_m = tr.real("roll_gap");
+  station = trough_station(root);
   const double reach = station.roll.length_m * 2 + 2 * station.gap_m + station.roll.length_m;
   if (B > reach)
     throw InputError("belt.width = " + std::to_string(B) +
@@ -64,17 +91,9 @@ std::unique_ptr<TroughRig> build_trough_rig(const io::SceneConfig::View& root) {
   rig->measured = std::min(nst / 2, modelled - 1);
   rig->periodic = periodic;
   const double T = tr.real("pretension");
-  fem::StripSpec spec;
-  spec.periodic_x = periodic;
-  spec.length_m = periodic ? unstretched_period(mat, B, T, (nst - 1) * lT) : (nst - 1) * lT;
+  const fem::StripSpec spec = trough_strip_spec(root);
   const double spacing = periodic ? spec.length_m / (nst - 1) : lT;  // reference spacing
   rig->spacing_m = spacing;
-  spec.width_m = B;
-  const double h = root.sub("mesh").real("element_length");
-  spec.degree = static_cast<int>(root.sub("mesh").integer("degree"));
-  spec.elements_x = periodic ? periodic_elements_along(nst - 1, spacing, h, spec.degree)
-                             : elements_along(spec.length_m, h);
-  spec.elements_y = elements_along(B, root.sub("mesh").real("element_width"), true);
   rig->model =
       std::make_unique<fem::BeltModel>(fem::BeltMesh(spec), mat, root.sub("belt").real("speed"));
   const fem::BeltModel& model = *rig->model;

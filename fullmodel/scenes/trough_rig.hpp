@@ -33,6 +33,11 @@ struct TroughRig {
 
 /// Declares the FEM keys and trough.* (stations, spacing, troughing angle, rolls, pretension).
 void declare_trough_keys(io::SceneSchema& schema);
+/// The station geometry of trough.* (troughing angle, roll size, roll gap).
+fem::TroughedStation trough_station(const io::SceneConfig::View& root);
+/// The belt strip build_trough_rig meshes (reference length, elements, degree, periodicity),
+/// for scenes that need the rig's belt geometry but no FEM (slice: a stored deflection).
+fem::StripSpec trough_strip_spec(const io::SceneConfig::View& root);
 /// Checks the geometry (InputError naming the keys) and builds belt, rolls and contact.
 std::unique_ptr<TroughRig> build_trough_rig(const io::SceneConfig::View& root);
 /// Steps a-d (seed 001 fig. 2): weight with roll contact under 1 % of the pretension, then the

@@ -5,11 +5,11 @@
 #include <sstream>
 
 #include "baselines/krause_hettler.hpp"
-#include "baselines/trough_cross_section.hpp"
 #include "coupled_scene_support.hpp"
 #include "dem_scene_support.hpp"
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/coupling/belt_bulk_coupling.hpp"
+#include "trough_bulk.hpp"
 #include "trough_rig.hpp"
 
 namespace beltlab::fullmodel::scenes {
@@ -24,15 +24,8 @@ std::string TroughScene::summary() const {
 void TroughScene::declare_keys(io::SceneSchema& s) const {
   declare_trough_keys(s);
   declare_dem_keys(s);
-  declare_bulk_keys(s, {0.015, 0.0175, 0.02}, {0.3, 0.4, 0.3},
-                    "the bulk load (seed 001: Hettler's grit, 15 ... 20 mm, fines lumped)");
-  s.add(io::real_key("bulk.surcharge_angle", "deg", 15.0, 0.0, 45.0,
-                     "slope of the bulk surface of the DIN 22101 cross section (dynamic angle of "
-                     "repose)"));
-  s.add(io::real_key("bulk.fill", "-", 1.0, 0.0, 1.5,
-                     "bulk as a fraction of the full DIN 22101 cross section", false));
-  s.add(io::real_key("bulk.free_edge", "m", 0.0, 0.0, 1.0,
-                     "unloaded belt edge along the belt (0: DIN 22101, 0.05 B + 0.025 m)"));
+  declare_trough_bulk_keys(s, {0.015, 0.0175, 0.02}, {0.3, 0.4, 0.3},
+                           "the bulk load (seed 001: Hettler's grit, 15 ... 20 mm, fines lumped)");
   s.add(io::real_key("bulk.internal_friction_angle", "deg", 40.0, 0.0, 89.0,
                      "angle of internal friction, for the Krause-Hettler baseline only"));
   s.add(io::real_key("bulk.wall_friction_angle", "deg", 27.0, 0.0, 89.0,
@@ -74,27 +67,13 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
               0.0, 0.05);
   const double period = model.mesh().period(rig->x);
 
-  // The bulk: the DIN 22101 cross section of the rig (baselines/trough_cross_section.hpp) times
-  // the fill, carried by particles whose density makes the bed's weight the real one.
-  baselines::TroughGeometry geo;
-  geo.belt_width_m = B;
-  geo.centre_roll_length_m = geo.side_roll_length_m = rig->station.roll.length_m;
-  geo.roll_gap_m = rig->station.gap_m;
-  geo.troughing_angle_deg = rig->station.troughing_angle_rad * 180.0 / M_PI;
-  geo.free_belt_edge_m =
-      bk.real("free_edge") > 0 ? bk.real("free_edge") : baselines::din_free_belt_edge_m(B);
-  geo.surcharge_angle_deg = bk.real("surcharge_angle");
-  const auto section = baselines::trough_cross_section(geo);
-  const double area = bk.real("fill") * section.area_m2;
-  const double phi = bk.real("solid_fraction"), rho_bulk = bk.real("bulk_density");
-  const double rho_particle = rho_bulk / phi;
-  rec.set("bulk_cross_section_m2", area, "m2");
-  rec.set("bulk_load_N_per_m", rho_bulk * area * g.norm(), "N/m");
-  rec.set("particle_density_kg_m3", rho_particle, "kg/m3");
-
+  // The bulk: the DIN 22101 cross section of the rig times the fill (trough_bulk.hpp).
   dem::MaterialTable mt = read_materials(root);
-  const int pm = material_id(mt, bk, "material"), bm = material_id(mt, bk, "belt_material");
-  const dem::SizeDistribution psd = read_size_distribution(bk);
+  const TroughBulk tb = read_trough_bulk(root, rig->station, B, mt, g.norm(), rec);
+  const baselines::TroughGeometry& geo = tb.geometry;
+  const double rho_bulk = tb.bulk_density_kg_m3;
+  const int bm = tb.belt_material;
+  const dem::SizeDistribution psd = tb.size_distribution();
   const double dmax = psd.max_diameter();
 
   // Where the belt is: the lowest and highest points of its top surface.
@@ -109,13 +88,9 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   double zmin = INFINITY, zmax = -INFINITY;
   for (const auto& p : nodes) zmin = std::min(zmin, p.z()), zmax = std::max(zmax, p.z());
 
-  // Insertion (step e): random sequential addition in a box over the loaded width, tall enough
-  // that a loose packing (~0.3) holds the bed; particles below the side belts are dropped.
-  const double solid = phi * area * period;
-  const double y_in = section.edge_y_m - 0.5 * dmax, z0 = zmin + 0.5 * dmax;
-  const double wedge = (section.edge_y_m - section.flat_half_width_m) *
-                       (section.edge_y_m - section.flat_half_width_m) * section.tan_lambda;
-  const double height = (solid / 0.3 / period + wedge) / (2 * y_in);
+  // Insertion (step e, trough_bulk.hpp): random sequential addition in a box over the loaded
+  // width; particles below the side belts are dropped.
+  const double z0 = zmin + 0.5 * dmax, height = trough_insertion_height(tb);
   dem::DemOptions opt = read_dem_options(root);
   opt.gravity = g;
   opt.periodic = {true, false, false};
@@ -127,29 +102,8 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   wall->set_material(bm);
   wall->set_name("belt");
   const int wi = bulk.add_wall(std::move(wall));
-  dem::InsertionRegion region;
-  region.lo = Vec3(0.5 * dmax, -y_in, z0);
-  region.hi = Vec3(period - 0.5 * dmax, y_in, z0 + height);
-  const auto packed = dem::pack_spheres(region, psd.diameters_for_volume(solid), ctx.rng());
-  // The belt's centre height at the flat part, for the side-belt test below.
-  const double z_flat = zmin;
-  long long dropped = 0;
-  for (size_t i = 0; i < packed.positions.size(); ++i) {
-    const Vec3& p = packed.positions[i];
-    const double r = packed.radii[i];
-    const double over_side = std::abs(p.y()) - section.flat_half_width_m;
-    if (over_side > 0 && p.z() - r < z_flat + over_side * section.tan_lambda + 0.5 * dmax) {
-      ++dropped;
-      continue;
-    }
-    bulk.particles().add(p, Vec3::Zero(), Vec3::Zero(), r, rho_particle, pm);
-  }
-  if (packed.failed > 0 || dropped > 0)
-    rec.warn(std::to_string(packed.failed + dropped) + " of " + std::to_string(packed.requested) +
-             " particles not inserted (" + std::to_string(dropped) +
-             " below the side belts): the bed is lighter than the cross section by that share");
+  insert_trough_bulk(bulk, tb, period, 0.5 * dmax, period - 0.5 * dmax, zmin, ctx.rng(), rec);
   const double bulk_mass = bulk.particles().total_mass();
-  rec.set("particles_inserted", static_cast<long long>(bulk.particles().size()));
   rec.set("bulk_weight_N", bulk_mass * g.norm(), "N");
   choose_time_step(root, bulk, rec);
 
@@ -181,6 +135,10 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   const size_t nrolls = rig->rolls.size();
   std::vector<RollForceWindow> roll_window(nrolls);
   RunningStats ratio, sag, sag_pos, drive, roll_sum, bulk_fx;
+  // The stationary deflection: the belt's configuration (control points and period) averaged
+  // over the window, for the slice scene (slice_scene.hpp).
+  Eigen::VectorXd x_window = Eigen::VectorXd::Zero(rig->x.size());
+  long long n_window = 0;
   long long newton_total = 0;
   for (long long k = 0; k < n_total; ++k) {
     if (k == n_settle) {
@@ -194,6 +152,10 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     newton_total += step.newton_iterations;
     const Eigen::VectorXd& x = belt.position();
     const bool measuring = k >= n_total - n_measure;
+    if (measuring) {
+      x_window += x;
+      ++n_window;
+    }
     if (measuring || (k + 1) % series_every == 0) {
       const auto f = rig->contact->roll_forces(x);
       const auto s = measure_sag(model, x, rig->station_x, 0.5 * B);
@@ -285,6 +247,14 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   rec.set("bulk_force_x_mean_N", bulk_fx.mean, "N");
   record_coupling_balances(coupled, co.fem_dt_s, newton_total, rec);
   record_period(rec, model, rig->x);
+  if (n_window > 0) {
+    x_window /= static_cast<double>(n_window);
+    const int ncp = model.mesh().control_points();
+    rec.fields.push_back({"stationary/belt/control_points", static_cast<size_t>(ncp), 3,
+                          std::vector<double>(x_window.data(), x_window.data() + 3 * ncp), "m"});
+    if (model.mesh().periodic_x())
+      rec.set("stationary_period_m", model.mesh().period(x_window), "m");
+  }
   vtk_frames.finish();
   record_belt_run_end(rec, model, rig->x, newton, t_start);
   const double wall_s = rec.real("wall_time_s");
