@@ -15,6 +15,7 @@ void add_study_command(CLI::App& app, StudyArgs& a) {
   a.command->add_option("name", a.name, "the study: " + names)->required();
   a.command->add_option("--out", a.out, "output folder (default: study_NAME)");
   a.command->add_option("--set", a.sets, "override a scene key on every point (repeatable)");
+  a.command->add_option("--only", a.only, "run only this point (its label; repeatable)");
   a.command->add_flag("--quick", a.quick,
                       "coarse variant (larger particles, shorter phases, fewer angles)");
   a.command->add_option("--threads", a.threads, "OpenMP threads per run")
@@ -40,6 +41,7 @@ int run_study_command(const StudyArgs& a, const std::string& command_line) {
   o.plot_script = BELTLAB_PLOT_STUDY_SCRIPT;
   o.command_line = command_line;
   o.variant = a.quick ? "quick" : "full";
+  o.only = a.only;
   const auto s = studies::run_study(study, o);
   std::printf("study %s (%s): %zu points, wall time %.1f s\n", study.name.c_str(),
               o.variant.c_str(), s.points.size(), s.wall_time_s);

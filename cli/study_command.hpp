@@ -12,7 +12,7 @@ namespace beltlab::cli {
 
 struct StudyArgs {
   std::string name, out, data_dir;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, only;
   int threads = 0;
   unsigned long long seed = 1;
   bool quick = false, overwrite = false, no_plots = false, quiet = false;

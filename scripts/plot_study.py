@@ -52,8 +52,10 @@ def plot_seed000(table, folder):
         save(fig, folder, f"seed000_{case}_roll_forces.png")
 
 
-def plot_seed001(table, folder):
-    pts = ok_points(table)
+def plot_seed001(table, folder, h5_file):
+    allpts = ok_points(table)
+    pts = [p for p in allpts if not p["case"].startswith("slice")]
+    slices = [p for p in allpts if p["case"].startswith("slice")]
     speeds = sorted({p["coordinates"]["belt_speed_m_s"] for p in pts})
     pres = sorted({p["coordinates"]["pretension_N"] for p in pts})
 
@@ -124,6 +126,60 @@ def plot_seed001(table, folder):
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     save(fig, folder, "seed001_sag_ratio.png")
+    if slices:
+        plot_seed001_slices(table, slices, folder, h5_file)
+
+
+def plot_seed001_slices(table, slices, folder, h5_file):
+    """Figs. 5-8: Fx(t_norm) per belt speed, lines per pretension (from study.h5); figs. 9-10:
+    F_Norm, the Fx peak normalised by the v = 1 m/s, Fpre = 20 kN point, against Fpre and v,
+    with Hettler's eq. (4) normalised the same way."""
+    import h5py
+
+    variant = table["variant"]
+    c = lambda p, k: p["coordinates"][k]  # noqa: E731
+    speeds = sorted({c(p, "belt_speed_m_s") for p in slices})
+    pres = sorted({c(p, "pretension_N") for p in slices})
+    with h5py.File(h5_file, "r") as f:
+        for v in speeds:
+            fig, ax = plt.subplots(figsize=(6.4, 4.2))
+            for F in pres:
+                sel = [p for p in slices if c(p, "belt_speed_m_s") == v and c(p, "pretension_N") == F]
+                if not sel:
+                    continue
+                g = f[f"points/{sel[0]['label']}/time_series/slice"]
+                ax.plot(g["t_norm"][:], g["fx"][:], label=f"Fpre {F / 1e3:g} kN")
+            ax.axhline(0, color="k", lw=0.8)
+            ax.axvspan(0.87, 0.90, color="C3", alpha=0.15, label="seed 001: peak at 0.87-0.9")
+            ax.set_xlabel("t_norm = position / lT")
+            ax.set_ylabel("summed x contact force on the belt Fx, N")
+            ax.set_title(f"seed 001 figs. 5-8: slice at v = {v:g} m/s ({variant})")
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
+            save(fig, folder, f"seed001_slice_fx_v{v:g}.png")
+    ref = [p for p in slices if c(p, "belt_speed_m_s") == 1.0 and c(p, "pretension_N") == 20e3]
+    if not ref:
+        return
+    peak0 = ref[0]["outputs"]["fx_peak_N"]
+    h0 = ref[0]["outputs"].get("hettler_bulk_flexure_resistance_N", float("nan"))
+    for x_key, g_key, groups, xlabel, name, scale in (
+            ("pretension_N", "belt_speed_m_s", speeds, "pretension Fpre, kN", "fpre", 1e-3),
+            ("belt_speed_m_s", "pretension_N", pres, "belt speed v, m/s", "speed", 1.0)):
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for i, gv in enumerate(groups):
+            sel = sorted((p for p in slices if c(p, g_key) == gv), key=lambda p: c(p, x_key))
+            x = [c(p, x_key) * scale for p in sel]
+            lab = f"v {gv:g} m/s" if g_key == "belt_speed_m_s" else f"Fpre {gv / 1e3:g} kN"
+            ax.plot(x, [p["outputs"]["fx_peak_N"] / peak0 for p in sel], marker="o",
+                    color=f"C{i}", label="slice, " + lab)
+            ax.plot(x, [p["outputs"].get("hettler_bulk_flexure_resistance_N", float("nan")) / h0
+                        for p in sel], ls="--", color=f"C{i}", label="Hettler eq. (4), " + lab)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("F_Norm (peak / peak at v = 1 m/s, Fpre = 20 kN)")
+        ax.set_title(f"seed 001 figs. 9-10: F_Norm ({variant})")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+        save(fig, folder, f"seed001_fnorm_vs_{name}.png")
 
 
 def main():
@@ -132,10 +188,13 @@ def main():
     with open(sys.argv[1]) as f:
         table = json.load(f)
     os.makedirs(sys.argv[2], exist_ok=True)
-    plotters = {"seed000": plot_seed000, "seed001": plot_seed001}
-    if table.get("study") not in plotters:
+    h5_file = os.path.join(os.path.dirname(os.path.abspath(sys.argv[1])), "study.h5")
+    if table.get("study") == "seed000":
+        plot_seed000(table, sys.argv[2])
+    elif table.get("study") == "seed001":
+        plot_seed001(table, sys.argv[2], h5_file)
+    else:
         sys.exit(f"plot_study.py: no plots for study '{table.get('study')}'")
-    plotters[table["study"]](table, sys.argv[2])
 
 
 if __name__ == "__main__":

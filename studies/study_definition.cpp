@@ -84,6 +84,28 @@ StudyDefinition seed001(const std::filesystem::path& data, const StudyVariant& v
       p.overrides.push_back({"trough.pretension", fmt("%g", F)});
       d.points.push_back(std::move(p));
     }
+  // The slices over each trough point's stationary belt (seed 001 section 2.2: the belt shape
+  // "calculated before via coupled FEM-DEM simulation for the same belt speed and pretension").
+  std::vector<io::Override> slice_fidelity;
+  if (variant.quick)
+    // 10 ... 20 mm (no 5 mm class: 70 % of the particles), a shorter settling.
+    slice_fidelity = {{"bulk.diameters", "[0.01, 0.015, 0.02]"},
+                      {"bulk.mass_fractions", "[0.3, 0.3, 0.4]"}};
+  const size_t troughs = d.points.size();
+  for (size_t i = 0; i < troughs; ++i) {
+    StudyPoint p;
+    p.label = "slice_" + d.points[i].label;
+    p.coordinates = d.points[i].coordinates;
+    p.case_name = "slice " + d.points[i].case_name;
+    p.scene_file = data / "scenes" / "slice.toml";
+    p.overrides = slice_fidelity;
+    p.file_inputs = {{"slice.belt_file", d.points[i].label}};
+    d.points.push_back(std::move(p));
+  }
+  for (const char* k :
+       {"fx_peak_N", "fx_peak_t_norm", "fx_mean_N", "bulk_flexure_resistance_energy_N",
+        "hettler_bulk_flexure_resistance_N", "bulk_weight_N_per_m"})
+    d.outputs.push_back(k);
   return d;
 }
 

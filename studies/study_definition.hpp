@@ -3,7 +3,8 @@
 // built-in studies are the seed papers' (issue 4 section 3):
 //   seed001: Hettler's trough (data/scenes/trough.toml) at v in {1, 2, 4, 6} m/s and
 //            Fpre in {5, 10, 15, 20} kN (seed 001 figs. 3, 9, 10 and the Krause-Hettler
-//            comparison);
+//            comparison), then a slice (data/scenes/slice.toml) over each point's stationary
+//            belt (figs. 5-8: Fx against t_norm, its peak, F_Norm);
 //   seed000: the pipe (data/scenes/pipe.toml) in cases ZG, VF0, VF40, VF80 at rotation angles
 //            0, 30, ..., 330 deg (seed 000's roll forces against rotation angle).
 #include <filesystem>
@@ -23,6 +24,10 @@ struct StudyPoint {
   std::string case_name;                                    // a grouping for plots ("VF40")
   std::filesystem::path scene_file;                         // the template
   std::vector<io::Override> overrides;                      // applied to the template
+  /// Keys that take another point's results file, {key, point label}: e.g. a slice's
+  /// {"slice.belt_file", "v2_F10"}. Such a point runs after the points it reads (a second
+  /// batch), with the key set to that point's points/<label>.h5.
+  std::vector<std::pair<std::string, std::string>> file_inputs;
 };
 
 struct StudyDefinition {

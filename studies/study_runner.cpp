@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -100,8 +101,31 @@ void write_study_hdf5(const fs::path& file,
 
 }  // namespace
 
-StudySummary run_study(const StudyDefinition& study, const StudyOptions& opt) {
+namespace {
+
+/// The study restricted to the points named in `only` (all when empty); InputError for a name
+/// that is not a point of the study.
+StudyDefinition select_points(const StudyDefinition& study, const std::vector<std::string>& only) {
+  if (only.empty()) return study;
+  StudyDefinition s = study;
+  s.points.clear();
+  for (const auto& label : only) {
+    auto it = std::find_if(study.points.begin(), study.points.end(),
+                           [&](const StudyPoint& p) { return p.label == label; });
+    if (it == study.points.end())
+      throw InputError("--only " + label + ": not a point of study " + study.name +
+                       " (its points: " + study.points.front().label + " ... " +
+                       study.points.back().label + ")");
+    s.points.push_back(*it);
+  }
+  return s;
+}
+
+}  // namespace
+
+StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+  const StudyDefinition study = select_points(full_study, opt.only);
   std::string why;
   if (!opt.IsValid(&why)) throw InputError(why);
   StudySummary sum;
@@ -120,6 +144,14 @@ StudySummary run_study(const StudyDefinition& study, const StudyOptions& opt) {
     toml::table t = io::read_toml_file(p.scene_file);
     auto o = p.overrides;
     o.insert(o.end(), opt.overrides.begin(), opt.overrides.end());
+    for (const auto& [key, from] : p.file_inputs) {
+      auto it = std::find_if(full_study.points.begin(), full_study.points.end(),
+                             [&](const StudyPoint& q) { return q.label == from; });
+      if (it == full_study.points.end() || !it->file_inputs.empty())
+        throw std::logic_error("study " + study.name + ", point " + p.label + ": '" + from +
+                               "' is not a first-stage point of the study");
+      o.push_back({key, "\"" + (opt.out_dir / "points" / (from + ".h5")).string() + "\""});
+    }
     try {
       scenes[i] = fullmodel::make_scene(std::move(t), o, p.scene_file.string());
     } catch (const InputError& e) {
@@ -163,27 +195,39 @@ StudySummary run_study(const StudyDefinition& study, const StudyOptions& opt) {
   if (!opt.quiet)
     std::fprintf(stderr, "study %s: %zu points, %zu to run, %zu stored\n", study.name.c_str(), n,
                  jobs.size(), n - jobs.size());
+  // Two stages: the points that read other points' files run after all the others.
+  const size_t total = jobs.size();
+  std::vector<batch::Job> stage_jobs[2];
+  std::vector<size_t> stage_point[2];
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    const int st = study.points[job_point[j]].file_inputs.empty() ? 0 : 1;
+    stage_jobs[st].push_back(std::move(jobs[j]));
+    stage_point[st].push_back(job_point[j]);
+  }
   size_t done = 0;
-  batch::run_batch(jobs, [&](batch::Outcome&& o) {
-    const size_t i = job_point[o.index];
-    PointReport& pr = sum.points[i];
-    pr.rank = o.rank;
-    ++done;
-    if (o.error) {
-      pr.error = error_text(o.error);
+  for (int st = 0; st < 2; ++st) {
+    const std::vector<size_t>& point_of = stage_point[st];
+    batch::run_batch(stage_jobs[st], [&](batch::Outcome&& o) {
+      const size_t i = point_of[o.index];
+      PointReport& pr = sum.points[i];
+      pr.rank = o.rank;
+      ++done;
+      if (o.error) {
+        pr.error = error_text(o.error);
+        if (!opt.quiet)
+          std::fprintf(stderr, "[%zu/%zu] %s failed: %s\n", done, total, pr.label.c_str(),
+                       pr.error.c_str());
+        return;
+      }
+      pr.wall_time_s = o.record.stats.wall_time_s;
+      io::write_hdf5(o.record, {opt.command_line, io::utc_now_iso8601()}, files[i]);
+      records[i] = std::move(o.record);
+      have[i] = 1;
       if (!opt.quiet)
-        std::fprintf(stderr, "[%zu/%zu] %s failed: %s\n", done, jobs.size(), pr.label.c_str(),
-                     pr.error.c_str());
-      return;
-    }
-    pr.wall_time_s = o.record.stats.wall_time_s;
-    io::write_hdf5(o.record, {opt.command_line, io::utc_now_iso8601()}, files[i]);
-    records[i] = std::move(o.record);
-    have[i] = 1;
-    if (!opt.quiet)
-      std::fprintf(stderr, "[%zu/%zu] %s: %.1f s (rank %d)\n", done, jobs.size(), pr.label.c_str(),
-                   pr.wall_time_s, pr.rank);
-  });
+        std::fprintf(stderr, "[%zu/%zu] %s: %.1f s (rank %d)\n", done, total, pr.label.c_str(),
+                     pr.wall_time_s, pr.rank);
+    });
+  }
 
   // The table.
   toml::table table;

@@ -33,6 +33,9 @@ struct StudyOptions {
   std::string python = "/usr/bin/python3";  // with matplotlib (Debian python3-matplotlib)
   std::string command_line;
   std::string variant = "full";  // named in the outputs: "full" or "quick"
+  /// Run only these points (labels; empty: all). A point that reads another point's file needs
+  /// that point in the list too, or stored in the folder.
+  std::vector<std::string> only;
 
   bool IsValid(std::string* why) const;
 };
