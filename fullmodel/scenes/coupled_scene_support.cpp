@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "fem_scene_support.hpp"
 #include "fullmodel/core/error.hpp"
 
 namespace beltlab::fullmodel {
@@ -126,6 +127,18 @@ void record_coupling_balances(const coupling::BeltBulkCoupling& coupled, double 
   rec.set("time_share_fem", all > 0 ? fem_s / all : 0.0, "-");
   rec.set("time_share_dem", all > 0 ? dem_s / all : 0.0, "-");
   rec.set("time_share_transfer", all > 0 ? xfer_s / all : 0.0, "-");
+}
+
+void record_coupled_run_end(io::RunRecord& rec, const fem::BeltModel& model,
+                            const Eigen::VectorXd& x, fem::NewtonSolver& newton,
+                            std::chrono::steady_clock::time_point start,
+                            const dem::DemSystem& bulk) {
+  record_belt_run_end(rec, model, x, newton, start);
+  const double wall_s = rec.real("wall_time_s");
+  rec.stats.wall_time_s = wall_s;
+  if (wall_s > 0)
+    rec.stats.particle_steps_per_s =
+        static_cast<double>(bulk.particles().size()) * bulk.step_count() / wall_s;
 }
 
 }  // namespace beltlab::fullmodel

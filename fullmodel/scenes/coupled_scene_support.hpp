@@ -1,6 +1,7 @@
 #pragma once
 // What the coupled FEM/DEM scenes (trough, pipe) share: the bulk.* and coupling.* keys, the
 // one-gravity check, window statistics and the coupling's balances and cost in the results.
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -51,5 +52,13 @@ void record_coupling_setup(const coupling::BeltBulkCoupling& coupled, double fem
 /// the contact mode) and the FEM / DEM / transfer shares of the wall time.
 void record_coupling_balances(const coupling::BeltBulkCoupling& coupled, double fem_dt_s,
                               long long newton_iterations, io::RunRecord& record);
+
+/// The closing results of a coupled run: the belt's (record_belt_run_end: final shape, solver
+/// statistics, dofs, wall_time_s since start) and the run statistics of the bulk (wall time,
+/// particle-steps per second).
+void record_coupled_run_end(io::RunRecord& record, const fem::BeltModel& model,
+                            const Eigen::VectorXd& x, fem::NewtonSolver& newton,
+                            std::chrono::steady_clock::time_point start,
+                            const dem::DemSystem& bulk);
 
 }  // namespace beltlab::fullmodel

@@ -316,8 +316,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
     rec.set("roll_reaction_sum_z_N", rec.real("static_roll_reaction_sum_z_N"), "N");
     rec.set("roll_reaction_error", rec.real("static_roll_reaction_error"), "-");
     settle->finish();
-    record_belt_run_end(rec, model, rig->x, newton, t_start);
-    rec.stats.wall_time_s = rec.real("wall_time_s");
+    record_coupled_run_end(rec, model, rig->x, newton, t_start, bulk);
     ctx.progress().finish();
     return;
   }
@@ -388,12 +387,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
           (roll_sum_z.mean - (belt_weight + bulk_weight)) / (belt_weight + bulk_weight), "-");
   record_coupling_balances(coupled, co.fem_dt_s, newton_total, rec);
   settle->finish();
-  record_belt_run_end(rec, model, rig->x, newton, t_start);
-  const double wall_s = rec.real("wall_time_s");
-  rec.stats.wall_time_s = wall_s;
-  if (wall_s > 0)
-    rec.stats.particle_steps_per_s =
-        static_cast<double>(bulk.particles().size()) * bulk.step_count() / wall_s;
+  record_coupled_run_end(rec, model, rig->x, newton, t_start, bulk);
   ctx.progress().finish();
 }
 

@@ -264,12 +264,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
       rec.set("stationary_period_m", model.mesh().period(x_window), "m");
   }
   vtk_frames.finish();
-  record_belt_run_end(rec, model, rig->x, newton, t_start);
-  const double wall_s = rec.real("wall_time_s");
-  rec.stats.wall_time_s = wall_s;
-  if (wall_s > 0)
-    rec.stats.particle_steps_per_s =
-        static_cast<double>(bulk.particles().size()) * bulk.step_count() / wall_s;
+  record_coupled_run_end(rec, model, rig->x, newton, t_start, bulk);
   ctx.progress().finish();
 }
 
