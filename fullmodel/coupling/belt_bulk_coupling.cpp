@@ -168,6 +168,12 @@ CouplingStepReport BeltBulkCoupling::step() {
   prob_.base_load = own_load_;
   const auto nr = belt_.step(newton_, dt, 0.0);
   rep.newton_iterations = nr.iterations;
+  rep.factorisations = nr.factorisations;
+  rep.residual_evaluations = nr.residual_evaluations;
+  factorisations_ += nr.factorisations;
+  residual_evaluations_ += nr.residual_evaluations;
+  newton_assemble_s_ += nr.assemble_s;
+  newton_solve_s_ += nr.solve_s;
   const Eigen::VectorXd dx = belt_.position() - x0;
   bal_.work_belt_loads_J += own_load_.dot(dx);
   {
@@ -276,6 +282,7 @@ CouplingStepReport BeltBulkCoupling::step() {
       max_omega_dt_ = std::max(max_omega_dt_, std::sqrt(stiffness[k].trace() / node_mass_[k]) * dt);
   load_.set(window_node_forces_, stiffness, std::move(mid_window));
   rep.transfer_s = seconds_since(t0);
+  ++steps_;
   fem_s_ += rep.fem_s;
   dem_s_ += rep.dem_s;
   transfer_s_ += rep.transfer_s;

@@ -89,6 +89,8 @@ struct CouplingBalance {
 
 struct CouplingStepReport {
   int newton_iterations = 0;
+  int factorisations = 0;        // of the belt's iteration matrix (fewer with modified Newton)
+  int residual_evaluations = 0;  // belt residual assemblies, with or without the tangent
   int dem_steps = 0;
   double fem_s = 0, dem_s = 0, transfer_s = 0;  // wall time of each part
 };
@@ -135,6 +137,12 @@ class BeltBulkCoupling {
   double fem_seconds() const { return fem_s_; }
   double dem_seconds() const { return dem_s_; }
   double transfer_seconds() const { return transfer_s_; }
+  /// Accumulated belt solver figures: factorisations and residual assemblies, and the wall
+  /// times of Newton's assembly and linear algebra (part of fem_seconds()), s.
+  long long fem_factorisations() const { return factorisations_; }
+  long long fem_residual_evaluations() const { return residual_evaluations_; }
+  double newton_assemble_seconds() const { return newton_assemble_s_; }
+  double newton_solve_seconds() const { return newton_solve_s_; }
 
  private:
   struct BeltEnergy {
@@ -169,6 +177,8 @@ class BeltBulkCoupling {
   BeltEnergy belt_e_;
   BulkEnergy bulk_e_;
   double fem_s_ = 0, dem_s_ = 0, transfer_s_ = 0;
+  long long factorisations_ = 0, residual_evaluations_ = 0, steps_ = 0;
+  double newton_assemble_s_ = 0, newton_solve_s_ = 0;
   std::vector<double> node_mass_;  // belt mass per surface node, kg
   double max_omega_dt_ = 0;
 };

@@ -1,5 +1,7 @@
 #include "generalized_alpha.hpp"
 
+#include <sstream>
+
 #include "fullmodel/core/error.hpp"
 
 namespace beltlab::fem {
@@ -49,6 +51,16 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
   NewtonSystem sys;
   sys.pattern = prob_.model().pattern().zero_matrix();
   sys.fixed = prob_.fixed;
+  {
+    // The iteration matrix of a step depends on the problem, dt and the method's parameters
+    // (the (1 - am) / (beta dt^2) M term dominates it): steps that agree in these may share a
+    // factorisation (modified Newton, NewtonOptions::reuse_factorisation).
+    std::ostringstream key;
+    key.precision(17);
+    key << "generalised-alpha " << static_cast<const void*>(&prob_) << " dt " << dt << " rho "
+        << am_ << " " << af_;
+    sys.reuse_key = key.str();
+  }
   const SparseMatrix& M = prob_.model().mass();
   sys.evaluate = [&, dt](const Eigen::VectorXd& x1, Eigen::VectorXd& r, SparseMatrix* K,
                          bool& symmetric, double& scale) {
@@ -62,8 +74,8 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
     if (K) *K += ((1 - am) / (b * dt * dt)) * M;
     // The loads in play: inertia, the internal forces (1 %: they hold the pretension, whose
     // round-off must not set the tolerance), and the external loads, base and dead.
-    scale = std::max({inertia.norm(), f.norm() * 1e-2, prob_.dead_load.norm(),
-                      prob_.base_load.norm()});
+    scale =
+        std::max({inertia.norm(), f.norm() * 1e-2, prob_.dead_load.norm(), prob_.base_load.norm()});
   };
   // Predictor: constant velocity.
   Eigen::VectorXd x1 = x0 + dt * v0;

@@ -19,10 +19,42 @@ double free_norm(const Eigen::VectorXd& r, const std::vector<char>& fixed) {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+void save_failure_state(const std::string& path, const std::string& label, const Eigen::VectorXd& x,
+                        const Eigen::VectorXd& r) {
+  std::ofstream f(path);
+  f << "# beltlab FEM state at Newton failure, step '" << label << "'\n"
+    << "# dof,x_m,residual_N\n";
+  f.precision(17);
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    f << i << "," << x[i] << "," << (i < r.size() ? r[i] : NAN) << "\n";
+}
 }  // namespace
+
+bool NewtonOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(reuse_contraction > 0 && reuse_contraction < 1))
+    return fail("Newton reuse_contraction " + std::to_string(reuse_contraction) +
+                ": allowed (0, 1) (the residual must fall in every modified Newton iteration)");
+  if (reuse_max_solves < 0)
+    return fail("Newton reuse_max_solves " + std::to_string(reuse_max_solves) +
+                ": allowed 0 (no limit) or more");
+  if (symmetric_iteration_matrix && !reuse_factorisation)
+    return fail(
+        "Newton symmetric_iteration_matrix without reuse_factorisation: the symmetric "
+        "approximation is an iteration matrix of the modified Newton only; enable "
+        "reuse_factorisation");
+  return true;
+}
 
 NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
                                  const std::string& label) {
+  std::string why;
+  if (!opt_.IsValid(&why)) throw InputError(why);
+  if (opt_.reuse_factorisation) return solve_modified(sys, x, label);
+  held_key_.clear();  // the factorisations below are not kept for reuse
   NewtonReport rep;
   const auto& fixed = sys.fixed;
   SparseMatrix K = sys.pattern;
@@ -35,6 +67,8 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     bool sym = true;
     double sc = 0;
     sys.evaluate(at, res, Kp, sym, sc);
+    ++rep.residual_evaluations;
+    if (Kp) ++rep.tangent_evaluations;
     for (Eigen::Index i = 0; i < res.size(); ++i)
       if (fixed[i]) res[i] = 0;
     if (Kp) {
@@ -55,11 +89,7 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     m << "; tolerance " << std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance)
       << " N";
     if (!opt_.failure_state_path.empty()) {
-      std::ofstream f(opt_.failure_state_path);
-      f << "# beltlab FEM state at Newton failure, step '" << label << "'\n"
-        << "# dof,x_m,residual_N\n";
-      f.precision(17);
-      for (Eigen::Index i = 0; i < x.size(); ++i) f << i << "," << x[i] << "," << r[i] << "\n";
+      save_failure_state(opt_.failure_state_path, label, x, r);
       m << "; state saved to " << opt_.failure_state_path;
     }
     throw NewtonFailure(m.str(), rep);
@@ -82,6 +112,7 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     }
     const auto t0 = std::chrono::steady_clock::now();
     if (!linear_.solve(K, r, dx, symmetric)) fail("singular tangent (structure not restrained?)");
+    ++rep.factorisations;
     rep.solve_s += seconds_since(t0);
     ++rep.iterations;
     ++total_iterations_;
@@ -125,6 +156,170 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     // far below where it started is converged (stiff membranes leave |r| ~ eps E t).
     const double step = (alpha * dx).lpNorm<Eigen::Infinity>();
     if (step <= opt_.increment_tolerance * (1.0 + x.lpNorm<Eigen::Infinity>()) &&
+        rn <= 1e-3 * std::max(r0, rep.residuals.front())) {
+      rep.residuals.push_back(rn);
+      break;
+    }
+  }
+  return rep;
+}
+
+NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::VectorXd& x,
+                                          const std::string& label) {
+  NewtonReport rep;
+  const auto& fixed = sys.fixed;
+  SparseMatrix K = sys.pattern, Ks;
+  Eigen::VectorXd r, r_trial, dx, x_trial;
+  bool symmetric = true;
+  // Evaluates the residual (and, if Kp, the tangent) at `at`; returns |r| and its force scale.
+  auto evaluate = [&](const Eigen::VectorXd& at, Eigen::VectorXd& res, SparseMatrix* Kp,
+                      double& sc) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (Kp) Kp->coeffs().setZero();
+    bool sym = true;
+    sc = 0;
+    sys.evaluate(at, res, Kp, sym, sc);
+    for (Eigen::Index i = 0; i < res.size(); ++i)
+      if (fixed[i]) res[i] = 0;
+    if (Kp) symmetric = sym;
+    ++rep.residual_evaluations;
+    if (Kp) ++rep.tangent_evaluations;
+    rep.assemble_s += seconds_since(t0);
+    const double n = free_norm(res, fixed);
+    return std::isfinite(n) ? n : INFINITY;
+  };
+  // The held factorisation serves this solve if it was made for the same equations (key, size)
+  // and has not reached its solve limit.
+  const bool reusable = linear_.has_factorisation() && !sys.reuse_key.empty() &&
+                        held_key_ == sys.reuse_key && held_size_ == x.size() &&
+                        (opt_.reuse_max_solves == 0 || held_solves_ < opt_.reuse_max_solves);
+  if (!reusable) {
+    linear_.forget_factorisation();
+    held_key_.clear();
+  }
+  double scale = 0;
+  // tangent_at_x: K holds the tangent at x (it was evaluated there).
+  bool tangent_at_x = !reusable;
+  double rn = evaluate(x, r, tangent_at_x ? &K : nullptr, scale);
+  const double r0 = rn;
+  // fresh: the held factorisation was made at the current x (its step is a Newton step).
+  bool fresh = false, refactorise = !reusable;
+  auto fail = [&](const std::string& why) {
+    std::ostringstream m;
+    m << "Newton solve (modified, reused factorisation) of step '" << label
+      << "' did not converge: " << why << " after " << rep.iterations
+      << " iterations; residual history |r| (N):";
+    for (double v : rep.residuals) m << " " << v;
+    m << "; tolerance " << std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance)
+      << " N";
+    if (!opt_.failure_state_path.empty()) {
+      save_failure_state(opt_.failure_state_path, label, x, r);
+      m << "; state saved to " << opt_.failure_state_path;
+    }
+    linear_.forget_factorisation();
+    held_key_.clear();
+    throw NewtonFailure(m.str(), rep);
+  };
+  if (reusable) ++held_solves_;
+  for (;;) {
+    rep.residuals.push_back(rn);
+    const double tol = std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance);
+    if (rn <= tol) break;
+    if (rep.iterations >= opt_.max_iterations) fail("iteration limit reached");
+    if (!std::isfinite(rn)) fail("non-finite residual");
+    if (refactorise) {
+      if (!tangent_at_x) {
+        rn = evaluate(x, r, &K, scale);
+        tangent_at_x = true;
+      }
+      BlockPattern::fix_dofs(K, fixed);
+      if (opt_.tangent_shift > 0) {
+        double d = 0;
+        int nd = 0;
+        for (Eigen::Index i = 0; i < K.outerSize(); ++i)
+          if (!fixed[i]) d += std::abs(K.coeff(i, i)), ++nd;
+        const double mu = opt_.tangent_shift * std::min(1.0, rn / r0) * d / std::max(nd, 1);
+        for (Eigen::Index i = 0; i < K.outerSize(); ++i)
+          if (!fixed[i]) K.coeffRef(i, i) += mu;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      bool ok;
+      if (!symmetric && opt_.symmetric_iteration_matrix) {
+        Ks = SparseMatrix(K.transpose());
+        Ks += K;
+        Ks *= 0.5;
+        ok = linear_.factorise(Ks, true);
+      } else {
+        ok = linear_.factorise(K, symmetric);
+      }
+      rep.solve_s += seconds_since(t0);
+      if (!ok) fail("singular tangent (structure not restrained?)");
+      ++rep.factorisations;
+      held_key_ = sys.reuse_key;
+      held_size_ = x.size();
+      held_solves_ = 1;
+      fresh = true;
+      refactorise = false;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!linear_.solve_factorised(r, dx)) fail("non-finite solution of the linear system");
+    rep.solve_s += seconds_since(t0);
+    ++rep.iterations;
+    ++total_iterations_;
+    x_trial = x + dx;
+    double sc_trial = 0;
+    double rn_trial = evaluate(x_trial, r_trial, nullptr, sc_trial);
+    double alpha = 1.0;
+    if (fresh) {
+      // A Newton step (the factorisation is of the tangent at x): the full iteration's
+      // acceptance and line search (solve() above).
+      const bool monotone = rep.iterations > opt_.nonmonotone_iterations;
+      auto accept = [&](double rt, double a) {
+        return monotone ? rt < (1.0 - 1e-4 * a) * rn
+                        : rt < opt_.residual_growth_limit * std::max(rn, r0);
+      };
+      if (!accept(rn_trial, 1.0)) {
+        for (int h = 1; h <= opt_.line_search_halvings; ++h) {
+          alpha *= 0.5;
+          x_trial = x + alpha * dx;
+          rn_trial = evaluate(x_trial, r_trial, nullptr, sc_trial);
+          if (accept(rn_trial, alpha)) break;
+        }
+        if (!std::isfinite(rn_trial)) fail("non-finite residual along the Newton direction");
+      }
+      // A shortened step or a poor contraction: the tangent has changed, take it again.
+      refactorise = alpha < 1.0 || !(rn_trial <= opt_.reuse_contraction * rn);
+      x.swap(x_trial);
+      r.swap(r_trial);
+      rn = rn_trial;
+      scale = sc_trial;
+      tangent_at_x = false;
+      fresh = false;
+    } else if (rn_trial < (1.0 - 1e-4) * rn) {
+      // A chord step that lowered |r|: accepted; refactorised at the new iterate if it
+      // contracted by less than reuse_contraction.
+      refactorise = !(rn_trial <= opt_.reuse_contraction * rn);
+      x.swap(x_trial);
+      r.swap(r_trial);
+      rn = rn_trial;
+      scale = sc_trial;
+      tangent_at_x = false;
+    } else {
+      // The reused factorisation no longer gives a descent step: rejected, refactorise at x.
+      refactorise = true;
+      alpha = 0;
+    }
+    if (opt_.verbose || std::getenv("BELTLAB_NEWTON_VERBOSE")) {
+      Eigen::Index imax = 0;
+      dx.cwiseAbs().maxCoeff(&imax);
+      std::fprintf(stderr,
+                   "newton(modified) %s it %d |r| %.3e alpha %.3g |dx| %.3e (dof %ld) %s%s\n",
+                   label.c_str(), rep.iterations, rn, alpha, dx.lpNorm<Eigen::Infinity>(),
+                   static_cast<long>(imax), linear_.last_method().c_str(),
+                   refactorise ? " refactorise" : "");
+    }
+    const double step = (alpha * dx).lpNorm<Eigen::Infinity>();
+    if (alpha > 0 && step <= opt_.increment_tolerance * (1.0 + x.lpNorm<Eigen::Infinity>()) &&
         rn <= 1e-3 * std::max(r0, rep.residuals.front())) {
       rep.residuals.push_back(rn);
       break;

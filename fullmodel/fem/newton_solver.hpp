@@ -4,6 +4,16 @@
 // Optimization, sec. 6.3) and an optional pseudo-transient tangent shift K + mu s I with
 // mu ~ |r|/|r0| (Kelley & Keyes, SIAM J. Numer. Anal. 35, 1998), which keeps the first
 // iterations well posed while a belt still floats free of its rolls and vanishes at convergence.
+//
+// Optionally a modified Newton (chord) iteration (Dennis & Schnabel, sec. 6.5 and 8.3; Kelley,
+// Iterative Methods for Linear and Nonlinear Equations, SIAM 1995, sec. 5.4): the iteration
+// matrix is factorised at one iterate and reused over the following iterations and, for systems
+// with the same non-empty NewtonSystem::reuse_key (e.g. the dynamic steps of one dt), over the
+// following solves. Only the residual is evaluated while a factorisation is reused. Convergence
+// is tested on the true residual, so the solution meets the same tolerance as full Newton; the
+// iteration is linear instead of quadratic, and it refactorises at the current iterate when
+// the residual falls by less than reuse_contraction in one iteration (or rises: the step is
+// then rejected), or after reuse_max_solves solves on one factorisation.
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,6 +35,18 @@ struct NewtonOptions {
   double tangent_shift = 0.0;          // mu0 relative to the mean tangent diagonal; 0: off
   bool verbose = false;                // print each iteration to stderr (BELTLAB_NEWTON_VERBOSE)
   std::string failure_state_path;      // where a failed solve saves x and r (CSV); empty: none
+  // Modified Newton (see the header comment); false: a factorisation per iteration.
+  bool reuse_factorisation = false;
+  double reuse_contraction = 0.25;  // refactorise when |r_k+1| / |r_k| exceeds it, (0, 1)
+  int reuse_max_solves = 0;         // solves on one factorisation before a new one; 0: no limit
+  // Modified Newton only: factorise the symmetric part (K + K^T)/2 of an unsymmetric tangent
+  // (sliding roll friction), so that CHOLMOD can be used (SparseDirectSolver: UMFPACK if it is
+  // not positive definite, counted as such). The residual stays the true one; the iteration
+  // converges as long as the dropped antisymmetric part is small against K (it contracts by
+  // about |K_s^-1 K_a| per iteration), which reuse_contraction checks.
+  bool symmetric_iteration_matrix = false;
+  /// False (with the reason) if a value is out of range.
+  bool IsValid(std::string* why) const;
 };
 
 /// Evaluates the residual r = f_ext - f_int at x and, if K is not null, the tangent -dr/dx into
@@ -36,12 +58,19 @@ struct NewtonSystem {
       evaluate;
   SparseMatrix pattern;
   std::vector<char> fixed;  // 1: dof prescribed (its value stays as given in x)
+  /// Modified Newton: solves of systems with the same non-empty key may reuse each other's
+  /// factorisation (the same equations at a nearby state, e.g. dynamic steps of one dt and
+  /// rho_inf); empty: a solve starts with a factorisation of its own.
+  std::string reuse_key;
 };
 
 struct NewtonReport {
   int iterations = 0;
   std::vector<double> residuals;  // |r| before each iteration and at the end, N
   double assemble_s = 0, solve_s = 0;
+  int factorisations = 0;        // of the iteration matrix
+  int residual_evaluations = 0;  // all evaluations, with or without the tangent
+  int tangent_evaluations = 0;
 };
 
 /// Newton non-convergence: the message holds the step label, residual history and where the
@@ -66,9 +95,15 @@ class NewtonSolver {
   long long total_iterations() const { return total_iterations_; }
 
  private:
+  NewtonReport solve_modified(const NewtonSystem& system, Eigen::VectorXd& x,
+                              const std::string& label);
   NewtonOptions opt_;
   SparseDirectSolver linear_;
   long long total_iterations_ = 0;
+  // Modified Newton: what the held factorisation belongs to.
+  std::string held_key_;
+  Eigen::Index held_size_ = 0;
+  int held_solves_ = 0;  // solves that used it
 };
 
 }  // namespace beltlab::fem

@@ -1,6 +1,7 @@
 #include "sparse_direct_solver.hpp"
 
 #include <chrono>
+#include <cmath>
 
 namespace beltlab::fem {
 
@@ -17,7 +18,15 @@ SparseDirectSolver::SparseDirectSolver() {
 
 bool SparseDirectSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                                bool symmetric) {
+  if (!factorise(K, symmetric)) return false;
+  if (solve_factorised(b, x)) return true;
+  // A Cholesky factor whose solve is not finite (as before the factorise/solve split): LU.
+  return held_ == "cholmod" && factorise_lu(K) && solve_factorised(b, x);
+}
+
+bool SparseDirectSolver::factorise(const SparseMatrix& K, bool symmetric) {
   using clock = std::chrono::steady_clock;
+  held_.clear();
   if (symmetric) {
     if (!llt_analysed_) {
       const auto t0 = clock::now();
@@ -26,20 +35,21 @@ bool SparseDirectSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& b, 
       ++t_.analyses;
       llt_analysed_ = true;
     }
-    auto t0 = clock::now();
+    const auto t0 = clock::now();
     llt_.factorize(K);
     t_.factorise_s += since(t0);
     ++t_.cholmod_factorisations;
     if (llt_.info() == Eigen::Success) {
-      t0 = clock::now();
-      x = llt_.solve(b);
-      t_.solve_s += since(t0);
-      if (llt_.info() == Eigen::Success && x.allFinite()) {
-        last_ = "cholmod";
-        return true;
-      }
+      held_ = "cholmod";
+      return true;
     }
   }
+  return factorise_lu(K);
+}
+
+bool SparseDirectSolver::factorise_lu(const SparseMatrix& K) {
+  using clock = std::chrono::steady_clock;
+  held_.clear();
   if (!lu_analysed_) {
     const auto t0 = clock::now();
     lu_.analyzePattern(K);
@@ -47,16 +57,32 @@ bool SparseDirectSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& b, 
     ++t_.analyses;
     lu_analysed_ = true;
   }
-  auto t0 = clock::now();
-  lu_.factorize(K);
+  const auto t0 = clock::now();
+  // Eigen's UmfPackLU keeps pointers into the matrix it factorised (UMFPACK's solve refines
+  // with it): factorise a copy that lives as long as the factorisation.
+  lu_matrix_ = K;
+  lu_.factorize(lu_matrix_);
   t_.factorise_s += since(t0);
   ++t_.umfpack_factorisations;
   if (lu_.info() != Eigen::Success) return false;
-  t0 = clock::now();
-  x = lu_.solve(b);
+  held_ = "umfpack";
+  return true;
+}
+
+bool SparseDirectSolver::solve_factorised(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  if (held_.empty()) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (held_ == "cholmod") {
+    x = llt_.solve(b);
+    if (llt_.info() != Eigen::Success) x.setConstant(NAN);
+  } else {
+    x = lu_.solve(b);
+  }
   t_.solve_s += since(t0);
-  last_ = "umfpack";
-  return x.allFinite();
+  ++t_.solves;
+  if (!x.allFinite()) return false;
+  last_ = held_;
+  return true;
 }
 
 }  // namespace beltlab::fem

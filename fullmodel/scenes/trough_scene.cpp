@@ -53,6 +53,21 @@ void TroughScene::declare_keys(io::SceneSchema& s) const {
                      "FEM step; the DEM sub-cycles ceil(fem_dt / dem dt) steps in it", false));
   s.add(io::real_key("coupling.rho_infinity", "-", 1.0, 0.0, 1.0,
                      "generalised-alpha spectral radius of the coupled belt steps"));
+  // On by default: 2.3 -> 0.25 factorisations per FEM step on the shipped trough, results
+  // equal to full Newton's within the solver tolerance (bench/RESULTS.md, issue 4).
+  s.add(io::bool_key("coupling.reuse_factorisation", true,
+                     "modified Newton in the coupled belt steps: reuse the last factorisation over "
+                     "iterations and steps, refactorise when the residual falls by less than "
+                     "coupling.reuse_contraction per iteration (docs/coupling.md)"));
+  s.add(io::real_key("coupling.reuse_contraction", "-", 0.25, 1e-6, 0.999,
+                     "modified Newton: largest accepted |r_k+1|/|r_k| before refactorising"));
+  s.add(io::int_key("coupling.reuse_max_steps", 0, 0, 1000000,
+                    "modified Newton: FEM steps on one factorisation before a new one (0: no "
+                    "limit, the contraction decides)"));
+  s.add(io::bool_key("coupling.symmetric_iteration_matrix", true,
+                     "modified Newton: factorise the symmetric part of the tangent (CHOLMOD) "
+                     "instead of the unsymmetric tangent of sliding roll friction (UMFPACK); "
+                     "requires coupling.reuse_factorisation"));
   s.describe_section("run", "phases of the coupled run (seed 001 fig. 2 e-f)");
   s.add(io::real_key("run.settle_time", "s", 0.6, 0.0, 1e4,
                      "loading (e): the inserted bulk falls and settles on the belt at rest"));
@@ -196,6 +211,15 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   co.fem_dt_s = cp.real("fem_dt");
   co.max_dem_dt_s = bulk.options().dt;
   co.rho_infinity = cp.real("rho_infinity");
+  // The solver options of the coupled steps (steps a-d above use the solver.* keys only).
+  newton.options().reuse_factorisation = cp.boolean("reuse_factorisation");
+  newton.options().reuse_contraction = cp.real("reuse_contraction");
+  newton.options().reuse_max_solves = static_cast<int>(cp.integer("reuse_max_steps"));
+  newton.options().symmetric_iteration_matrix = cp.boolean("symmetric_iteration_matrix");
+  {
+    std::string why;
+    if (!newton.options().IsValid(&why)) throw InputError("coupling: " + why);
+  }
   coupling::BeltBulkCoupling coupled(prob, belt, newton, transfer, bulk, wi, co);
   coupled.start();
   rec.set("subcycles", static_cast<long long>(coupled.subcycles()));
