@@ -7,6 +7,7 @@
 
 #include "fullmodel/coupling/belt_bulk_coupling.hpp"
 #include "fullmodel/fem/idler_roll.hpp"
+#include "fullmodel/fem/newton_solver.hpp"
 #include "fullmodel/fem/roll_contact.hpp"
 #include "fullmodel/io/run_record.hpp"
 #include "fullmodel/io/scene_config.hpp"
@@ -19,8 +20,14 @@ namespace beltlab::fullmodel {
 /// density over the bed's solid fraction, so that a bed of the real volume has the real weight).
 void declare_bulk_keys(io::SceneSchema& schema, const std::vector<double>& diameters_m,
                        const std::vector<double>& mass_fractions, const std::string& help);
-/// Declares coupling.fem_dt and coupling.rho_infinity.
+/// Declares coupling.fem_dt, coupling.rho_infinity and the modified-Newton keys of the coupled
+/// belt steps (coupling.reuse_factorisation, reuse_contraction, reuse_max_steps,
+/// symmetric_iteration_matrix).
 void declare_coupling_keys(io::SceneSchema& schema);
+/// The coupled steps' solver options (modified Newton, docs/fem.md) from coupling.* into newton;
+/// InputError (naming coupling.*) for an invalid combination. The forming steps before use
+/// solver.* only: call this after them.
+void apply_coupled_solver_options(const io::SceneConfig::View& root, fem::NewtonSolver& newton);
 /// A coupled scene has one gravity: InputError unless dem.gravity equals loads.gravity.
 void check_one_gravity(const io::SceneConfig::View& root);
 /// coupling.* as options; max_dem_dt_s is the DEM's step (after choose_time_step).

@@ -112,6 +112,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   fem::GeneralizedAlpha belt(prob, root.sub("coupling").real("rho_infinity"));
   belt.start(rig->x, Eigen::VectorXd::Zero(rig->x.size()));
   const coupling::CouplingOptions co = read_coupling_options(root, bulk.options().dt);
+  apply_coupled_solver_options(root, newton);
   coupling::BeltBulkCoupling coupled(prob, belt, newton, transfer, bulk, wi, co);
   coupled.start();
   record_coupling_setup(coupled, co.fem_dt_s, rec);
