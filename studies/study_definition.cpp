@@ -134,10 +134,10 @@ StudyDefinition seed000(const std::filesystem::path& data, const StudyVariant& v
   double step_deg = 30;
   if (variant.quick) {
     // One panel (the bulk over its pitch), 35 mm elements across, 30 mm particles, every 90 deg.
+    // A 50 ms dynamic window after 50 ms of coupling from the static state.
     fidelity = {{"pipe.panels", "1"},         {"mesh.element_width", "0.035"},
                 {"bulk.diameters", "[0.03]"}, {"bulk.mass_fractions", "[1.0]"},
-                {"run.settle_time", "1.5"},   {"run.couple_time", "0.05"},
-                {"run.measure_time", "0.05"}};
+                {"run.couple_time", "0.05"},  {"run.measure_time", "0.05"}};
     step_deg = 90;
   }
   for (const char* c : {"ZG", "VF0", "VF40", "VF80"})

@@ -32,10 +32,10 @@ void PipeScene::declare_keys(io::SceneSchema& s) const {
                     "planes at the half spacings: mirror planes of a long, uniformly filled pipe)");
   declare_coupling_keys(s);
   s.describe_section("run", "phases of the filled pipe (VF40, VF80)");
-  s.add(io::int_key("run.insertion_rounds", 3, 1, 20,
+  s.add(io::int_key("run.insertion_rounds", 8, 1, 50,
                     "rounds of insertion, each followed by a settling on the formed belt held "
                     "still (a closed pipe cannot take a dense fill in one loose insertion)"));
-  s.add(io::real_key("run.settle_time", "s", 0.5, 0.0, 1e4,
+  s.add(io::real_key("run.settle_time", "s", 4.0, 0.0, 1e4,
                      "longest DEM-only settling on the belt held still, over all rounds (each "
                      "round stops once the bed is at rest)",
                      false));
@@ -171,16 +171,26 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
     return m > 0 ? std::sqrt(2 * bulk.energy().kinetic / m) : 0.0;
   };
   for (int round = 0; round < rounds; ++round) {
-    double solid = 0, z_top = -R_in;
+    double solid = 0;
     const auto& p = bulk.particles();
-    for (size_t i = 0; i < p.size(); ++i) {
-      solid += 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
-      z_top = std::max(z_top, p.position[i].z() + p.radius[i]);
-    }
+    for (size_t i = 0; i < p.size(); ++i) solid += 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
     const double missing = solid_target - solid;
     if (missing < 0.5 * psd.mean_volume_m3()) break;
+    // The settled bed's level: the height below which the pipe's section holds the bed's
+    // volume at the solid fraction (bisection on the circular segment's area). The new
+    // particles go above it, less half a particle (they avoid the ones already there); not
+    // above the highest particle, which a single stray particle would lift.
+    const auto area_above = [&](double z) {
+      return R_in * R_in * std::acos(z / R_in) - z * std::sqrt(R_in * R_in - z * z);
+    };
+    const double bed_area = solid / (phi * lp);
+    double lo = -R_in, hi = R_in;
+    for (int b = 0; b < 60; ++b) {
+      const double mid_z = 0.5 * (lo + hi);
+      (M_PI * R_in * R_in - area_above(mid_z) < bed_area ? lo : hi) = mid_z;
+    }
     dem::InsertionRegion region;
-    const double z_lo = std::min(z_top, R_in - dmax);
+    const double z_lo = std::clamp(lo - 0.5 * dmax, -R_in, R_in - dmax);
     region.lo = Vec3(xa + 0.5 * dmax, -R_in, z_lo);
     region.hi = Vec3(xb - 0.5 * dmax, R_in, R_in);
     // Candidates are packed in the box over the free part and kept inside the pipe, so ask for

@@ -46,7 +46,8 @@ TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[c
   const io::RunRecord r = run_small_pipe("VF40", {{"run.settle_time", "1.5"},
                                                   {"run.couple_time", "0.01"},
                                                   {"run.measure_time", "0.01"},
-                                                  {"run.static_iterations", "2"}});
+                                                  {"run.static_iterations", "2"},
+                                                  {"run.insertion_rounds", "3"}});
   INFO("rolls after the static coupling "
        << r.real("static_roll_reaction_sum_z_N") << " N, belt " << r.real("belt_weight_N")
        << " N, bulk " << r.real("bulk_weight_N") << " N, particles " << r.stats.particles
