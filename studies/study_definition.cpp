@@ -55,6 +55,7 @@ StudyDefinition seed001(const std::filesystem::path& data, const StudyVariant& v
   // Hettler's eq. (4) at the point (baselines/hettler_flexure.hpp), bulk share by DIN 22101:
   // the seed's comparison of the bulk flexure resistance (figs. 9-10). F_B and F_L over lT.
   d.derive = [](const io::RunRecord& r, toml::table& out) {
+    if (r.scene != "trough") return;  // the slices report their own baseline
     const auto root = r.config->root();
     const double lT = root.sub("trough").real("idler_spacing");
     const double spans = static_cast<double>(root.sub("trough").integer("stations") - 1);
