@@ -237,5 +237,10 @@ int main(int argc, char** argv) {
   } catch (const beltlab::InstabilityError& e) {
     std::cerr << "beltlab: run unstable: " << e.what() << "\n";
     return 4;
+  } catch (const std::exception& e) {
+    // A defect of beltlab itself (a broken invariant), not of the input: say so instead of
+    // std::terminate's abort.
+    std::cerr << "beltlab: internal error (please report): " << e.what() << "\n";
+    return 1;
   }
 }
