@@ -10,6 +10,24 @@
 namespace beltlab::fem {
 
 namespace {
+
+/// The pseudo-transient shift K + mu I on the free dofs, mu = shift |r|/|r0| times the mean
+/// free diagonal (Kelley & Keyes 1998, header): strong while far from the solution, gone at it.
+void shift_tangent(SparseMatrix& K, const std::vector<char>& fixed, double shift, double rn,
+                   double r0) {
+  if (!(shift > 0)) return;
+  double d = 0;
+  int nd = 0;
+  for (Eigen::Index i = 0; i < K.outerSize(); ++i)
+    if (!fixed[i]) d += std::abs(K.coeff(i, i)), ++nd;
+  const double mu = shift * std::min(1.0, rn / r0) * d / std::max(nd, 1);
+  for (Eigen::Index i = 0; i < K.outerSize(); ++i)
+    if (!fixed[i]) K.coeffRef(i, i) += mu;
+}
+
+}  // namespace
+
+namespace {
 double free_norm(const Eigen::VectorXd& r, const std::vector<char>& fixed) {
   double s = 0;
   for (Eigen::Index i = 0; i < r.size(); ++i)
@@ -101,15 +119,7 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     if (rep.iterations >= opt_.max_iterations) fail("iteration limit reached");
     if (!std::isfinite(rn)) fail("non-finite residual");
     BlockPattern::fix_dofs(K, fixed);
-    if (opt_.tangent_shift > 0) {
-      double d = 0;
-      int nd = 0;
-      for (Eigen::Index i = 0; i < K.outerSize(); ++i)
-        if (!fixed[i]) d += std::abs(K.coeff(i, i)), ++nd;
-      const double mu = opt_.tangent_shift * std::min(1.0, rn / r0) * d / std::max(nd, 1);
-      for (Eigen::Index i = 0; i < K.outerSize(); ++i)
-        if (!fixed[i]) K.coeffRef(i, i) += mu;
-    }
+    shift_tangent(K, fixed, opt_.tangent_shift, rn, r0);
     const auto t0 = std::chrono::steady_clock::now();
     if (!linear_.solve(K, r, dx, symmetric)) fail("singular tangent (structure not restrained?)");
     ++rep.factorisations;
@@ -233,15 +243,7 @@ NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::Vector
         tangent_at_x = true;
       }
       BlockPattern::fix_dofs(K, fixed);
-      if (opt_.tangent_shift > 0) {
-        double d = 0;
-        int nd = 0;
-        for (Eigen::Index i = 0; i < K.outerSize(); ++i)
-          if (!fixed[i]) d += std::abs(K.coeff(i, i)), ++nd;
-        const double mu = opt_.tangent_shift * std::min(1.0, rn / r0) * d / std::max(nd, 1);
-        for (Eigen::Index i = 0; i < K.outerSize(); ++i)
-          if (!fixed[i]) K.coeffRef(i, i) += mu;
-      }
+      shift_tangent(K, fixed, opt_.tangent_shift, rn, r0);
       const auto t0 = std::chrono::steady_clock::now();
       bool ok;
       if (!symmetric && opt_.symmetric_iteration_matrix) {
