@@ -67,6 +67,22 @@ bool NewtonOptions::IsValid(std::string* why) const {
   return true;
 }
 
+std::string NewtonSolver::failure_diagnosis(const std::string& what, const std::string& label,
+                                            const std::string& why, const NewtonReport& rep,
+                                            double scale, const Eigen::VectorXd& x,
+                                            const Eigen::VectorXd& r) const {
+  std::ostringstream m;
+  m << what << " of step '" << label << "' did not converge: " << why << " after " << rep.iterations
+    << " iterations; residual history |r| (N):";
+  for (double v : rep.residuals) m << " " << v;
+  m << "; tolerance " << std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance) << " N";
+  if (!opt_.failure_state_path.empty()) {
+    save_failure_state(opt_.failure_state_path, label, x, r);
+    m << "; state saved to " << opt_.failure_state_path;
+  }
+  return m.str();
+}
+
 NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
                                  const std::string& label) {
   std::string why;
@@ -100,17 +116,7 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
   double rn = evaluate(x, r, &K);
   const double r0 = rn;
   auto fail = [&](const std::string& why) {
-    std::ostringstream m;
-    m << "Newton solve of step '" << label << "' did not converge: " << why << " after "
-      << rep.iterations << " iterations; residual history |r| (N):";
-    for (double v : rep.residuals) m << " " << v;
-    m << "; tolerance " << std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance)
-      << " N";
-    if (!opt_.failure_state_path.empty()) {
-      save_failure_state(opt_.failure_state_path, label, x, r);
-      m << "; state saved to " << opt_.failure_state_path;
-    }
-    throw NewtonFailure(m.str(), rep);
+    throw NewtonFailure(failure_diagnosis("Newton solve", label, why, rep, scale, x, r), rep);
   };
   for (;;) {
     rep.residuals.push_back(rn);
@@ -215,20 +221,11 @@ NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::Vector
   // fresh: the held factorisation was made at the current x (its step is a Newton step).
   bool fresh = false, refactorise = !reusable;
   auto fail = [&](const std::string& why) {
-    std::ostringstream m;
-    m << "Newton solve (modified, reused factorisation) of step '" << label
-      << "' did not converge: " << why << " after " << rep.iterations
-      << " iterations; residual history |r| (N):";
-    for (double v : rep.residuals) m << " " << v;
-    m << "; tolerance " << std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance)
-      << " N";
-    if (!opt_.failure_state_path.empty()) {
-      save_failure_state(opt_.failure_state_path, label, x, r);
-      m << "; state saved to " << opt_.failure_state_path;
-    }
+    const std::string m = failure_diagnosis("Newton solve (modified, reused factorisation)", label,
+                                            why, rep, scale, x, r);
     linear_.forget_factorisation();
     held_key_.clear();
-    throw NewtonFailure(m.str(), rep);
+    throw NewtonFailure(m, rep);
   };
   if (reusable) ++held_solves_;
   for (;;) {

@@ -97,6 +97,12 @@ class NewtonSolver {
  private:
   NewtonReport solve_modified(const NewtonSystem& system, Eigen::VectorXd& x,
                               const std::string& label);
+  /// The non-convergence message of both iterations (what, step label, why, residual history,
+  /// tolerance); saves the state to failure_state_path if one is set and says where.
+  std::string failure_diagnosis(const std::string& what, const std::string& label,
+                                const std::string& why, const NewtonReport& report,
+                                double force_scale, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& r) const;
   NewtonOptions opt_;
   SparseDirectSolver linear_;
   long long total_iterations_ = 0;
