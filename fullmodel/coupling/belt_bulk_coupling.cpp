@@ -294,7 +294,6 @@ CouplingStepReport BeltBulkCoupling::step() {
       max_omega_dt_ = std::max(max_omega_dt_, std::sqrt(stiffness[k].trace() / node_mass_[k]) * dt);
   load_.set(window_node_forces_, stiffness, std::move(mid_window));
   rep.transfer_s = seconds_since(t0);
-  ++steps_;
   fem_s_ += rep.fem_s;
   dem_s_ += rep.dem_s;
   transfer_s_ += rep.transfer_s;

@@ -177,7 +177,7 @@ class BeltBulkCoupling {
   BeltEnergy belt_e_;
   BulkEnergy bulk_e_;
   double fem_s_ = 0, dem_s_ = 0, transfer_s_ = 0;
-  long long factorisations_ = 0, residual_evaluations_ = 0, steps_ = 0;
+  long long factorisations_ = 0, residual_evaluations_ = 0;
   double newton_assemble_s_ = 0, newton_solve_s_ = 0;
   std::vector<double> node_mass_;  // belt mass per surface node, kg
   double max_omega_dt_ = 0;
