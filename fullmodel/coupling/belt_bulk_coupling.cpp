@@ -110,6 +110,8 @@ double BeltBulkCoupling::damping_work(const Eigen::VectorXd& x0, const Eigen::Ve
   // Kelvin-Voigt and mass-proportional forces are linear in v: f(x, v) - f(x, 0)
   // (BeltModel::internal_forces). Work over the step as the scheme applies them; endpoint
   // powers would count a mode ringing at the step's Nyquist frequency as dissipating.
+  // On a moving belt f(x, v) - f(x, 0) also holds the Coriolis force, whose work is zero on a
+  // periodic belt and, with open ends, the kinetic energy the belt carries out through them.
   Eigen::VectorXd f_total, f_elastic;
   model.internal_forces(xf, &vf, f_total, nullptr);
   model.internal_forces(xf, nullptr, f_elastic, nullptr);

@@ -159,6 +159,7 @@ std::vector<ShellQuadraturePoint> BeltMesh::quadrature(const BeltMaterial& mat, 
           q.reference.Am = T.transpose() * Aloc * T;
           q.reference.Db = T.transpose() * mat.bending(eta - by_.lower(), width()) * T;
           q.reference.transport = rho_h * speed * speed / A1.squaredNorm();
+          q.reference.coriolis = 2 * rho_h * speed / A1.norm();
           for (int k = 0; k < 6; ++k) q.shape[k] = std::move(s.shape[k]);
           out.push_back(std::move(q));
         }

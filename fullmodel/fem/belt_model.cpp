@@ -21,7 +21,8 @@ Eigen::MatrixXd kinematic_map(const ShellQuadraturePoint& q) {
   return G;
 }
 
-BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed)
+BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed,
+                     const std::vector<std::pair<int, int>>& coupled_cps)
     : mesh_(std::move(mesh)), material_(std::move(material)), speed_(speed) {
   ppe_ = (mesh_.degree() + 1) * (mesh_.degree() + 1);
   qp_ = mesh_.quadrature(material_, speed_);
@@ -33,9 +34,11 @@ BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed)
   }
   // Periodic: the mass matrix gets a P row too, the kinetic energy of the wrapped points'
   // x velocity v_cp + s dP/dt (consistent with the position map; see docs/fem.md).
-  pattern_ = mesh_.periodic_x() ? std::make_unique<BlockPattern>(
-                                      mesh_.dofs(), cps, std::move(shifts), mesh_.period_dof())
-                                : std::make_unique<BlockPattern>(mesh_.dofs(), cps);
+  pattern_ = mesh_.periodic_x()
+                 ? std::make_unique<BlockPattern>(mesh_.dofs(), cps, std::move(shifts),
+                                                  mesh_.period_dof(), coupled_cps)
+                 : std::make_unique<BlockPattern>(
+                       mesh_.dofs(), cps, std::vector<std::vector<double>>{}, -1, coupled_cps);
   mass_ = pattern_->zero_matrix();
   const double rho_h = material_.mass_per_area();
   for (int e = 0; e < mesh_.elements(); ++e) {
@@ -72,6 +75,9 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
   f.setZero(dofs());
   const double tau = material_.kelvin_voigt_time_s;
   const bool viscous = v && tau > 0;
+  // The Coriolis force of the Eulerian view, 2 rho h v dx'/dX per area (docs/fem.md), acts on
+  // the velocity like a damping term but is skew: it moves energy between modes, dissipates none.
+  const bool gyroscopic = v && speed_ != 0;
   double energy = 0;
   const int ne = mesh_.elements();
 #pragma omp parallel for schedule(dynamic, 16) reduction(+ : energy)
@@ -80,7 +86,8 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
     const int n = static_cast<int>(c.size());
     const Eigen::VectorXd xl = gather(x, e);
     Eigen::VectorXd vl;
-    if (viscous) vl = gather(*v, e);  // periodic: v[P] = dP/dt moves the wrapped points
+    if (viscous || gyroscopic)
+      vl = gather(*v, e);  // periodic: v[P] = dP/dt moves the wrapped points
     Eigen::VectorXd fe = Eigen::VectorXd::Zero(3 * n);
     Eigen::MatrixXd Ke;
     if (K) Ke = Eigen::MatrixXd::Zero(3 * n, 3 * n);
@@ -98,6 +105,19 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
       for (int a = 0; a < n; ++a)
         for (int d = 0; d < 5; ++d)
           fe.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g.segment<3>(3 * d);
+      if (gyroscopic) {
+        // f_a = int N_a 2 rho h v dx'/dX dA with dx'/dX = (sum_b N_b,xi x'_b) / |A1|.
+        const double c = qp.area * qp.reference.coriolis;
+        Vec3 dv_dxi = Vec3::Zero();
+        for (int b = 0; b < n; ++b) dv_dxi += qp.shape[1][b] * vl.segment<3>(3 * b);
+        for (int a = 0; a < n; ++a) fe.segment<3>(3 * a) += (c * qp.shape[0][a]) * dv_dxi;
+        if (K && cC != 0)
+          for (int a = 0; a < n; ++a)
+            for (int b = 0; b < n; ++b) {
+              const double m = cC * c * qp.shape[0][a] * qp.shape[1][b];
+              for (int r = 0; r < 3; ++r) Ke(3 * a + r, 3 * b + r) += m;
+            }
+      }
       if (K) {
         Mat15 H = cK * s.hessian;
         if (cC != 0 && tau > 0) H += (cC * tau) * s.material;

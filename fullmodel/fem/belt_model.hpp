@@ -14,7 +14,11 @@ class BeltModel {
  public:
   /// belt_speed: axial speed v of the Eulerian (stationary-shape) view; adds the transport
   /// term -rho h v^2 to the x membrane force (effective tension T - m' v^2, docs/fem.md).
-  BeltModel(BeltMesh mesh, BeltMaterial material, double belt_speed_m_s = 0.0);
+  /// coupled_cps: pairs of control points of different elements whose blocks the tangent's
+  /// pattern must hold besides the elements' own (belt self-contact: BeltSelfContact::
+  /// coupled_control_points).
+  BeltModel(BeltMesh mesh, BeltMaterial material, double belt_speed_m_s = 0.0,
+            const std::vector<std::pair<int, int>>& coupled_cps = {});
 
   const BeltMesh& mesh() const { return mesh_; }
   const BeltMaterial& material() const { return material_; }

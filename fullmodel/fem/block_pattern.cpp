@@ -8,7 +8,8 @@ BlockPattern::BlockPattern(int dofs, const std::vector<std::vector<int>>& elemen
     : BlockPattern(dofs, element_cps, {}, -1) {}
 
 BlockPattern::BlockPattern(int dofs, const std::vector<std::vector<int>>& element_cps,
-                           std::vector<std::vector<double>> element_shifts, int period_dof)
+                           std::vector<std::vector<double>> element_shifts, int period_dof,
+                           const std::vector<std::pair<int, int>>& coupled_cps)
     : dofs_(dofs), period_dof_(period_dof), shifts_(std::move(element_shifts)) {
   std::vector<Eigen::Triplet<double, int>> t;
   for (const auto& c : element_cps)
@@ -16,6 +17,12 @@ BlockPattern::BlockPattern(int dofs, const std::vector<std::vector<int>>& elemen
       for (int b : c)
         for (int r = 0; r < 3; ++r)
           for (int s = 0; s < 3; ++s) t.emplace_back(3 * a + r, 3 * b + s, 0.0);
+  for (const auto& [a, b] : coupled_cps)
+    for (int r = 0; r < 3; ++r)
+      for (int s = 0; s < 3; ++s) {
+        t.emplace_back(3 * a + r, 3 * b + s, 0.0);
+        t.emplace_back(3 * b + r, 3 * a + s, 0.0);
+      }
   if (period_dof_ >= 0)
     for (int d = 0; d <= period_dof_; ++d) {
       t.emplace_back(d, period_dof_, 0.0);
@@ -121,6 +128,39 @@ void BlockPattern::fix_dofs(SparseMatrix& K, const std::vector<char>& fixed) {
   for (int col = 0; col < K.outerSize(); ++col)
     for (SparseMatrix::InnerIterator it(K, col); it; ++it)
       if (fixed[it.row()] || fixed[col]) it.valueRef() = (it.row() == col) ? 1.0 : 0.0;
+}
+
+bool BlockPattern::add_dense(SparseMatrix& K, const std::vector<int>& cps,
+                             const Eigen::MatrixXd& Ke, double scale) const {
+  const int n = static_cast<int>(cps.size());
+  const int* outer = K.outerIndexPtr();
+  const int* inner = K.innerIndexPtr();
+  // Look every block up first, so that a missing one leaves K untouched.
+  std::vector<int> base(static_cast<size_t>(n) * n * 3);
+  for (int b = 0; b < n; ++b)
+    for (int s = 0; s < 3; ++s) {
+      const int col = 3 * cps[b] + s;
+      const int *lo = inner + outer[col], *hi = inner + outer[col + 1];
+      for (int a = 0; a < n; ++a) {
+        const int row = 3 * cps[a];
+        const int* it = std::lower_bound(lo, hi, row);
+        // A block is stored whole (3 consecutive rows), so its first row decides.
+        if (it == hi || *it != row) return false;
+        base[(static_cast<size_t>(a) * n + b) * 3 + s] = static_cast<int>(it - inner);
+      }
+    }
+  double* v = K.valuePtr();
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      for (int s = 0; s < 3; ++s) {
+        const int i0 = base[(static_cast<size_t>(a) * n + b) * 3 + s];
+        for (int r = 0; r < 3; ++r) {
+          const double val = scale * Ke(3 * a + r, 3 * b + s);
+#pragma omp atomic
+          v[i0 + r] += val;
+        }
+      }
+  return true;
 }
 
 }  // namespace beltlab::fem

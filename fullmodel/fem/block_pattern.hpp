@@ -3,6 +3,7 @@
 // control-point sets, with each element's scatter positions precomputed so that assembly adds
 // straight into the value array (no triplets, no symbolic work per Newton iteration).
 #include <Eigen/Sparse>
+#include <utility>
 #include <vector>
 
 namespace beltlab::fem {
@@ -13,9 +14,12 @@ class BlockPattern {
  public:
   /// element_cps[e]: the control points of element e; 3 dofs per control point.
   BlockPattern(int dofs, const std::vector<std::vector<int>>& element_cps);
-  /// With a period dof (index period_dof, the last one) and each element's period shifts.
+  /// With a period dof (index period_dof, the last one) and each element's period shifts, and
+  /// extra couplings between control points of different elements (pairs (a, b): the 3 x 3
+  /// blocks (a, b) and (b, a); belt self-contact, belt_self_contact.hpp).
   BlockPattern(int dofs, const std::vector<std::vector<int>>& element_cps,
-               std::vector<std::vector<double>> element_shifts, int period_dof);
+               std::vector<std::vector<double>> element_shifts, int period_dof,
+               const std::vector<std::pair<int, int>>& coupled_cps = {});
 
   int dofs() const { return dofs_; }
   /// A zero matrix with the pattern.
@@ -27,6 +31,11 @@ class BlockPattern {
   /// coefficients instead of the element's shifts (roll contact: minus the roll's own shift).
   void add(SparseMatrix& K, int element, const Eigen::MatrixXd& Ke, double scale,
            const std::vector<double>& period_shifts) const;
+  /// Adds the dense matrix Ke (3n x 3n) over the control points cps (any, e.g. of two elements
+  /// in contact), scaled, looking each entry up in K's pattern (thread safe, atomic adds).
+  /// Returns false, adding nothing, if a block is not in the pattern.
+  bool add_dense(SparseMatrix& K, const std::vector<int>& cps, const Eigen::MatrixXd& Ke,
+                 double scale = 1.0) const;
   /// -1: no period dof.
   int period_dof() const { return period_dof_; }
   /// Sets the rows and columns of fixed dofs to those of the identity.

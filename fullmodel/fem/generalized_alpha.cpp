@@ -22,6 +22,8 @@ Eigen::VectorXd GeneralizedAlpha::resisting(const Eigen::VectorXd& x, const Eige
                                             bool& symmetric) const {
   Eigen::VectorXd f;
   prob_.model().internal_forces(x, &v, f, K, cK, cC);
+  // The Coriolis term of a moving belt adds cC G, G unsymmetric, to the tangent.
+  if (K && cC != 0 && prob_.model().belt_speed() != 0) symmetric = false;
   for (const auto* c : prob_.contributions) c->add(x, f, K, symmetric, cK);
   return f;
 }

@@ -22,6 +22,7 @@ struct ShellPointReference {
   Eigen::Matrix3d Am = Eigen::Matrix3d::Zero();  // membrane law in covariant Voigt, N/m
   Eigen::Matrix3d Db = Eigen::Matrix3d::Zero();  // bending law in covariant Voigt, N m
   double transport = 0;  // rho h v^2 / |A1|^2 (Eulerian axial-transport term), N/m
+  double coriolis = 0;   // 2 rho h v / |A1| (Eulerian Coriolis term, per d/dxi), kg/(m^2 s)
 };
 
 struct ShellPointState {

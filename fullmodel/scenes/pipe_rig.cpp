@@ -23,6 +23,10 @@ void declare_pipe_keys(io::SceneSchema& s, const std::vector<std::string>& cases
   s.add(io::real_key("pipe.pretension", "N", 10000.0, 0.0, 1e8, "belt tension T", false));
   s.add(io::real_key("pipe.clearance", "m", 0.002, 0.0, 0.1,
                      "radial clearance of the formed belt inside the rolls before release"));
+  s.add(io::bool_key("pipe.self_contact", false,
+                     "contact of the overlapping belt layers (frictionless penalty with "
+                     "contact.normal_penalty, docs/fem.md); off: they may pass through each "
+                     "other"));
   declare_roll_keys(s, "pipe.roll", 0.108, 0.15);
 }
 
@@ -60,8 +64,22 @@ std::unique_ptr<PipeRig> build_pipe_rig(const io::SceneConfig::View& root) {
   spec.elements_x = elements_along(spec.length_m, root.sub("mesh").real("element_length"));
   spec.elements_y = elements_along(W, root.sub("mesh").real("element_width"), true);
   spec.degree = static_cast<int>(root.sub("mesh").integer("degree"));
-  rig->model =
-      std::make_unique<fem::BeltModel>(fem::BeltMesh(spec), mat, root.sub("belt").real("speed"));
+  fem::BeltMesh belt_mesh(spec);
+  // The overlap: the layer along the upper edge (eta = W) lies inside the one along the lower
+  // edge, one turn 2 pi r_mid further across the belt. The zones reach beyond the overlap by a
+  // quarter of it or one element across, so that a point still touching after the pipe opens
+  // onto the rolls (r grows by the clearance) stays inside them.
+  const double overlap = W - 2 * M_PI * r_mid;
+  fem::OverlapZone zone;
+  zone.turn_length_m = 2 * M_PI * r_mid;
+  zone.column_reach = 1;  // the layers stay within an element of each other along x
+  zone.outer_width_m = zone.inner_width_m =
+      overlap + std::max(0.25 * overlap, root.sub("mesh").real("element_width"));
+  const bool self_contact = pp.boolean("self_contact");
+  std::vector<std::pair<int, int>> coupled;
+  if (self_contact) coupled = fem::BeltSelfContact::coupled_control_points(belt_mesh, zone);
+  rig->model = std::make_unique<fem::BeltModel>(std::move(belt_mesh), mat,
+                                                root.sub("belt").real("speed"), coupled);
   const fem::BeltModel& model = *rig->model;
   const auto& mesh = model.mesh();
   for (int k = 0; k < rig->panels; ++k)
@@ -70,18 +88,25 @@ std::unique_ptr<PipeRig> build_pipe_rig(const io::SceneConfig::View& root) {
   check_rolls(model, *rig->contact, INFINITY, "mesh.element_length");
 
   // Start: the belt rolled up (overlap at the top, turned by the rotation angle), a slight
-  // spiral (radius falling by one thickness across the width) so the overlapping edges do not
-  // coincide. Flat is the stress-free reference.
+  // spiral so the overlapping edges do not coincide. Without self-contact the radius falls by
+  // one thickness across the width, centred on r_mid. With it, by 1.02 thicknesses per turn
+  // from r_mid at the lower (outer) edge: the inner layer starts just clear of the outer one
+  // (no initial penetration) and the outer layer at the radius the rolls' clearance was set
+  // for. Flat is the stress-free reference.
   const double rot = pp.real("rotation_angle") * M_PI / 180.0;
   const auto rolled = [&](double eta) {
     const double phi = -0.5 * M_PI + (eta - 0.5 * W) / r_mid + rot;
-    const double r = r_mid - t * (eta / W - 0.5);
+    const double r =
+        self_contact ? r_mid - 1.02 * t * eta / (2 * M_PI * r_mid) : r_mid - t * (eta / W - 0.5);
     return Eigen::Vector2d(r * std::cos(phi), r * std::sin(phi));
   };
   rig->x = mesh.shaped(rolled);
   rig->problem = std::make_unique<fem::BeltProblem>(model);
   fem::BeltProblem& prob = *rig->problem;
   prob.contributions.push_back(rig->contact.get());
+  rig->self_contact =
+      std::make_unique<fem::BeltSelfContact>(model, zone, read_contact(root).normal_penalty_Pa_m);
+  if (self_contact) prob.contributions.push_back(rig->self_contact.get());
   // Closing moments on the long edges, about the pipe axis (+x): +m on eta = W, -m on eta = 0,
   // the moment that bends the flat belt to the radius r_mid (m = Dy / r per unit length).
   const double m_hold = mat.Dy_Nm / r_mid;
@@ -159,6 +184,17 @@ void record_pipe_panel(const PipeRig& rig, const std::vector<double>& normals,
   rec.set("middle_panel_normal_sum_N", sum, "N");
   rec.set("overlap_m", rig.width_m - 2 * M_PI * rig.mid_radius_m, "m");
   rec.set("rotation_angle_deg", root.sub("pipe").real("rotation_angle"), "deg");
+  const auto s = rig.self_contact->summary(rig.x);
+  rec.set("overlap_min_distance_m", s.min_distance_m, "m");
+  if (root.sub("pipe").boolean("self_contact")) {
+    rec.set("overlap_contact_force_N", s.normal_force_N, "N");
+    rec.set("overlap_max_penetration_m", s.max_penetration_m, "m");
+    if (s.points_out_of_reach > 0)
+      rec.warn("belt self-contact: " + std::to_string(s.points_out_of_reach) +
+               " points of the inner layer lie over the outer layer more than " +
+               "OverlapZone::column_reach elements along x from their own position: the layers "
+               "slid apart along the belt (the tangent misses those contacts)");
+  }
 }
 
 void run_pipe_without_bulk(const io::SceneConfig::View& root, RunContext& ctx, io::RunRecord& rec,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fem_scene_support.hpp"
+#include "fullmodel/fem/belt_self_contact.hpp"
 #include "fullmodel/fem/end_moment.hpp"
 #include "fullmodel/fem/idler_station.hpp"
 #include "scene.hpp"
@@ -25,6 +26,9 @@ struct PipeRig {
   std::unique_ptr<fem::BeltModel> model;
   std::vector<fem::IdlerRoll> rolls;  // 6 per panel, panel-major
   std::unique_ptr<fem::RollContact> contact;
+  // The overlap's layers: a contribution of the problem if pipe.self_contact, else only
+  // measured (their distance shows where they pass through each other).
+  std::unique_ptr<fem::BeltSelfContact> self_contact;
   std::unique_ptr<fem::BeltProblem> problem;
   std::unique_ptr<fem::EndMoment> close_upper, close_lower;
   Eigen::VectorXd x;       // the belt's configuration
@@ -48,7 +52,9 @@ void form_pipe(PipeRig& rig, fem::NewtonSolver& newton, int load_steps, bool bel
                const Vec3& gravity, RunContext& context, double progress_from, double progress_to);
 /// The panel results: `middle_panel_normal_N` (the six rolls of the measured panel, k = 0 at the
 /// bottom, counter-clockwise seen along +x), `middle_panel_normal_sum_N`, `overlap_m`,
-/// `rotation_angle_deg`.
+/// `rotation_angle_deg`, and the overlap's `overlap_min_distance_m` (mid-surface to
+/// mid-surface; one thickness when the layers just touch, below it where they pass through each
+/// other), with self-contact also `overlap_contact_force_N` and `overlap_max_penetration_m`.
 void record_pipe_panel(const PipeRig& rig, const std::vector<double>& middle_normals_N,
                        const io::SceneConfig::View& root, io::RunRecord& record);
 

@@ -176,4 +176,22 @@ TEST_CASE("pipe_empty: ZG roll forces balance, VF0 roll reactions carry the belt
   vf0.push_back({"pipe.case", "\"VF0\""});
   const auto r1 = run("pipe_empty", vf0);
   CHECK(r1.real("equilibrium_error") < 1e-3);
+  // Without self-contact the overlap's layers pass through each other where the inner edge
+  // springs out onto the rolls: their mid-surfaces come closer than one thickness t = 8 mm
+  // (half of it: they cross).
+  const double t = 0.008;
+  CHECK(r1.real("overlap_min_distance_m") < 0.5 * t);
+
+  // With it they stay one thickness apart, to the penalty's penetration: k_n = 1e9 Pa/m, and
+  // the pressure concentrates where the outer layer's free edge bears on the inner layer
+  // (measured 1.2e-4 m = 1.5 % of t, 1.2e5 Pa); 5 % of t bounds it. The layers sliding into
+  // place takes tens of Newton iterations (about 220 in all), hence the larger limit.
+  auto contact = vf0;
+  contact.push_back({"pipe.self_contact", "true"});
+  contact.push_back({"solver.max_iterations", "150"});
+  const auto r2 = run("pipe_empty", contact);
+  CHECK(r2.real("equilibrium_error") < 1e-3);
+  CHECK(r2.real("overlap_min_distance_m") > 0.95 * t);
+  CHECK(r2.real("overlap_max_penetration_m") < 0.05 * t);
+  CHECK(r2.real("overlap_contact_force_N") > 0);
 }
