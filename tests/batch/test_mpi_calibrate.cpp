@@ -11,45 +11,24 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "calibration/calibrate.hpp"
+#include "tests/batch/mpi_test_support.hpp"
 
 namespace fs = std::filesystem;
+using beltlab::test::mpirun;
+using beltlab::test::read_text;
+using beltlab::test::sh;
 
 namespace {
 
 const std::string source = BELTLAB_SOURCE_DIR;
 const std::string config = source + "/tests/batch/mpi_calibration.toml";
 
-int sh(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream is(file);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
-
-// Two ranks on however many cores; root (CI containers) must be allowed explicitly. Ranks are
-// not bound to cores (a shared machine), and shared-memory messages avoid the single-copy
-// mechanism, which containers without ptrace rights refuse.
-std::string mpirun() {
-  std::string s = "mpirun -np 2 --oversubscribe --bind-to none";
-  if (getuid() == 0) s += " --allow-run-as-root";
-  return s + " --mca btl_vader_single_copy_mechanism none ";
-}
-
-// The command in `dir` (relative names, so that both reports record the same runs file and
-// command line); its output goes to dir/log.
 std::string calibrate_in(const fs::path& dir, const std::string& launcher) {
-  return "cd " + dir.string() + " && " + launcher + BELTLAB_BINARY + " calibrate " + config +
-         " --json report.json --overwrite > log 2>&1";
+  return beltlab::test::beltlab_in(dir, launcher,
+                                   "calibrate " + config + " --json report.json --overwrite");
 }
 
 long long json_count(const fs::path& report, const std::string& key) {
@@ -72,12 +51,8 @@ size_t stored_runs(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("calibrate under mpirun -np 2 leaves the files of a serial run and restarts", "[mpi]") {
-#ifndef BELTLAB_HAVE_MPI
-  WARN("beltlab built without MPI: skipped");
-  return;
-#endif
-  if (sh("command -v mpirun > /dev/null") != 0) {
-    WARN("mpirun not installed: skipped");
+  if (const std::string why = beltlab::test::mpi_unavailable(); !why.empty()) {
+    WARN(why + ": skipped");
     return;
   }
   const fs::path root =
@@ -93,10 +68,8 @@ TEST_CASE("calibrate under mpirun -np 2 leaves the files of a serial run and res
   REQUIRE(parallel == serial);
   CHECK(json_count(root / "mpi" / "report.json", "dem_runs_new") == 10);
 
-  const std::string compare = "/usr/bin/python3 " + source + "/scripts/compare_results.py ";
   const auto same = [&](const fs::path& a, const fs::path& b) {
-    return sh(compare + a.string() + " " + b.string() + " > " + (root / "compare.log").string() +
-              " 2>&1") == 0;
+    return beltlab::test::same_results(a, b, root / "compare.log");
   };
   for (const char* f : {"report.json", "report_runs.h5", "report_runs"}) {
     INFO(f << ": " << read_text(root / "compare.log"));
