@@ -5,11 +5,16 @@
 
 A and B are files (.h5, .json) or folders (compared file by file: the same names, and each
 pair compared as below). HDF5: the same groups, datasets and attributes, every value equal
-(exactly: the runs are deterministic; NaN equals NaN). JSON: the same keys and values. Not
-compared, because they measure the machine and not the result: anything named wall_time_s,
-dem_wall_time_s, particle_steps_per_s (timings) and created_utc (the clock); in folders, the
-temporary files (.NAME.tmp-PID) a killed run may leave. Prints what it
-compared; exit status 0 when equal, 1 when not (each difference listed).
+(exactly: the runs are deterministic; NaN equals NaN); a string dataset whose name ends in
+_json (study.h5's /table_json) is compared as the JSON it holds. JSON: the same keys and values.
+Not compared, because they measure the machine and not the result: anything named as in
+IGNORED below (timings of runs and commands: wall_time_s, dem_wall_time_s, particle_steps_per_s,
+point_run_time_sum_s; timings scenes record among their results: factorise_time_s,
+analyse_time_s, time_share_fem/_dem/_transfer, insertion_time_s, measure_wall_time_s,
+measure_cpu_time_s, settled_particle_steps_per_s/_per_cpu_s) and created_utc (the clock); in a
+study table (study.json, /table_json) the rank that ran each point
+(points[i].rank); in folders, the temporary files (.NAME.tmp-PID) a killed run may leave.
+Prints what it compared; exit status 0 when equal, 1 when not (each difference listed).
 """
 import json
 import math
@@ -20,7 +25,22 @@ import sys
 import h5py
 import numpy as np
 
-IGNORED = {"wall_time_s", "dem_wall_time_s", "particle_steps_per_s", "created_utc"}
+IGNORED = {
+    # Timings of a whole run or command.
+    "wall_time_s", "dem_wall_time_s", "particle_steps_per_s", "point_run_time_sum_s",
+    # Timings a scene records among its results (steady_clock or CPU clock, not simulated time):
+    # FEM (sparse solver phases), coupled scenes (wall-time shares), packing (insertion, the
+    # measured phase's throughput).
+    "factorise_time_s", "analyse_time_s", "time_share_fem", "time_share_dem",
+    "time_share_transfer", "insertion_time_s", "measure_wall_time_s", "measure_cpu_time_s",
+    "settled_particle_steps_per_s", "settled_particle_steps_per_cpu_s",
+    # The clock.
+    "created_utc",
+}
+# Paths (as this script prints them) skipped wherever they occur: a study point's rank says which
+# MPI rank ran it, not what it gave. Only under points[i], so that a result named rank (the
+# calibration's covariance rank) is still compared.
+IGNORED_PATHS = re.compile(r"(^|[.:/])points\[[0-9]+\]\.rank$")
 TEMPORARY = re.compile(r"^\..*\.tmp-[0-9]+$")
 
 
@@ -57,6 +77,10 @@ def compare_h5(fa, fb, where, diffs):
                 diffs.append(f"{where}:{p} is a group in one file only")
             elif isinstance(a, h5py.Group):
                 walk(a, b, p)
+            elif k.endswith("_json") and a.dtype.kind in "SO" and b.dtype.kind in "SO":
+                compare_json(json.loads(a[()]), json.loads(b[()]), f"{where}:{p}", diffs)
+                counts["datasets"] += 1
+                attrs(a, b, p)
             else:
                 if not equal_values(a[()], b[()]):
                     diffs.append(f"{where}:{p} differs")
@@ -71,6 +95,8 @@ def compare_h5(fa, fb, where, diffs):
 def compare_json(a, b, path, diffs):
     if isinstance(a, dict) and isinstance(b, dict):
         for k in sorted((set(a) | set(b)) - IGNORED):
+            if IGNORED_PATHS.search(f"{path}.{k}"):
+                continue
             if k not in a or k not in b:
                 diffs.append(f"{path}.{k} only in one file")
             else:
@@ -113,7 +139,7 @@ def main():
     compare(sys.argv[1], sys.argv[2], diffs, report)
     for r in report:
         print("compared", r)
-    print("not compared:", ", ".join(sorted(IGNORED)))
+    print("not compared:", ", ".join(sorted(IGNORED)), "and points[i].rank of a study table")
     for d in diffs:
         print("DIFFERENT", d)
     print(f"{len(report)} files compared, {len(diffs)} differences")
