@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "fullmodel/core/error.hpp"
+#include "studies/study_file.hpp"
 #include "studies/study_runner.hpp"
 
 namespace beltlab::cli {
@@ -10,10 +11,13 @@ namespace beltlab::cli {
 void add_study_command(CLI::App& app, StudyArgs& a) {
   std::string names;
   for (const auto& n : studies::study_names()) names += (names.empty() ? "" : ", ") + n;
-  a.command = app.add_subcommand("study", "run a parameter study of the seed papers (" + names +
-                                              "): HDF5, JSON table, PNG plots");
-  a.command->add_option("name", a.name, "the study: " + names)->required();
-  a.command->add_option("--out", a.out, "output folder (default: study_NAME)");
+  a.command = app.add_subcommand("study", "run a parameter study (built-in: " + names +
+                                              "; or a study file, docs/studies.md): HDF5, JSON "
+                                              "table, PNG plots");
+  a.command->add_option("name", a.name, "the study: " + names + ", or a study file FILE.toml")
+      ->required();
+  a.command->add_option("--out", a.out,
+                        "output folder (default: study_NAME; a file study: its name)");
   a.command->add_option("--set", a.sets, "override a scene key on every point (repeatable)");
   a.command->add_option("--only", a.only, "run only this point (its label; repeatable)");
   a.command->add_flag("--quick", a.quick,
@@ -21,7 +25,8 @@ void add_study_command(CLI::App& app, StudyArgs& a) {
   a.command->add_option("--threads", a.threads, "OpenMP threads per run")
       ->check(CLI::Range(1, 1024));
   a.command->add_option("--seed", a.seed, "base random seed of the points");
-  a.command->add_option("--data", a.data_dir, "folder with scenes/ (default: the source tree's)");
+  a.command->add_option("--data", a.data_dir,
+                        "folder with scenes/ (default: the source tree's data/)");
   a.command->add_flag("--overwrite", a.overwrite, "replace existing study files and points");
   a.command->add_flag("--no-plots", a.no_plots, "write HDF5 and JSON only");
   a.command->add_flag("--quiet", a.quiet, "no progress lines");
@@ -29,9 +34,16 @@ void add_study_command(CLI::App& app, StudyArgs& a) {
 
 int run_study_command(const StudyArgs& a, const std::string& command_line) {
   const std::filesystem::path data = a.data_dir.empty() ? BELTLAB_DATA_DIR : a.data_dir;
-  const auto study = studies::study_definition(a.name, data, {.quick = a.quick});
+  const bool file = studies::is_study_file(a.name);
+  // A study file states its own fidelity; --quick is the built-in studies' coarse variant.
+  if (file && a.quick)
+    throw InputError("study " + a.name +
+                     ": --quick applies to the built-in studies only; set "
+                     "coarse values in the file's [fixed] table");
+  const auto study = file ? studies::load_study_file(a.name, data)
+                          : studies::study_definition(a.name, data, {.quick = a.quick});
   studies::StudyOptions o;
-  o.out_dir = a.out.empty() ? "study_" + a.name : a.out;
+  o.out_dir = a.out.empty() ? "study_" + study.name : a.out;
   for (const auto& s : a.sets) o.overrides.push_back(io::parse_override(s));
   o.threads = a.threads;
   o.seed = a.seed;

@@ -1,7 +1,8 @@
 #pragma once
-// `beltlab study NAME --out DIR [--quick] [--set key=value]... [--threads N] [--seed N]
+// `beltlab study NAME|FILE.toml --out DIR [--quick] [--set key=value]... [--threads N] [--seed N]
 // [--overwrite] [--no-plots] [--quiet]`: a built-in parameter study of the seed papers
-// (studies/study_definition.hpp: seed001, seed000). Under mpirun the points are spread over the
+// (studies/study_definition.hpp: seed001, seed000) or a user's study file
+// (studies/study_file.hpp, docs/studies.md). Under mpirun the points are spread over the
 // ranks (docs/cluster.md). Exit codes as `run`; 5 when points failed or the plots could not be
 // made (the data are written).
 #include <CLI/CLI.hpp>

@@ -8,6 +8,10 @@ case (seed 000). seed001: load ratio against belt speed with the Krause-Hettler 
 fig. 3); middle and side roll normal forces against Krause-Hettler; bulk flexure resistance
 against pretension and against speed with Hettler's eq. (4) (bulk share, DIN 22101) overlaid
 (figs. 9-10); sag ratio against pretension. Every plot names the study variant (full / quick).
+A study file's study (the table has "axes", docs/studies.md): one plot per scalar output against
+the first swept key, one line per value of the second (if any; with more swept keys, one line
+per combination of the keys after the first); replicates are drawn as dots, the line through
+their mean.
 """
 import json
 import os
@@ -182,6 +186,46 @@ def plot_seed001_slices(table, slices, folder, h5_file):
         save(fig, folder, f"seed001_fnorm_vs_{name}.png")
 
 
+def plot_file_study(table, folder):
+    pts = ok_points(table)
+    axes = table["axes"]
+    x_axis, line_axes = axes[0], axes[1:]
+    outputs = sorted({k for p in pts for k, v in p["outputs"].items()
+                      if isinstance(v, (int, float)) and not isinstance(v, bool)})
+
+    def unit_text(axis):
+        return f", {axis['unit']}" if axis["unit"] not in ("", "-") else ""
+
+    def line_of(p):
+        return tuple(p["coordinates"][a["key"]] for a in line_axes)
+
+    lines = sorted({line_of(p) for p in pts})
+    for out in outputs:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for i, line in enumerate(lines):
+            sel = [p for p in pts if line_of(p) == line and out in p["outputs"]]
+            if not sel:
+                continue
+            xs = sorted({p["coordinates"][x_axis["key"]] for p in sel})
+            # Replicates: every run as a dot, the line through their mean at each x.
+            by_x = {x: [p["outputs"][out] for p in sel if p["coordinates"][x_axis["key"]] == x]
+                    for x in xs}
+            label = ", ".join(f"{a['key']} = {v:g}{unit_text(a)[1:]}"
+                              for a, v in zip(line_axes, line)) or None
+            ax.plot(xs, [sum(v) / len(v) for v in by_x.values()], marker="o", color=f"C{i % 10}",
+                    label=label)
+            if any(len(v) > 1 for v in by_x.values()):
+                ax.plot([x for x in xs for _ in by_x[x]], [y for x in xs for y in by_x[x]],
+                        ls="none", marker=".", color=f"C{i % 10}", alpha=0.5)
+        ax.set_xlabel(x_axis["key"] + unit_text(x_axis))
+        ax.set_ylabel(out)
+        ax.set_title(f"{table['study']}: {out}")
+        ax.grid(True, alpha=0.3)
+        if line_axes:
+            ax.legend(fontsize=7)
+        save(fig, folder, f"{table['study']}_{out}.png")
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -189,7 +233,9 @@ def main():
         table = json.load(f)
     os.makedirs(sys.argv[2], exist_ok=True)
     h5_file = os.path.join(os.path.dirname(os.path.abspath(sys.argv[1])), "study.h5")
-    if table.get("study") == "seed000":
+    if "axes" in table:
+        plot_file_study(table, sys.argv[2])
+    elif table.get("study") == "seed000":
         plot_seed000(table, sys.argv[2])
     elif table.get("study") == "seed001":
         plot_seed001(table, sys.argv[2], h5_file)

@@ -30,11 +30,22 @@ struct StudyPoint {
   std::vector<std::pair<std::string, std::string>> file_inputs;
 };
 
+/// A swept key of a study file (study_file.hpp), in the file's order: the table lists them as
+/// "axes" so that plots know which coordinate is the x axis (the first) and which the lines.
+struct StudyAxis {
+  std::string key;         // the scene key, also the coordinate's name ("span.pretension")
+  std::string short_name;  // its label prefix ("F")
+  std::string unit;        // SI unit from the scene schema ("N")
+};
+
 struct StudyDefinition {
   std::string name, summary;
   std::vector<StudyPoint> points;
-  /// Result keys copied into the study table for every point (scalars or arrays).
+  /// Result keys copied into the study table for every point (scalars or arrays); empty: every
+  /// scalar result (number or boolean) of each point's record.
   std::vector<std::string> outputs;
+  /// The swept keys of a study file; empty for the built-in studies.
+  std::vector<StudyAxis> axes;
   /// Values derived from a point's record for the table (e.g. the analytic baseline at the
   /// point), added to its outputs; may be empty.
   std::function<void(const io::RunRecord& record, toml::table& outputs)> derive;

@@ -221,7 +221,10 @@ StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& op
       }
       pr.wall_time_s = o.record.stats.wall_time_s;
       io::write_hdf5(o.record, {opt.command_line, io::utc_now_iso8601()}, files[i]);
-      records[i] = std::move(o.record);
+      // The table is made from the record as its file holds it (integers and booleans as
+      // reals, run_reader.hpp), which is what a record from another MPI rank and a reused point
+      // are: so the table is the same whichever rank ran a point and whether it was stored.
+      records[i] = io::read_hdf5(files[i]);
       have[i] = 1;
       if (!opt.quiet)
         std::fprintf(stderr, "[%zu/%zu] %s: %.1f s (rank %d)\n", done, total, pr.label.c_str(),
@@ -236,6 +239,13 @@ StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& op
   table.insert("variant", opt.variant);
   table.insert("command_line", opt.command_line);
   table.insert("created_utc", io::utc_now_iso8601());
+  if (!study.axes.empty()) {
+    // The swept keys in the study file's order (a TOML table would sort them by name).
+    toml::array axes;
+    for (const auto& a : study.axes)
+      axes.push_back(toml::table{{"key", a.key}, {"short_name", a.short_name}, {"unit", a.unit}});
+    table.insert("axes", std::move(axes));
+  }
   toml::array points;
   std::vector<std::pair<std::string, fs::path>> stored;
   double run_time_sum = 0;
@@ -258,6 +268,9 @@ StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& op
       toml::table out;
       for (const auto& key : study.outputs)
         if (const toml::node* v = records[i].results.get(key)) out.insert(key, *v);
+      if (study.outputs.empty())
+        for (auto&& [key, v] : records[i].results)
+          if (v.is_number() || v.is_boolean()) out.insert(key, v);
       if (study.derive) study.derive(records[i], out);
       t.insert("outputs", std::move(out));
       t.insert("warnings", [&] {
