@@ -7,73 +7,52 @@
 
 #include "dem_system.hpp"
 #include "fullmodel/core/error.hpp"
+#include "fullmodel/io/binary_io.hpp"
 #include "mesh_wall.hpp"
+
+// A contact history is two Vec3 with no padding: copied as its bytes, as a Vec3 is.
+static_assert(sizeof(beltlab::dem::ContactHistory) == 2 * sizeof(beltlab::Vec3));
+template <>
+struct beltlab::io::binary_detail::Raw<beltlab::dem::ContactHistory> : std::true_type {};
 
 namespace beltlab::dem {
 
 namespace {
-
 constexpr char kMagic[8] = {'B', 'E', 'L', 'T', 'D', 'E', 'M', '1'};
-
-template <class T>
-void put(std::ostream& o, const T& v) {
-  static_assert(std::is_trivially_copyable_v<T>);
-  o.write(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-template <class T>
-void put_vec(std::ostream& o, const std::vector<T>& v) {
-  put<uint64_t>(o, v.size());
-  if (!v.empty()) o.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
-}
-template <class T>
-T get(std::istream& i) {
-  T v;
-  i.read(reinterpret_cast<char*>(&v), sizeof(T));
-  if (!i) throw InputError("DEM checkpoint: file is truncated");
-  return v;
-}
-template <class T>
-void get_vec(std::istream& i, std::vector<T>& v, uint64_t limit = 1ULL << 34) {
-  const uint64_t n = get<uint64_t>(i);
-  if (n * sizeof(T) > limit) throw InputError("DEM checkpoint: implausible array size");
-  v.resize(n);
-  if (n) i.read(reinterpret_cast<char*>(v.data()), sizeof(T) * n);
-  if (!i) throw InputError("DEM checkpoint: file is truncated");
-}
-
 }  // namespace
 
 void DemCheckpoint::save(const DemSystem& s, std::ostream& o) {
   o.write(kMagic, 8);
-  put(o, s.time_);
-  put(o, s.steps_);
-  put(o, s.rebuilds_);
-  put(o, s.max_radius_);
-  put<unsigned char>(o, s.forces_valid_ ? 1 : 0);
+  io::BinaryWriter put(o);
+  put(s.time_);
+  put(s.steps_);
+  put(s.rebuilds_);
+  put(s.max_radius_);
+  put(static_cast<unsigned char>(s.forces_valid_ ? 1 : 0));
   const ParticleArrays& p = s.p_;
-  put_vec(o, p.position);
-  put_vec(o, p.velocity);
-  put_vec(o, p.omega);
-  put_vec(o, p.force);
-  put_vec(o, p.torque);
-  put_vec(o, p.radius);
-  put_vec(o, p.mass);
-  put_vec(o, p.inv_mass);
-  put_vec(o, p.inv_inertia);
-  put_vec(o, p.material);
-  put_vec(o, p.id);
-  put(o, p.next_id_);
-  put_vec(o, s.pair_offset_);
-  put_vec(o, s.pair_j_);
-  put_vec(o, s.pair_hist_);
-  put_vec(o, s.pair_touch_);
-  put_vec(o, s.wall_offset_);
-  put_vec(o, s.wall_id_);
-  put_vec(o, s.wall_feature_);
-  put_vec(o, s.wall_hist_);
-  put_vec(o, s.wall_touch_);
-  put_vec(o, s.built_position_);
-  put<uint64_t>(o, s.walls_.size());
+  put(p.position);
+  put(p.velocity);
+  put(p.omega);
+  put(p.force);
+  put(p.torque);
+  put(p.radius);
+  put(p.mass);
+  put(p.inv_mass);
+  put(p.inv_inertia);
+  put(p.material);
+  put(p.id);
+  put(p.next_id_);
+  put(s.pair_offset_);
+  put(s.pair_j_);
+  put(s.pair_hist_);
+  put(s.pair_touch_);
+  put(s.wall_offset_);
+  put(s.wall_id_);
+  put(s.wall_feature_);
+  put(s.wall_hist_);
+  put(s.wall_touch_);
+  put(s.built_position_);
+  put(static_cast<uint64_t>(s.walls_.size()));
   for (const auto& w : s.walls_) w->save_state(o);
   if (!o) throw OutputError("DEM checkpoint: write failed");
 }
@@ -83,24 +62,25 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
   i.read(magic, 8);
   if (!i || std::memcmp(magic, kMagic, 8) != 0)
     throw InputError("DEM checkpoint: not a beltlab DEM checkpoint (bad magic)");
-  s.time_ = get<double>(i);
-  s.steps_ = get<long long>(i);
-  s.rebuilds_ = get<long long>(i);
-  s.max_radius_ = get<double>(i);
-  s.forces_valid_ = get<unsigned char>(i) != 0;
+  io::BinaryReader get(i, "DEM checkpoint");
+  s.time_ = get.get<double>();
+  s.steps_ = get.get<long long>();
+  s.rebuilds_ = get.get<long long>();
+  s.max_radius_ = get.get<double>();
+  s.forces_valid_ = get.get<unsigned char>() != 0;
   ParticleArrays& p = s.p_;
-  get_vec(i, p.position);
-  get_vec(i, p.velocity);
-  get_vec(i, p.omega);
-  get_vec(i, p.force);
-  get_vec(i, p.torque);
-  get_vec(i, p.radius);
-  get_vec(i, p.mass);
-  get_vec(i, p.inv_mass);
-  get_vec(i, p.inv_inertia);
-  get_vec(i, p.material);
-  get_vec(i, p.id);
-  p.next_id_ = get<int64_t>(i);
+  get(p.position);
+  get(p.velocity);
+  get(p.omega);
+  get(p.force);
+  get(p.torque);
+  get(p.radius);
+  get(p.mass);
+  get(p.inv_mass);
+  get(p.inv_inertia);
+  get(p.material);
+  get(p.id);
+  p.next_id_ = get.get<int64_t>();
   const size_t n = p.position.size();
   for (const size_t m :
        {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(), p.radius.size(),
@@ -109,16 +89,16 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
   for (int m : p.material)
     if (m < 0 || m >= s.materials_.size())
       throw InputError("DEM checkpoint: particle material out of range for this scene");
-  get_vec(i, s.pair_offset_);
-  get_vec(i, s.pair_j_);
-  get_vec(i, s.pair_hist_);
-  get_vec(i, s.pair_touch_);
-  get_vec(i, s.wall_offset_);
-  get_vec(i, s.wall_id_);
-  get_vec(i, s.wall_feature_);
-  get_vec(i, s.wall_hist_);
-  get_vec(i, s.wall_touch_);
-  get_vec(i, s.built_position_);
+  get(s.pair_offset_);
+  get(s.pair_j_);
+  get(s.pair_hist_);
+  get(s.pair_touch_);
+  get(s.wall_offset_);
+  get(s.wall_id_);
+  get(s.wall_feature_);
+  get(s.wall_hist_);
+  get(s.wall_touch_);
+  get(s.built_position_);
   auto check_csr = [&](const std::vector<int>& off, size_t entries, const char* what) {
     if (off.empty()) return;
     if (off.size() != n + 1 || off.front() != 0 || static_cast<size_t>(off.back()) != entries)
@@ -135,7 +115,7 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
       s.wall_feature_.size() != s.wall_id_.size() || s.wall_hist_.size() != s.wall_id_.size() ||
       s.wall_touch_.size() != s.wall_id_.size())
     throw InputError("DEM checkpoint: contact histories do not match the lists");
-  const uint64_t nw = get<uint64_t>(i);
+  const uint64_t nw = get.get<uint64_t>();
   if (nw != s.walls_.size())
     throw InputError("DEM checkpoint: it holds " + std::to_string(nw) + " walls, the scene " +
                      std::to_string(s.walls_.size()));
