@@ -26,6 +26,20 @@ void Checkpointer::add_binding(const std::string& name, std::function<std::strin
   bindings_.push_back({name, std::move(save)});
 }
 
+void Checkpointer::bind(const std::string& name, Eigen::VectorXd& v) {
+  add_binding(
+      name,
+      [&v] {
+        return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+      },
+      [&v](const std::string& b) {
+        if (b.size() % sizeof(double) != 0) return false;
+        v.resize(static_cast<Eigen::Index>(b.size() / sizeof(double)));
+        if (!b.empty()) std::memcpy(v.data(), b.data(), b.size());
+        return true;
+      });
+}
+
 void Checkpointer::write(const io::PhaseCursor& cursor, const io::RunRecord& record,
                          const std::mt19937_64& rng, std::string solver_state, long long step_count,
                          double time_s) const {
@@ -75,6 +89,27 @@ void Checkpointer::restore(io::RunRecord& record, std::mt19937_64& rng) const {
   std::istringstream is(resume_->rng_state);
   is >> rng;
   if (!is) throw InputError("restart file: unreadable random-generator state");
+}
+
+void run_phase_sequence(const std::vector<Phase>& phases, const PhaseSolver& solver,
+                        Checkpointer& checkpoints, std::mt19937_64& rng, io::RunRecord& record) {
+  io::PhaseCursor from;
+  if (checkpoints.resuming()) {
+    from = checkpoints.resume_cursor();
+    if (from.phase < 0 || from.phase >= static_cast<int>(phases.size()))
+      throw InputError("restart file: phase " + std::to_string(from.phase) + " but scene '" +
+                       record.scene + "' has " + std::to_string(phases.size()) + " phases");
+    solver.load(checkpoints.resume_solver_state());
+    checkpoints.restore(record, rng);
+  }
+  for (int i = from.phase; i < static_cast<int>(phases.size()); ++i) {
+    const Phase& ph = phases[i];
+    const bool resumed = checkpoints.resuming() && i == from.phase;
+    const double start = resumed ? from.phase_start_time_s : solver.time();
+    if (ph.start) ph.start(resumed);
+    solver.advance(ph, i, resumed ? from.step : 0, start);
+    if (ph.end) ph.end(solver.time() - start);
+  }
 }
 
 }  // namespace beltlab::fullmodel

@@ -17,6 +17,7 @@
 #include "fullmodel/core/vec3.hpp"
 #include "fullmodel/io/restart_file.hpp"
 #include "fullmodel/io/run_record.hpp"
+#include "phase.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -41,6 +42,8 @@ class Checkpointer {
           return true;
         });
   }
+  /// An Eigen vector (a sum over a window of belt states), as its doubles.
+  void bind(const std::string& name, Eigen::VectorXd& variable);
   template <class T>
   void bind(const std::string& name, std::vector<T>& variable) {
     // Vec3 (a fixed-size Eigen vector) is three doubles, copied as such by the DEM checkpoint too.
@@ -89,5 +92,21 @@ class Checkpointer {
   std::vector<Binding> bindings_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
+
+/// A solver's part in a phase sequence with restart files (DemDriver, CoupledBelt).
+struct PhaseSolver {
+  /// Resuming: loads the restart file's solver state (before the record and RNG are restored).
+  std::function<void(const std::string& solver_state)> load;
+  /// Runs the steps of phases[index] from step `first` on, writing restart files when
+  /// Checkpointer::due; phase_start_s: the simulated time at which the phase began.
+  std::function<void(const Phase& phase, int index, long long first, double phase_start_s)> advance;
+  /// The simulated time, s.
+  std::function<double()> time;
+};
+/// Runs the phases in order (docs/restart.md, "How a scene resumes"): in a resumed run first
+/// loads the solver state, record and RNG of the restart file, then skips to the phase and step
+/// of its cursor, calling that phase's start with resumed = true.
+void run_phase_sequence(const std::vector<Phase>& phases, const PhaseSolver& solver,
+                        Checkpointer& checkpoints, std::mt19937_64& rng, io::RunRecord& record);
 
 }  // namespace beltlab::fullmodel

@@ -339,25 +339,16 @@ double DemDriver::advance_unguarded(const Phase& ph, int phase_index, long long 
 }
 
 void DemDriver::run_phases(const std::vector<Phase>& phases) {
-  auto& checkpoints = ctx_.checkpoints();
-  io::PhaseCursor from;
-  if (checkpoints.resuming()) {
-    from = checkpoints.resume_cursor();
-    if (from.phase < 0 || from.phase >= static_cast<int>(phases.size()))
-      throw InputError("restart file: phase " + std::to_string(from.phase) + " but scene '" +
-                       rec_.scene + "' has " + std::to_string(phases.size()) + " phases");
-    std::istringstream state(checkpoints.resume_solver_state());
+  PhaseSolver solver;
+  solver.load = [this](const std::string& bytes) {
+    std::istringstream state(bytes);
     dem::DemCheckpoint::load(s_, state);
-    checkpoints.restore(rec_, ctx_.rng());
-  }
-  for (int i = from.phase; i < static_cast<int>(phases.size()); ++i) {
-    const Phase& ph = phases[i];
-    const bool resumed = checkpoints.resuming() && i == from.phase;
-    const double start = resumed ? from.phase_start_time_s : s_.time();
-    if (ph.start) ph.start(resumed);
-    advance(ph, i, resumed ? from.step : 0, start);
-    if (ph.end) ph.end(s_.time() - start);
-  }
+  };
+  solver.advance = [this](const Phase& ph, int i, long long first, double start) {
+    advance(ph, i, first, start);
+  };
+  solver.time = [this] { return s_.time(); };
+  run_phase_sequence(phases, solver, ctx_.checkpoints(), ctx_.rng(), rec_);
 }
 
 void DemDriver::finish() {
