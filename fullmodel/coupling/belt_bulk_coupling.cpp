@@ -127,6 +127,46 @@ void BeltBulkCoupling::reset_balance() {
   bulk_e_ = bulk_energy();
 }
 
+template <class Self, class Visit>
+void BeltBulkCoupling::visit_state(Self& c, Visit&& visit) {
+  visit(c.bulk_load_);
+  visit(c.nodes_);
+  visit(c.node_velocity_);
+  visit(c.window_node_forces_);
+  visit(c.window_force_);
+  visit(c.window_drive_power_);
+  auto& b = c.bal_;
+  for (auto* d : {&b.max_force_transfer_error, &b.work_bulk_on_belt_dem_J,
+                  &b.work_bulk_on_belt_fem_J, &b.work_belt_loads_J, &b.work_gravity_bulk_J,
+                  &b.work_drive_J, &b.work_other_walls_J, &b.belt_kinetic_J, &b.belt_elastic_J,
+                  &b.bulk_kinetic_J, &b.bulk_elastic_J, &b.belt_damping_J, &b.bulk_dissipated_J})
+    visit(*d);
+  visit(b.impulse_sent_N_s);
+  visit(b.impulse_received_N_s);
+  visit(c.belt_e_);
+  visit(c.bulk_e_);
+  for (auto* d : {&c.fem_s_, &c.dem_s_, &c.transfer_s_, &c.newton_assemble_s_, &c.newton_solve_s_,
+                  &c.max_omega_dt_})
+    visit(*d);
+  visit(c.factorisations_);
+  visit(c.residual_evaluations_);
+}
+
+void BeltBulkCoupling::save_state(io::BinaryWriter& out) const {
+  visit_state(*this, out);
+  load_.save_state(out);
+}
+
+void BeltBulkCoupling::load_state(io::BinaryReader& in) {
+  visit_state(*this, in);
+  const std::size_t nn = transfer_.node_count(), ns = transfer_.surface().node_count();
+  if (nodes_.size() != nn || node_velocity_.size() != nn || window_node_forces_.size() != ns ||
+      bulk_load_.size() != own_load_.size())
+    in.fail("the coupling state does not fit this scene's belt (" + std::to_string(nodes_.size()) +
+            " mesh nodes, the scene " + std::to_string(nn) + ")");
+  load_.load_state(in);
+}
+
 void BeltBulkCoupling::start() {
   own_load_ = prob_.base_load + prob_.dead_load;
   bulk_load_ = Eigen::VectorXd::Zero(own_load_.size());

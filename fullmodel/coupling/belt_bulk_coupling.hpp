@@ -114,6 +114,14 @@ class BeltBulkCoupling {
   CouplingStepReport step();
   /// Resets the balances (e.g. at the start of a measuring window) without touching the state.
   void reset_balance();
+  /// What the next step() reads beyond the belt's and the bulk's own state: the last window's
+  /// bulk load (forces, stiffness, reference positions) and mesh nodes, the balances with their
+  /// energy references, and the accumulated figures (wall times, solver counts, omega dt). A
+  /// restart (docs/restart.md) saves it after a step and loads it into a coupling rebuilt and
+  /// started from the same scene, after the belt and the bulk are restored; what start()
+  /// derives from the scene (the belt's own loads, node masses, sub-cycles) is not saved.
+  void save_state(io::BinaryWriter& out) const;
+  void load_state(io::BinaryReader& in);
 
   int subcycles() const { return subcycles_; }
   double dem_dt() const { return dem_dt_; }
@@ -156,6 +164,9 @@ class BeltBulkCoupling {
     double kinetic = 0, elastic = 0, potential = 0;
   };
   BulkEnergy bulk_energy() const;
+  /// Calls visit(member) for every member save_state/load_state hold (one list for both).
+  template <class Self, class Visit>
+  static void visit_state(Self& self, Visit&& visit);
 
   fem::BeltProblem& prob_;
   fem::GeneralizedAlpha& belt_;

@@ -1,6 +1,7 @@
 #include "bulk_contact_load.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace beltlab::coupling {
 
@@ -23,6 +24,25 @@ void BulkContactLoad::set(std::vector<Vec3> forces, std::vector<Eigen::Matrix3d>
       active_.push_back(static_cast<int>(k));
       scale_ += force_[k].norm();
     }
+}
+
+void BulkContactLoad::save_state(io::BinaryWriter& out) const {
+  out(force_);
+  out(stiffness_);
+  out(reference_);
+}
+
+void BulkContactLoad::load_state(io::BinaryReader& in) {
+  std::vector<Vec3> forces, reference;
+  std::vector<Eigen::Matrix3d> stiffness;
+  in(forces);
+  in(stiffness);
+  in(reference);
+  if (forces.size() != samples_.size() || stiffness.size() != samples_.size() ||
+      reference.size() != samples_.size())
+    in.fail("the bulk load has " + std::to_string(forces.size()) + " nodes, the belt surface " +
+            std::to_string(samples_.size()));
+  set(std::move(forces), std::move(stiffness), std::move(reference));
 }
 
 bool BulkContactLoad::predicted(int k, const Eigen::VectorXd& x, Vec3& F) const {

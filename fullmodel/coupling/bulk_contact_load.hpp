@@ -20,6 +20,7 @@
 
 #include "fullmodel/fem/belt_model.hpp"
 #include "fullmodel/fem/force_contribution.hpp"
+#include "fullmodel/io/binary_io.hpp"
 
 namespace beltlab::coupling {
 
@@ -36,6 +37,10 @@ class BulkContactLoad : public fem::ForceContribution {
 
   /// Node forces at configuration x (the linearised law), N.
   std::vector<Vec3> node_forces(const Eigen::VectorXd& x) const;
+
+  /// The window's forces, stiffness and reference positions (a restart); load_state calls set().
+  void save_state(io::BinaryWriter& out) const;
+  void load_state(io::BinaryReader& in);
 
  private:
   /// The linearised force of node k at x into F; false (F = 0) where it would reverse.

@@ -1,6 +1,7 @@
 #include "generalized_alpha.hpp"
 
 #include <sstream>
+#include <stdexcept>
 
 #include "fullmodel/core/error.hpp"
 
@@ -39,6 +40,19 @@ void GeneralizedAlpha::start(const Eigen::VectorXd& x, const Eigen::VectorXd& v,
     if (prob_.fixed[i]) rf[i] = 0;
   SparseDirectSolver solver;
   if (!solver.solve(M, rf, a_, true)) throw InstabilityError("mass matrix is singular");
+}
+
+void GeneralizedAlpha::restore(const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+                               const Eigen::VectorXd& a, double t) {
+  const Eigen::Index n = prob_.model().dofs();
+  if (x.size() != n || v.size() != n || a.size() != n)
+    throw std::invalid_argument("GeneralizedAlpha::restore: a state of " +
+                                std::to_string(x.size()) + " dofs for a belt of " +
+                                std::to_string(n));
+  x_ = x;
+  v_ = v;
+  a_ = a;
+  t_ = t;
 }
 
 NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lambda) {

@@ -14,6 +14,11 @@ class GeneralizedAlpha {
   GeneralizedAlpha(BeltProblem& problem, double rho_inf);
   /// Starts at (x, v); the initial acceleration is solved from M a = f_ext - f(x, v).
   void start(const Eigen::VectorXd& x, const Eigen::VectorXd& v, double t = 0.0);
+  /// Puts back a state (x, v, a at time t) saved from position(), velocity(), acceleration() and
+  /// time() after a step: the next step reads nothing else of the integrator (a restart,
+  /// docs/restart.md). std::invalid_argument if the sizes differ from the problem's.
+  void restore(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Eigen::VectorXd& a,
+               double t);
   /// One step of dt with the dead load times `load_factor` (plus the base load).
   NewtonReport step(NewtonSolver& newton, double dt, double load_factor = 1.0);
 

@@ -1,6 +1,8 @@
 #include "roll_contact.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace beltlab::fem {
 
@@ -180,6 +182,17 @@ void RollContact::commit(const Eigen::VectorXd& x) {
       }
   committed_ = pos;
   committed_period_ = P;
+}
+
+void RollContact::restore_committed_state(CommittedState state) {
+  if (state.slip.size() != slip_.size() || state.positions.size() != committed_.size())
+    throw std::invalid_argument(
+        "RollContact::restore_committed_state: " + std::to_string(state.slip.size()) +
+        " slips and " + std::to_string(state.positions.size()) + " points for " +
+        std::to_string(slip_.size()) + " and " + std::to_string(committed_.size()));
+  slip_ = std::move(state.slip);
+  committed_ = std::move(state.positions);
+  committed_period_ = state.period;
 }
 
 std::vector<RollForces> RollContact::roll_forces(const Eigen::VectorXd& x) const {

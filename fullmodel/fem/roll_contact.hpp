@@ -53,6 +53,17 @@ class RollContact : public ForceContribution {
   void set_period_origin(double x_m);
   /// Forces on each roll at x (after the last commit's friction state).
   std::vector<RollForces> roll_forces(const Eigen::VectorXd& x) const;
+  /// The friction history of the last commit: per (roll, quadrature point) the elastic slip,
+  /// and the quadrature points' positions and the period at the commit. With x, all that an
+  /// evaluation reads that changes during a run (a restart saves and restores it).
+  struct CommittedState {
+    std::vector<double> slip;
+    std::vector<Vec3> positions;
+    double period = 0;
+  };
+  CommittedState committed_state() const { return {slip_, committed_, committed_period_}; }
+  /// std::invalid_argument if the sizes do not fit this contact's rolls and quadrature.
+  void restore_committed_state(CommittedState state);
   /// Smallest gap between each roll and the belt at x, m.
   std::vector<double> min_gaps(const Eigen::VectorXd& x) const;
 
