@@ -1,9 +1,15 @@
 #include "coupled_scene_support.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <sstream>
 
+#include "dem_scene_support.hpp"
 #include "fem_scene_support.hpp"
 #include "fullmodel/core/error.hpp"
+#include "fullmodel/dem/dem_checkpoint.hpp"
+#include "fullmodel/io/binary_io.hpp"
+#include "scene.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -73,6 +79,142 @@ coupling::CouplingOptions read_coupling_options(const io::SceneConfig::View& roo
   co.max_dem_dt_s = dem_dt_s;
   co.rho_infinity = cp.real("rho_infinity");
   return co;
+}
+
+CoupledBelt::CoupledBelt(const io::SceneConfig::View& root, fem::BeltProblem& problem,
+                         fem::RollContact& contact, const Eigen::VectorXd& x,
+                         fem::NewtonSolver& newton, const coupling::SurfaceTransfer& transfer,
+                         dem::DemSystem& bulk, int mesh_wall_index, RunContext& context,
+                         io::RunRecord& record)
+    : contact_(contact), newton_(newton), bulk_(bulk), ctx_(context), rec_(record) {
+  belt_ =
+      std::make_unique<fem::GeneralizedAlpha>(problem, root.sub("coupling").real("rho_infinity"));
+  belt_->start(x, Eigen::VectorXd::Zero(x.size()));
+  options_ = read_coupling_options(root, bulk.options().dt);
+  apply_coupled_solver_options(root, newton);
+  coupling_ = std::make_unique<coupling::BeltBulkCoupling>(problem, *belt_, newton, transfer, bulk,
+                                                           mesh_wall_index, options_);
+  coupling_->start();
+  record_coupling_setup(*coupling_, options_.fem_dt_s, record);
+}
+
+CoupledBelt::~CoupledBelt() = default;
+
+const coupling::CouplingStepReport& CoupledBelt::step(const DemDriver& guard) {
+  try {
+    last_ = coupling_->step();
+  } catch (const InstabilityError& e) {
+    guard.rethrow_with_state(e);
+  }
+  ++steps_;
+  return last_;
+}
+
+void CoupledBelt::run_phases(const std::vector<Phase>& phases, const DemDriver& guard) {
+  PhaseSolver solver;
+  solver.load = [this](const std::string& bytes) {
+    std::istringstream state(bytes);
+    load(state);
+  };
+  solver.advance = [this, &guard](const Phase& ph, int i, long long first, double start) {
+    advance(ph, i, first, start, guard);
+  };
+  solver.time = [this] { return belt_->time(); };
+  run_phase_sequence(phases, solver, ctx_.checkpoints(), ctx_.rng(), rec_);
+}
+
+void CoupledBelt::advance(const Phase& ph, int index, long long first, double phase_start_s,
+                          const DemDriver& guard) {
+  const long long steps = std::llround(ph.duration_s / options_.fem_dt_s);
+  auto& checkpoints = ctx_.checkpoints();
+  for (long long k = first; k < steps; ++k) {
+    step(guard);
+    if (ph.each_step) ph.each_step();
+    if (k % 100 == 0 && ph.stop && ph.stop()) break;
+    // After the whole step and the scene's per-step action: the state the next step reads.
+    if (checkpoints.due(steps_)) {
+      std::ostringstream state;
+      save(state);
+      checkpoints.write({index, k + 1, phase_start_s}, rec_, ctx_.rng(), state.str(), steps_,
+                        belt_->time());
+    }
+  }
+}
+
+namespace {
+constexpr char kCoupledMagic[8] = {'B', 'E', 'L', 'T', 'C', 'P', 'L', '1'};
+}  // namespace
+
+CoupledBelt::SolverCounts CoupledBelt::counts() const {
+  const auto& t = newton_.linear_solver().timings();
+  return {newton_.total_iterations() + earlier_.newton_iterations,
+          t.cholmod_factorisations + earlier_.cholmod_factorisations,
+          t.umfpack_factorisations + earlier_.umfpack_factorisations};
+}
+
+void CoupledBelt::save(std::ostream& o) const {
+  o.write(kCoupledMagic, 8);
+  io::BinaryWriter w(o);
+  w(steps_);
+  w(belt_->position());
+  w(belt_->velocity());
+  w(belt_->acceleration());
+  w(belt_->time());
+  const auto friction = contact_.committed_state();
+  w(friction.slip);
+  w(friction.positions);
+  w(friction.period);
+  coupling_->save_state(w);
+  w(counts());
+  dem::DemCheckpoint::save(bulk_, o);
+  if (!o) throw OutputError("coupled belt checkpoint: write failed");
+}
+
+void CoupledBelt::load(std::istream& i) {
+  char magic[8];
+  i.read(magic, 8);
+  if (!i || std::memcmp(magic, kCoupledMagic, 8) != 0)
+    throw InputError("restart file: its solver state is not a coupled belt's (bad magic)");
+  io::BinaryReader r(i, "restart file: coupled belt state");
+  r(steps_);
+  Eigen::VectorXd x, v, a;
+  r(x);
+  r(v);
+  r(a);
+  const double t = r.get<double>();
+  const Eigen::Index n = belt_->position().size();
+  if (x.size() != n || v.size() != n || a.size() != n)
+    r.fail("a belt of " + std::to_string(x.size()) + " dofs, the scene's has " + std::to_string(n));
+  belt_->restore(x, v, a, t);
+  fem::RollContact::CommittedState friction;
+  r(friction.slip);
+  r(friction.positions);
+  r(friction.period);
+  const auto here = contact_.committed_state();
+  if (friction.slip.size() != here.slip.size() ||
+      friction.positions.size() != here.positions.size())
+    r.fail("the roll contact's friction history does not fit the scene's rolls");
+  contact_.restore_committed_state(std::move(friction));
+  coupling_->load_state(r);
+  // What the restart file counted minus what this process counted before its first coupled
+  // step (the forming steps, repeated identically): the counts of the earlier parts.
+  const SolverCounts saved = r.get<SolverCounts>(), now = counts();
+  earlier_ = {saved.newton_iterations - now.newton_iterations,
+              saved.cholmod_factorisations - now.cholmod_factorisations,
+              saved.umfpack_factorisations - now.umfpack_factorisations};
+  dem::DemCheckpoint::load(bulk_, i);
+}
+
+void CoupledBelt::record_run_end(io::RunRecord& rec, const fem::BeltModel& model,
+                                 const Eigen::VectorXd& x,
+                                 std::chrono::steady_clock::time_point start) const {
+  record_coupled_run_end(rec, model, x, newton_, start, bulk_);
+  if (!ctx_.checkpoints().resuming()) return;
+  const SolverCounts c = counts();
+  rec.set("newton_iterations", c.newton_iterations);
+  rec.set("cholmod_factorisations", c.cholmod_factorisations);
+  rec.set("umfpack_factorisations", c.umfpack_factorisations);
+  rec.set("wall_time_s", rec.real("wall_time_s") + ctx_.checkpoints().earlier_wall_time_s(), "s");
 }
 
 void RunningStats::add(double x) {

@@ -1,7 +1,10 @@
 #pragma once
 // What the coupled FEM/DEM scenes (trough, pipe) share: the bulk.* and coupling.* keys, the
-// one-gravity check, window statistics and the coupling's balances and cost in the results.
+// one-gravity check, the coupled belt (CoupledBelt: its set-up, steps, phases and checkpoint),
+// window statistics and the coupling's balances and cost in the results.
 #include <chrono>
+#include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,8 +15,12 @@
 #include "fullmodel/io/run_record.hpp"
 #include "fullmodel/io/scene_config.hpp"
 #include "fullmodel/io/scene_schema.hpp"
+#include "phase.hpp"
 
 namespace beltlab::fullmodel {
+
+class DemDriver;
+class RunContext;
 
 /// Declares bulk.material, bulk.belt_material, bulk.diameters, bulk.mass_fractions,
 /// bulk.bulk_density and bulk.solid_fraction (the bulk as particles whose density is the bulk
@@ -32,6 +39,79 @@ void apply_coupled_solver_options(const io::SceneConfig::View& root, fem::Newton
 void check_one_gravity(const io::SceneConfig::View& root);
 /// coupling.* as options; max_dem_dt_s is the DEM's step (after choose_time_step).
 coupling::CouplingOptions read_coupling_options(const io::SceneConfig::View& root, double dem_dt_s);
+
+/// The coupled belt of a scene, one owner of what the trough and the pipe set up alike: the
+/// belt's generalised-alpha integrator (coupling.rho_infinity) started at rest at x, the coupled
+/// steps' solver options (apply_coupled_solver_options, after the forming steps), the coupling
+/// with the bulk, started, and its set-up in the record (record_coupling_setup). It steps, runs
+/// phases of coupled steps with restart files, and saves and loads everything the next coupled
+/// step reads (docs/restart.md). References must outlive it.
+class CoupledBelt {
+ public:
+  /// newton: the scene's solver (of the forming steps); transfer, bulk and the mesh wall as for
+  /// coupling::BeltBulkCoupling; contact: the rolls (their friction history is checkpointed).
+  CoupledBelt(const io::SceneConfig::View& root, fem::BeltProblem& problem,
+              fem::RollContact& contact, const Eigen::VectorXd& x, fem::NewtonSolver& newton,
+              const coupling::SurfaceTransfer& transfer, dem::DemSystem& bulk, int mesh_wall_index,
+              RunContext& context, io::RunRecord& record);
+  ~CoupledBelt();
+  CoupledBelt(const CoupledBelt&) = delete;
+  CoupledBelt& operator=(const CoupledBelt&) = delete;
+
+  fem::GeneralizedAlpha& belt() { return *belt_; }
+  coupling::BeltBulkCoupling& coupling() { return *coupling_; }
+  const coupling::CouplingOptions& options() const { return options_; }
+  /// Coupled steps since the start, over every part of a resumed run.
+  long long steps() const { return steps_; }
+  /// The report of the last step().
+  const coupling::CouplingStepReport& last_step() const { return last_; }
+
+  /// One coupled step. A stop inside it (DEM guard, Newton failure: its FEM state is saved by
+  /// the solver) goes through guard.rethrow_with_state, which saves the DEM state too and names
+  /// both files.
+  const coupling::CouplingStepReport& step(const DemDriver& guard);
+  /// The phases as coupled steps (llround(duration_s / coupling.fem_dt) each; each_step after
+  /// every step, stop every 100), with a restart file whenever the run context asks for one
+  /// (run_phase_sequence; a resumed run loads this object's checkpoint first).
+  void run_phases(const std::vector<Phase>& phases, const DemDriver& guard);
+
+  /// The checkpoint: step count; the belt's x, v, a, t; the rolls' committed friction history;
+  /// the coupling's state (BeltBulkCoupling::save_state); the solver counters; the bulk
+  /// (dem::DemCheckpoint). The modified-Newton factorisation is not in it: a resumed run
+  /// refactorises at its first step (docs/restart.md).
+  void save(std::ostream& out) const;
+  /// Loads a checkpoint into a CoupledBelt built from the same scene; InputError if it does not
+  /// fit.
+  void load(std::istream& in);
+
+  /// record_coupled_run_end, with the Newton iteration and factorisation counts and the wall time
+  /// of the earlier parts of a resumed run added.
+  void record_run_end(io::RunRecord& record, const fem::BeltModel& model, const Eigen::VectorXd& x,
+                      std::chrono::steady_clock::time_point start) const;
+
+ private:
+  void advance(const Phase& phase, int index, long long first, double phase_start_s,
+               const DemDriver& guard);
+  struct SolverCounts {
+    long long newton_iterations = 0, cholmod_factorisations = 0, umfpack_factorisations = 0;
+  };
+  SolverCounts counts() const;
+
+  fem::RollContact& contact_;
+  fem::NewtonSolver& newton_;
+  dem::DemSystem& bulk_;
+  RunContext& ctx_;
+  io::RunRecord& rec_;
+  coupling::CouplingOptions options_;
+  // Declared before the coupling, which refers to it (and is destroyed first).
+  std::unique_ptr<fem::GeneralizedAlpha> belt_;
+  std::unique_ptr<coupling::BeltBulkCoupling> coupling_;
+  coupling::CouplingStepReport last_;
+  long long steps_ = 0;
+  // Resumed: the solver counts of the earlier parts (what the restart file says minus what this
+  // process counted before its first step, the forming steps it repeated).
+  SolverCounts earlier_;
+};
 
 /// Mean and sample standard deviation, one pass (Welford, Technometrics 4, 1962).
 struct RunningStats {

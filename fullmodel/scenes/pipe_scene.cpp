@@ -332,13 +332,10 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   }
 
   // The coupled belt and bulk.
-  fem::GeneralizedAlpha belt(prob, root.sub("coupling").real("rho_infinity"));
-  belt.start(rig->x, Eigen::VectorXd::Zero(rig->x.size()));
-  const coupling::CouplingOptions co = read_coupling_options(root, bulk.options().dt);
-  apply_coupled_solver_options(root, newton);
-  coupling::BeltBulkCoupling coupled(prob, belt, newton, transfer, bulk, wi, co);
-  coupled.start();
-  record_coupling_setup(coupled, co.fem_dt_s, rec);
+  CoupledBelt cb(root, prob, *rig->contact, rig->x, newton, transfer, bulk, wi, ctx, rec);
+  const coupling::CouplingOptions& co = cb.options();
+  const fem::GeneralizedAlpha& belt = cb.belt();
+  coupling::BeltBulkCoupling& coupled = cb.coupling();
   const long long n_couple = std::llround(run_keys.real("couple_time") / co.fem_dt_s);
   const long long n_measure = std::llround(run_keys.real("measure_time") / co.fem_dt_s);
   const long long n_total = n_couple + n_measure;
@@ -354,15 +351,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   long long newton_total = 0;
   for (long long k = 0; k < n_total; ++k) {
     if (k == n_couple) coupled.reset_balance();
-    // A stop inside the coupled step (DEM guard, Newton failure: its FEM state is saved by the
-    // solver) also saves the DEM state and names both files.
-    const auto step = [&] {
-      try {
-        return coupled.step();
-      } catch (const InstabilityError& e) {
-        settle->rethrow_with_state(e);
-      }
-    }();
+    const auto& step = cb.step(*settle);
     newton_total += step.newton_iterations;
     const bool measuring = k >= n_couple;
     if (measuring || (k + 1) % series_every == 0) {
@@ -398,7 +387,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
           (roll_sum_z.mean - (belt_weight + bulk_weight)) / (belt_weight + bulk_weight), "-");
   record_coupling_balances(coupled, co.fem_dt_s, newton_total, rec);
   settle->finish();
-  record_coupled_run_end(rec, model, rig->x, newton, t_start, bulk);
+  cb.record_run_end(rec, model, rig->x, t_start);
   ctx.progress().finish();
 }
 

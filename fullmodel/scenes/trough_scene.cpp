@@ -108,14 +108,10 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   choose_time_step(root, bulk, rec);
 
   // The coupled belt.
-  fem::BeltProblem& prob = *rig->problem;
-  fem::GeneralizedAlpha belt(prob, root.sub("coupling").real("rho_infinity"));
-  belt.start(rig->x, Eigen::VectorXd::Zero(rig->x.size()));
-  const coupling::CouplingOptions co = read_coupling_options(root, bulk.options().dt);
-  apply_coupled_solver_options(root, newton);
-  coupling::BeltBulkCoupling coupled(prob, belt, newton, transfer, bulk, wi, co);
-  coupled.start();
-  record_coupling_setup(coupled, co.fem_dt_s, rec);
+  CoupledBelt cb(root, *rig->problem, *rig->contact, rig->x, newton, transfer, bulk, wi, ctx, rec);
+  const coupling::CouplingOptions& co = cb.options();
+  const fem::GeneralizedAlpha& belt = cb.belt();
+  coupling::BeltBulkCoupling& coupled = cb.coupling();
 
   const double t_settle = run_keys.real("settle_time"),
                t_transport = run_keys.real("transport_time");
@@ -141,24 +137,23 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   Eigen::VectorXd x_window = Eigen::VectorXd::Zero(rig->x.size());
   long long n_window = 0;
   long long newton_total = 0;
-  for (long long k = 0; k < n_total; ++k) {
-    if (k == n_settle) {
-      // Step f: the belt runs. The bed is given the belt's speed (it would be accelerated to it
-      // by friction within the first spans) so that the stationary state comes sooner.
-      dynamic_cast<dem::MeshWall&>(bulk.wall(wi)).set_surface_velocity(Vec3(v, 0, 0));
-      for (auto& pv : bulk.particles().velocity) pv.x() += v;
-    }
-    if (k == n_total - n_measure) coupled.reset_balance();
-    // A stop inside the coupled step (DEM guard, Newton failure: its FEM state is saved by the
-    // solver) also saves the DEM state and names both files.
-    const auto step = [&] {
-      try {
-        return coupled.step();
-      } catch (const InstabilityError& e) {
-        vtk_frames.rethrow_with_state(e);
-      }
-    }();
-    newton_total += step.newton_iterations;
+  // What the steps carry to the next outside the solver goes into every restart file.
+  auto& checkpoints = ctx.checkpoints();
+  checkpoints.bind("roll_window", roll_window);
+  for (auto [name, stats] : {std::pair{"load_ratio", &ratio}, std::pair{"sag", &sag},
+                             std::pair{"sag_position", &sag_pos}, std::pair{"drive_power", &drive},
+                             std::pair{"roll_sum", &roll_sum}, std::pair{"bulk_force_x", &bulk_fx}})
+    checkpoints.bind(name, *stats);
+  checkpoints.bind("x_window", x_window);
+  checkpoints.bind("n_window", n_window);
+  checkpoints.bind("newton_total", newton_total);
+
+  // After every coupled step k (counted from the start of the coupling): window statistics,
+  // series, VTK frames and progress.
+  const auto each_step = [&] {
+    const long long k = cb.steps() - 1;
+    const int newton_iterations = cb.last_step().newton_iterations;
+    newton_total += newton_iterations;
     const Eigen::VectorXd& x = belt.position();
     const bool measuring = k >= n_total - n_measure;
     if (measuring) {
@@ -183,14 +178,32 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
         series.append({belt.time(), k < n_settle ? 0.0 : 1.0, coupled.bulk_force().x(),
                        coupled.bulk_force().z(), coupled.drive_power(), f[3 * mid + 1].normal_N,
                        side, -total.z(), s.sag_max_m, bulk.energy().kinetic,
-                       static_cast<double>(step.newton_iterations)});
+                       static_cast<double>(newton_iterations)});
     }
     if ((k + 1) % vtk_every == 0) vtk_frames.write_vtk_frame();
     std::ostringstream os;
     os.precision(3);
     os << (k < n_settle ? "loading" : "transport") << " t=" << belt.time() << " s";
     ctx.progress().update(0.05 + 0.95 * static_cast<double>(k + 1) / n_total, os.str());
-  }
+  };
+  // The phases: loading (e), transport (f) up to the window, the window. A resumed run enters
+  // the phase of its restart file's cursor (docs/restart.md).
+  std::vector<Phase> phases{Phase("loading", t_settle),
+                            Phase("transport", (n_transport - n_measure) * co.fem_dt_s),
+                            Phase("measure", n_measure * co.fem_dt_s)};
+  for (auto& ph : phases) ph.each_step = each_step;
+  phases[1].start = [&](bool resumed) {
+    // Step f: the belt runs. The bed is given the belt's speed (it would be accelerated to it
+    // by friction within the first spans) so that the stationary state comes sooner; once (a
+    // resumed run has it in the restored bulk).
+    dynamic_cast<dem::MeshWall&>(bulk.wall(wi)).set_surface_velocity(Vec3(v, 0, 0));
+    if (!resumed)
+      for (auto& pv : bulk.particles().velocity) pv.x() += v;
+  };
+  phases[2].start = [&](bool resumed) {
+    if (!resumed && n_measure > 0) coupled.reset_balance();
+  };
+  cb.run_phases(phases, vtk_frames);
   rig->x = belt.position();
 
   // Stationary results over the window.
@@ -265,7 +278,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
       rec.set("stationary_period_m", model.mesh().period(x_window), "m");
   }
   vtk_frames.finish();
-  record_coupled_run_end(rec, model, rig->x, newton, t_start, bulk);
+  cb.record_run_end(rec, model, rig->x, t_start);
   ctx.progress().finish();
 }
 

@@ -115,12 +115,15 @@ TEST_CASE("a run killed by SIGKILL and resumed gives the unbroken run's results 
 
 namespace {
 // Runs `scene` with restart files, then resumes from the last one and compares the records.
-void check_resume_from_last_checkpoint(const std::string& file,
-                                       const std::vector<io::Override>& overrides, long long every,
-                                       const std::string& dir_name) {
+// clock_keys: the scene's wall-clock results, left out of the comparison with packing's.
+// Returns the phase of the restart file it resumed from.
+int check_resume_from_last_checkpoint(const std::string& file,
+                                      const std::vector<io::Override>& overrides, long long every,
+                                      const std::string& dir_name, int threads = 2,
+                                      const std::vector<std::string>& clock_keys = {}) {
   const fs::path dir = fresh_dir(dir_name);
   auto scene = fullmodel::load_scene(scenes + file, overrides);
-  fullmodel::RunOptions opt{.threads = 2, .seed = 3};
+  fullmodel::RunOptions opt{.threads = threads, .seed = 3};
   opt.checkpoint_every = every;
   opt.checkpoint_file = (dir / "run.restart").string();
   const auto full = fullmodel::run_scene(scene, opt);
@@ -139,11 +142,12 @@ void check_resume_from_last_checkpoint(const std::string& file,
   }
   // Results compared as tables, without the throughput figures of packing's measuring phase
   // (wall clock over the part of the phase the resumed process ran).
-  auto deterministic = [](toml::table t) {
+  auto deterministic = [&clock_keys](toml::table t) {
     for (const char* k :
          {"memory_bytes_per_particle", "measure_steps", "measure_wall_time_s", "measure_cpu_time_s",
           "settled_particle_steps_per_s", "settled_particle_steps_per_cpu_s"})
       t.erase(k);
+    for (const auto& k : clock_keys) t.erase(k);
     return t;
   };
   INFO("unbroken:\n" << full.results << "\nresumed:\n" << again.results);
@@ -152,6 +156,7 @@ void check_resume_from_last_checkpoint(const std::string& file,
   for (size_t s = 0; s < full.series.size(); ++s)
     CHECK(again.series[s].data() == full.series[s].data());
   CHECK(again.warnings == full.warnings);
+  return r.options.resume->cursor.phase;
 }
 }  // namespace
 
@@ -204,4 +209,87 @@ TEST_CASE("a truncated or foreign restart file is refused with the reason", "[re
                     Catch::Contains("not a beltlab restart file"));
   CHECK(shell("run --resume " + (dir / "cut.restart").string(), dir / "log") == 2);
   CHECK_THAT(text_of(dir / "log"), Catch::Contains("cut.restart"));
+}
+
+namespace {
+// The coupled trough made tiny (about 2.5 s a run on one core): one idler spacing of 0.5 m
+// (2 stations), 40 mm particles at 30 % of the DIN cross section (130 particles), FEM step
+// 0.5 ms; loading 40 steps, transport 30 steps of which the last 20 are the window. Roll
+// friction stays on (0.3), so the rolls' friction history and UMFPACK solves are exercised.
+// One thread: the FEM assembly's atomics then add in loop order, so the run is deterministic.
+std::vector<io::Override> tiny_trough(std::vector<io::Override> extra) {
+  std::vector<io::Override> o = {{"trough.stations", "2"},     {"trough.idler_spacing", "0.5"},
+                                 {"bulk.diameters", "[0.04]"}, {"bulk.mass_fractions", "[1.0]"},
+                                 {"bulk.fill", "0.3"},         {"coupling.fem_dt", "5e-4"},
+                                 {"run.settle_time", "0.02"},  {"run.transport_time", "0.015"},
+                                 {"run.measure_time", "0.01"}, {"run.series_every", "2"}};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return o;
+}
+// Full Newton in the coupled steps: the modified Newton's held factorisation is not in the
+// restart file (a resumed run refactorises, docs/restart.md), so only full Newton resumes bitwise.
+const std::vector<io::Override> kFullNewton = {{"coupling.reuse_factorisation", "false"},
+                                               {"coupling.symmetric_iteration_matrix", "false"}};
+const std::vector<std::string> kTroughClock = {"wall_time_s",    "factorise_time_s",
+                                               "analyse_time_s", "time_share_fem",
+                                               "time_share_dem", "time_share_transfer"};
+}  // namespace
+
+TEST_CASE("trough resumes bitwise in its transport and in its window (full Newton)",
+          "[restart][trough]") {
+  // Every 45 coupled steps: the last file is in the transport (loading skipped); every 30: in
+  // the window (two phases skipped, window statistics restored).
+  CHECK(check_resume_from_last_checkpoint("trough.toml", tiny_trough(kFullNewton), 45,
+                                          "beltlab_restart_trough_transport", 1,
+                                          kTroughClock) == 1);
+  CHECK(check_resume_from_last_checkpoint("trough.toml", tiny_trough(kFullNewton), 30,
+                                          "beltlab_restart_trough_window", 1, kTroughClock) == 2);
+}
+
+TEST_CASE("trough with modified Newton resumes within the Newton tolerance", "[restart][trough]") {
+  // The default coupled solver reuses factorisations over steps; a resumed run starts with a
+  // new one, so its iterates differ from the unbroken run's within the Newton tolerance (1e-9 of
+  // the force scale) and the bulk carries the difference on. Measured here: 4e-9 relative in the
+  // load ratio, 6e-9 in the roll reaction sum (one Newton iteration fewer, one CHOLMOD
+  // factorisation more); 1e-5 leaves room for the bulk's growth of it, deterministic here.
+  const fs::path dir = fresh_dir("beltlab_restart_trough_modified");
+  auto scene = fullmodel::load_scene(scenes + "trough.toml", tiny_trough({}));
+  fullmodel::RunOptions opt{.threads = 1, .seed = 3};
+  opt.checkpoint_every = 30;
+  opt.checkpoint_file = (dir / "run.restart").string();
+  const auto full = fullmodel::run_scene(scene, opt);
+  auto r = fullmodel::load_restart(opt.checkpoint_file);
+  const auto again = fullmodel::run_scene(r.scene, r.options);
+  REQUIRE(again.stats.steps == full.stats.steps);
+  for (const char* k : {"load_ratio", "roll_reaction_sum_N", "sag_max_m", "bulk_weight_on_belt_N"})
+    CHECK_THAT(again.real(k), Catch::WithinRel(full.real(k), 1e-5));
+
+  // A file from another version: a missing variable is named; a cut solver state is refused.
+  io::RestartFile bad = io::read_restart_file(opt.checkpoint_file);
+  bad.variables.erase("x_window");
+  io::write_restart_file(bad, dir / "old.restart");
+  auto old = fullmodel::load_restart(dir / "old.restart");
+  CHECK_THROWS_WITH(fullmodel::run_scene(old.scene, old.options),
+                    Catch::Contains("variable 'x_window' of scene 'trough' is missing"));
+  bad = io::read_restart_file(opt.checkpoint_file);
+  bad.solver_state.resize(100);  // inside the belt state
+  io::write_restart_file(bad, dir / "cut.restart");
+  auto cut = fullmodel::load_restart(dir / "cut.restart");
+  CHECK_THROWS_WITH(fullmodel::run_scene(cut.scene, cut.options),
+                    Catch::Contains("coupled belt state: file is truncated"));
+}
+
+TEST_CASE("a restart file of another scene is refused, naming both", "[restart][trough]") {
+  const fs::path dir = fresh_dir("beltlab_restart_foreign_scene");
+  auto packing = fullmodel::load_scene(scenes + "packing.toml", {{"packing.particles", "50"},
+                                                                 {"packing.settle_time", "0.002"},
+                                                                 {"packing.measure_time", "0"}});
+  fullmodel::RunOptions opt{.threads = 1};
+  opt.checkpoint_every = 20;
+  opt.checkpoint_file = (dir / "packing.restart").string();
+  fullmodel::run_scene(packing, opt);
+  fullmodel::RunOptions resume = fullmodel::load_restart(opt.checkpoint_file).options;
+  auto trough = fullmodel::load_scene(scenes + "trough.toml", tiny_trough({}));
+  CHECK_THROWS_WITH(fullmodel::run_scene(trough, resume),
+                    Catch::Contains("restart file of scene 'packing' given for scene 'trough'"));
 }
