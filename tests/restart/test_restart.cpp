@@ -191,16 +191,23 @@ TEST_CASE("scenes that cannot resume refuse --checkpoint-every, naming the scene
   CHECK(!fs::exists(dir / "x.restart"));
 }
 
-TEST_CASE("a truncated or foreign restart file is refused with the reason", "[restart]") {
-  const fs::path dir = fresh_dir("beltlab_restart_bad");
+namespace {
+// A restart file of a 50-particle packing (20 steps), for the tests of refused files.
+fs::path tiny_packing_restart(const fs::path& file) {
   auto scene = fullmodel::load_scene(scenes + "packing.toml", {{"packing.particles", "50"},
                                                                {"packing.settle_time", "0.002"},
                                                                {"packing.measure_time", "0"}});
   fullmodel::RunOptions opt{.threads = 1};
   opt.checkpoint_every = 20;
-  opt.checkpoint_file = (dir / "r.restart").string();
+  opt.checkpoint_file = file.string();
   fullmodel::run_scene(scene, opt);
-  const std::string bytes = text_of(opt.checkpoint_file);
+  return file;
+}
+}  // namespace
+
+TEST_CASE("a truncated or foreign restart file is refused with the reason", "[restart]") {
+  const fs::path dir = fresh_dir("beltlab_restart_bad");
+  const std::string bytes = text_of(tiny_packing_restart(dir / "r.restart"));
   std::ofstream(dir / "cut.restart", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   CHECK_THROWS_WITH(fullmodel::load_restart(dir / "cut.restart"),
                     Catch::Contains("truncated or damaged"));
@@ -281,14 +288,8 @@ TEST_CASE("trough with modified Newton resumes within the Newton tolerance", "[r
 
 TEST_CASE("a restart file of another scene is refused, naming both", "[restart][trough]") {
   const fs::path dir = fresh_dir("beltlab_restart_foreign_scene");
-  auto packing = fullmodel::load_scene(scenes + "packing.toml", {{"packing.particles", "50"},
-                                                                 {"packing.settle_time", "0.002"},
-                                                                 {"packing.measure_time", "0"}});
-  fullmodel::RunOptions opt{.threads = 1};
-  opt.checkpoint_every = 20;
-  opt.checkpoint_file = (dir / "packing.restart").string();
-  fullmodel::run_scene(packing, opt);
-  fullmodel::RunOptions resume = fullmodel::load_restart(opt.checkpoint_file).options;
+  const auto resume =
+      fullmodel::load_restart(tiny_packing_restart(dir / "packing.restart")).options;
   auto trough = fullmodel::load_scene(scenes + "trough.toml", tiny_trough({}));
   CHECK_THROWS_WITH(fullmodel::run_scene(trough, resume),
                     Catch::Contains("restart file of scene 'packing' given for scene 'trough'"));
