@@ -81,14 +81,17 @@ TEST_CASE("calibrate under mpirun -np 2 leaves the files of a serial run and res
   CHECK(json_count(root / "mpi" / "report.json", "dem_runs_new") == 0);
   CHECK(json_count(root / "mpi" / "report.json", "dem_runs_reused") == 10);
 
-  // Kill an MPI calibration (SIGTERM to mpirun, which kills the ranks) once it has stored 3 runs,
-  // then restart it: the stored runs are reused, and the files end up equal to the serial ones.
+  // Kill an MPI calibration once it has stored 3 runs (SIGKILL to mpirun and its ranks, one
+  // process group: with SIGTERM mpirun let the ranks run on, and at 0.15 s a run the calibration
+  // sometimes finished all 10 before it stopped), then restart it: the stored runs are reused,
+  // and the files end up equal to the serial ones.
   const fs::path killed = root / "killed";
   const std::string command = "cd " + killed.string() + " && exec " + mpirun() + BELTLAB_BINARY +
                               " calibrate " + config + " --json report.json > log 2>&1";
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
+    setpgid(0, 0);
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -96,10 +99,19 @@ TEST_CASE("calibrate under mpirun -np 2 leaves the files of a serial run and res
   while (stored_runs(killed) < 3 &&
          std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  kill(pid, SIGTERM);
+  kill(-pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
-  const size_t before = stored_runs(killed);
+  // The ranks are mpirun's children but may sit in their own process group; orphaned, they
+  // abort once they notice mpirun is gone, and rank 0 may store one more run before that:
+  // count once the store has stopped changing.
+  size_t before = stored_runs(killed);
+  for (int quiet = 0; quiet < 3;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const size_t now = stored_runs(killed);
+    quiet = now == before ? quiet + 1 : 0;
+    before = now;
+  }
   CHECK(before >= 3);
   CHECK(before < 10);
   CHECK_FALSE(fs::exists(killed / "report.json"));
