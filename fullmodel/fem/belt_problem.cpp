@@ -1,6 +1,7 @@
 #include "belt_problem.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace beltlab::fem {
 
@@ -48,6 +49,7 @@ int BeltProblem::solve_static(NewtonSolver& newton, Eigen::VectorXd& x, int step
   int iterations = 0;
   double lambda = lambda0, dl = (1.0 - lambda0) / std::max(steps, 1);
   const double dl_min = dl / 64;
+  bool recovered = false;  // a failed increment was halved and the ramp went on
   while (lambda < 1.0 - 1e-12) {
     const double target = std::min(1.0, lambda + dl);
     Eigen::VectorXd trial = x;
@@ -58,6 +60,7 @@ int BeltProblem::solve_static(NewtonSolver& newton, Eigen::VectorXd& x, int step
     } catch (const NewtonFailure&) {
       if (dl * 0.5 < dl_min) throw;
       dl *= 0.5;
+      recovered = true;
       continue;
     }
     x = trial;
@@ -65,6 +68,10 @@ int BeltProblem::solve_static(NewtonSolver& newton, Eigen::VectorXd& x, int step
     commit(x);
     if (on_step) on_step(lambda);
   }
+  // The failed attempt saved its state for a diagnosis that is no longer the run's: left there,
+  // the file would look like the record of a failure (NewtonOptions::failure_state_path).
+  if (recovered && !newton.options().failure_state_path.empty())
+    std::remove(newton.options().failure_state_path.c_str());
   return iterations;
 }
 
