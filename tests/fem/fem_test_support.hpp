@@ -44,4 +44,20 @@ inline void simply_support(BeltProblem& prob) {
   prob.fix(mesh.cp(0, 0), 1);
 }
 
+/// A flat strip periodic in x pretensioned by the force T through the seam, solved in the plane:
+/// x and y of one centre-line control point and z of all are held (the rigid modes of an
+/// in-plane problem; out of plane, the translation in z and the roll about x would be free).
+/// Returns the solved configuration; the z restraints stay set.
+inline Eigen::VectorXd pretension_periodic_in_plane(BeltProblem& prob, double T,
+                                                    NewtonSolver& newton) {
+  const auto& mesh = prob.model().mesh();
+  prob.fix(mesh.cp(0, mesh.ny() / 2), 0);
+  prob.fix(mesh.cp(0, mesh.ny() / 2), 1);
+  for (int c = 0; c < mesh.control_points(); ++c) prob.fix(c, 2);
+  prob.dead_load = prob.model().period_load(T);
+  Eigen::VectorXd x = mesh.reference();
+  prob.solve_static(newton, x, 1, "pretension");
+  return x;
+}
+
 }  // namespace beltlab::fem::test

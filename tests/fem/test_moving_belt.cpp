@@ -35,18 +35,11 @@ TEST_CASE("moving periodic belt: waves travel at v + c and v - c (d'Alembert)",
   BeltModel model(BeltMesh(spec), test::material(1e-3, 1e-3, 5e-4, 0.0, E, t, rho), v);
   const auto& mesh = model.mesh();
   BeltProblem prob(model);
-  // Rigid modes in the plane: x and y of one centre-line point; z of all for the static
-  // pretension (a flat in-plane problem), released for the wave.
-  const int anchor = mesh.cp(0, mesh.ny() / 2);
-  prob.fix(anchor, 0);
-  prob.fix(anchor, 1);
-  for (int k = 0; k < mesh.control_points(); ++k) prob.fix(k, 2);
-  prob.dead_load = model.period_load(seam_force);
-  Eigen::VectorXd x = mesh.reference();
+  // Pretension in the plane (z held), released for the wave.
   NewtonOptions opt;
   opt.relative_tolerance = 1e-12;
   NewtonSolver newton(opt);
-  prob.solve_static(newton, x, 1, "pretension");
+  Eigen::VectorXd x = test::pretension_periodic_in_plane(prob, seam_force, newton);
   for (int k = 0; k < mesh.control_points(); ++k) prob.fixed[3 * k + 2] = 0;
   // The wave speed from the solved state: the transverse stiffness per reference length is the
   // seam force over the stretch lambda = P / L (the nominal tension along the stretched

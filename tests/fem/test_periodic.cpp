@@ -62,17 +62,10 @@ TEST_CASE("periodic strip under pretension alone: uniform force T/B, stretch T L
   BeltModel model(BeltMesh(periodic_strip(L, B, 8, 3)), test::material(1.0, 1.0, 0.5, 0.3, E, t));
   const auto& mesh = model.mesh();
   BeltProblem prob(model);
-  // Rigid modes: x and y of one centre-line control point; z of all (an in-plane problem: no
-  // out-of-plane load, the translation in z and the roll about x would be free).
-  prob.fix(mesh.cp(0, mesh.ny() / 2), 0);
-  prob.fix(mesh.cp(0, mesh.ny() / 2), 1);
-  for (int c = 0; c < mesh.control_points(); ++c) prob.fix(c, 2);
-  prob.dead_load = model.period_load(T);
-  Eigen::VectorXd x = mesh.reference();
   NewtonOptions opt;
   opt.relative_tolerance = 1e-12;
   NewtonSolver newton(opt);
-  prob.solve_static(newton, x, 1, "pretension");
+  const Eigen::VectorXd x = test::pretension_periodic_in_plane(prob, T, newton);
 
   // The homogeneous stretch is in the B-spline space (linear in xi, eta), so the discrete
   // solution is the exact one: the nominal axial force per width dpsi/da1 . e_x (A1 = e_x) is
