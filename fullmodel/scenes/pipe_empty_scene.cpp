@@ -7,8 +7,8 @@ namespace beltlab::fullmodel::scenes {
 std::string PipeEmptyScene::summary() const {
   return "A flat belt rolled into a pipe by closing moments on its long edges inside staggered "
          "hexagonal 6-roll panels, the moments released onto the rolls, then loaded by its weight "
-         "(case VF0) or not (ZG); per-roll forces against the pipe rotation angle. No self-contact "
-         "in the overlap.";
+         "(case VF0) or not (ZG); per-roll forces against the pipe rotation angle. Self-contact of "
+         "the overlap's layers optional (pipe.self_contact, off by default).";
 }
 
 void PipeEmptyScene::declare_keys(io::SceneSchema& s) const {
