@@ -43,6 +43,7 @@ bool SparseDirectSolver::factorise(const SparseMatrix& K, bool symmetric) {
       held_ = "cholmod";
       return true;
     }
+    ++t_.cholmod_not_positive_definite;
   }
   return factorise_lu(K);
 }

@@ -18,6 +18,8 @@ namespace beltlab::fem {
 
 struct SolverTimings {
   long long cholmod_factorisations = 0, umfpack_factorisations = 0, analyses = 0;
+  // CHOLMOD factorisations that found the matrix not positive definite, and went to UMFPACK
+  long long cholmod_not_positive_definite = 0;
   long long solves = 0;  // back-substitutions (more than factorisations when one is reused)
   double analyse_s = 0, factorise_s = 0, solve_s = 0;
 };

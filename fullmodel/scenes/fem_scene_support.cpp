@@ -212,6 +212,10 @@ void record_solver_stats(io::RunRecord& rec, fem::NewtonSolver& newton) {
   rec.set("newton_iterations", newton.total_iterations());
   rec.set("cholmod_factorisations", t.cholmod_factorisations);
   rec.set("umfpack_factorisations", t.umfpack_factorisations);
+  // A symmetric matrix (symmetric_iteration_matrix, a frictionless tangent) goes to UMFPACK when
+  // CHOLMOD finds it not positive definite (compressed belt regions, contact opening): counted,
+  // so that the switch, and its cost, are visible.
+  rec.set("cholmod_not_positive_definite", t.cholmod_not_positive_definite);
   rec.set("factorise_time_s", t.factorise_s, "s");
   rec.set("analyse_time_s", t.analyse_s, "s");
 }
