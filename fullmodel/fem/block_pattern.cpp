@@ -72,21 +72,28 @@ void BlockPattern::add(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke, double
   if (period_dof_ >= 0) add_period_terms(K, e, Ke, scale, shifts_[e]);
 }
 
-void BlockPattern::add_blocks(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke,
-                              double scale) const {
-  const int n = element_size_[e];
-  const auto& sc = scatter_[e];
+namespace {
+/// Adds scale Ke into K's value array, block (a, b) column s at value index
+/// base[(a n + b) 3 + s] (its 3 rows consecutive). Atomic: elements may be added concurrently.
+void scatter_blocks(SparseMatrix& K, int n, const std::vector<int>& base, const Eigen::MatrixXd& Ke,
+                    double scale) {
   double* v = K.valuePtr();
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b)
       for (int s = 0; s < 3; ++s) {
-        const int base = sc[(static_cast<size_t>(a) * n + b) * 3 + s];
+        const int i0 = base[(static_cast<size_t>(a) * n + b) * 3 + s];
         for (int r = 0; r < 3; ++r) {
           const double val = scale * Ke(3 * a + r, 3 * b + s);
 #pragma omp atomic
-          v[base + r] += val;
+          v[i0 + r] += val;
         }
       }
+}
+}  // namespace
+
+void BlockPattern::add_blocks(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke,
+                              double scale) const {
+  scatter_blocks(K, element_size_[e], scatter_[e], Ke, scale);
 }
 
 void BlockPattern::add(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke, double scale,
@@ -149,17 +156,7 @@ bool BlockPattern::add_dense(SparseMatrix& K, const std::vector<int>& cps,
         base[(static_cast<size_t>(a) * n + b) * 3 + s] = static_cast<int>(it - inner);
       }
     }
-  double* v = K.valuePtr();
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b)
-      for (int s = 0; s < 3; ++s) {
-        const int i0 = base[(static_cast<size_t>(a) * n + b) * 3 + s];
-        for (int r = 0; r < 3; ++r) {
-          const double val = scale * Ke(3 * a + r, 3 * b + s);
-#pragma omp atomic
-          v[i0 + r] += val;
-        }
-      }
+  scatter_blocks(K, n, base, Ke, scale);
   return true;
 }
 
