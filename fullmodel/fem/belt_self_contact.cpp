@@ -103,6 +103,16 @@ BeltSelfContact::Projection BeltSelfContact::project(const Eigen::VectorXd& x, i
   return pr;
 }
 
+double BeltSelfContact::point_force_N(int k, const Projection& pr) const {
+  return kn_ * (thickness_ - pr.distance) * model_.quadrature()[slaves_[k]].area * pr.edge_weight;
+}
+
+bool BeltSelfContact::within_reach(int k, const Projection& pr) const {
+  const int nex = model_.mesh().basis_x().elements();
+  const int own = model_.quadrature()[slaves_[k]].element % nex;
+  return std::abs(pr.at.element % nex - own) <= zone_.column_reach;
+}
+
 Eigen::MatrixXd BeltSelfContact::contact_tangent(const Eigen::VectorXd& x, int k,
                                                  const Projection& pr) const {
   // Consistent linearisation of the point-to-surface penalty (Wriggers, Computational Contact
@@ -185,7 +195,7 @@ void BeltSelfContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMa
     const Projection pr = project(x, k);
     if (!pr.found || pr.distance >= thickness_) continue;
     const auto& q = qps[slaves_[k]];
-    const double w = q.area * pr.edge_weight, force = kn_ * (thickness_ - pr.distance) * w;  // N
+    const double force = point_force_N(k, pr);
     scale += force;
     const auto& cs = mesh.element_control_points(q.element);
     const auto& cm = mesh.element_control_points(pr.at.element);
@@ -204,8 +214,7 @@ void BeltSelfContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMa
     if (!K) continue;
     // Beyond the pattern's reach (a trial state of a line search may slide the layers far):
     // the force counts, its tangent is left out; summary() reports such points at a state.
-    const int nex = mesh.basis_x().elements();
-    if (std::abs(pr.at.element % nex - q.element % nex) > zone_.column_reach) continue;
+    if (!within_reach(k, pr)) continue;
     const Eigen::MatrixXd Ke = contact_tangent(x, k, pr);
     std::vector<int> cps(cs);
     cps.insert(cps.end(), cm.begin(), cm.end());
@@ -220,18 +229,15 @@ void BeltSelfContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMa
 BeltSelfContact::Summary BeltSelfContact::summary(const Eigen::VectorXd& x) const {
   Summary s;
   s.min_distance_m = INFINITY;
-  const auto& qps = model_.quadrature();
   for (int k = 0; k < static_cast<int>(slaves_.size()); ++k) {
     const Projection pr = project(x, k);
     if (!pr.found) continue;
     ++s.points_projected;
-    const int nex = model_.mesh().basis_x().elements();
-    if (std::abs(pr.at.element % nex - qps[slaves_[k]].element % nex) > zone_.column_reach)
-      ++s.points_out_of_reach;
+    if (!within_reach(k, pr)) ++s.points_out_of_reach;
     s.min_distance_m = std::min(s.min_distance_m, pr.distance);
     if (pr.distance >= thickness_) continue;
     ++s.points_in_contact;
-    s.normal_force_N += kn_ * (thickness_ - pr.distance) * qps[slaves_[k]].area * pr.edge_weight;
+    s.normal_force_N += point_force_N(k, pr);
     s.max_penetration_m = std::max(s.max_penetration_m, thickness_ - pr.distance);
   }
   return s;

@@ -74,6 +74,10 @@ class BeltSelfContact : public ForceContribution {
     double edge_weight_slope = 0;  // its derivative in eta, 1/m
   };
   Projection project(const Eigen::VectorXd& x, int slave) const;
+  /// The contact force of slave point k (N): k_n (t - g) times its area and edge weight.
+  double point_force_N(int k, const Projection& pr) const;
+  /// The projection lies within column_reach elements along x of the point (in the pattern).
+  bool within_reach(int k, const Projection& pr) const;
   /// The element tangent of slave point k in contact, over the slave element's then the
   /// master element's control points.
   Eigen::MatrixXd contact_tangent(const Eigen::VectorXd& x, int k, const Projection& pr) const;

@@ -69,7 +69,7 @@ std::unique_ptr<PipeRig> build_pipe_rig(const io::SceneConfig::View& root) {
   // edge, one turn 2 pi r_mid further across the belt. The zones reach beyond the overlap by a
   // quarter of it or one element across, so that a point still touching after the pipe opens
   // onto the rolls (r grows by the clearance) stays inside them.
-  const double overlap = W - 2 * M_PI * r_mid;
+  const double overlap = rig->overlap_m();
   fem::OverlapZone zone;
   zone.turn_length_m = 2 * M_PI * r_mid;
   zone.column_reach = 1;  // the layers stay within an element of each other along x
@@ -182,7 +182,7 @@ void record_pipe_panel(const PipeRig& rig, const std::vector<double>& normals,
   }
   rec.set_node("middle_panel_normal_N", std::move(mid), {{"", "N"}});
   rec.set("middle_panel_normal_sum_N", sum, "N");
-  rec.set("overlap_m", rig.width_m - 2 * M_PI * rig.mid_radius_m, "m");
+  rec.set("overlap_m", rig.overlap_m(), "m");
   rec.set("rotation_angle_deg", root.sub("pipe").real("rotation_angle"), "deg");
   const auto s = rig.self_contact->summary(rig.x);
   rec.set("overlap_min_distance_m", s.min_distance_m, "m");

@@ -4,6 +4,7 @@
 // pretensioned, the moments released so that the belt opens onto the rolls, then loaded by its
 // weight (VF cases) or not (ZG). `pipe_empty` stops there; `pipe` fills it with bulk
 // (pipe_scene.hpp).
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,8 @@ struct PipeRig {
   Eigen::VectorXd x;       // the belt's configuration
   Eigen::VectorXd pull;    // the pretension at the belt ends
   Eigen::VectorXd weight;  // the belt's weight (zero in case ZG)
+  /// The overlap of the belt's edges at the formed mid-surface radius, m.
+  double overlap_m() const { return width_m - 2 * M_PI * mid_radius_m; }
   /// x of the centre of panel k, m.
   double panel_x(int k) const { return (k + 0.5) * panel_spacing_m; }
 };
