@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "fem_step_choice.hpp"
 #include "fullmodel/core/error.hpp"
 
 namespace beltlab::coupling {
@@ -188,18 +189,7 @@ void BeltBulkCoupling::start() {
     bulk_load_ = transfer_.surface().nodal_loads(prob_.model(), window_node_forces_);
   }
   load_.set(window_node_forces_, stiffness, transfer_.surface().positions(belt_.position()));
-  // Belt mass per surface node: a third of the areas of the triangles around it times the
-  // mass per area (rho h), in the current shape.
-  {
-    const auto p = transfer_.surface().positions(belt_.position());
-    const double mass_per_area =
-        prob_.model().material().density_kg_m3 * prob_.model().material().thickness_m;
-    node_mass_.assign(ns, 0.0);
-    for (const auto& t : transfer_.surface().triangles()) {
-      const double a = 0.5 * (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).norm();
-      for (int c = 0; c < 3; ++c) node_mass_[t[c]] += mass_per_area * a / 3.0;
-    }
-  }
+  node_mass_ = belt_node_masses(prob_.model(), transfer_.surface(), belt_.position());
   if (!load_registered_) prob_.contributions.push_back(&load_);
   load_registered_ = true;
   transfer_.dem_nodes(belt_.position(), belt_.velocity(), nodes_, node_velocity_);

@@ -76,6 +76,14 @@ struct HertzNormal {
   static double contact_time(const PairCoefficients& c, double m_eff, double r_eff, double v) {
     return 2.868 * std::pow(m_eff * m_eff / (r_eff * c.E_eff * c.E_eff * v), 0.2);
   }
+  /// Tangent normal stiffness Sn = 2 E* sqrt(R* delta_max) at the deepest overlap of an undamped
+  /// impact at speed v, where the kinetic energy 1/2 m* v^2 is all in the spring (energy() above):
+  /// delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5). The stiffest this contact gets, N/m.
+  static double impact_stiffness(const PairCoefficients& c, double m_eff, double r_eff, double v) {
+    const double delta_max =
+        std::pow(15.0 * m_eff * v * v / (16.0 * c.E_eff * std::sqrt(r_eff)), 0.4);
+    return 2.0 * c.E_eff * std::sqrt(r_eff * delta_max);
+  }
 };
 
 struct HookeNormal {
@@ -89,6 +97,9 @@ struct HookeNormal {
   }
   static double contact_time(const PairCoefficients& c, double m_eff, double, double) {
     return M_PI * std::sqrt(m_eff / c.kn_linear);
+  }
+  static double impact_stiffness(const PairCoefficients& c, double, double, double) {
+    return c.kn_linear;
   }
 };
 

@@ -1,5 +1,6 @@
 #include "belt_surface.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace beltlab::fem {
@@ -47,6 +48,28 @@ std::vector<Vec3> BeltSurface::positions(const Eigen::VectorXd& x) const {
   std::vector<Vec3> out(samples_.size());
   for (size_t k = 0; k < samples_.size(); ++k) out[k] = mesh_.point(x, samples_[k]);
   return out;
+}
+
+std::vector<double> BeltSurface::node_areas(const Eigen::VectorXd& x) const {
+  const std::vector<Vec3> p = positions(x);
+  std::vector<double> area(p.size(), 0.0);
+  std::vector<char> seam(triangles_.size(), 0);
+  for (int t : seam_triangles_) seam[t] = 1;
+  const double period = closed_ ? mesh_.period(x) : 0.0;
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    std::array<Vec3, 3> c;
+    for (int q = 0; q < 3; ++q) c[q] = p[triangles_[t][q]];
+    if (seam[t]) {
+      // A seam triangle joins the last column to the first: bring the first column's nodes
+      // (a period behind the others) to their image, so the triangle has its true size.
+      const double x_max = std::max({c[0].x(), c[1].x(), c[2].x()});
+      for (auto& n : c)
+        if (n.x() < x_max - 0.5 * period) n.x() += period;
+    }
+    const double a = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
+    for (int q = 0; q < 3; ++q) area[triangles_[t][q]] += a / 3.0;
+  }
+  return area;
 }
 
 std::vector<Vec3> BeltSurface::velocities(const Eigen::VectorXd& v) const {

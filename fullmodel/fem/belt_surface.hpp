@@ -41,6 +41,10 @@ class BeltSurface {
   const std::vector<int>& seam_triangles() const { return seam_triangles_; }
   /// Node positions of configuration x (mid-surface), m.
   std::vector<Vec3> positions(const Eigen::VectorXd& x) const;
+  /// Area a node carries in configuration x: a third of the areas of its triangles, m2 (a seam
+  /// triangle's first-column nodes taken one period further along x). Times rho h: the belt
+  /// mass per node, which the coupling's contact mode sqrt(k / m_node) refers to.
+  std::vector<double> node_areas(const Eigen::VectorXd& x) const;
   /// Node velocities from control-point velocities v, m/s.
   std::vector<Vec3> velocities(const Eigen::VectorXd& v) const;
   /// Control-point loads (N per dof) from forces on the nodes, N.

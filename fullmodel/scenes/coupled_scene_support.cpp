@@ -32,8 +32,16 @@ void declare_bulk_keys(io::SceneSchema& s, const std::vector<double>& diameters,
 
 void declare_coupling_keys(io::SceneSchema& s) {
   s.describe_section("coupling", "the FEM/DEM coupling (fullmodel/coupling)");
-  s.add(io::real_key("coupling.fem_dt", "s", 2e-4, 0.0, 0.1,
-                     "FEM step; the DEM sub-cycles ceil(fem_dt / dem dt) steps in it", false));
+  s.add(io::real_key("coupling.fem_dt", "s", 0.0, 0.0, 0.1,
+                     "FEM step; the DEM sub-cycles ceil(fem_dt / dem dt) steps in it. 0: "
+                     "automatic, a whole number of DEM steps with the estimated bulk-on-belt "
+                     "contact mode at omega dt_F = coupling.contact_omega_dt (docs/coupling.md)"));
+  s.add(io::real_key("coupling.fem_dt_max", "s", 1e-3, 0.0, 0.1,
+                     "largest automatic FEM step (accuracy of the belt's dynamics)", false));
+  s.add(io::real_key("coupling.contact_omega_dt", "-", 0.5, 0.0, 2.0,
+                     "automatic FEM step: omega dt_F of the stiffest estimated bulk-on-belt "
+                     "contact, omega = sqrt(k / m_node)",
+                     false));
   s.add(io::real_key("coupling.rho_infinity", "-", 1.0, 0.0, 1.0,
                      "generalised-alpha spectral radius of the coupled belt steps"));
   // On by default: 2.3 -> 0.25 factorisations per FEM step on the shipped trough, results
@@ -71,14 +79,41 @@ void check_one_gravity(const io::SceneConfig::View& root) {
         "set loads.gravity (dem.gravity must equal it)");
 }
 
-coupling::CouplingOptions read_coupling_options(const io::SceneConfig::View& root,
-                                                double dem_dt_s) {
+coupling::FemStepChoice choose_coupled_fem_step(const io::SceneConfig::View& root,
+                                                const fem::BeltProblem& problem,
+                                                const coupling::SurfaceTransfer& transfer,
+                                                const Eigen::VectorXd& x,
+                                                const dem::DemSystem& bulk, int mesh_wall_index) {
   const auto cp = root.sub("coupling");
-  coupling::CouplingOptions co;
-  co.fem_dt_s = cp.real("fem_dt");
-  co.max_dem_dt_s = dem_dt_s;
-  co.rho_infinity = cp.real("rho_infinity");
-  return co;
+  coupling::FemStepOptions fo;
+  fo.given_dt_s = cp.real("fem_dt");
+  fo.max_dt_s = cp.real("fem_dt_max");
+  fo.omega_dt_target = cp.real("contact_omega_dt");
+  fo.impact_speed_m_s = root.sub("dem").real("impact_speed");
+  std::string why;
+  if (!fo.IsValid(&why)) throw InputError(why);
+  return coupling::choose_fem_step(
+      bulk, mesh_wall_index, transfer.surface().positions(x),
+      coupling::belt_node_masses(problem.model(), transfer.surface(), x), bulk.options().dt, fo);
+}
+
+void record_fem_step_choice(const coupling::FemStepChoice& c, io::RunRecord& rec) {
+  rec.set("fem_dt_criterion", c.criterion);
+  rec.set("fem_dt_contact_omega_estimate_rad_s", c.contact_omega_rad_s, "rad/s");
+  rec.set("fem_dt_contact_stiffness_estimate_N_m", c.contact_stiffness_N_m, "N/m");
+  rec.set("fem_dt_node_mass_kg", c.node_mass_kg, "kg");
+  rec.set("fem_dt_landing_speed_m_s", c.landing_speed_m_s, "m/s");
+  if (!c.landing_speed_source.empty())
+    rec.set("fem_dt_landing_speed_source", c.landing_speed_source);
+  rec.set("fem_dt_omega_dt_estimate", c.omega_dt(), "-");
+  // The limit of the measured figure (record_coupling_balances): a given step that the estimate
+  // already puts above it is worth saying before the run, not only after.
+  if (c.criterion == "given" && c.omega_dt() > 2.0)
+    rec.warn("coupling.fem_dt = " + std::to_string(c.dt_s) +
+             " s: the estimated bulk-on-belt contact mode has omega dt_F = " +
+             std::to_string(c.omega_dt()) + " > 2 (landing at " +
+             std::to_string(c.landing_speed_m_s) +
+             " m/s); coupling.fem_dt = 0 chooses the step (docs/coupling.md)");
 }
 
 CoupledBelt::CoupledBelt(const io::SceneConfig::View& root, fem::BeltProblem& problem,
@@ -90,12 +125,17 @@ CoupledBelt::CoupledBelt(const io::SceneConfig::View& root, fem::BeltProblem& pr
   belt_ =
       std::make_unique<fem::GeneralizedAlpha>(problem, root.sub("coupling").real("rho_infinity"));
   belt_->start(x, Eigen::VectorXd::Zero(x.size()));
-  options_ = read_coupling_options(root, bulk.options().dt);
+  const coupling::FemStepChoice step =
+      choose_coupled_fem_step(root, problem, transfer, x, bulk, mesh_wall_index);
+  options_.fem_dt_s = step.dt_s;
+  options_.max_dem_dt_s = bulk.options().dt;
+  options_.rho_infinity = root.sub("coupling").real("rho_infinity");
   apply_coupled_solver_options(root, newton);
   coupling_ = std::make_unique<coupling::BeltBulkCoupling>(problem, *belt_, newton, transfer, bulk,
                                                            mesh_wall_index, options_);
   coupling_->start();
   record_coupling_setup(*coupling_, options_.fem_dt_s, record);
+  record_fem_step_choice(step, record);
 }
 
 CoupledBelt::~CoupledBelt() = default;

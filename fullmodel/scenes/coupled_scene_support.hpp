@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fullmodel/coupling/belt_bulk_coupling.hpp"
+#include "fullmodel/coupling/fem_step_choice.hpp"
 #include "fullmodel/fem/idler_roll.hpp"
 #include "fullmodel/fem/newton_solver.hpp"
 #include "fullmodel/fem/roll_contact.hpp"
@@ -27,9 +28,9 @@ class RunContext;
 /// density over the bed's solid fraction, so that a bed of the real volume has the real weight).
 void declare_bulk_keys(io::SceneSchema& schema, const std::vector<double>& diameters_m,
                        const std::vector<double>& mass_fractions, const std::string& help);
-/// Declares coupling.fem_dt, coupling.rho_infinity and the modified-Newton keys of the coupled
-/// belt steps (coupling.reuse_factorisation, reuse_contraction, reuse_max_steps,
-/// symmetric_iteration_matrix).
+/// Declares coupling.fem_dt (0: automatic), fem_dt_max, contact_omega_dt, coupling.rho_infinity and
+/// the modified-Newton keys of the coupled belt steps (coupling.reuse_factorisation,
+/// reuse_contraction, reuse_max_steps, symmetric_iteration_matrix).
 void declare_coupling_keys(io::SceneSchema& schema);
 /// The coupled steps' solver options (modified Newton, docs/fem.md) from coupling.* into newton;
 /// InputError (naming coupling.*) for an invalid combination. The forming steps before use
@@ -37,8 +38,17 @@ void declare_coupling_keys(io::SceneSchema& schema);
 void apply_coupled_solver_options(const io::SceneConfig::View& root, fem::NewtonSolver& newton);
 /// A coupled scene has one gravity: InputError unless dem.gravity equals loads.gravity.
 void check_one_gravity(const io::SceneConfig::View& root);
-/// coupling.* as options; max_dem_dt_s is the DEM's step (after choose_time_step).
-coupling::CouplingOptions read_coupling_options(const io::SceneConfig::View& root, double dem_dt_s);
+/// The FEM step of the coupled steps (coupling.fem_dt, fem_dt_max, contact_omega_dt and
+/// dem.impact_speed; coupling::choose_fem_step) for the bulk as it is and the belt at x, with the
+/// DEM step already chosen; InputError naming the key for a value out of range.
+coupling::FemStepChoice choose_coupled_fem_step(const io::SceneConfig::View& root,
+                                                const fem::BeltProblem& problem,
+                                                const coupling::SurfaceTransfer& transfer,
+                                                const Eigen::VectorXd& x,
+                                                const dem::DemSystem& bulk, int mesh_wall_index);
+/// fem_dt_criterion and the estimate behind the step (fem_dt_contact_omega_estimate_rad_s, ...);
+/// a warning where a given step leaves the estimated contact mode unresolved.
+void record_fem_step_choice(const coupling::FemStepChoice& choice, io::RunRecord& record);
 
 /// The coupled belt of a scene, one owner of what the trough and the pipe set up alike: the
 /// belt's generalised-alpha integrator (coupling.rho_infinity) started at rest at x, the coupled

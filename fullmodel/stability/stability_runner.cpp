@@ -211,8 +211,9 @@ CaseResult run_case(const Case& c, const SuiteOptions& o) {
     const double v = result_at(rec.results, k, found);
     if (found) res.figures.emplace_back(k, v);
   }
-  if (const auto* crit = rec.results.get_as<std::string>("dt_criterion"))
-    res.text_figures.push_back("dt_criterion = " + crit->get());
+  for (const char* k : {"dt_criterion", "fem_dt_criterion"})
+    if (const auto* crit = rec.results.get_as<std::string>(k))
+      res.text_figures.push_back(std::string(k) + " = " + crit->get());
   res.passed = res.failures.empty();
   return res;
 }

@@ -8,6 +8,7 @@
 
 #include "../fem/fem_test_support.hpp"
 #include "fullmodel/coupling/belt_bulk_coupling.hpp"
+#include "fullmodel/coupling/fem_step_choice.hpp"
 #include "fullmodel/fem/belt_surface.hpp"
 #include "fullmodel/fem/generalized_alpha.hpp"
 
@@ -89,13 +90,35 @@ TEST_CASE("coupling: a particle resting on a span deflects it as a static point 
     fem::GeneralizedAlpha belt(span.prob, rho_inf);
     belt.start(span.x, Eigen::VectorXd::Zero(span.x.size()));
     fem::NewtonSolver newton;
-    coupling::CouplingOptions co;
-    // 0.2 ms: the contact of this heavy (1 kg) particle on a light belt node (50 g) rings at
-    // about 1700 rad/s; the staggered scheme needs it resolved (at 1 ms the test's run
-    // chatters: the force at rest is off by 3 % at rho_inf = 0, unstable at 0.5-1).
-    co.fem_dt_s = 2e-4;
     // Contact period 2 pi sqrt(m/k) = 16 ms at k = 1.5e5 N/m (Hertz at m g): 5e-5 s is 1/320.
-    co.max_dem_dt_s = 5e-5;
+    const double dem_dt = 5e-5;
+    // The automatic FEM step (coupling::choose_fem_step), here aimed at omega dt_F = 1, twice
+    // the scenes' default target (coupling.contact_omega_dt = 0.5): this run checks that the
+    // estimate leaves that margin. The estimate by hand: the particle lands at most at
+    // dem.impact_speed 1 m/s (free fall from its 25 mm above the mid-surface: 0.7 m/s);
+    // Hertz with E* = 1e8 / (2 (1 - 0.3^2)) = 5.4945e7 Pa, R = 20 mm, m = 1 kg gives
+    // delta_max = (15 m v^2 / (16 E* sqrt R))^0.4 = 1.7085 mm and k = 2 E* sqrt(R delta_max) =
+    // 6.4236e5 N/m; the belt's 2 kg over 55 surface nodes (plus the pretension's 0.1 % stretch)
+    // gives m_node = 36.4 g, omega = 4204 rad/s, and floor(1 / omega / 5e-5) = 4 DEM steps.
+    coupling::FemStepOptions fo;
+    fo.omega_dt_target = 1.0;
+    fo.impact_speed_m_s = 1.0;
+    const coupling::FemStepChoice choice =
+        coupling::choose_fem_step(bulk, wi, surface.positions(span.x),
+                                  coupling::belt_node_masses(model, surface, span.x), dem_dt, fo);
+    CHECK(choice.criterion == "bulk_contact");
+    CHECK(choice.landing_speed_source == "dem.impact_speed");
+    CHECK(choice.contact_stiffness_N_m == Approx(6.4236e5).epsilon(1e-4));  // 5 digits by hand
+    // The stretch under pretension changes the area by about 1e-3 (E t = 2 MN/m, 2.5 kN/m).
+    CHECK(choice.node_mass_kg == Approx(2.0 / 55).epsilon(3e-3));
+    CHECK(choice.subcycles == 4);
+    CHECK(choice.dt_s == Approx(2e-4).epsilon(1e-12));
+    // The step at which this case chatters (1 ms: the force at rest off by 3 % at rho_inf = 0,
+    // unstable at 0.5-1, measured when the test was written) is one the estimate flags.
+    CHECK(choice.contact_omega_rad_s * 1e-3 > 2.0);
+    coupling::CouplingOptions co;
+    co.fem_dt_s = choice.dt_s;
+    co.max_dem_dt_s = dem_dt;
     co.rho_infinity = rho_inf;
     coupling::BeltBulkCoupling coupled(span.prob, belt, newton, transfer, bulk, wi, co);
     coupled.start();
