@@ -59,12 +59,25 @@ bool NewtonOptions::IsValid(std::string* why) const {
   if (reuse_max_solves < 0)
     return fail("Newton reuse_max_solves " + std::to_string(reuse_max_solves) +
                 ": allowed 0 (no limit) or more");
+  if (!(max_increment >= 0))
+    return fail("Newton max_increment " + std::to_string(max_increment) +
+                " m: allowed 0 (no limit) or more");
   if (symmetric_iteration_matrix && !reuse_factorisation)
     return fail(
         "Newton symmetric_iteration_matrix without reuse_factorisation: the symmetric "
         "approximation is an iteration matrix of the modified Newton only; enable "
         "reuse_factorisation");
   return true;
+}
+
+void NewtonSolver::limit_increment(Eigen::VectorXd& dx) const {
+  // A trust region on the displacements: far from the solution (a belt meeting its rolls, a
+  // pretension applied at once) the linearised step can be many elements long and land where
+  // the residual is orders of magnitude higher, from where Newton crawls back (trough_empty at
+  // 4 m/s, bench/RESULTS.md). Its direction is kept, its length bounded.
+  if (!(opt_.max_increment > 0)) return;
+  const double n = dx.lpNorm<Eigen::Infinity>();
+  if (n > opt_.max_increment) dx *= opt_.max_increment / n;
 }
 
 std::string NewtonSolver::failure_diagnosis(const std::string& what, const std::string& label,
@@ -132,6 +145,7 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     rep.solve_s += seconds_since(t0);
     ++rep.iterations;
     ++total_iterations_;
+    limit_increment(dx);
     // Line search on |r|. In the first iterations of a step a full Newton step may raise |r|
     // (the linearised membrane strain misses the w'^2/2 term of a rotating thin shell; the next
     // iteration removes it), so a bounded rise is accepted there; later iterations backtrack
@@ -265,6 +279,7 @@ NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::Vector
     rep.solve_s += seconds_since(t0);
     ++rep.iterations;
     ++total_iterations_;
+    limit_increment(dx);
     x_trial = x + dx;
     double sc_trial = 0;
     double rn_trial = evaluate(x_trial, r_trial, nullptr, sc_trial);

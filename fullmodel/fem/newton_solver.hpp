@@ -33,8 +33,11 @@ struct NewtonOptions {
   double residual_growth_limit = 1e6;  // largest accepted rise of |r| in those iterations
   double increment_tolerance = 1e-13;  // |dx|_inf / (1 + |x|_inf) at round-off level
   double tangent_shift = 0.0;          // mu0 relative to the mean tangent diagonal; 0: off
-  bool verbose = false;                // print each iteration to stderr (BELTLAB_NEWTON_VERBOSE)
-  std::string failure_state_path;      // where a failed solve saves x and r (CSV); empty: none
+  // Largest accepted increment |dx|_inf per iteration (a trust region on the displacements,
+  // m); a longer Newton direction is scaled down to it before the line search. 0: no limit.
+  double max_increment = 0.0;
+  bool verbose = false;            // print each iteration to stderr (BELTLAB_NEWTON_VERBOSE)
+  std::string failure_state_path;  // where a failed solve saves x and r (CSV); empty: none
   // Modified Newton (see the header comment); false: a factorisation per iteration.
   bool reuse_factorisation = false;
   double reuse_contraction = 0.25;  // refactorise when |r_k+1| / |r_k| exceeds it, (0, 1)
@@ -99,6 +102,8 @@ class NewtonSolver {
                               const std::string& label);
   /// The non-convergence message of both iterations (what, step label, why, residual history,
   /// tolerance); saves the state to failure_state_path if one is set and says where.
+  /// Scales dx down to |dx|_inf = max_increment where it is longer.
+  void limit_increment(Eigen::VectorXd& dx) const;
   std::string failure_diagnosis(const std::string& what, const std::string& label,
                                 const std::string& why, const NewtonReport& report,
                                 double force_scale, const Eigen::VectorXd& x,

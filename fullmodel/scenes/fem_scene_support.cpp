@@ -69,6 +69,12 @@ void declare_fem_keys(io::SceneSchema& s) {
   s.add(int_key("solver.load_steps", 4, 1, 100000, "load steps of each phase"));
   s.add(real_key("solver.tangent_shift", "-", 1e-6, 0.0, 1.0,
                  "pseudo-transient tangent shift mu0 (x mean diagonal)"));
+  // 0.05 m, one element of the shipped meshes: trough_empty at 4 m/s and 20 kN took 302
+  // iterations without a limit, 48 with it; belt_span 186 -> 129; the other shipped static
+  // scenes unchanged; results equal within the Newton tolerance (docs/fem.md).
+  s.add(real_key("solver.max_increment", "m", 0.05, 0.0, inf,
+                 "largest Newton increment |dx|_inf per iteration, a longer step is shortened "
+                 "to it (0: no limit)"));
   s.add(string_key("solver.failure_state", std::string("fem_failure_state.csv"), {},
                    "file the state is saved to when Newton fails (empty: none)"));
 
@@ -133,6 +139,7 @@ fem::NewtonOptions read_solver(const io::SceneConfig::View& root) {
   o.relative_tolerance = s.real("tolerance");
   o.max_iterations = static_cast<int>(s.integer("max_iterations"));
   o.tangent_shift = s.real("tangent_shift");
+  o.max_increment = s.real("max_increment");
   // Absolute, so that the diagnosis names the file wherever the run was started.
   const std::string state = s.string("failure_state");
   o.failure_state_path = state.empty() ? state : std::filesystem::absolute(state).string();
