@@ -10,11 +10,13 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "fullmodel/core/vec3.hpp"
+#include "fullmodel/io/binary_io.hpp"
 #include "fullmodel/io/restart_file.hpp"
 #include "fullmodel/io/run_record.hpp"
 #include "phase.hpp"
@@ -59,6 +61,27 @@ class Checkpointer {
           variable.resize(b.size() / sizeof(T));
           if (!b.empty()) std::memcpy(static_cast<void*>(variable.data()), b.data(), b.size());
           return true;
+        });
+  }
+
+  /// A state that lists its fields once, `template <class IO> void fields(IO& io)`, called
+  /// with an io::BinaryWriter to save and an io::BinaryReader to load (a map, structs holding
+  /// Vec3s: what is not one trivially copyable value).
+  template <class State>
+  void bind_fields(const std::string& name, State& state) {
+    add_binding(
+        name,
+        [&state] {
+          std::ostringstream out;
+          io::BinaryWriter writer(out);
+          state.fields(writer);
+          return out.str();
+        },
+        [&state, name](const std::string& b) {
+          std::istringstream in(b);
+          io::BinaryReader reader(in, "restart file: variable '" + name + "'");
+          state.fields(reader);
+          return in.peek() == std::char_traits<char>::eof();  // every byte read
         });
   }
 

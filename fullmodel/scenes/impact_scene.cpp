@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <type_traits>
 
 #include "dem_scene_support.hpp"
 #include "fullmodel/core/error.hpp"
@@ -56,6 +57,38 @@ class ContactRecorder : public dem::ContactObserver {
                     const dem::ContactOutput& out) override {
     record(i, -(wall + 1), in, out);
   }
+  /// What it carries from step to step, for restart files (Checkpointer::bind_fields): the
+  /// contacts under way and ended, the walls' velocities. Not the velocities before the step:
+  /// before_step takes them again from the restored particles.
+  template <class IO>
+  void fields(IO& rw) {
+    std::vector<Event> active;
+    std::vector<int> walls;
+    std::vector<Vec3> wall_v, wall_w;
+    for (const auto& [key, e] : active_) active.push_back(e);
+    for (const auto& [j, u] : wall_velocity_) {
+      walls.push_back(j);
+      wall_v.push_back(u);
+      wall_w.push_back(wall_omega_.at(j));
+    }
+    event_fields(rw, active);
+    event_fields(rw, done_);
+    rw(walls);
+    rw(wall_v);
+    rw(wall_w);
+    if constexpr (std::is_same_v<IO, io::BinaryReader>) {
+      if (wall_v.size() != walls.size() || wall_w.size() != walls.size())
+        rw.fail("wall velocities do not match the walls");
+      active_.clear();
+      for (const auto& e : active) active_.emplace(std::make_pair(e.i, e.j), e);
+      wall_velocity_.clear();
+      wall_omega_.clear();
+      for (size_t k = 0; k < walls.size(); ++k) {
+        wall_velocity_[walls[k]] = wall_v[k];
+        wall_omega_[walls[k]] = wall_w[k];
+      }
+    }
+  }
   std::vector<Event> events() const {
     std::vector<Event> all = done_;
     for (const auto& [k, e] : active_) all.push_back(e);
@@ -63,6 +96,26 @@ class ContactRecorder : public dem::ContactObserver {
   }
 
  private:
+  // Every field of every event (Event holds Vec3s: not one trivially copyable value).
+  template <class IO>
+  static void event_fields(IO& rw, std::vector<Event>& events) {
+    uint64_t n = events.size();
+    rw(n);
+    events.resize(n);
+    for (Event& e : events) {
+      rw(e.i);
+      rw(e.j);
+      for (auto field : {&Event::first_time, &Event::last_time, &Event::max_overlap,
+                         &Event::max_force, &Event::r_i, &Event::r_j})
+        rw(e.*field);
+      for (auto field : {&Event::n, &Event::vrel_pre, &Event::vc_pre, &Event::v_post_i,
+                         &Event::w_post_i, &Event::vrel_post, &Event::vc_post})
+        rw(e.*field);
+      rw(e.steps);
+      rw(e.ended);
+      rw(e.seen_step);
+    }
+  }
   Vec3 s_wall_velocity(int j) const { return j < 0 ? wall_velocity_.at(j) : Vec3::Zero(); }
   Vec3 relative_velocity(int i, int j, const std::vector<Vec3>& v, const Vec3& vw) const {
     return v[i] - (j >= 0 ? v[j] : vw);
@@ -167,13 +220,17 @@ void ImpactScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
 
   ContactRecorder recorder(sys);
   sys.set_observer(&recorder);
+  ctx.checkpoints().bind_fields("contact_recorder", recorder);
   DemDriver driver(sys, ctx, rec, root, duration);
-  const long long steps = std::llround(duration / sys.options().dt);
-  for (long long k = 0; k < steps; ++k) {
-    recorder.before_step();
-    driver.run("impact", sys.options().dt);
+  // One phase; the recorder takes the velocities before the first step at its start (also when
+  // resumed: from the restored particles) and before every next one after the step before.
+  Phase impact("impact", duration);
+  impact.start = [&](bool) { recorder.before_step(); };
+  impact.each_step = [&] {
     recorder.after_step();
-  }
+    recorder.before_step();
+  };
+  driver.run_phases({impact});
   sys.set_observer(nullptr);
 
   toml::array contacts;

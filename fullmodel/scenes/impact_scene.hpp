@@ -11,6 +11,7 @@ class ImpactScene : public Scene {
  public:
   std::string name() const override { return "impact"; }
   std::string summary() const override;
+  bool resumable() const override { return true; }
   void declare_keys(io::SceneSchema& schema) const override;
   void run(const io::SceneConfig& config, RunContext& context,
            io::RunRecord& record) const override;
