@@ -119,6 +119,16 @@ struct Bin {
   long long n = 0;
 };
 
+/// What the transport carries from step to step: sums over the span, the energy budget's
+/// marks, the steps (one trivially copyable value, bound as such in restart files).
+struct TransportSums {
+  Bin span;  // every step with t_norm in [0, 1]
+  double px0 = 0, impulse = 0, impulse_scale = 0;
+  bool in_span = false, span_done = false;
+  double energy_start = 0, energy_end = 0, work_in = 0;
+  long long steps = 0;
+};
+
 }  // namespace
 
 void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
@@ -277,11 +287,7 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
   const int nb = static_cast<int>(sl.integer("bins"));
   const int nb_run_in = static_cast<int>(std::ceil(run_in / lT * nb - 1e-9));
   std::vector<Bin> bins(static_cast<size_t>(nb_run_in + nb));
-  Bin span;  // every step with t_norm in [0, 1]
-  double px0 = 0, impulse = 0, impulse_scale = 0;
-  bool in_span = false, span_done = false;
-  double energy_start = 0, energy_end = 0, work_in = 0;
-  long long transport_steps = 0;
+  TransportSums tally;
   auto momentum_x = [&] {
     double px = 0;
     for (size_t i = 0; i < bulk.particles().size(); ++i)
@@ -320,42 +326,46 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
     dynamic_cast<dem::PlaneWall&>(bulk.wall(wf)).set_velocity(Vec3(u, 0, 0));
   };
   Phase transport{"transport", transport_time, [&] { return centre() >= x_b; }};
-  transport.start = [&](bool) {
+  transport.start = [&](bool resumed) {
+    // Setting the speeds again is harmless (a resumed run has them in the restored walls);
+    // the bulk is set moving once (a resumed run has it in the restored particles).
     dynamic_cast<dem::MeshWall&>(bulk.wall(wb)).set_surface_velocity(Vec3(v, 0, 0));
     const double u = wall_speed(centre());
     set_wall_speed(u);
+    if (resumed) return;
     for (auto& pv : bulk.particles().velocity) pv.x() += u;
-    px0 = momentum_x();
+    tally.px0 = momentum_x();
   };
   transport.each_step = [&] {
     park_fallen();
-    ++transport_steps;
+    ++tally.steps;
     // Fx: the x force of the particles on the belt, positive against the conveying direction
     // (seed 001 section 2.3: positive = motion resistance). Fw: the walls' x force on the bulk.
     const double fx = bulk.wall(wb).force().x(), fz = bulk.wall(wb).force().z();
     const double fw = -(bulk.wall(wr).force().x() + bulk.wall(wf).force().x());
-    impulse += (-fx + fw + mass * g.x()) * dt;
-    impulse_scale += (std::abs(fx) + std::abs(fw)) * dt;
+    tally.impulse += (-fx + fw + mass * g.x()) * dt;
+    tally.impulse_scale += (std::abs(fx) + std::abs(fw)) * dt;
     const double xc = centre();
     if (follow_surface) set_wall_speed(wall_speed(xc));
     const double t_norm = (xc - x_a) / lT;
     // The bulk's energy budget over the span: work of the belt (its surface motion included)
     // and of the walls on the bulk, against the change of its energy (kinetic, rotational,
     // gravity, contact elastic); the rest is dissipated.
-    if (t_norm >= 1 && in_span && !span_done) {
-      span_done = true;
-      energy_end = bulk.energy().total();
-    } else if (t_norm >= 0 && !span_done) {
-      if (!in_span) {
-        in_span = true;
-        energy_start = bulk.energy().total();
+    if (t_norm >= 1 && tally.in_span && !tally.span_done) {
+      tally.span_done = true;
+      tally.energy_end = bulk.energy().total();
+    } else if (t_norm >= 0 && !tally.span_done) {
+      if (!tally.in_span) {
+        tally.in_span = true;
+        tally.energy_start = bulk.energy().total();
       } else {
-        work_in -= (bulk.wall(wb).power() + bulk.wall(wr).power() + bulk.wall(wf).power()) * dt;
+        tally.work_in -=
+            (bulk.wall(wb).power() + bulk.wall(wr).power() + bulk.wall(wf).power()) * dt;
       }
     }
     const long long b = static_cast<long long>(std::floor(t_norm * nb)) + nb_run_in;
     if (b < 0 || b >= static_cast<long long>(bins.size())) return;
-    for (Bin* bin : {&bins[static_cast<size_t>(b)], t_norm >= 0 ? &span : nullptr}) {
+    for (Bin* bin : {&bins[static_cast<size_t>(b)], t_norm >= 0 ? &tally.span : nullptr}) {
       if (!bin) continue;
       bin->fx += fx;
       bin->fx2 += fx * fx;
@@ -364,10 +374,15 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
       ++bin->n;
     }
   };
+  // What the transport's steps carry to the next goes into every restart file; the walls'
+  // positions and speeds are in the DEM state.
+  auto& checkpoints = ctx.checkpoints();
+  checkpoints.bind("bins", bins);
+  checkpoints.bind("transport_sums", tally);
   driver.run_phases({settle, transport});
   const double px1 = momentum_x();
-  if (!span_done) energy_end = bulk.energy().total();
-  const double dissipated = work_in - (energy_end - energy_start);
+  if (!tally.span_done) tally.energy_end = bulk.energy().total();
+  const double dissipated = tally.work_in - (tally.energy_end - tally.energy_start);
 
   // Fx against t_norm (seed 001 figs. 5-8): bin means; the peak over the span's bins.
   auto& series =
@@ -384,15 +399,15 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
         {t_norm, x_a + t_norm * lT, m, sd, b.fz / b.n, b.fw / b.n, static_cast<double>(b.n)});
     if (t_norm >= 0 && m > peak) peak = m, peak_t = t_norm;
   }
-  if (span.n == 0)
+  if (tally.span.n == 0)
     throw InputError("slice: no step fell in the measured span (dem.dt " + std::to_string(dt) +
                      " s against " + std::to_string(transport_time) + " s of transport)");
-  const double fx_mean = span.fx / span.n;
+  const double fx_mean = tally.span.fx / tally.span.n;
   rec.set("fx_peak_N", peak, "N");
   rec.set("fx_peak_t_norm", peak_t, "-");
   rec.set("fx_mean_N", fx_mean, "N");
-  rec.set("fz_mean_N", span.fz / span.n, "N");
-  rec.set("fx_walls_mean_N", span.fw / span.n, "N");
+  rec.set("fz_mean_N", tally.span.fz / tally.span.n, "N");
+  rec.set("fx_walls_mean_N", tally.span.fw / tally.span.n, "N");
   rec.set("t_norm_bin_width", 1.0 / nb, "-");
   // Resistance: at any instant the span holds lT / w slices at every phase of their passage, so
   // the time mean of one slice's Fx over the span times lT / w is the force the bulk exerts on
@@ -419,18 +434,21 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
   }
   // Bookkeeping check: the bulk's x momentum changes by the impulse of the belt, the walls and
   // gravity (velocity Verlet conserves it to the end-point terms of the trapezoidal rule).
-  const double dp = px1 - px0;
+  const double dp = px1 - tally.px0;
   rec.set("bulk_momentum_change_N_s", dp, "N s");
-  rec.set("impulse_balance_error", std::abs(dp - impulse) / std::max(1e-30, impulse_scale), "-");
+  rec.set("impulse_balance_error",
+          std::abs(dp - tally.impulse) / std::max(1e-30, tally.impulse_scale), "-");
   long long fallen = 0;
   for (const auto& p : bulk.particles().position)
     if (p.z() < z_fallen) ++fallen;
   rec.set("particles_fallen_off", fallen);
   if (fallen > 0)
     rec.warn(std::to_string(fallen) + " particles fell off the belt (below its lowest point)");
-  rec.set("transport_steps", transport_steps);
+  rec.set("transport_steps", tally.steps);
   driver.finish();
+  // Over every part of a resumed run (docs/restart.md).
   const double wall_s =
+      ctx.checkpoints().earlier_wall_time_s() +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   rec.set("wall_time_s", wall_s, "s");
   rec.stats.wall_time_s = wall_s;

@@ -14,6 +14,7 @@ class SliceScene : public Scene {
  public:
   std::string name() const override { return "slice"; }
   std::string summary() const override;
+  bool resumable() const override { return true; }
   void declare_keys(io::SceneSchema& schema) const override;
   void run(const io::SceneConfig& config, RunContext& context,
            io::RunRecord& record) const override;
