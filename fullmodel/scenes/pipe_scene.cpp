@@ -68,7 +68,18 @@ double volume_fraction(const std::string& load_case) {
 void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
   const auto root = config.root();
   const std::string load_case = root.sub("pipe").string("case");
-  if (load_case == "ZG" || load_case == "VF0") {
+  const bool empty = load_case == "ZG" || load_case == "VF0";
+  // Restart files are written in the coupled steps (docs/restart.md); a run without them
+  // (static solves, DEM settling) would end without one, so it is refused before any work.
+  if ((empty || !(root.sub("run").real("measure_time") > 0)) &&
+      (ctx.checkpoints().writing() || ctx.checkpoints().resuming()))
+    throw InputError(
+        "scene 'pipe' writes restart files in its coupled belt-and-bulk steps only (case VF40 "
+        "or VF80 with run.measure_time > 0); " +
+        (empty ? "case " + load_case + " is a static solve of the belt alone"
+               : "run.measure_time = 0 leaves the static coupling only") +
+        ": run it without --checkpoint-every / --resume");
+  if (empty) {
     // A scene builds only what it needs: no particles in the empty pipe.
     run_pipe_without_bulk(root, ctx, rec, "pipe " + load_case);
     return;
@@ -349,9 +360,18 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   std::vector<RollForceWindow> window(nrolls);
   RunningStats roll_sum_z, roll_sum_y;
   long long newton_total = 0;
-  for (long long k = 0; k < n_total; ++k) {
-    if (k == n_couple) coupled.reset_balance();
-    const auto& step = cb.step(*settle);
+  // What the coupled steps carry to the next outside the solver goes into every restart file.
+  auto& checkpoints = ctx.checkpoints();
+  checkpoints.bind("roll_window", window);
+  checkpoints.bind("roll_sum_z", roll_sum_z);
+  checkpoints.bind("roll_sum_y", roll_sum_y);
+  checkpoints.bind("newton_total", newton_total);
+
+  // After every coupled step k (counted from the start of the coupling): window statistics,
+  // series and progress.
+  const auto each_step = [&] {
+    const long long k = cb.steps() - 1;
+    const auto& step = cb.last_step();
     newton_total += step.newton_iterations;
     const bool measuring = k >= n_couple;
     if (measuring || (k + 1) % series_every == 0) {
@@ -374,7 +394,17 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
     os.precision(3);
     os << (measuring ? "window" : "coupling") << " t=" << belt.time() << " s";
     ctx.progress().update(0.1 + 0.9 * static_cast<double>(k + 1) / n_total, os.str());
-  }
+  };
+  // The phases: the coupling (the belt takes the bulk load), the window. A resumed run repeats
+  // the forming, settling and static coupling above (deterministic at a given thread count) and
+  // enters the phase of its restart file's cursor (docs/restart.md).
+  std::vector<Phase> phases{Phase("couple", n_couple * co.fem_dt_s),
+                            Phase("measure", n_measure * co.fem_dt_s)};
+  for (auto& ph : phases) ph.each_step = each_step;
+  phases[1].start = [&](bool resumed) {
+    if (!resumed && n_measure > 0) coupled.reset_balance();
+  };
+  cb.run_phases(phases, *settle);
   rig->x = belt.position();
 
   record_roll_force_windows(rig->rolls, window, rec);

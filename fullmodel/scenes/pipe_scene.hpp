@@ -11,6 +11,9 @@ class PipeScene : public Scene {
  public:
   std::string name() const override { return "pipe"; }
   std::string summary() const override;
+  /// In the coupled steps of cases VF40 and VF80 (run.measure_time > 0); the other runs have no
+  /// coupled steps and refuse --checkpoint-every and --resume.
+  bool resumable() const override { return true; }
   void declare_keys(io::SceneSchema& schema) const override;
   void run(const io::SceneConfig& config, RunContext& context,
            io::RunRecord& record) const override;
