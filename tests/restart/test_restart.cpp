@@ -181,13 +181,32 @@ TEST_CASE("packing resumes bitwise", "[restart]") {
                                     1000, "beltlab_restart_packing");
 }
 
-TEST_CASE("scenes that cannot resume refuse --checkpoint-every, naming the scene",
+TEST_CASE("VTK output with restart files (--vtk, --checkpoint-every) is refused before the run",
           "[restart][cli]") {
+  // Every scene resumes (the pipe in its coupled steps only, below); what stays refused is the
+  // VTK output, whose .pvd frame lists are not in the restart file.
   const fs::path dir = fresh_dir("beltlab_restart_refuse");
-  CHECK(shell("run " + scenes + "impact.toml --quiet --checkpoint-every 10 --checkpoint " +
-                  (dir / "x.restart").string(),
+  CHECK(shell("run " + scenes + "packing.toml --quiet --checkpoint-every 10 --checkpoint " +
+                  (dir / "x.restart").string() + " --vtk " + (dir / "vtk").string(),
               dir / "log") == 2);
-  CHECK_THAT(text_of(dir / "log"), Catch::Contains("scene 'impact' cannot write restart files"));
+  CHECK_THAT(text_of(dir / "log"),
+             Catch::Contains("--vtk cannot be combined with --checkpoint-every"));
+  CHECK(!fs::exists(dir / "x.restart"));
+}
+
+TEST_CASE("pipe runs without coupled steps refuse --checkpoint-every, saying why",
+          "[restart][pipe][cli]") {
+  // ZG and VF0 are static solves of the belt, run.measure_time = 0 the static coupling only:
+  // no coupled step, so no restart file would ever be written.
+  const fs::path dir = fresh_dir("beltlab_restart_refuse_pipe");
+  const std::string ckpt =
+      " --quiet --checkpoint-every 10 --checkpoint " + (dir / "x.restart").string();
+  CHECK(shell("run " + scenes + "pipe.toml --set pipe.case='\"ZG\"'" + ckpt, dir / "zg.log") == 2);
+  CHECK_THAT(text_of(dir / "zg.log"), Catch::Contains("case ZG is a static solve"));
+  CHECK(shell("run " + scenes + "pipe.toml --set run.measure_time=0" + ckpt, dir / "static.log") ==
+        2);
+  CHECK_THAT(text_of(dir / "static.log"),
+             Catch::Contains("run.measure_time = 0 leaves the static coupling only"));
   CHECK(!fs::exists(dir / "x.restart"));
 }
 
@@ -293,4 +312,64 @@ TEST_CASE("a restart file of another scene is refused, naming both", "[restart][
   auto trough = fullmodel::load_scene(scenes + "trough.toml", tiny_trough({}));
   CHECK_THROWS_WITH(fullmodel::run_scene(trough, resume),
                     Catch::Contains("restart file of scene 'packing' given for scene 'trough'"));
+}
+
+TEST_CASE("impact resumes bitwise inside a contact (contact recorder restored)",
+          "[restart][impact]") {
+  // 1200 steps of 0.1 us: the head-on pair touches from step 500 to 823, the bead the plate
+  // from 707 to 1045 (contact durations 32 and 34 us); the one restart file, at step 900, has
+  // one contact ended and one under way.
+  check_resume_from_last_checkpoint("impact.toml", {{"impact.duration", "1.2e-4"}}, 900,
+                                    "beltlab_restart_impact", 1);
+}
+
+TEST_CASE("slice resumes bitwise in its transport (bins and balances restored)",
+          "[restart][slice]") {
+  const fs::path dir = fresh_dir("beltlab_restart_slice_belt");
+  // The belt: trough_empty at 50 mm elements and 4 m/s, a few seconds (as tests/scenes/test_slice).
+  REQUIRE(shell("run " + scenes +
+                    "trough_empty.toml --set mesh.element_length=0.05 "
+                    "--set mesh.element_width=0.05 --set belt.speed=4 --threads 1 --quiet --out " +
+                    (dir / "belt.h5").string(),
+                dir / "belt.log") == 0);
+  CHECK(check_resume_from_last_checkpoint(
+            "slice.toml",
+            {{"slice.belt_file", "\"" + (dir / "belt.h5").string() + "\""},
+             {"bulk.diameters", "[0.02]"},
+             {"bulk.mass_fractions", "[1.0]"},
+             {"slice.run_in", "0.05"},
+             {"slice.settle_time", "0.06"}},
+            1500, "beltlab_restart_slice", 1, {"wall_time_s"}) == 1);
+}
+
+namespace {
+// The pipe made tiny (about 8 s a run on one core), one thread and full Newton (kFullNewton):
+// deterministic.
+std::vector<io::Override> tiny_pipe() {
+  std::vector<io::Override> o = {
+      {"pipe.panels", "1"},             // the bulk over the one panel's pitch
+      {"mesh.element_width", "0.035"},  // 35 mm elements across
+      {"bulk.diameters", "[0.04]"},     // 40 mm particles, about 200 at VF 40 %
+      {"bulk.mass_fractions", "[1.0]"},
+      {"run.insertion_rounds", "1"},  // one round, settled for at most 0.1 s
+      {"run.settle_time", "0.1"},
+      {"run.static_iterations", "1"},  // one static coupling round over 10 ms windows
+      {"run.preload_window", "0.01"},
+      {"coupling.fem_dt", "5e-4"},  // 30 coupled steps, then a window of 10
+      {"run.couple_time", "0.015"},
+      {"run.measure_time", "0.005"},
+      {"run.series_every", "2"}};
+  o.insert(o.end(), kFullNewton.begin(), kFullNewton.end());
+  return o;
+}
+}  // namespace
+
+TEST_CASE("pipe resumes bitwise in its coupling and in its window (full Newton)",
+          "[restart][pipe]") {
+  // Every 25 coupled steps: the one file is in the coupling (step 25); every 35: in the window
+  // (step 35, window statistics restored, balances not reset again).
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_pipe(), 25,
+                                          "beltlab_restart_pipe_couple", 1, kTroughClock) == 0);
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_pipe(), 35,
+                                          "beltlab_restart_pipe_window", 1, kTroughClock) == 1);
 }
