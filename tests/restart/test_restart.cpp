@@ -41,7 +41,7 @@ const char* kCompareH5 = R"(
 import h5py, sys
 a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
 clock = ('wall_time', 'cpu_time', 'insertion_time', 'steps_per_s', 'steps_per_cpu_s',
-         'memory_bytes')
+         'memory_bytes', 'factorise_time', 'analyse_time', 'time_share')
 def walk(g, path, out):
     for k in g:
         p = path + '/' + k
@@ -67,6 +67,32 @@ bool same_hdf5(const fs::path& a, const fs::path& b, const fs::path& dir) {
   return std::system(cmd.c_str()) == 0;
 }
 
+// Starts `beltlab ARGS` without a shell (ARGS split at spaces, no quoting needed for values like
+// [0.04]) and returns its process id.
+pid_t start_beltlab(const std::string& args) {
+  std::vector<std::string> words{BELTLAB_BINARY};
+  std::istringstream ws(args);
+  for (std::string w; ws >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, BELTLAB_BINARY, nullptr, nullptr, argv.data(), environ) == 0);
+  return pid;
+}
+
+// Runs `beltlab ARGS` (as start_beltlab) and kills it by SIGKILL as soon as the restart file
+// `restart` exists.
+void kill_at_first_restart_file(const std::string& args, const fs::path& restart) {
+  const pid_t pid = start_beltlab(args);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(restart) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  REQUIRE(kill(pid, SIGKILL) == 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  REQUIRE(WIFSIGNALED(status));
+}
 }  // namespace
 
 TEST_CASE("a run killed by SIGKILL and resumed gives the unbroken run's results bitwise",
@@ -83,24 +109,9 @@ TEST_CASE("a run killed by SIGKILL and resumed gives the unbroken run's results 
   REQUIRE(shell(run + " --out " + full.string(), dir / "full.log") == 0);
 
   // The same run with restart files, killed as soon as the first one exists.
-  std::vector<std::string> args{BELTLAB_BINARY};
-  {
-    std::istringstream ws(run + " --out " + resumed.string() + " --checkpoint-every 2000 " +
-                          "--checkpoint " + ckpt.string());
-    for (std::string w; ws >> w;) args.push_back(w);
-  }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, BELTLAB_BINARY, nullptr, nullptr, argv.data(), environ) == 0);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  REQUIRE(kill(pid, SIGKILL) == 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  REQUIRE(WIFSIGNALED(status));
+  kill_at_first_restart_file(run + " --out " + resumed.string() + " --checkpoint-every 2000 " +
+                                 "--checkpoint " + ckpt.string(),
+                             ckpt);
   REQUIRE(!fs::exists(resumed));  // killed mid-run: no results yet
   const auto restart = fullmodel::load_restart(ckpt);
   INFO("killed at step " << restart.options.resume->step_count << ", phase "
@@ -345,11 +356,11 @@ TEST_CASE("slice resumes bitwise in its transport (bins and balances restored)",
 namespace {
 // The pipe made tiny (about 8 s a run on one core), one thread and full Newton (kFullNewton):
 // deterministic.
-std::vector<io::Override> tiny_pipe() {
+std::vector<io::Override> tiny_pipe(bool full_newton = true) {
   std::vector<io::Override> o = {
       {"pipe.panels", "1"},             // the bulk over the one panel's pitch
       {"mesh.element_width", "0.035"},  // 35 mm elements across
-      {"bulk.diameters", "[0.04]"},     // 40 mm particles, about 200 at VF 40 %
+      {"bulk.diameters", "[0.04]"},     // 40 mm particles, 143 at VF 40 %
       {"bulk.mass_fractions", "[1.0]"},
       {"run.insertion_rounds", "1"},  // one round, settled for at most 0.1 s
       {"run.settle_time", "0.1"},
@@ -359,7 +370,7 @@ std::vector<io::Override> tiny_pipe() {
       {"run.couple_time", "0.015"},
       {"run.measure_time", "0.005"},
       {"run.series_every", "2"}};
-  o.insert(o.end(), kFullNewton.begin(), kFullNewton.end());
+  if (full_newton) o.insert(o.end(), kFullNewton.begin(), kFullNewton.end());
   return o;
 }
 }  // namespace
@@ -372,4 +383,49 @@ TEST_CASE("pipe resumes bitwise in its coupling and in its window (full Newton)"
                                           "beltlab_restart_pipe_couple", 1, kTroughClock) == 0);
   CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_pipe(), 35,
                                           "beltlab_restart_pipe_window", 1, kTroughClock) == 1);
+}
+
+TEST_CASE(
+    "a pipe run killed by SIGKILL in its coupled steps and resumed gives the unbroken run's "
+    "HDF5 file bitwise",
+    "[restart][pipe][cli]") {
+  const fs::path dir = fresh_dir("beltlab_restart_kill_pipe");
+  std::string run = "run " + scenes + "pipe.toml --threads 1 --quiet";
+  for (const auto& o : tiny_pipe()) run += " --set " + o.key + "=" + o.value;
+  const fs::path full = dir / "full.h5", resumed = dir / "resumed.h5", ckpt = dir / "run.restart";
+  int status = 0;
+  waitpid(start_beltlab(run + " --out " + full.string()), &status, 0);
+  REQUIRE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+  // Killed in the coupling, at or after its 25th coupled step (of 40).
+  kill_at_first_restart_file(
+      run + " --out " + resumed.string() + " --checkpoint-every 25 --checkpoint " + ckpt.string(),
+      ckpt);
+  REQUIRE(!fs::exists(resumed));
+  REQUIRE(shell("run --resume " + ckpt.string() + " --quiet", dir / "resume.log") == 0);
+  CHECK(same_hdf5(full, resumed, dir));
+}
+
+TEST_CASE("pipe with modified Newton resumes within the Newton tolerance", "[restart][pipe]") {
+  // As the trough's: the resumed run refactorises at its first coupled step (the held
+  // factorisation is not in the restart file), its iterates differ from the unbroken run's
+  // within the Newton tolerance (1e-9 of the force scale) and the bulk carries the difference
+  // on. Measured here, resumed in the window at step 35 of 40: 4e-10 relative in the vertical
+  // roll reaction sum, 1.4e-10 in the middle panel's sum, 1.7e-9 in the dissipated energy;
+  // 1e-5 leaves room for the bulk's growth of it, as the trough's test. The lateral sum is
+  // near zero: compared against the vertical one.
+  const fs::path dir = fresh_dir("beltlab_restart_pipe_modified");
+  auto scene = fullmodel::load_scene(scenes + "pipe.toml", tiny_pipe(false));
+  fullmodel::RunOptions opt{.threads = 1, .seed = 3};
+  opt.checkpoint_every = 35;
+  opt.checkpoint_file = (dir / "run.restart").string();
+  const auto full = fullmodel::run_scene(scene, opt);
+  auto r = fullmodel::load_restart(opt.checkpoint_file);
+  const auto again = fullmodel::run_scene(r.scene, r.options);
+  REQUIRE(again.stats.steps == full.stats.steps);
+  for (const char* k :
+       {"roll_reaction_sum_z_N", "middle_panel_normal_sum_N", "energy_dissipated_J"})
+    CHECK_THAT(again.real(k), Catch::WithinRel(full.real(k), 1e-5));
+  CHECK_THAT(again.real("roll_reaction_sum_y_N"),
+             Catch::WithinAbs(full.real("roll_reaction_sum_y_N"),
+                              1e-5 * full.real("roll_reaction_sum_z_N")));
 }
