@@ -222,8 +222,9 @@ void ImpactScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   sys.set_observer(&recorder);
   ctx.checkpoints().bind_fields("contact_recorder", recorder);
   DemDriver driver(sys, ctx, rec, root, duration);
-  // One phase; the recorder takes the velocities before the first step at its start (also when
-  // resumed: from the restored particles) and before every next one after the step before.
+  // One phase. The recorder takes the velocities before each step: before the first at the
+  // phase's start (resumed: from the restored particles), before every later one right after
+  // the step before it.
   Phase impact("impact", duration);
   impact.start = [&](bool) { recorder.before_step(); };
   impact.each_step = [&] {

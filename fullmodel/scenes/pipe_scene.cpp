@@ -396,8 +396,9 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
     ctx.progress().update(0.1 + 0.9 * static_cast<double>(k + 1) / n_total, os.str());
   };
   // The phases: the coupling (the belt takes the bulk load), the window. A resumed run repeats
-  // the forming, settling and static coupling above (deterministic at a given thread count) and
-  // enters the phase of its restart file's cursor (docs/restart.md).
+  // the forming, settling and static coupling above (deterministic at one thread: the belt's
+  // assembly adds with atomics) and enters the phase of its restart file's cursor
+  // (docs/restart.md).
   std::vector<Phase> phases{Phase("couple", n_couple * co.fem_dt_s),
                             Phase("measure", n_measure * co.fem_dt_s)};
   for (auto& ph : phases) ph.each_step = each_step;
