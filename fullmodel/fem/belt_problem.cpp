@@ -43,34 +43,48 @@ void BeltProblem::commit(const Eigen::VectorXd& x) {
   for (auto* c : contributions) c->commit(x);
 }
 
+LoadRamp LoadRamp::start(double lambda0, int steps) {
+  LoadRamp r;
+  r.load_factor = lambda0;
+  r.increment = (1.0 - lambda0) / std::max(steps, 1);
+  r.min_increment = r.increment / 64;
+  return r;
+}
+
 int BeltProblem::solve_static(NewtonSolver& newton, Eigen::VectorXd& x, int steps,
                               const std::string& label, double lambda0,
                               const std::function<void(double)>& on_step) {
+  LoadRamp ramp = LoadRamp::start(lambda0, steps);
+  return solve_static(newton, x, ramp, label, [&on_step](const LoadRamp& r) {
+    if (on_step) on_step(r.load_factor);
+  });
+}
+
+int BeltProblem::solve_static(NewtonSolver& newton, Eigen::VectorXd& x, LoadRamp& ramp,
+                              const std::string& label,
+                              const std::function<void(const LoadRamp&)>& after_increment) {
   int iterations = 0;
-  double lambda = lambda0, dl = (1.0 - lambda0) / std::max(steps, 1);
-  const double dl_min = dl / 64;
-  bool recovered = false;  // a failed increment was halved and the ramp went on
-  while (lambda < 1.0 - 1e-12) {
-    const double target = std::min(1.0, lambda + dl);
+  while (!ramp.done()) {
+    const double target = std::min(1.0, ramp.load_factor + ramp.increment);
     Eigen::VectorXd trial = x;
     try {
       const auto rep = newton.solve(static_system(target), trial,
                                     label + " (load factor " + std::to_string(target) + ")");
       iterations += rep.iterations;
     } catch (const NewtonFailure&) {
-      if (dl * 0.5 < dl_min) throw;
-      dl *= 0.5;
-      recovered = true;
+      if (ramp.increment * 0.5 < ramp.min_increment) throw;
+      ramp.increment *= 0.5;
+      ramp.recovered = true;
       continue;
     }
     x = trial;
-    lambda = target;
+    ramp.load_factor = target;
     commit(x);
-    if (on_step) on_step(lambda);
+    if (after_increment) after_increment(ramp);
   }
   // The failed attempt saved its state for a diagnosis that is no longer the run's: left there,
   // the file would look like the record of a failure (NewtonOptions::failure_state_path).
-  if (recovered && !newton.options().failure_state_path.empty())
+  if (ramp.recovered && !newton.options().failure_state_path.empty())
     std::remove(newton.options().failure_state_path.c_str());
   return iterations;
 }

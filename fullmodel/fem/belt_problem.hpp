@@ -11,6 +11,19 @@
 
 namespace beltlab::fem {
 
+/// Where a static load ramp stands after a converged increment: with the belt state and the
+/// contributions' history, all that its next increment reads (a restart file saves it,
+/// docs/restart.md "The static scenes"). Trivially copyable.
+struct LoadRamp {
+  double load_factor = 0;    // reached
+  double increment = 0;      // of the next increment: a failed one halves it for the rest
+  double min_increment = 0;  // a failure below twice this stops the ramp (1/64 of the first)
+  bool recovered = false;    // an increment was halved and the ramp went on
+  /// From lambda0 to 1 in `steps` equal increments.
+  static LoadRamp start(double lambda0, int steps);
+  bool done() const { return load_factor >= 1.0 - 1e-12; }
+};
+
 class BeltProblem {
  public:
   explicit BeltProblem(const BeltModel& model);
@@ -36,6 +49,13 @@ class BeltProblem {
   int solve_static(NewtonSolver& newton, Eigen::VectorXd& x, int steps, const std::string& label,
                    double lambda_start = 0.0,
                    const std::function<void(double lambda)>& on_step = nullptr);
+  /// The same ramp from `ramp` on (LoadRamp::start, or a ramp a restart file saved), kept up to
+  /// date; after_increment(ramp) after each converged increment and its commit, with the state
+  /// the next increment starts from. Continuing a saved ramp repeats the unbroken ramp's
+  /// increments exactly (sizes after a halving included).
+  int solve_static(NewtonSolver& newton, Eigen::VectorXd& x, LoadRamp& ramp,
+                   const std::string& label,
+                   const std::function<void(const LoadRamp& ramp)>& after_increment);
   void commit(const Eigen::VectorXd& x);
 
  private:

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace beltlab::fem {
 
@@ -68,6 +69,20 @@ void EndMoment::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* 
 
 void EndMoment::commit(const Eigen::VectorXd& x) {
   for (auto& p : points_) p.theta = angle(model_.mesh().point(x, p.sample, slot_), p.theta);
+}
+
+std::vector<double> EndMoment::committed_rotations() const {
+  std::vector<double> theta;
+  for (const auto& p : points_) theta.push_back(p.theta);
+  return theta;
+}
+
+void EndMoment::restore_committed_rotations(const std::vector<double>& theta) {
+  if (theta.size() != points_.size())
+    throw std::invalid_argument("EndMoment: " + std::to_string(theta.size()) +
+                                " rotations for an edge of " + std::to_string(points_.size()) +
+                                " points");
+  for (size_t k = 0; k < points_.size(); ++k) points_[k].theta = theta[k];
 }
 
 double EndMoment::rotation(const Eigen::VectorXd& x) const {

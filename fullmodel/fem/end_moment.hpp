@@ -26,6 +26,11 @@ class EndMoment : public ForceContribution {
   /// Unwraps the end rotation at the converged state (theta may pass +-pi).
   void commit(const Eigen::VectorXd& x) override;
   double force_scale() const override;
+  /// The rotations of the last commit, per edge point: the history the unwrapping reads (a
+  /// restart saves and restores it).
+  std::vector<double> committed_rotations() const;
+  /// std::invalid_argument if the count does not fit the edge's points.
+  void restore_committed_rotations(const std::vector<double>& theta);
   /// Rotation of the end tangent at the edge's middle, rad.
   double rotation(const Eigen::VectorXd& x) const;
 

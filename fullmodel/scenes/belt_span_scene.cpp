@@ -5,6 +5,7 @@
 
 #include "fem_scene_support.hpp"
 #include "fullmodel/core/error.hpp"
+#include "static_stages.hpp"
 
 namespace beltlab::fullmodel::scenes {
 
@@ -89,13 +90,19 @@ void BeltSpanScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunR
   fem::NewtonSolver newton(read_solver(root));
   const int steps = static_cast<int>(root.sub("solver").integer("load_steps"));
   ctx.progress().begin("belt_span");
-  prob.dead_load = pull;
-  prob.solve_static(newton, x, steps, "pretension");
-  ctx.progress().update(0.5, "pretension applied");
-  prob.base_load = pull;
-  prob.dead_load = weight;
-  prob.solve_static(newton, x, steps, "belt weight and load");
-  ctx.progress().update(1.0, "loaded");
+  StaticStages forming(prob, newton, x, ctx, &rec);
+  forming.keep_history(contact);
+  forming.add_ramp(
+      "pretension", steps, [&] { prob.dead_load = pull; },
+      [&](double l) { ctx.progress().update(0.5 * l, "pretension"); });
+  forming.add_ramp(
+      "belt weight and load", steps,
+      [&] {
+        prob.base_load = pull;
+        prob.dead_load = weight;
+      },
+      [&](double l) { ctx.progress().update(0.5 + 0.5 * l, "belt weight and load"); });
+  forming.run();
 
   const auto sag = measure_sag(model, x, station_x, 0.5 * B);
   const double m_belt = mat.mass_per_area() * B;  // kg/m
@@ -116,7 +123,8 @@ void BeltSpanScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunR
   rec.set("weight_plus_load_N", applied, "N");
   rec.set("equilibrium_error", std::abs(-total.z() - applied) / applied, "-");
   record_period(rec, model, x);
-  record_belt_run_end(rec, model, x, newton, t_start);
+  record_belt_run_end(rec, model, x, newton, t_start, forming.earlier_counts(),
+                      ctx.checkpoints().earlier_wall_time_s());
   ctx.progress().finish();
 }
 

@@ -9,6 +9,8 @@ class BeltSpanScene : public Scene {
  public:
   std::string name() const override { return "belt_span"; }
   std::string summary() const override;
+  /// Its solver steps are the forming's converged load increments (StaticStages).
+  bool resumable() const override { return true; }
   void declare_keys(io::SceneSchema& schema) const override;
   void run(const io::SceneConfig& config, RunContext& context,
            io::RunRecord& record) const override;

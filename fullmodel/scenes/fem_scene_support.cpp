@@ -207,26 +207,58 @@ void record_belt_shape(io::RunRecord& rec, const fem::BeltModel& model, const Ei
   rec.fields.push_back(std::move(surf));
 }
 
-void record_solver_stats(io::RunRecord& rec, fem::NewtonSolver& newton) {
+BeltSolverCounts BeltSolverCounts::of(fem::NewtonSolver& newton) {
   const auto& t = newton.linear_solver().timings();
-  rec.set("newton_iterations", newton.total_iterations());
-  rec.set("cholmod_factorisations", t.cholmod_factorisations);
-  rec.set("umfpack_factorisations", t.umfpack_factorisations);
+  return {newton.total_iterations(),
+          t.cholmod_factorisations,
+          t.umfpack_factorisations,
+          t.cholmod_not_positive_definite,
+          t.factorise_s,
+          t.analyse_s};
+}
+
+BeltSolverCounts BeltSolverCounts::operator+(const BeltSolverCounts& o) const {
+  return {newton_iterations + o.newton_iterations,
+          cholmod_factorisations + o.cholmod_factorisations,
+          umfpack_factorisations + o.umfpack_factorisations,
+          cholmod_not_positive_definite + o.cholmod_not_positive_definite,
+          factorise_s + o.factorise_s,
+          analyse_s + o.analyse_s};
+}
+
+BeltSolverCounts BeltSolverCounts::operator-(const BeltSolverCounts& o) const {
+  return *this + BeltSolverCounts{-o.newton_iterations,
+                                  -o.cholmod_factorisations,
+                                  -o.umfpack_factorisations,
+                                  -o.cholmod_not_positive_definite,
+                                  -o.factorise_s,
+                                  -o.analyse_s};
+}
+
+void record_solver_stats(io::RunRecord& rec, fem::NewtonSolver& newton,
+                         const BeltSolverCounts& earlier) {
+  const BeltSolverCounts c = BeltSolverCounts::of(newton) + earlier;
+  rec.set("newton_iterations", c.newton_iterations);
+  rec.set("cholmod_factorisations", c.cholmod_factorisations);
+  rec.set("umfpack_factorisations", c.umfpack_factorisations);
   // A symmetric matrix (symmetric_iteration_matrix, a frictionless tangent) goes to UMFPACK when
   // CHOLMOD finds it not positive definite (compressed belt regions, contact opening): counted,
   // so that the switch, and its cost, are visible.
-  rec.set("cholmod_not_positive_definite", t.cholmod_not_positive_definite);
-  rec.set("factorise_time_s", t.factorise_s, "s");
-  rec.set("analyse_time_s", t.analyse_s, "s");
+  rec.set("cholmod_not_positive_definite", c.cholmod_not_positive_definite);
+  rec.set("factorise_time_s", c.factorise_s, "s");
+  rec.set("analyse_time_s", c.analyse_s, "s");
 }
 
 void record_belt_run_end(io::RunRecord& rec, const fem::BeltModel& model, const Eigen::VectorXd& x,
-                         fem::NewtonSolver& newton, std::chrono::steady_clock::time_point start) {
+                         fem::NewtonSolver& newton, std::chrono::steady_clock::time_point start,
+                         const BeltSolverCounts& earlier, double earlier_wall_time_s) {
   record_belt_shape(rec, model, x);
-  record_solver_stats(rec, newton);
+  record_solver_stats(rec, newton, earlier);
   rec.set("dofs", static_cast<long long>(model.dofs()));
   rec.set("wall_time_s",
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), "s");
+          earlier_wall_time_s +
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+          "s");
 }
 
 Vec3 total_roll_force(const std::vector<fem::RollForces>& forces) {

@@ -43,13 +43,27 @@ void record_roll_forces(io::RunRecord& record, const std::vector<fem::IdlerRoll>
 /// Final belt: control points and the surface sampled at the knot lines (fields).
 void record_belt_shape(io::RunRecord& record, const fem::BeltModel& model,
                        const Eigen::VectorXd& x);
-/// The linear-solver and Newton statistics.
-void record_solver_stats(io::RunRecord& record, fem::NewtonSolver& newton);
+/// What the Newton solver and its linear solver have counted (and timed): the statistics of
+/// record_solver_stats. A resumed run adds those of its earlier parts. Trivially copyable.
+struct BeltSolverCounts {
+  long long newton_iterations = 0, cholmod_factorisations = 0, umfpack_factorisations = 0;
+  long long cholmod_not_positive_definite = 0;
+  double factorise_s = 0, analyse_s = 0;
+  static BeltSolverCounts of(fem::NewtonSolver& newton);
+  BeltSolverCounts operator+(const BeltSolverCounts& o) const;
+  BeltSolverCounts operator-(const BeltSolverCounts& o) const;
+};
+/// The linear-solver and Newton statistics, with `earlier` (the earlier parts of a resumed run)
+/// added.
+void record_solver_stats(io::RunRecord& record, fem::NewtonSolver& newton,
+                         const BeltSolverCounts& earlier = {});
 /// The closing results every belt scene writes: final shape, solver statistics, `dofs` and
-/// `wall_time_s` since `start`.
+/// `wall_time_s` since `start`; a resumed run passes the counts and wall time of its earlier
+/// parts.
 void record_belt_run_end(io::RunRecord& record, const fem::BeltModel& model,
                          const Eigen::VectorXd& x, fem::NewtonSolver& newton,
-                         std::chrono::steady_clock::time_point start);
+                         std::chrono::steady_clock::time_point start,
+                         const BeltSolverCounts& earlier = {}, double earlier_wall_time_s = 0);
 /// Sum of the forces of all rolls on the belt, N.
 Vec3 total_roll_force(const std::vector<fem::RollForces>& forces);
 

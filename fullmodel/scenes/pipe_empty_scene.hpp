@@ -10,6 +10,8 @@ class PipeEmptyScene : public Scene {
  public:
   std::string name() const override { return "pipe_empty"; }
   std::string summary() const override;
+  /// Its solver steps are the forming's converged load increments (StaticStages).
+  bool resumable() const override { return true; }
   void declare_keys(io::SceneSchema& schema) const override;
   void run(const io::SceneConfig& config, RunContext& context,
            io::RunRecord& record) const override;

@@ -126,50 +126,69 @@ std::unique_ptr<PipeRig> build_pipe_rig(const io::SceneConfig::View& root) {
 
 void form_pipe(PipeRig& rig, fem::NewtonSolver& newton, int steps, bool belt_weight,
                const Vec3& gravity, RunContext& ctx, double from, double to) {
+  StaticStages stages(*rig.problem, newton, rig.x, ctx, nullptr);
+  add_pipe_forming(rig, stages, steps, belt_weight, gravity, ctx, from, to);
+  stages.run();
+}
+
+void add_pipe_forming(PipeRig& rig, StaticStages& stages, int steps, bool belt_weight,
+                      const Vec3& gravity, RunContext& ctx, double from, double to) {
   const fem::BeltModel& model = *rig.model;
   const auto& mesh = model.mesh();
   fem::BeltProblem& prob = *rig.problem;
-  Eigen::VectorXd& x = rig.x;
+  stages.keep_history(*rig.contact);
+  stages.keep_history(*rig.close_upper);
+  stages.keep_history(*rig.close_lower);
   const double m_hold = model.material().Dy_Nm / rig.mid_radius_m;
-  const auto progress = [&](double f, const std::string& what) {
+  // The stages run after this function returns: what they capture must outlive it.
+  const auto progress = [&ctx, from, to](double f, const std::string& what) {
     ctx.progress().update(from + (to - from) * f, what);
   };
   // Supports while forming: the belt's centre line (bottom, turned by the rotation) in y and z;
   // released once the rolls carry the belt.
   const int jc = mesh.ny() / 2;
-  for (int i = 0; i < mesh.nx(); ++i) {
-    prob.fix(mesh.cp(i, jc), 1);
-    prob.fix(mesh.cp(i, jc), 2);
-  }
   // 1. Rolled belt held by the closing moments, pretensioned.
-  prob.dead_load = rig.pull;
-  prob.solve_static(newton, x, steps, "forming: pretension of the rolled belt");
+  stages.add_ramp("forming: pretension of the rolled belt", steps, [&rig, &prob, &mesh, jc] {
+    for (int i = 0; i < mesh.nx(); ++i) {
+      prob.fix(mesh.cp(i, jc), 1);
+      prob.fix(mesh.cp(i, jc), 2);
+    }
+    prob.dead_load = rig.pull;
+  });
   // 2. Release the closing moments in steps: the belt opens onto the rolls.
-  prob.base_load = rig.pull;
-  prob.dead_load.setZero();
   const int release_steps = 4 * steps;
-  for (int k = 1; k <= release_steps; ++k) {
-    const double f = 1.0 - double(k) / release_steps;
-    rig.close_upper->set_moment(f * m_hold * mesh.length());
-    rig.close_lower->set_moment(-f * m_hold * mesh.length());
-    newton.solve(prob.static_system(0.0), x,
-                 "forming: release of the closing moments " + std::to_string(k));
-    prob.commit(x);
-    progress(0.6 * k / release_steps, "forming");
-  }
+  stages.add_solves(
+      "forming: release of the closing moments", release_steps,
+      [&rig, &prob] {
+        prob.base_load = rig.pull;
+        prob.dead_load.setZero();
+      },
+      [&rig, &mesh, m_hold, release_steps](int k) {
+        const double f = 1.0 - double(k) / release_steps;
+        rig.close_upper->set_moment(f * m_hold * mesh.length());
+        rig.close_lower->set_moment(-f * m_hold * mesh.length());
+      },
+      [progress, release_steps](int k) { progress(0.6 * k / release_steps, "forming"); });
   // 3. Free the centre line (rolls and friction hold the belt; one point keeps y against the
   //    rigid rotation the friction penalty alone leaves soft) and apply the case's gravity.
-  for (int i = 0; i < mesh.nx(); ++i) {
-    prob.fixed[3 * mesh.cp(i, jc) + 1] = 0;
-    prob.fixed[3 * mesh.cp(i, jc) + 2] = 0;
-  }
-  prob.fix(mesh.cp(0, jc), 1);
-  newton.solve(prob.static_system(0.0), x, "pipe held by the rolls");
-  prob.commit(x);
-  rig.weight = belt_weight ? model.gravity_load(gravity) : Eigen::VectorXd::Zero(model.dofs());
-  prob.dead_load = rig.weight;
-  prob.solve_static(newton, x, steps, belt_weight ? "belt weight" : "no gravity (ZG)", 0.0,
-                    [&](double l) { progress(0.6 + 0.4 * l, "loading"); });
+  stages.add_solves(
+      "pipe held by the rolls", 1,
+      [&prob, &mesh, jc] {
+        for (int i = 0; i < mesh.nx(); ++i) {
+          prob.fixed[3 * mesh.cp(i, jc) + 1] = 0;
+          prob.fixed[3 * mesh.cp(i, jc) + 2] = 0;
+        }
+        prob.fix(mesh.cp(0, jc), 1);
+      },
+      nullptr);
+  stages.add_ramp(
+      belt_weight ? "belt weight" : "no gravity (ZG)", steps,
+      [&rig, &prob, &model, belt_weight, gravity] {
+        rig.weight =
+            belt_weight ? model.gravity_load(gravity) : Eigen::VectorXd::Zero(model.dofs());
+        prob.dead_load = rig.weight;
+      },
+      [progress](double l) { progress(0.6 + 0.4 * l, "loading"); });
 }
 
 void record_pipe_panel(const PipeRig& rig, const std::vector<double>& normals,
@@ -207,8 +226,10 @@ void run_pipe_without_bulk(const io::SceneConfig::View& root, RunContext& ctx, i
   if (load_case != "ZG" && load_case != "VF0")
     throw std::logic_error("run_pipe_without_bulk: case " + load_case + " has bulk");
   const bool gravity = load_case == "VF0";
-  form_pipe(*rig, newton, static_cast<int>(root.sub("solver").integer("load_steps")), gravity,
-            root.sub("loads").vec3("gravity"), ctx, 0.0, 1.0);
+  StaticStages forming(*rig->problem, newton, rig->x, ctx, &rec);
+  add_pipe_forming(*rig, forming, static_cast<int>(root.sub("solver").integer("load_steps")),
+                   gravity, root.sub("loads").vec3("gravity"), ctx, 0.0, 1.0);
+  forming.run();
   const auto forces = rig->contact->roll_forces(rig->x);
   record_roll_forces(rec, rig->rolls, forces);
   std::vector<double> mid;
@@ -220,7 +241,8 @@ void run_pipe_without_bulk(const io::SceneConfig::View& root, RunContext& ctx, i
   rec.set("roll_reaction_sum_y_N", -total.y(), "N");
   rec.set("belt_weight_N", w, "N");
   if (gravity) rec.set("equilibrium_error", std::abs(-total.z() - w) / w, "-");
-  record_belt_run_end(rec, *rig->model, rig->x, newton, t_start);
+  record_belt_run_end(rec, *rig->model, rig->x, newton, t_start, forming.earlier_counts(),
+                      ctx.checkpoints().earlier_wall_time_s());
   ctx.progress().finish();
 }
 

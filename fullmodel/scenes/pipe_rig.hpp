@@ -14,6 +14,7 @@
 #include "fullmodel/fem/end_moment.hpp"
 #include "fullmodel/fem/idler_station.hpp"
 #include "scene.hpp"
+#include "static_stages.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -53,6 +54,13 @@ std::unique_ptr<PipeRig> build_pipe_rig(const io::SceneConfig::View& root);
 /// loads (pretension and weight).
 void form_pipe(PipeRig& rig, fem::NewtonSolver& newton, int load_steps, bool belt_weight,
                const Vec3& gravity, RunContext& context, double progress_from, double progress_to);
+/// form_pipe's steps as stages of `stages` (built on the rig's problem and x; the rolls'
+/// friction history and the closing moments' rotations kept), to run with restart files
+/// (pipe_empty, docs/restart.md): pretension, release (4 load_steps solves), the rolls taking
+/// the belt (one solve), weight.
+void add_pipe_forming(PipeRig& rig, StaticStages& stages, int load_steps, bool belt_weight,
+                      const Vec3& gravity, RunContext& context, double progress_from,
+                      double progress_to);
 /// The panel results: `middle_panel_normal_N` (the six rolls of the measured panel, k = 0 at the
 /// bottom, counter-clockwise seen along +x), `middle_panel_normal_sum_N`, `overlap_m`,
 /// `rotation_angle_deg`, and the overlap's `overlap_min_distance_m` (mid-surface to

@@ -27,8 +27,10 @@ void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx,
   auto rig = build_trough_rig(root);
   fem::NewtonSolver newton(read_solver(root));
   ctx.progress().begin("trough_empty");
-  form_trough(*rig, newton, static_cast<int>(root.sub("solver").integer("load_steps")), ctx, rec,
-              0.0, 1.0);
+  StaticStages forming(*rig->problem, newton, rig->x, ctx, &rec);
+  add_trough_forming(*rig, forming, static_cast<int>(root.sub("solver").integer("load_steps")), ctx,
+                     rec, 0.0, 1.0);
+  forming.run();
   const Eigen::VectorXd& x = rig->x;
   record_trough_state(*rig, x, rec);
   const Vec3 total = total_roll_force(rig->contact->roll_forces(x));
@@ -37,7 +39,8 @@ void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx,
   rec.set("belt_weight_N", w, "N");
   rec.set("equilibrium_error", std::abs(-total.z() - w) / w, "-");
   record_period(rec, *rig->model, x);
-  record_belt_run_end(rec, *rig->model, x, newton, t_start);
+  record_belt_run_end(rec, *rig->model, x, newton, t_start, forming.earlier_counts(),
+                      ctx.checkpoints().earlier_wall_time_s());
   ctx.progress().finish();
 }
 

@@ -131,34 +131,50 @@ std::unique_ptr<TroughRig> build_trough_rig(const io::SceneConfig::View& root) {
 
 void form_trough(TroughRig& rig, fem::NewtonSolver& newton, int steps, RunContext& ctx,
                  io::RunRecord& rec, double p0, double p1) {
+  StaticStages stages(*rig.problem, newton, rig.x, ctx, nullptr);
+  add_trough_forming(rig, stages, steps, ctx, rec, p0, p1);
+  stages.run();
+}
+
+void add_trough_forming(TroughRig& rig, StaticStages& stages, int steps, RunContext& ctx,
+                        io::RunRecord& rec, double p0, double p1) {
   auto& prob = *rig.problem;
-  Eigen::VectorXd& x = rig.x;
+  stages.keep_history(*rig.contact);
   auto& series = rec.add_series("steps",
                                 {"load_factor_weight", "load_factor_pretension", "sag_max_m",
                                  "middle_normal_N", "side_normal_N"},
                                 {"-", "-", "m", "N", "N"});
-  const int mid = rig.measured;
-  auto sample = [&](double lw, double lp) {
-    const auto s = measure_sag(*rig.model, x, rig.station_x, 0.5 * rig.width_m);
-    const auto f = rig.contact->roll_forces(x);
+  // The stages run after this function returns: what they capture must outlive it.
+  auto sample = [&rig, &series](double lw, double lp) {
+    const int mid = rig.measured;
+    const auto s = measure_sag(*rig.model, rig.x, rig.station_x, 0.5 * rig.width_m);
+    const auto f = rig.contact->roll_forces(rig.x);
     series.append({lw, lp, s.sag_max_m, f[3 * mid + 1].normal_N,
                    0.5 * (f[3 * mid].normal_N + f[3 * mid + 2].normal_N)});
   };
   // Steps a-c: belt weight with the roll contacts; a small pretension (1 %) keeps the ends
   // from folding while the weight comes on.
-  prob.base_load = 0.01 * rig.pull;
-  prob.dead_load = rig.weight;
-  prob.solve_static(newton, x, steps, "belt weight (steps a-c)", 0.0, [&](double l) {
-    sample(l, 0.01);
-    ctx.progress().update(p0 + 0.5 * (p1 - p0) * l, "weight");
-  });
+  stages.add_ramp(
+      "belt weight (steps a-c)", steps,
+      [&rig, &prob] {
+        prob.base_load = 0.01 * rig.pull;
+        prob.dead_load = rig.weight;
+      },
+      [sample, &ctx, p0, p1](double l) {
+        sample(l, 0.01);
+        ctx.progress().update(p0 + 0.5 * (p1 - p0) * l, "weight");
+      });
   // Step d: pretension.
-  prob.base_load = rig.weight + 0.01 * rig.pull;
-  prob.dead_load = 0.99 * rig.pull;
-  prob.solve_static(newton, x, steps, "pretension (step d)", 0.0, [&](double l) {
-    sample(1.0, 0.01 + 0.99 * l);
-    ctx.progress().update(p0 + (0.5 + 0.5 * l) * (p1 - p0), "pretension");
-  });
+  stages.add_ramp(
+      "pretension (step d)", steps,
+      [&rig, &prob] {
+        prob.base_load = rig.weight + 0.01 * rig.pull;
+        prob.dead_load = 0.99 * rig.pull;
+      },
+      [sample, &ctx, p0, p1](double l) {
+        sample(1.0, 0.01 + 0.99 * l);
+        ctx.progress().update(p0 + (0.5 + 0.5 * l) * (p1 - p0), "pretension");
+      });
 }
 
 double load_ratio(const TroughRig& rig, const std::vector<fem::RollForces>& f) {

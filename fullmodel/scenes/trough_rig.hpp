@@ -10,6 +10,7 @@
 #include "fem_scene_support.hpp"
 #include "fullmodel/fem/idler_station.hpp"
 #include "scene.hpp"
+#include "static_stages.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -46,6 +47,10 @@ std::unique_ptr<TroughRig> build_trough_rig(const io::SceneConfig::View& root);
 /// base_load + dead_load (weight and pretension).
 void form_trough(TroughRig& rig, fem::NewtonSolver& newton, int load_steps, RunContext& context,
                  io::RunRecord& record, double progress_from, double progress_to);
+/// form_trough's steps as stages of `stages` (built on the rig's problem and x; the rolls'
+/// friction history kept), to run with restart files (trough_empty, docs/restart.md).
+void add_trough_forming(TroughRig& rig, StaticStages& stages, int load_steps, RunContext& context,
+                        io::RunRecord& record, double progress_from, double progress_to);
 /// Middle over side normal force of the measured station.
 double load_ratio(const TroughRig& rig, const std::vector<fem::RollForces>& forces);
 /// sag_max_m, sag_ratio, sag_position_x_over_lT, roll_forces, load_ratio of configuration x.
