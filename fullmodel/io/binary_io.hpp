@@ -6,6 +6,7 @@
 // between saving and loading. Reads are checked: a short stream or an implausible length throws
 // InputError with the reader's `what` ("DEM checkpoint: file is truncated").
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <istream>
 #include <ostream>
@@ -47,6 +48,8 @@ class BinaryWriter {
     (*this)(static_cast<uint64_t>(v.size()));
     if (v.size()) o_.write(reinterpret_cast<const char*>(v.data()), sizeof(double) * v.size());
   }
+  /// The 8 bytes that say whose state follows (BinaryReader::expect_magic).
+  void magic(const char (&m)[8]) { o_.write(m, 8); }
 
  private:
   std::ostream& o_;
@@ -75,6 +78,13 @@ class BinaryReader {
     T v;
     (*this)(v);
     return v;
+  }
+  /// Reads the 8 bytes BinaryWriter::magic wrote; InputError "<what>: not <whose> (bad magic)"
+  /// if they differ.
+  void expect_magic(const char (&m)[8], const std::string& whose) {
+    char got[8];
+    read(got, 8);
+    if (!std::equal(got, got + 8, m)) fail("not " + whose + " (bad magic)");
   }
   /// InputError "<what>: <message>".
   [[noreturn]] void fail(const std::string& message) const {

@@ -1,6 +1,5 @@
 #include "static_stages.hpp"
 
-#include <cstring>
 #include <sstream>
 
 #include "checkpointer.hpp"
@@ -106,8 +105,8 @@ void StaticStages::increment_done(int stage) {
 
 std::string StaticStages::save() const {
   std::ostringstream o;
-  o.write(kStaticMagic, 8);
   io::BinaryWriter w(o);
+  w.magic(kStaticMagic);
   w(increments_);
   w(x_);
   w(ramp_);
@@ -125,11 +124,8 @@ std::string StaticStages::save() const {
 
 void StaticStages::load(const std::string& bytes) {
   std::istringstream i(bytes);
-  char magic[8];
-  i.read(magic, 8);
-  if (!i || std::memcmp(magic, kStaticMagic, 8) != 0)
-    throw InputError("restart file: its solver state is not a static belt's (bad magic)");
-  io::BinaryReader r(i, "restart file: static belt state");
+  io::BinaryReader r(i, "restart file: solver state");
+  r.expect_magic(kStaticMagic, "a static belt's");
   r(increments_);
   Eigen::VectorXd x;
   r(x);
