@@ -65,10 +65,10 @@ io::RunRecord resume(const fs::path& restart) {
 }
 
 // Resumes the last restart file and checks the record against the unbroken run's; returns the
-// file's cursor (stage, increments done in it).
-io::PhaseCursor check_static_resume(const std::string& scene_file,
-                                    const std::vector<io::Override>& overrides, long long every,
-                                    const std::string& dir_name) {
+// run (the file's cursor: stage, increments done in it).
+StaticRun check_static_resume(const std::string& scene_file,
+                              const std::vector<io::Override>& overrides, long long every,
+                              const std::string& dir_name) {
   const auto run = run_with_restart_files(scene_file, overrides, every, dir_name);
   INFO("restart file at increment " << run.file.step_count << " of " << run.full.stats.steps
                                     << ", stage " << run.file.cursor.phase << ", increment "
@@ -80,7 +80,7 @@ io::PhaseCursor check_static_resume(const std::string& scene_file,
   CHECK(same_record(again, run.full));
   // Newton's and the linear solver's counts cover both parts.
   CHECK(again.real("newton_iterations") == run.full.real("newton_iterations"));
-  return run.file.cursor;
+  return run;
 }
 
 // The trough tiny: 2 stations held at the ends, 0.1 m elements, 4 increments per stage.
@@ -165,9 +165,22 @@ TEST_CASE("belt_span resumes bitwise after halved increments of its loading ramp
 
 TEST_CASE("trough_empty resumes bitwise inside its pretension ramp", "[restart][fem]") {
   // Increments 1-4 weight (steps a-c), 5-8 pretension (step d): the file at 6 is inside step d.
-  const auto at = check_static_resume("trough_empty.toml", kTinyTrough, 34, "beltlab_rstat_trough");
-  CHECK(at.phase == 1);
-  CHECK(at.step == 2);
+  const auto run =
+      check_static_resume("trough_empty.toml", kTinyTrough, 34, "beltlab_rstat_trough");
+  CHECK(run.file.cursor.phase == 1);
+  CHECK(run.file.cursor.step == 2);
+
+  // A cut or foreign solver state is refused with the reason.
+  const fs::path dir = run.restart.parent_path();
+  io::RestartFile bad = run.file;
+  bad.solver_state.resize(100);  // inside x
+  io::write_restart_file(bad, dir / "cut.restart");
+  CHECK_THROWS_WITH(resume(dir / "cut.restart"),
+                    Catch::Contains("restart file: solver state: file is truncated"));
+  bad.solver_state = "BELTCPL1";
+  io::write_restart_file(bad, dir / "foreign.restart");
+  CHECK_THROWS_WITH(resume(dir / "foreign.restart"),
+                    Catch::Contains("not a static belt's (bad magic)"));
 }
 
 TEST_CASE("pipe_empty resumes bitwise inside the release and inside the weight ramp",
@@ -175,10 +188,12 @@ TEST_CASE("pipe_empty resumes bitwise inside the release and inside the weight r
   // Increments 1-2 pretension, 3-10 release of the closing moments, 11 the rolls take the belt,
   // 12-13 weight: the file at 7 is inside the release (moments' rotations restored), the one at
   // 12 inside the weight ramp (three stages skipped, their supports and moments set up again).
-  auto at = check_static_resume("pipe_empty.toml", kTinyPipe, 7, "beltlab_rstat_pipe_release");
+  auto at = check_static_resume("pipe_empty.toml", kTinyPipe, 7, "beltlab_rstat_pipe_release")
+                .file.cursor;
   CHECK(at.phase == 1);
   CHECK(at.step == 5);
-  at = check_static_resume("pipe_empty.toml", kTinyPipe, 12, "beltlab_rstat_pipe_weight");
+  at = check_static_resume("pipe_empty.toml", kTinyPipe, 12, "beltlab_rstat_pipe_weight")
+           .file.cursor;
   CHECK(at.phase == 3);
   CHECK(at.step == 1);
 }
