@@ -55,7 +55,7 @@ class StaticStages {
     int solves = 0;      // else: this many single solves
     std::function<void()> set_up;
     std::function<void(int)> prepare;
-    std::function<void(double)> after_increment;
+    std::function<void(double)> after_increment;  // load factor (ramps) or k (solves)
   };
   void advance(int stage, long long done);
   void increment_done(int stage);
