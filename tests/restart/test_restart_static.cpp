@@ -164,9 +164,11 @@ TEST_CASE("belt_span resumes bitwise after halved increments of its loading ramp
 }
 
 TEST_CASE("trough_empty resumes bitwise inside its pretension ramp", "[restart][fem]") {
-  // Increments 1-4 weight (steps a-c), 5-8 pretension (step d): the file at 6 is inside step d.
+  // Increments 1-8 weight (steps a-c: the first of the 4 increments fails and the ramp goes on
+  // at 1/8; 32 increments of 1/32 without solver.max_increment), 9-12 pretension (step d): the
+  // file at 10 is inside step d, with a halved ramp behind it.
   const auto run =
-      check_static_resume("trough_empty.toml", kTinyTrough, 34, "beltlab_rstat_trough");
+      check_static_resume("trough_empty.toml", kTinyTrough, 10, "beltlab_rstat_trough");
   CHECK(run.file.cursor.phase == 1);
   CHECK(run.file.cursor.step == 2);
 
