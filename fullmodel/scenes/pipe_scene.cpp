@@ -69,16 +69,17 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   const auto root = config.root();
   const std::string load_case = root.sub("pipe").string("case");
   const bool empty = load_case == "ZG" || load_case == "VF0";
-  // Restart files are written in the coupled steps (docs/restart.md); a run without them
-  // (static solves, DEM settling) would end without one, so it is refused before any work.
-  if ((empty || !(root.sub("run").real("measure_time") > 0)) &&
+  // Restart files (docs/restart.md): ZG and VF0 are pipe_empty's static stages, which write
+  // them; a filled pipe writes them in its coupled steps only. Without coupled steps
+  // (run.measure_time = 0: forming, DEM settling and the static coupling) it would end without
+  // one, so it is refused before any work.
+  if (!empty && !(root.sub("run").real("measure_time") > 0) &&
       (ctx.checkpoints().writing() || ctx.checkpoints().resuming()))
     throw InputError(
-        "scene 'pipe' writes restart files in its coupled belt-and-bulk steps only (case VF40 "
-        "or VF80 with run.measure_time > 0); " +
-        (empty ? "case " + load_case + " is a static solve of the belt alone"
-               : "run.measure_time = 0 leaves the static coupling only") +
-        ": run it without --checkpoint-every / --resume");
+        "scene 'pipe' with bulk (case " + load_case +
+        ") writes restart files in its coupled belt-and-bulk steps only; run.measure_time = 0 "
+        "leaves the static coupling only: run it without --checkpoint-every / --resume, or set "
+        "run.measure_time > 0");
   if (empty) {
     // A scene builds only what it needs: no particles in the empty pipe.
     run_pipe_without_bulk(root, ctx, rec, "pipe " + load_case);

@@ -194,7 +194,7 @@ TEST_CASE("packing resumes bitwise", "[restart]") {
 
 TEST_CASE("VTK output with restart files (--vtk, --checkpoint-every) is refused before the run",
           "[restart][cli]") {
-  // Every scene resumes (the pipe in its coupled steps only, below); what stays refused is the
+  // Every scene resumes (a filled pipe in its coupled steps only, below); what stays refused is the
   // VTK output, whose .pvd frame lists are not in the restart file.
   const fs::path dir = fresh_dir("beltlab_restart_refuse");
   CHECK(shell("run " + scenes + "packing.toml --quiet --checkpoint-every 10 --checkpoint " +
@@ -205,15 +205,14 @@ TEST_CASE("VTK output with restart files (--vtk, --checkpoint-every) is refused 
   CHECK(!fs::exists(dir / "x.restart"));
 }
 
-TEST_CASE("pipe runs without coupled steps refuse --checkpoint-every, saying why",
+TEST_CASE("a filled pipe without coupled steps refuses --checkpoint-every, saying why",
           "[restart][pipe][cli]") {
-  // ZG and VF0 are static solves of the belt, run.measure_time = 0 the static coupling only:
-  // no coupled step, so no restart file would ever be written.
+  // run.measure_time = 0 leaves forming, DEM settling and the static coupling: no coupled step,
+  // so no restart file would ever be written. (ZG and VF0 resume: tests/restart/
+  // test_restart_static.cpp.)
   const fs::path dir = fresh_dir("beltlab_restart_refuse_pipe");
   const std::string ckpt =
       " --quiet --checkpoint-every 10 --checkpoint " + (dir / "x.restart").string();
-  CHECK(shell("run " + scenes + "pipe.toml --set pipe.case='\"ZG\"'" + ckpt, dir / "zg.log") == 2);
-  CHECK_THAT(text_of(dir / "zg.log"), Catch::Contains("case ZG is a static solve"));
   CHECK(shell("run " + scenes + "pipe.toml --set run.measure_time=0" + ckpt, dir / "static.log") ==
         2);
   CHECK_THAT(text_of(dir / "static.log"),
@@ -272,6 +271,29 @@ const std::vector<std::string> kTroughClock = {"wall_time_s",    "factorise_time
                                                "time_share_dem", "time_share_transfer"};
 }  // namespace
 
+namespace {
+// An unbroken run (one thread, seed 3) writing a restart file every `every` solver steps, and the
+// run resumed from its last one, for the tests that compare them within a tolerance.
+struct ResumedPair {
+  io::RunRecord full, again;
+  std::string checkpoint;  // the restart file
+};
+ResumedPair run_and_resume_last_checkpoint(const std::string& scene_file,
+                                           const std::vector<io::Override>& overrides,
+                                           long long every, const std::string& dir_name) {
+  const fs::path dir = fresh_dir(dir_name);
+  auto scene = fullmodel::load_scene(scenes + scene_file, overrides);
+  fullmodel::RunOptions opt{.threads = 1, .seed = 3};
+  opt.checkpoint_every = every;
+  opt.checkpoint_file = (dir / "run.restart").string();
+  ResumedPair p{fullmodel::run_scene(scene, opt), {}, opt.checkpoint_file};
+  auto r = fullmodel::load_restart(opt.checkpoint_file);
+  p.again = fullmodel::run_scene(r.scene, r.options);
+  REQUIRE(p.again.stats.steps == p.full.stats.steps);
+  return p;
+}
+}  // namespace
+
 TEST_CASE("trough resumes bitwise in its transport and in its window (full Newton)",
           "[restart][trough]") {
   // Every 45 coupled steps: the last file is in the transport (loading skipped); every 30: in
@@ -289,26 +311,20 @@ TEST_CASE("trough with modified Newton resumes within the Newton tolerance", "[r
   // the force scale) and the bulk carries the difference on. Measured here: 4e-9 relative in the
   // load ratio, 6e-9 in the roll reaction sum (one Newton iteration fewer, one CHOLMOD
   // factorisation more); 1e-5 leaves room for the bulk's growth of it, deterministic here.
-  const fs::path dir = fresh_dir("beltlab_restart_trough_modified");
-  auto scene = fullmodel::load_scene(scenes + "trough.toml", tiny_trough({}));
-  fullmodel::RunOptions opt{.threads = 1, .seed = 3};
-  opt.checkpoint_every = 30;
-  opt.checkpoint_file = (dir / "run.restart").string();
-  const auto full = fullmodel::run_scene(scene, opt);
-  auto r = fullmodel::load_restart(opt.checkpoint_file);
-  const auto again = fullmodel::run_scene(r.scene, r.options);
-  REQUIRE(again.stats.steps == full.stats.steps);
+  const auto [full, again, checkpoint] = run_and_resume_last_checkpoint(
+      "trough.toml", tiny_trough({}), 30, "beltlab_restart_trough_modified");
   for (const char* k : {"load_ratio", "roll_reaction_sum_N", "sag_max_m", "bulk_weight_on_belt_N"})
     CHECK_THAT(again.real(k), Catch::WithinRel(full.real(k), 1e-5));
 
   // A file from another version: a missing variable is named; a cut solver state is refused.
-  io::RestartFile bad = io::read_restart_file(opt.checkpoint_file);
+  const fs::path dir = fs::path(checkpoint).parent_path();
+  io::RestartFile bad = io::read_restart_file(checkpoint);
   bad.variables.erase("x_window");
   io::write_restart_file(bad, dir / "old.restart");
   auto old = fullmodel::load_restart(dir / "old.restart");
   CHECK_THROWS_WITH(fullmodel::run_scene(old.scene, old.options),
                     Catch::Contains("variable 'x_window' of scene 'trough' is missing"));
-  bad = io::read_restart_file(opt.checkpoint_file);
+  bad = io::read_restart_file(checkpoint);
   bad.solver_state.resize(100);  // inside the belt state
   io::write_restart_file(bad, dir / "cut.restart");
   auto cut = fullmodel::load_restart(dir / "cut.restart");
@@ -413,15 +429,8 @@ TEST_CASE("pipe with modified Newton resumes within the Newton tolerance", "[res
   // roll reaction sum, 1.4e-10 in the middle panel's sum, 1.7e-9 in the dissipated energy;
   // 1e-5 leaves room for the bulk's growth of it, as the trough's test. The lateral sum is
   // near zero: compared against the vertical one.
-  const fs::path dir = fresh_dir("beltlab_restart_pipe_modified");
-  auto scene = fullmodel::load_scene(scenes + "pipe.toml", tiny_pipe(false));
-  fullmodel::RunOptions opt{.threads = 1, .seed = 3};
-  opt.checkpoint_every = 35;
-  opt.checkpoint_file = (dir / "run.restart").string();
-  const auto full = fullmodel::run_scene(scene, opt);
-  auto r = fullmodel::load_restart(opt.checkpoint_file);
-  const auto again = fullmodel::run_scene(r.scene, r.options);
-  REQUIRE(again.stats.steps == full.stats.steps);
+  const auto [full, again, checkpoint] = run_and_resume_last_checkpoint(
+      "pipe.toml", tiny_pipe(false), 35, "beltlab_restart_pipe_modified");
   for (const char* k :
        {"roll_reaction_sum_z_N", "middle_panel_normal_sum_N", "energy_dissipated_J"})
     CHECK_THAT(again.real(k), Catch::WithinRel(full.real(k), 1e-5));

@@ -199,3 +199,13 @@ TEST_CASE("pipe_empty resumes bitwise inside the release and inside the weight r
   CHECK(at.phase == 3);
   CHECK(at.step == 1);
 }
+
+TEST_CASE("pipe case ZG resumes bitwise: the empty pipe's stages", "[restart][fem][pipe]") {
+  // The `pipe` scene's empty cases run pipe_empty's stages (no DEM): the same restart files.
+  // Without gravity there is no weight ramp: pretension 1-2, release 3-10, the rolls 11.
+  std::vector<io::Override> o = kTinyPipe;
+  o.push_back({"pipe.case", "\"ZG\""});
+  const auto at = check_static_resume("pipe.toml", o, 7, "beltlab_rstat_pipe_zg").file.cursor;
+  CHECK(at.phase == 1);
+  CHECK(at.step == 5);
+}
