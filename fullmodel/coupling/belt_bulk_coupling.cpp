@@ -245,6 +245,7 @@ CouplingStepReport BeltBulkCoupling::step() {
   const std::size_t nn = p1.size();
   std::vector<Vec3> mesh_velocity(nn), pos(nn), force_sum(nn, Vec3::Zero());
   std::vector<Eigen::Matrix3d> stiffness_sum(nn, Eigen::Matrix3d::Zero());
+  std::vector<double> elastic_sum(nn, 0.0);
   for (std::size_t k = 0; k < nn; ++k) mesh_velocity[k] = (p1[k] - nodes_[k]) / dt;
   double other_walls_power_dt = 0, drive_power_dt = 0, deform_work = 0;
   Vec3 impulse = Vec3::Zero();
@@ -256,10 +257,12 @@ CouplingStepReport BeltBulkCoupling::step() {
     bulk_.step();
     const auto& f = wall_.nodal_forces();
     const auto& stiff = wall_.nodal_stiffness();
+    const auto& elastic = wall_.nodal_elastic_stiffness();
     double deform_power = 0;
     for (std::size_t k = 0; k < nn; ++k) {
       force_sum[k] += f[k];
       stiffness_sum[k] += stiff[k];
+      elastic_sum[k] += elastic[k];
       deform_power += f[k].dot(mesh_velocity[k]);
     }
     deform_work += deform_power * h;
@@ -321,9 +324,14 @@ CouplingStepReport BeltBulkCoupling::step() {
   for (std::size_t k = 0; k < mid_window.size(); ++k)
     mid_window[k] = 0.5 * (mid_window[k] + mid0[k]);
   const std::vector<Eigen::Matrix3d> stiffness = transfer_.fold(stiffness_sum);
-  for (std::size_t k = 0; k < stiffness.size(); ++k)
+  // The contact mode from the elastic stiffness (the window's mean, as the FEM sees the load):
+  // the linearised load's 1.5 F_n / delta holds the dashpot too, which at the onset of an
+  // impact reads hundreds of times any elastic stiffness (docs/coupling.md).
+  const std::vector<double> elastic = transfer_.fold(elastic_sum);
+  for (std::size_t k = 0; k < elastic.size(); ++k)
     if (node_mass_[k] > 0)
-      max_omega_dt_ = std::max(max_omega_dt_, std::sqrt(stiffness[k].trace() / node_mass_[k]) * dt);
+      max_omega_dt_ =
+          std::max(max_omega_dt_, std::sqrt(elastic[k] / subcycles_ / node_mass_[k]) * dt);
   load_.set(window_node_forces_, stiffness, std::move(mid_window));
   rep.transfer_s = seconds_since(t0);
   fem_s_ += rep.fem_s;

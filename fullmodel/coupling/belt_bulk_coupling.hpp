@@ -136,10 +136,9 @@ class BeltBulkCoupling {
   /// Power the belt's surface motion gave the bulk, averaged over the last window, W.
   double drive_power() const { return window_drive_power_; }
   /// Largest omega dt_F over the nodes and windows so far, omega = sqrt(k / m_node) the
-  /// frequency of a belt node on the bulk's lumped contact stiffness k (the largest eigenvalue
-  /// of K_k, bounded by its trace) and m_node the belt mass the node carries. The staggered
-  /// step needs that mode resolved (docs/coupling.md): the single-particle test is stable at
-  /// 0.94 (dt_F = 0.2 ms) and chatters at 4.7 (1 ms).
+  /// frequency of a belt node on the bulk's lumped elastic contact stiffness k (the window's
+  /// mean of the contacts' Sn, MeshWall::nodal_elastic_stiffness) and m_node the belt mass the
+  /// node carries. The staggered step needs that mode resolved (docs/coupling.md).
   double max_contact_omega_dt() const { return max_omega_dt_; }
   /// Accumulated wall times, s.
   double fem_seconds() const { return fem_s_; }

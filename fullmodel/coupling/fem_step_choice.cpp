@@ -35,14 +35,16 @@ bool FemStepOptions::IsValid(std::string* why) const {
 
 FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
                               const std::vector<Vec3>& node_positions,
-                              const std::vector<double>& node_mass_kg, double dem_dt_s,
+                              const std::vector<double>& node_mass_kg,
+                              double belt_mass_per_area_kg_m2, double dem_dt_s,
                               const FemStepOptions& o) {
   FemStepChoice c;
   const auto& p = bulk.particles();
   const Vec3 g = bulk.options().gravity;
   const double g_norm = g.norm();
   const Vec3 up = g_norm > 0 ? Vec3(-g / g_norm) : Vec3::Zero();
-  if (p.size() > 0 && !node_positions.empty() && !node_mass_kg.empty()) {
+  if (p.size() > 0 && !node_positions.empty() && !node_mass_kg.empty() &&
+      belt_mass_per_area_kg_m2 > 0) {
     // The belt's lowest point along gravity: no particle falls further than to it.
     double belt_low = INFINITY;
     for (const Vec3& n : node_positions) belt_low = std::min(belt_low, n.dot(up));
@@ -53,22 +55,31 @@ FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
     }
     c.landing_speed_m_s = std::max(o.impact_speed_m_s, v_fall);
     c.landing_speed_source = v_fall > o.impact_speed_m_s ? "free fall" : "dem.impact_speed";
-    // The stiffest impact: Hertz's grows as m^(1/5) R^(2/5), so over the particles, not per
-    // material's largest (a denser small kind may be stiffer).
+    // The mean belt mass per node and the area it carries: the body of a fine mesh; on a coarse
+    // one (4 elements across) it lies between an edge node's and an interior one's.
+    double total = 0;
+    for (double v : node_mass_kg) total += v;
+    c.node_mass_kg = total / static_cast<double>(node_mass_kg.size());
+    // The stiffest node: a layer of particles of one kind landing on it at once, as many as a
+    // hexagonal monolayer puts on the node's area (pi / (2 sqrt 3) = 0.907 of it covered), at
+    // least one and at most all there are, each at the stiffness of its impact (the normal
+    // slot's impact_stiffness; Hertz's grows as R at a given speed, the count as 1/R^2, so the
+    // smallest kind gives the stiffest node).
     const int wall_material = bulk.wall(belt_wall).material();
     const bool hertz = bulk.options().law.normal == dem::NormalModel::Hertz;
+    const double node_area = c.node_mass_kg / belt_mass_per_area_kg_m2;
     for (size_t i = 0; i < p.size(); ++i) {
       const dem::PairCoefficients& pc = bulk.materials().pair(p.material[i], wall_material);
       const double k = hertz ? dem::HertzNormal::impact_stiffness(pc, p.mass[i], p.radius[i],
                                                                   c.landing_speed_m_s)
                              : dem::HookeNormal::impact_stiffness(pc, p.mass[i], p.radius[i], 0.0);
-      c.contact_stiffness_N_m = std::max(c.contact_stiffness_N_m, k);
+      const double per_node = std::clamp(0.907 * node_area / (M_PI * p.radius[i] * p.radius[i]),
+                                         1.0, static_cast<double>(p.size()));
+      if (per_node * k > c.contact_stiffness_N_m) {
+        c.contact_stiffness_N_m = per_node * k;
+        c.particles_per_node = per_node;
+      }
     }
-    // The mean belt mass per node: the body of a fine mesh; on a coarse one (4 elements across)
-    // it lies between an edge node's and an interior one's.
-    double total = 0;
-    for (double v : node_mass_kg) total += v;
-    c.node_mass_kg = total / static_cast<double>(node_mass_kg.size());
     if (c.node_mass_kg > 0)
       c.contact_omega_rad_s = std::sqrt(c.contact_stiffness_N_m / c.node_mass_kg);
   }

@@ -2,16 +2,17 @@
 // The FEM step dt_F of the coupling, chosen from the stiffest bulk-on-belt contact before the
 // coupled steps start (docs/coupling.md, "Choosing dt_F").
 //
-// The staggered scheme needs the ring of a particle on a belt surface node resolved: omega dt_F
-// with omega = sqrt(k / m_node), k the particle's contact stiffness lumped to the node and m_node
+// The staggered scheme needs the ring of the bulk on a belt surface node resolved: omega dt_F
+// with omega = sqrt(k / m_node), k the contacts' elastic stiffness lumped to the node and m_node
 // the belt mass the node carries (the figure every coupled run measures as
-// contact_mode_omega_dt). Before the run that stiffness is estimated from the stiffest contact
-// the bulk can make: a particle of the heaviest kind striking the belt at the largest landing
-// speed, at the deepest overlap of that impact (the normal slot's impact_stiffness). The landing
-// speed is the larger of dem.impact_speed (the user's statement, which the DEM step uses too)
-// and the free-fall speed of the bulk as it is, sqrt(|v|^2 + 2 |g| h), h the height of a particle
-// above the belt's lowest node along gravity. A resting bed's weight gives smaller contact
-// stiffnesses than such impacts (checked in docs/coupling.md); it is not estimated separately.
+// contact_mode_omega_dt). Before the run that stiffness is estimated from the stiffest node the
+// bulk can make: a layer of particles of one kind landing on it at once at the largest landing
+// speed, as many as a hexagonal monolayer puts on the node's area, each at the deepest overlap
+// of its impact (the normal slot's impact_stiffness). The landing speed is the larger of
+// dem.impact_speed (the user's statement, which the DEM step uses too) and the free-fall speed
+// of the bulk as it is, sqrt(|v|^2 + 2 |g| h), h the height of a particle above the belt's
+// lowest node along gravity. A resting bed's weight gives smaller contact stiffnesses than such
+// impacts (docs/coupling.md); it is not estimated separately.
 //
 // The FEM itself (implicit generalised-alpha) has no stability limit; coupling.fem_dt_max bounds
 // the step for the accuracy of the belt's dynamics and of the linear node motion the DEM sees
@@ -33,7 +34,7 @@ std::vector<double> belt_node_masses(const fem::BeltModel& model, const fem::Bel
 struct FemStepOptions {
   double given_dt_s = 0;         // coupling.fem_dt; 0: automatic
   double max_dt_s = 1e-3;        // coupling.fem_dt_max: the automatic step's upper bound
-  double omega_dt_target = 0.5;  // coupling.contact_omega_dt: omega dt_F the automatic step aims at
+  double omega_dt_target = 1.0;  // coupling.contact_omega_dt: omega dt_F the automatic step aims at
   double impact_speed_m_s = 1;   // dem.impact_speed
   /// False (with the reason, naming the key) if a value is out of range.
   bool IsValid(std::string* why) const;
@@ -45,7 +46,8 @@ struct FemStepChoice {
   std::string criterion;  // "bulk_contact", "fem_dt_max", "given" or "no_bulk" (nothing to strike)
   // The estimate (0 without bulk):
   double contact_omega_rad_s = 0;    // sqrt(k / m_node)
-  double contact_stiffness_N_m = 0;  // k of the stiffest impact
+  double contact_stiffness_N_m = 0;  // k of the stiffest node: particles_per_node impacts at once
+  double particles_per_node = 0;     // of the kind that gives it
   double node_mass_kg = 0;           // mean belt mass per surface node
   double landing_speed_m_s = 0;      // the impact speed used
   std::string landing_speed_source;  // "dem.impact_speed" or "free fall"
@@ -54,11 +56,13 @@ struct FemStepChoice {
 };
 
 /// Chooses dt_F for the bulk `bulk` (belt on its wall `belt_wall`, surface nodes at node_positions
-/// with masses node_mass_kg) and the DEM step dem_dt_s. Given: that step, with the estimate
-/// reported. Automatic: n dem_dt_s with n = max(1, floor(min(target / omega, max_dt) / dem_dt)).
+/// with masses node_mass_kg, rho h = belt_mass_per_area_kg_m2) and the DEM step dem_dt_s. Given:
+/// that step, with the estimate reported. Automatic: n dem_dt_s with n = max(1, floor(min(target /
+/// omega, max_dt) / dem_dt)).
 FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
                               const std::vector<Vec3>& node_positions,
-                              const std::vector<double>& node_mass_kg, double dem_dt_s,
+                              const std::vector<double>& node_mass_kg,
+                              double belt_mass_per_area_kg_m2, double dem_dt_s,
                               const FemStepOptions& options);
 
 }  // namespace beltlab::coupling

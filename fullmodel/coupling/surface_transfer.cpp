@@ -88,6 +88,10 @@ std::vector<Eigen::Matrix3d> SurfaceTransfer::fold(const std::vector<Eigen::Matr
   return fold_values(k, Eigen::Matrix3d(Eigen::Matrix3d::Zero()));
 }
 
+std::vector<double> SurfaceTransfer::fold(const std::vector<double>& v) const {
+  return fold_values(v, 0.0);
+}
+
 Eigen::VectorXd SurfaceTransfer::belt_loads(const fem::BeltModel& model,
                                             const std::vector<Vec3>& f) const {
   return surface_.nodal_loads(model, fold(f));

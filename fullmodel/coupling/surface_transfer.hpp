@@ -46,6 +46,8 @@ class SurfaceTransfer {
   std::vector<Vec3> fold(const std::vector<Vec3>& dem_node_forces) const;
   /// The same for node stiffness matrices, N/m.
   std::vector<Eigen::Matrix3d> fold(const std::vector<Eigen::Matrix3d>& dem_node_stiffness) const;
+  /// The same for scalar node values (a stiffness), summed over a node's images.
+  std::vector<double> fold(const std::vector<double>& dem_node_values) const;
   const fem::BeltSurface& surface() const { return surface_; }
   /// Control-point loads (N per dof) from forces on the DEM nodes.
   Eigen::VectorXd belt_loads(const fem::BeltModel& model,

@@ -49,6 +49,9 @@ struct ContactOutput {
   Vec3 force;               // total force on i, N
   Vec3 torque_i, torque_j;  // torques on i and j about their centres, N m
   Vec3 tangential_force;    // Ft on i, N
+  // Sn, the elastic tangent normal stiffness at the overlap (no dashpot part), N/m; 0 where the
+  // clipped normal force is 0.
+  double normal_stiffness = 0;
 };
 
 /// Normal stiffnesses at the current overlap.
@@ -221,6 +224,7 @@ BELTLAB_HOT void evaluate_contact(const ContactInput& in, ContactHistory& h, Con
   double fn = s.kn * in.overlap - gn * vn;
   if (Damping::kClip && fn < 0) fn = 0;
   out.normal_force = fn;
+  out.normal_stiffness = fn > 0 ? s.Sn : 0.0;
   out.force = fn * in.n;
   out.torque_i.setZero();
   out.torque_j.setZero();

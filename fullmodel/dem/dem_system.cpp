@@ -401,7 +401,7 @@ void DemSystem::compute_forces_impl() {
           now[e - k] = 1;
           p_.force[i] += out.force;
           p_.torque[i] += out.torque_i;
-          wall.add_reaction(t, c, out.force);
+          wall.add_reaction(t, c, out.force, out.normal_stiffness);
           if (observer_) {
 #pragma omp critical(beltlab_observer)
             observer_->wall_contact(i, wi, in, out);

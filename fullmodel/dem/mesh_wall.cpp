@@ -284,9 +284,12 @@ void MeshWall::begin_step_detail(int threads) {
   for (auto& v : thread_nodal_) v.assign(nodes_.size(), Vec3::Zero());
   thread_stiffness_.resize(threads);
   for (auto& v : thread_stiffness_) v.assign(nodes_.size(), Eigen::Matrix3d::Zero());
+  thread_elastic_.resize(threads);
+  for (auto& v : thread_elastic_) v.assign(nodes_.size(), 0.0);
 }
 
-void MeshWall::add_reaction_detail(int thread, const WallContact& c, const Vec3& f) {
+void MeshWall::add_reaction_detail(int thread, const WallContact& c, const Vec3& f,
+                                   double normal_stiffness) {
   const auto& tri = triangles_[c.feature];
   for (int k = 0; k < 3; ++k) thread_nodal_[thread][tri[k]] += c.weights[k] * f;
   // f is the force on the wall, along -n when the particle presses on it.
@@ -295,6 +298,7 @@ void MeshWall::add_reaction_detail(int thread, const WallContact& c, const Vec3&
     const Eigen::Matrix3d k = (1.5 * fn / c.overlap) * (c.normal * c.normal.transpose());
     for (int q = 0; q < 3; ++q) thread_stiffness_[thread][tri[q]] += c.weights[q] * k;
   }
+  for (int q = 0; q < 3; ++q) thread_elastic_[thread][tri[q]] += c.weights[q] * normal_stiffness;
 }
 
 void MeshWall::end_step_detail() {
@@ -304,6 +308,9 @@ void MeshWall::end_step_detail() {
   nodal_stiffness_.assign(nodes_.size(), Eigen::Matrix3d::Zero());
   for (const auto& v : thread_stiffness_)
     for (size_t i = 0; i < v.size(); ++i) nodal_stiffness_[i] += v[i];
+  nodal_elastic_stiffness_.assign(nodes_.size(), 0.0);
+  for (const auto& v : thread_elastic_)
+    for (size_t i = 0; i < v.size(); ++i) nodal_elastic_stiffness_[i] += v[i];
 }
 
 void MeshWall::append_geometry(io::PolyData& out, double) const {

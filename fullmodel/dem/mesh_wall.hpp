@@ -45,11 +45,16 @@ class MeshWall : public Wall {
   /// overestimates by 1.5, which is harmless where it serves: a predictor of how the forces
   /// change as the mesh moves, for the staggered coupling), N/m. Valid after a step.
   const std::vector<Eigen::Matrix3d>& nodal_stiffness() const { return nodal_stiffness_; }
+  /// The contacts' elastic tangent normal stiffness Sn lumped to the nodes, N/m: without the
+  /// dashpot part that nodal_stiffness' 1.5 F_n / delta holds at the onset of an impact (small
+  /// overlap, full approach speed). What the contact mode's frequency is made of.
+  const std::vector<double>& nodal_elastic_stiffness() const { return nodal_elastic_stiffness_; }
 
  protected:
   void save_detail(std::ostream& out) const override;
   void load_detail(std::istream& in) override;
-  void add_reaction_detail(int thread, const WallContact& c, const Vec3& f) override;
+  void add_reaction_detail(int thread, const WallContact& c, const Vec3& f,
+                           double normal_stiffness) override;
   void begin_step_detail(int threads) override;
   void end_step_detail() override;
 
@@ -63,8 +68,10 @@ class MeshWall : public Wall {
   double max_displacement_ = 0;
   std::vector<std::vector<Vec3>> thread_nodal_;
   std::vector<std::vector<Eigen::Matrix3d>> thread_stiffness_;
+  std::vector<std::vector<double>> thread_elastic_;
   std::vector<Vec3> nodal_forces_;
   std::vector<Eigen::Matrix3d> nodal_stiffness_;
+  std::vector<double> nodal_elastic_stiffness_;
   // Uniform grid of triangle bounding boxes for near_features(), rebuilt by prepare_build().
   std::unordered_map<long long, std::vector<int>> grid_;
   double cell_ = 0;

@@ -15,12 +15,13 @@ void Wall::begin_step(int threads) {
   begin_step_detail(threads);
 }
 
-void Wall::add_reaction(int thread, const WallContact& c, const Vec3& force_on_particle) {
+void Wall::add_reaction(int thread, const WallContact& c, const Vec3& force_on_particle,
+                        double normal_stiffness) {
   const Vec3 f = -force_on_particle;
   thread_force_[thread] += f;
   thread_moment_[thread] += (c.point - reference()).cross(f);
   thread_power_[thread] += f.dot(c.wall_velocity);
-  add_reaction_detail(thread, c, f);
+  add_reaction_detail(thread, c, f, normal_stiffness);
 }
 
 void Wall::end_step() {

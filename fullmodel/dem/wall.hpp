@@ -51,7 +51,9 @@ class Wall {
 
   // Reactions: the force the particles exert on the wall and its moment about reference().
   void begin_step(int threads);
-  void add_reaction(int thread, const WallContact& c, const Vec3& force_on_particle);
+  /// normal_stiffness: the contact's elastic tangent normal stiffness Sn (ContactOutput), N/m.
+  void add_reaction(int thread, const WallContact& c, const Vec3& force_on_particle,
+                    double normal_stiffness);
   void end_step();
   const Vec3& force() const { return force_; }    // N, on the wall
   const Vec3& moment() const { return moment_; }  // N m, about reference()
@@ -68,7 +70,8 @@ class Wall {
  protected:
   virtual void save_detail(std::ostream& out) const = 0;
   virtual void load_detail(std::istream& in) = 0;
-  virtual void add_reaction_detail(int thread, const WallContact& c, const Vec3& force_on_wall) {}
+  virtual void add_reaction_detail(int thread, const WallContact& c, const Vec3& force_on_wall,
+                                   double normal_stiffness) {}
   virtual void begin_step_detail(int threads) {}
   virtual void end_step_detail() {}
 

@@ -38,7 +38,10 @@ void declare_coupling_keys(io::SceneSchema& s) {
                      "contact mode at omega dt_F = coupling.contact_omega_dt (docs/coupling.md)"));
   s.add(io::real_key("coupling.fem_dt_max", "s", 1e-3, 0.0, 0.1,
                      "largest automatic FEM step (accuracy of the belt's dynamics)", false));
-  s.add(io::real_key("coupling.contact_omega_dt", "-", 0.5, 0.0, 2.0,
+  // 1: the shipped trough ran with good physics at a measured 1.25 (roll reactions on the
+  // weight to 2e-4, roll force std 0.5 %), the single-particle test at 0.62, and chatters at
+  // about 3 (docs/coupling.md); the run warns above 2.
+  s.add(io::real_key("coupling.contact_omega_dt", "-", 1.0, 0.0, 2.0,
                      "automatic FEM step: omega dt_F of the stiffest estimated bulk-on-belt "
                      "contact, omega = sqrt(k / m_node)",
                      false));
@@ -94,13 +97,16 @@ coupling::FemStepChoice choose_coupled_fem_step(const io::SceneConfig::View& roo
   if (!fo.IsValid(&why)) throw InputError(why);
   return coupling::choose_fem_step(
       bulk, mesh_wall_index, transfer.surface().positions(x),
-      coupling::belt_node_masses(problem.model(), transfer.surface(), x), bulk.options().dt, fo);
+      coupling::belt_node_masses(problem.model(), transfer.surface(), x),
+      problem.model().material().density_kg_m3 * problem.model().material().thickness_m,
+      bulk.options().dt, fo);
 }
 
 void record_fem_step_choice(const coupling::FemStepChoice& c, io::RunRecord& rec) {
   rec.set("fem_dt_criterion", c.criterion);
   rec.set("fem_dt_contact_omega_estimate_rad_s", c.contact_omega_rad_s, "rad/s");
   rec.set("fem_dt_contact_stiffness_estimate_N_m", c.contact_stiffness_N_m, "N/m");
+  rec.set("fem_dt_particles_per_node", c.particles_per_node, "-");
   rec.set("fem_dt_node_mass_kg", c.node_mass_kg, "kg");
   rec.set("fem_dt_landing_speed_m_s", c.landing_speed_m_s, "m/s");
   if (!c.landing_speed_source.empty())

@@ -288,8 +288,8 @@ const std::vector<Case>& cases() {
                    "(virtual work), to round-off"},
                   {"energy_balance_error", -0.05, 0.05,
                    "bounded energy: the coupled balance (work in = stored + dissipated) closes "
-                   "within 5 % over the window, although the bed is still landing and the contact "
-                   "mode is not resolved at fem_dt = 2e-4 s (the run warns; docs/coupling.md)"},
+                   "within 5 % over the window, although the bed is still landing (the FEM step "
+                   "automatic, docs/coupling.md)"},
                   {"roll_reaction_error", -0.1, 1.0,
                    "the rolls carry at least the belt + bulk weight (-10 %) and at most twice it: "
                    "after 0.1 s the loose bed is still landing, its impacts add to the weight "

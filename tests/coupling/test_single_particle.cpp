@@ -92,9 +92,9 @@ TEST_CASE("coupling: a particle resting on a span deflects it as a static point 
     fem::NewtonSolver newton;
     // Contact period 2 pi sqrt(m/k) = 16 ms at k = 1.5e5 N/m (Hertz at m g): 5e-5 s is 1/320.
     const double dem_dt = 5e-5;
-    // The automatic FEM step (coupling::choose_fem_step), here aimed at omega dt_F = 1, twice
-    // the scenes' default target (coupling.contact_omega_dt = 0.5): this run checks that the
-    // estimate leaves that margin. The estimate by hand: the particle lands at most at
+    // The automatic FEM step (coupling::choose_fem_step) at the scenes' default target,
+    // omega dt_F = 1 (coupling.contact_omega_dt): this run checks that the coupling is accurate
+    // there. The estimate by hand: the particle lands at most at
     // dem.impact_speed 1 m/s (free fall from its 25 mm above the mid-surface: 0.7 m/s);
     // Hertz with E* = 1e8 / (2 (1 - 0.3^2)) = 5.4945e7 Pa, R = 20 mm, m = 1 kg gives
     // delta_max = (15 m v^2 / (16 E* sqrt R))^0.4 = 1.7085 mm and k = 2 E* sqrt(R delta_max) =
@@ -103,11 +103,13 @@ TEST_CASE("coupling: a particle resting on a span deflects it as a static point 
     coupling::FemStepOptions fo;
     fo.omega_dt_target = 1.0;
     fo.impact_speed_m_s = 1.0;
-    const coupling::FemStepChoice choice =
-        coupling::choose_fem_step(bulk, wi, surface.positions(span.x),
-                                  coupling::belt_node_masses(model, surface, span.x), dem_dt, fo);
+    const coupling::FemStepChoice choice = coupling::choose_fem_step(
+        bulk, wi, surface.positions(span.x), coupling::belt_node_masses(model, surface, span.x),
+        10.0, dem_dt, fo);
     CHECK(choice.criterion == "bulk_contact");
     CHECK(choice.landing_speed_source == "dem.impact_speed");
+    // One particle: one on its node (a monolayer would put 2.6 on the node's area).
+    CHECK(choice.particles_per_node == 1.0);
     CHECK(choice.contact_stiffness_N_m == Approx(6.4236e5).epsilon(1e-4));  // 5 digits by hand
     // The stretch under pretension changes the area by about 1e-3 (E t = 2 MN/m, 2.5 kN/m).
     CHECK(choice.node_mass_kg == Approx(2.0 / 55).epsilon(3e-3));
@@ -164,8 +166,12 @@ TEST_CASE("coupling: a particle resting on a span deflects it as a static point 
     CHECK(std::abs(bal.energy_error()) < 0.02);
     CHECK(bal.bulk_dissipated_J >= 0);
     // The run is stable and its contact mode resolved: the diagnostic the scenes warn with
-    // (above 2) must agree. Measured 0.94 here; at dt_F = 1 ms (4.7) the same case chatters.
-    INFO("contact mode omega dt_F = " << coupled.max_contact_omega_dt());
+    // (above 2) must agree. Measured 0.62 here (the elastic figure; at dt_F = 1 ms the same case
+    // chatters). The estimate is conservative here: it assumes a 1 m/s impact where the
+    // particle drops from touching at rest (estimate 0.84 at 0.2 ms).
+    INFO("contact mode omega dt_F = " << coupled.max_contact_omega_dt() << ", estimate "
+                                      << choice.omega_dt());
     CHECK(coupled.max_contact_omega_dt() < 2.0);
+    CHECK(coupled.max_contact_omega_dt() <= choice.omega_dt());
   }
 }
