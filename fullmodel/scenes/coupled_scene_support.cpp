@@ -200,10 +200,7 @@ void CoupledBelt::save(std::ostream& o) const {
   w(belt_->velocity());
   w(belt_->acceleration());
   w(belt_->time());
-  const auto friction = contact_.committed_state();
-  w(friction.slip);
-  w(friction.positions);
-  w(friction.period);
+  RollFrictionHistory{contact_}.fields(w);
   coupling_->save_state(w);
   w(counts());
   dem::DemCheckpoint::save(bulk_, o);
@@ -226,15 +223,7 @@ void CoupledBelt::load(std::istream& i) {
   if (x.size() != n || v.size() != n || a.size() != n)
     r.fail("a belt of " + std::to_string(x.size()) + " dofs, the scene's has " + std::to_string(n));
   belt_->restore(x, v, a, t);
-  fem::RollContact::CommittedState friction;
-  r(friction.slip);
-  r(friction.positions);
-  r(friction.period);
-  const auto here = contact_.committed_state();
-  if (friction.slip.size() != here.slip.size() ||
-      friction.positions.size() != here.positions.size())
-    r.fail("the roll contact's friction history does not fit the scene's rolls");
-  contact_.restore_committed_state(std::move(friction));
+  RollFrictionHistory{contact_}.fields(r);
   coupling_->load_state(r);
   // What the restart file counted minus what this process counted before its first coupled
   // step (the forming steps, repeated identically): the counts of the earlier parts.
@@ -338,9 +327,9 @@ void record_coupling_balances(const coupling::BeltBulkCoupling& coupled, double 
 
 void record_coupled_run_end(io::RunRecord& rec, const fem::BeltModel& model,
                             const Eigen::VectorXd& x, fem::NewtonSolver& newton,
-                            std::chrono::steady_clock::time_point start,
-                            const dem::DemSystem& bulk) {
-  record_belt_run_end(rec, model, x, newton, start);
+                            std::chrono::steady_clock::time_point start, const dem::DemSystem& bulk,
+                            const BeltSolverCounts& earlier, double earlier_wall_time_s) {
+  record_belt_run_end(rec, model, x, newton, start, earlier, earlier_wall_time_s);
   const double wall_s = rec.real("wall_time_s");
   rec.stats.wall_time_s = wall_s;
   if (wall_s > 0)

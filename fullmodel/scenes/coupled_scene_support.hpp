@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fem_scene_support.hpp"
 #include "fullmodel/coupling/belt_bulk_coupling.hpp"
 #include "fullmodel/coupling/fem_step_choice.hpp"
 #include "fullmodel/fem/idler_roll.hpp"
@@ -152,10 +153,11 @@ void record_coupling_balances(const coupling::BeltBulkCoupling& coupled, double 
 
 /// The closing results of a coupled run: the belt's (record_belt_run_end: final shape, solver
 /// statistics, dofs, wall_time_s since start) and the run statistics of the bulk (wall time,
-/// particle-steps per second).
+/// particle-steps per second); a resumed run passes the solver counts and wall time of its
+/// earlier parts (record_belt_run_end).
 void record_coupled_run_end(io::RunRecord& record, const fem::BeltModel& model,
                             const Eigen::VectorXd& x, fem::NewtonSolver& newton,
-                            std::chrono::steady_clock::time_point start,
-                            const dem::DemSystem& bulk);
+                            std::chrono::steady_clock::time_point start, const dem::DemSystem& bulk,
+                            const BeltSolverCounts& earlier = {}, double earlier_wall_time_s = 0);
 
 }  // namespace beltlab::fullmodel

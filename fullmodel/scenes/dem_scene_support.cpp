@@ -338,7 +338,16 @@ double DemDriver::advance_unguarded(const Phase& ph, int phase_index, long long 
   return s_.time() - t0;
 }
 
-void DemDriver::run_phases(const std::vector<Phase>& phases) {
+void DemDriver::run_phases(const std::vector<Phase>& phases, bool restart_files) {
+  if (!restart_files) {
+    for (const Phase& ph : phases) {
+      const double start = s_.time();
+      if (ph.start) ph.start(false);
+      advance(ph, -1, 0, start);
+      if (ph.end) ph.end(s_.time() - start);
+    }
+    return;
+  }
   PhaseSolver solver;
   solver.load = [this](const std::string& bytes) {
     std::istringstream state(bytes);

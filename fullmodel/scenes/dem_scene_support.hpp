@@ -58,7 +58,9 @@ class DemDriver {
   /// Runs the phases in order, writing restart files when the run context asks for them; in a
   /// resumed run, first loads the restart file's DEM state, record and RNG, then skips into the
   /// phase and step of its cursor. The scene binds its variables and adds its time series before.
-  void run_phases(const std::vector<Phase>& phases);
+  /// restart_files = false: the phases alone (start, steps, end), no restart file written or
+  /// read (the building of a scene whose restart files are another solver's, the coupled pipe's).
+  void run_phases(const std::vector<Phase>& phases, bool restart_files = true);
   /// Writes the final particle state to the record (fields final/particles/*) and stats.
   void finish();
   void write_vtk_frame();

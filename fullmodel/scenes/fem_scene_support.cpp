@@ -242,6 +242,33 @@ BeltSolverCounts BeltSolverCounts::operator-(const BeltSolverCounts& o) const {
                                   -o.analyse_s};
 }
 
+void CarriedSolverCounts::fields(io::BinaryWriter& w) const {
+  w(BeltSolverCounts::of(newton) + earlier);
+}
+
+void CarriedSolverCounts::fields(io::BinaryReader& r) {
+  earlier = r.get<BeltSolverCounts>() - BeltSolverCounts::of(newton);
+}
+
+void RollFrictionHistory::fields(io::BinaryWriter& w) const {
+  const auto friction = contact.committed_state();
+  w(friction.slip);
+  w(friction.positions);
+  w(friction.period);
+}
+
+void RollFrictionHistory::fields(io::BinaryReader& r) {
+  fem::RollContact::CommittedState friction;
+  r(friction.slip);
+  r(friction.positions);
+  r(friction.period);
+  const auto here = contact.committed_state();
+  if (friction.slip.size() != here.slip.size() ||
+      friction.positions.size() != here.positions.size())
+    r.fail("the roll contact's friction history does not fit the scene's rolls");
+  contact.restore_committed_state(std::move(friction));
+}
+
 void record_solver_stats(io::RunRecord& rec, fem::NewtonSolver& newton,
                          const BeltSolverCounts& earlier) {
   const BeltSolverCounts c = BeltSolverCounts::of(newton) + earlier;

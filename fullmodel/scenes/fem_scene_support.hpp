@@ -11,6 +11,7 @@
 #include "fullmodel/fem/idler_station.hpp"
 #include "fullmodel/fem/newton_solver.hpp"
 #include "fullmodel/fem/roll_contact.hpp"
+#include "fullmodel/io/binary_io.hpp"
 #include "fullmodel/io/run_record.hpp"
 #include "fullmodel/io/scene_config.hpp"
 #include "fullmodel/io/scene_schema.hpp"
@@ -52,6 +53,22 @@ struct BeltSolverCounts {
   static BeltSolverCounts of(fem::NewtonSolver& newton);
   BeltSolverCounts operator+(const BeltSolverCounts& o) const;
   BeltSolverCounts operator-(const BeltSolverCounts& o) const;
+};
+/// The solver counts in a restart file (Checkpointer::bind_fields): saving writes what `newton`
+/// counted plus `earlier`; loading sets `earlier` to the file's counts minus what `newton` has
+/// counted so far in this process (the building it repeated), the counts of the earlier parts.
+struct CarriedSolverCounts {
+  fem::NewtonSolver& newton;
+  BeltSolverCounts earlier;
+  void fields(io::BinaryWriter& w) const;
+  void fields(io::BinaryReader& r);
+};
+/// The rolls' committed friction history in a restart file (Checkpointer::bind_fields, and the
+/// checkpoints of StaticStages and CoupledBelt); loading checks that it fits the rolls.
+struct RollFrictionHistory {
+  fem::RollContact& contact;
+  void fields(io::BinaryWriter& w) const;
+  void fields(io::BinaryReader& r);
 };
 /// The linear-solver and Newton statistics, with `earlier` (the earlier parts of a resumed run)
 /// added.

@@ -17,7 +17,8 @@ struct Phase {
   /// Ends the phase early (checked every 100 steps).
   std::function<bool()> stop;
   /// Before the first step; also when a run resumes inside the phase (resumed = true), so that
-  /// what it sets up once (say, which particles form a lid) is set up only once.
+  /// what it sets up once (say, which particles form a lid) is set up only once. The driver
+  /// reads duration_s after it: a start that finds nothing to do may set it to 0 (no steps).
   std::function<void(bool resumed)> start;
   /// After every step (a servo, sampling): it must keep its state in bound variables.
   std::function<void()> each_step;

@@ -69,17 +69,6 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   const auto root = config.root();
   const std::string load_case = root.sub("pipe").string("case");
   const bool empty = load_case == "ZG" || load_case == "VF0";
-  // Restart files (docs/restart.md): ZG and VF0 are pipe_empty's static stages, which write
-  // them; a filled pipe writes them in its coupled steps only. Without coupled steps
-  // (run.measure_time = 0: forming, DEM settling and the static coupling) it would end without
-  // one, so it is refused before any work.
-  if (!empty && !(root.sub("run").real("measure_time") > 0) &&
-      (ctx.checkpoints().writing() || ctx.checkpoints().resuming()))
-    throw InputError(
-        "scene 'pipe' with bulk (case " + load_case +
-        ") writes restart files in its coupled belt-and-bulk steps only; run.measure_time = 0 "
-        "leaves the static coupling only: run it without --checkpoint-every / --resume, or set "
-        "run.measure_time > 0");
   if (empty) {
     // A scene builds only what it needs: no particles in the empty pipe.
     run_pipe_without_bulk(root, ctx, rec, "pipe " + load_case);
@@ -176,18 +165,24 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   const double t_settle = run_keys.real("settle_time");
   const double clearance = 0.25 * dmax;  // off the belt's offset surface at insertion
   long long failed = 0;
-  std::optional<DemDriver> settle;
   const double rest_speed = run_keys.real("rest_speed");
   const auto rms_speed = [&] {
     const double m = bulk.particles().total_mass();
     return m > 0 ? std::sqrt(2 * bulk.energy().kinetic / m) : 0.0;
   };
-  for (int round = 0; round < rounds; ++round) {
+  const auto solid_volume = [&] {
     double solid = 0;
     const auto& p = bulk.particles();
     for (size_t i = 0; i < p.size(); ++i) solid += 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
+    return solid;
+  };
+  // One round's insertion; false if the bulk misses less than half a mean particle (the round
+  // and the later ones are skipped).
+  const auto insert = [&] {
+    const double solid = solid_volume();
     const double missing = solid_target - solid;
-    if (missing < 0.5 * psd.mean_volume_m3()) break;
+    if (missing < 0.5 * psd.mean_volume_m3()) return false;
+    const auto& p = bulk.particles();
     // The settled bed's level: the height below which the pipe's section holds the bed's
     // volume at the solid fraction (bisection on the circular segment's area). The new
     // particles go above it, less half a particle (they avoid the ones already there); not
@@ -230,76 +225,98 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
       added += 4.0 / 3.0 * M_PI * r * r * r;
     }
     failed = packed.failed;
-    if (!settle) {
-      // Every size class is in the first round (largest first, all classes by volume), so its
-      // time step holds for the later rounds too.
-      choose_time_step(root, bulk, rec);
-      settle.emplace(bulk, ctx, rec, root, t_settle);
-    }
-    // Each round settles until the bed is at rest (rms speed below run.rest_speed), but at
-    // least for twice the free-fall time across the pipe (the inserted particles start at rest),
-    // and for at most its share of run.settle_time.
-    const double round_start = bulk.time();
-    const double t_fall = 2 * std::sqrt(4 * R_in / g.norm());
-    settle->run("settling " + std::to_string(round + 1) + "/" + std::to_string(rounds),
-                t_settle / rounds,
-                [&] { return bulk.time() - round_start > t_fall && rms_speed() < rest_speed; });
+    return true;
+  };
+  // The first round's particles are inserted here, before the phases: every size class is in
+  // them (largest first, all classes by volume), so the time step chosen for them holds for the
+  // later rounds too, and the driver needs it.
+  if (!insert()) throw std::logic_error("pipe: no particles inserted");
+  choose_time_step(root, bulk, rec);
+  DemDriver settle(bulk, ctx, rec, root, t_settle);
+
+  // The phases before the coupled steps, DEM steps with the belt held still (docs/restart.md):
+  // the settling rounds, then the static coupling rounds. Without coupled steps
+  // (run.measure_time = 0) they are the run's solver steps and write the restart files; with
+  // them, the coupled steps do, and a resumed run repeats these phases.
+  const bool coupled_steps = run_keys.real("measure_time") > 0;
+  std::vector<Phase> bed_phases;
+  // Each round settles until the bed is at rest (rms speed below run.rest_speed), but at
+  // least for twice the free-fall time across the pipe (the inserted particles start at rest),
+  // and for at most its share of run.settle_time.
+  const double t_fall = 2 * std::sqrt(4 * R_in / g.norm());
+  double round_start = 0;
+  bool filled = false;  // a round found nothing missing: it and the later rounds are skipped
+  for (int round = 0; round < rounds; ++round) {
+    Phase ph("settling " + std::to_string(round + 1) + "/" + std::to_string(rounds),
+             t_settle / rounds,
+             [&] { return bulk.time() - round_start > t_fall && rms_speed() < rest_speed; });
+    ph.start = [&, round](bool resumed) {
+      if (resumed) return;  // inserted before the restart file (whose RNG state is restored)
+      if (round > 0 && (filled || !insert())) {
+        filled = true;
+        bed_phases[round].duration_s = 0;
+        return;
+      }
+      round_start = bulk.time();
+    };
+    bed_phases.push_back(std::move(ph));
   }
-  if (rms_speed() >= rest_speed)
-    rec.warn("the bed is not at rest after run.settle_time (rms speed " +
-             std::to_string(rms_speed()) + " m/s, run.rest_speed " + std::to_string(rest_speed) +
-             " m/s): the roll forces include its motion; raise run.settle_time");
-  rec.set("bed_rms_speed_m_s", rms_speed(), "m/s");
-  if (!settle) throw std::logic_error("pipe: no particles inserted");
-  double solid = 0;
-  for (size_t i = 0; i < bulk.particles().size(); ++i)
-    solid += 4.0 / 3.0 * M_PI * std::pow(bulk.particles().radius[i], 3);
-  const double placed = solid / solid_target;
-  rec.set("fill_achieved", placed * vf, "-");
-  if (placed < 0.98)
-    rec.warn("the bulk reaches " + std::to_string(100 * placed) + " % of the case's volume (" +
-             std::to_string(failed) +
-             " particles of the last round not placed): raise run.insertion_rounds or "
-             "run.settle_time");
-  const double bulk_weight = bulk.particles().total_mass() * g.norm();
-  rec.set("particles_inserted", static_cast<long long>(bulk.particles().size()));
-  rec.set("bulk_weight_N", bulk_weight, "N");
+  bed_phases.back().end = [&](double) {
+    if (rms_speed() >= rest_speed)
+      rec.warn("the bed is not at rest after run.settle_time (rms speed " +
+               std::to_string(rms_speed()) + " m/s, run.rest_speed " + std::to_string(rest_speed) +
+               " m/s): the roll forces include its motion; raise run.settle_time");
+    rec.set("bed_rms_speed_m_s", rms_speed(), "m/s");
+    const double placed = solid_volume() / solid_target;
+    rec.set("fill_achieved", placed * vf, "-");
+    if (placed < 0.98)
+      rec.warn("the bulk reaches " + std::to_string(100 * placed) + " % of the case's volume (" +
+               std::to_string(failed) +
+               " particles of the last round not placed): raise run.insertion_rounds or "
+               "run.settle_time");
+    rec.set("particles_inserted", static_cast<long long>(bulk.particles().size()));
+    rec.set("bulk_weight_N", bulk.particles().total_mass() * g.norm(), "N");
+  };
 
   // Static coupling (the bed at rest on the belt at rest, as seed 000's load cases): the belt
   // takes the settled bed's mean contact forces (over run.preload_window) in a static solve, the
   // DEM belt moves to that shape, the bed re-settles on it for another window, and again, for
   // run.static_iterations rounds (a staggered fixed-point iteration of the two static
-  // equilibria). `static_coupling_change` is the last round's largest change of a middle-panel
-  // roll force over the panel's sum: the iteration's convergence. The dynamic coupling, if any,
-  // then starts from this loaded equilibrium instead of from the empty belt's.
+  // equilibria): two phases a round. `static_coupling_change` is the last round's largest change
+  // of a middle-panel roll force over the panel's sum: the iteration's convergence. The dynamic
+  // coupling, if any, then starts from this loaded equilibrium instead of from the empty belt's.
   fem::BeltProblem& prob = *rig->problem;
   const int mid = rig->measured;
-  std::vector<fem::RollForces> static_forces;
-  {
-    auto& belt_wall = dynamic_cast<dem::MeshWall&>(bulk.wall(wi));
-    const long long n_avg =
-        std::max<long long>(1, std::llround(run_keys.real("preload_window") / bulk.options().dt));
-    const int iterations = static_cast<int>(run_keys.integer("static_iterations"));
-    std::vector<double> last_mid;
-    double change = NAN;
-    for (int it = 0; it < iterations; ++it) {
-      std::vector<Vec3> mean(nodes.size(), Vec3::Zero());
-      for (long long i = 0; i < n_avg; ++i) {
-        bulk.step();
-        const auto& f = belt_wall.nodal_forces();
-        for (size_t n = 0; n < mean.size(); ++n) mean[n] += f[n] / static_cast<double>(n_avg);
-      }
+  auto& belt_wall = dynamic_cast<dem::MeshWall&>(bulk.wall(wi));
+  const long long n_avg =
+      std::max<long long>(1, std::llround(run_keys.real("preload_window") / bulk.options().dt));
+  const double window_s = static_cast<double>(n_avg) * bulk.options().dt;
+  const int iterations = static_cast<int>(run_keys.integer("static_iterations"));
+  const int load_steps = static_cast<int>(root.sub("solver").integer("load_steps"));
+  std::vector<Vec3> mean;
+  std::vector<double> last_mid;
+  double change = NAN;
+  for (int it = 0; it < iterations; ++it) {
+    const std::string label = "static coupling " + std::to_string(it + 1);
+    Phase forces(label + ": bed forces", window_s);
+    forces.start = [&](bool resumed) {
+      if (!resumed) mean.assign(nodes.size(), Vec3::Zero());
+    };
+    forces.each_step = [&] {
+      const auto& f = belt_wall.nodal_forces();
+      for (size_t n = 0; n < mean.size(); ++n) mean[n] += f[n] / static_cast<double>(n_avg);
+    };
+    forces.end = [&, label](double) {
       prob.base_load = rig->pull + rig->weight;
       prob.dead_load = transfer.belt_loads(model, mean);
-      prob.solve_static(newton, rig->x, static_cast<int>(root.sub("solver").integer("load_steps")),
-                        "static coupling " + std::to_string(it + 1) + " (" + load_case + ")");
+      prob.solve_static(newton, rig->x, load_steps, label + " (" + load_case + ")");
       prob.base_load = rig->pull;
       prob.dead_load = rig->weight;
-      static_forces = rig->contact->roll_forces(rig->x);
+      const auto f = rig->contact->roll_forces(rig->x);
       std::vector<double> m;
       double sum_mid = 0;
       for (int r = 0; r < 6; ++r) {
-        m.push_back(static_forces[6 * mid + r].normal_N);
+        m.push_back(f[6 * mid + r].normal_N);
         sum_mid += m.back();
       }
       if (!last_mid.empty()) {
@@ -308,26 +325,54 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
           change = std::max(change, std::abs(m[r] - last_mid[r]) / sum_mid);
       }
       last_mid = m;
-      // The bed follows the belt's change of shape (re-settles) before the next round.
+      // The bed follows the belt's change of shape (re-settles) in the next phase.
       transfer.dem_nodes(rig->x, Eigen::VectorXd::Zero(rig->x.size()), nodes, node_v);
       belt_wall.set_nodes(nodes, node_v);
       bulk.invalidate();
-      for (long long i = 0; i < n_avg; ++i) bulk.step();
+    };
+    Phase resettle(label + ": re-settling", window_s);
+    resettle.end = [&, it](double) {
       ctx.progress().update(0.1 + 0.1 * (it + 1) / iterations, "static coupling");
-    }
-    // The static load path DEM -> transfer -> belt -> rolls: the rolls carry the belt and the
-    // bed's mean contact forces; equal to belt + bulk weight where the bed is at rest.
-    const double sum_z = -total_roll_force(static_forces).z();
-    const double carried = -rig->weight.sum() + bulk.particles().total_mass() * g.norm();
-    toml::array sm;
-    for (double f : last_mid) sm.push_back(f);
-    rec.set_node("static_middle_panel_normal_N", std::move(sm), {{"", "N"}});
-    rec.set("static_roll_reaction_sum_z_N", sum_z, "N");
-    rec.set("static_roll_reaction_error", (sum_z - carried) / carried, "-");
-    if (iterations > 1) rec.set("static_coupling_change", change, "-");
-    rec.set("static_iterations", static_cast<long long>(iterations));
+    };
+    bed_phases.push_back(std::move(forces));
+    bed_phases.push_back(std::move(resettle));
   }
-  const double belt_weight = -rig->weight.sum();
+  // Without coupled steps, what these phases carry from step to step outside the DEM state goes
+  // into every restart file: the belt's state (x and the rolls' friction history, which the
+  // static solves commit; the closing moments, released to 0 in the forming, load nothing), the
+  // Newton and linear-solver counts, the round's start, the mean node forces of the window, the
+  // last round's roll forces. The forming above is repeated by a resumed run (it writes no
+  // restart file) and these are loaded over it.
+  RollFrictionHistory friction{*rig->contact};
+  CarriedSolverCounts counts{newton, {}};
+  if (!coupled_steps) {
+    auto& checkpoints = ctx.checkpoints();
+    checkpoints.bind("belt_x", rig->x);
+    checkpoints.bind_fields("roll_friction", friction);
+    checkpoints.bind_fields("solver_counts", counts);
+    checkpoints.bind("insertion_failed", failed);
+    checkpoints.bind("round_start_s", round_start);
+    checkpoints.bind("bed_filled", filled);
+    checkpoints.bind("mean_node_forces", mean);
+    checkpoints.bind("static_last_middle_N", last_mid);
+    checkpoints.bind("static_change", change);
+  }
+  settle.run_phases(bed_phases, !coupled_steps);
+  // The static load path DEM -> transfer -> belt -> rolls: the rolls carry the belt and the
+  // bed's mean contact forces; equal to belt + bulk weight where the bed is at rest. The roll
+  // forces are those of the last static solve: a function of x and the committed friction
+  // history, which the re-settling leaves alone.
+  const auto static_forces = rig->contact->roll_forces(rig->x);
+  const double sum_z = -total_roll_force(static_forces).z();
+  const double carried = -rig->weight.sum() + bulk.particles().total_mass() * g.norm();
+  toml::array sm;
+  for (double f : last_mid) sm.push_back(f);
+  rec.set_node("static_middle_panel_normal_N", std::move(sm), {{"", "N"}});
+  rec.set("static_roll_reaction_sum_z_N", sum_z, "N");
+  rec.set("static_roll_reaction_error", (sum_z - carried) / carried, "-");
+  if (iterations > 1) rec.set("static_coupling_change", change, "-");
+  rec.set("static_iterations", static_cast<long long>(iterations));
+  const double belt_weight = -rig->weight.sum(), bulk_weight = rec.real("bulk_weight_N");
   rec.set("belt_weight_N", belt_weight, "N");
   if (!(run_keys.real("measure_time") > 0)) {
     // Static coupling only: its roll forces are the results.
@@ -337,8 +382,9 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
     record_pipe_panel(*rig, m, root, rec);
     rec.set("roll_reaction_sum_z_N", rec.real("static_roll_reaction_sum_z_N"), "N");
     rec.set("roll_reaction_error", rec.real("static_roll_reaction_error"), "-");
-    settle->finish();
-    record_coupled_run_end(rec, model, rig->x, newton, t_start, bulk);
+    settle.finish();
+    record_coupled_run_end(rec, model, rig->x, newton, t_start, bulk, counts.earlier,
+                           ctx.checkpoints().earlier_wall_time_s());
     ctx.progress().finish();
     return;
   }
@@ -406,7 +452,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   phases[1].start = [&](bool resumed) {
     if (!resumed && n_measure > 0) coupled.reset_balance();
   };
-  cb.run_phases(phases, *settle);
+  cb.run_phases(phases, settle);
   rig->x = belt.position();
 
   record_roll_force_windows(rig->rolls, window, rec);
@@ -418,7 +464,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   rec.set("roll_reaction_error",
           (roll_sum_z.mean - (belt_weight + bulk_weight)) / (belt_weight + bulk_weight), "-");
   record_coupling_balances(coupled, co.fem_dt_s, newton_total, rec);
-  settle->finish();
+  settle.finish();
   cb.record_run_end(rec, model, rig->x, t_start);
   ctx.progress().finish();
 }

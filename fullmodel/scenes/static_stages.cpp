@@ -110,14 +110,9 @@ std::string StaticStages::save() const {
   w(increments_);
   w(x_);
   w(ramp_);
-  for (const auto* c : contacts_) {
-    const auto friction = c->committed_state();
-    w(friction.slip);
-    w(friction.positions);
-    w(friction.period);
-  }
+  for (auto* c : contacts_) RollFrictionHistory{*c}.fields(w);
   for (const auto* m : moments_) w(m->committed_rotations());
-  w(BeltSolverCounts::of(newton_) + earlier_);
+  CarriedSolverCounts{newton_, earlier_}.fields(w);
   if (!o) throw OutputError("static belt checkpoint: write failed");
   return o.str();
 }
@@ -134,17 +129,7 @@ void StaticStages::load(const std::string& bytes) {
            std::to_string(x_.size()));
   x_ = x;
   r(ramp_);
-  for (auto* c : contacts_) {
-    fem::RollContact::CommittedState friction;
-    r(friction.slip);
-    r(friction.positions);
-    r(friction.period);
-    const auto here = c->committed_state();
-    if (friction.slip.size() != here.slip.size() ||
-        friction.positions.size() != here.positions.size())
-      r.fail("the roll contact's friction history does not fit the scene's rolls");
-    c->restore_committed_state(std::move(friction));
-  }
+  for (auto* c : contacts_) RollFrictionHistory{*c}.fields(r);
   for (auto* m : moments_) {
     const auto theta = r.get<std::vector<double>>();
     if (theta.size() != m->committed_rotations().size())
@@ -153,7 +138,9 @@ void StaticStages::load(const std::string& bytes) {
   }
   // What the file counted minus what this process counted before (nothing, so far: the
   // building solves nothing), the counts of the earlier parts.
-  earlier_ = r.get<BeltSolverCounts>() - BeltSolverCounts::of(newton_);
+  CarriedSolverCounts counts{newton_, {}};
+  counts.fields(r);
+  earlier_ = counts.earlier;
 }
 
 }  // namespace beltlab::fullmodel

@@ -1,5 +1,5 @@
 // Restart files (docs/restart.md): a run killed by SIGKILL and resumed gives, bit for bit, the
-// results of an unbroken run with the same thread count; scenes that cannot resume say so.
+// results of an unbroken run with the same thread count; what cannot be combined says so.
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -194,29 +194,14 @@ TEST_CASE("packing resumes bitwise", "[restart]") {
 
 TEST_CASE("VTK output with restart files (--vtk, --checkpoint-every) is refused before the run",
           "[restart][cli]") {
-  // Every scene resumes (a filled pipe in its coupled steps only, below); what stays refused is the
-  // VTK output, whose .pvd frame lists are not in the restart file.
+  // Every scene resumes; what stays refused is the VTK output, whose .pvd frame lists are not in
+  // the restart file.
   const fs::path dir = fresh_dir("beltlab_restart_refuse");
   CHECK(shell("run " + scenes + "packing.toml --quiet --checkpoint-every 10 --checkpoint " +
                   (dir / "x.restart").string() + " --vtk " + (dir / "vtk").string(),
               dir / "log") == 2);
   CHECK_THAT(text_of(dir / "log"),
              Catch::Contains("--vtk cannot be combined with --checkpoint-every"));
-  CHECK(!fs::exists(dir / "x.restart"));
-}
-
-TEST_CASE("a filled pipe without coupled steps refuses --checkpoint-every, saying why",
-          "[restart][pipe][cli]") {
-  // run.measure_time = 0 leaves forming, DEM settling and the static coupling: no coupled step,
-  // so no restart file would ever be written. (ZG and VF0 resume: tests/restart/
-  // test_restart_static.cpp.)
-  const fs::path dir = fresh_dir("beltlab_restart_refuse_pipe");
-  const std::string ckpt =
-      " --quiet --checkpoint-every 10 --checkpoint " + (dir / "x.restart").string();
-  CHECK(shell("run " + scenes + "pipe.toml --set run.measure_time=0" + ckpt, dir / "static.log") ==
-        2);
-  CHECK_THAT(text_of(dir / "static.log"),
-             Catch::Contains("run.measure_time = 0 leaves the static coupling only"));
   CHECK(!fs::exists(dir / "x.restart"));
 }
 
@@ -437,4 +422,43 @@ TEST_CASE("pipe with modified Newton resumes within the Newton tolerance", "[res
   CHECK_THAT(again.real("roll_reaction_sum_y_N"),
              Catch::WithinAbs(full.real("roll_reaction_sum_y_N"),
                               1e-5 * full.real("roll_reaction_sum_z_N")));
+}
+
+namespace {
+// The tiny pipe without coupled steps (run.measure_time = 0, as the shipped file): two insertion
+// rounds, two static coupling rounds; its solver steps are the DEM steps of these phases.
+std::vector<io::Override> tiny_static_pipe() {
+  auto o = tiny_pipe(false);  // later overrides win: the coupled steps' keys go unused
+  o.insert(
+      o.end(),
+      {{"run.insertion_rounds", "2"}, {"run.static_iterations", "2"}, {"run.measure_time", "0"}});
+  return o;
+}
+const std::vector<std::string> kStaticPipeClock = {"wall_time_s", "factorise_time_s",
+                                                   "analyse_time_s"};
+}  // namespace
+
+// Its DEM steps (dt 0.124 ms): the settling rounds 1-405 and 406-810 (neither bed at rest, each
+// its 0.05 s), then two static coupling rounds of a bed-forces phase and a re-settling phase of 81
+// steps each (10 ms): 811-891, 892-972, 973-1053, 1054-1134.
+TEST_CASE("a filled pipe without coupled steps resumes bitwise in its settling rounds",
+          "[restart][pipe]") {
+  // The file at step 600, in the second round, after its insertion (particles and RNG from the
+  // file, the round's start and the last insertion's unplaced count bound).
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 600,
+                                          "beltlab_restart_pipe_settling", 1,
+                                          kStaticPipeClock) == 1);
+}
+
+TEST_CASE("a filled pipe without coupled steps resumes bitwise in its static coupling",
+          "[restart][pipe]") {
+  // At step 1000, inside the second round's bed forces: after the first static solve (belt x,
+  // friction history, solver counts, the last roll forces restored), with the mean node forces
+  // half summed. At step 891, the last of the first round's bed forces: the resumed run enters
+  // the phase after its last step and does its static solve.
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 1000,
+                                          "beltlab_restart_pipe_static", 1, kStaticPipeClock) == 4);
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 891,
+                                          "beltlab_restart_pipe_static_end", 1,
+                                          kStaticPipeClock) == 2);
 }
