@@ -462,3 +462,24 @@ TEST_CASE("a filled pipe without coupled steps resumes bitwise in its static cou
                                           "beltlab_restart_pipe_static_end", 1,
                                           kStaticPipeClock) == 2);
 }
+
+TEST_CASE(
+    "a filled pipe without coupled steps killed by SIGKILL in its static coupling and resumed "
+    "gives the unbroken run's HDF5 file bitwise",
+    "[restart][pipe][cli]") {
+  const fs::path dir = fresh_dir("beltlab_restart_kill_static_pipe");
+  std::string run = "run " + scenes + "pipe.toml --threads 1 --quiet";
+  for (const auto& o : tiny_static_pipe()) run += " --set " + o.key + "=" + o.value;
+  const fs::path full = dir / "full.h5", resumed = dir / "resumed.h5", ckpt = dir / "run.restart";
+  int status = 0;
+  waitpid(start_beltlab(run + " --out " + full.string()), &status, 0);
+  REQUIRE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+  // The one file at DEM step 1000 (of 1134), inside the second static coupling round.
+  kill_at_first_restart_file(
+      run + " --out " + resumed.string() + " --checkpoint-every 1000 --checkpoint " + ckpt.string(),
+      ckpt);
+  REQUIRE(!fs::exists(resumed));
+  CHECK(fullmodel::load_restart(ckpt).options.resume->cursor.phase == 4);
+  REQUIRE(shell("run --resume " + ckpt.string() + " --quiet", dir / "resume.log") == 0);
+  CHECK(same_hdf5(full, resumed, dir));
+}
