@@ -386,24 +386,36 @@ TEST_CASE("pipe resumes bitwise in its coupling and in its window (full Newton)"
                                           "beltlab_restart_pipe_window", 1, kTroughClock) == 1);
 }
 
-TEST_CASE(
-    "a pipe run killed by SIGKILL in its coupled steps and resumed gives the unbroken run's "
-    "HDF5 file bitwise",
-    "[restart][pipe][cli]") {
-  const fs::path dir = fresh_dir("beltlab_restart_kill_pipe");
+namespace {
+// The pipe with `overrides`, one thread: an unbroken run, then the same with a restart file every
+// `every` solver steps, killed by SIGKILL at the first; resumed from it, the HDF5 files compared.
+// Returns the phase of the file.
+int check_pipe_killed_and_resumed(const std::vector<io::Override>& overrides, long long every,
+                                  const std::string& dir_name) {
+  const fs::path dir = fresh_dir(dir_name);
   std::string run = "run " + scenes + "pipe.toml --threads 1 --quiet";
-  for (const auto& o : tiny_pipe()) run += " --set " + o.key + "=" + o.value;
+  for (const auto& o : overrides) run += " --set " + o.key + "=" + o.value;
   const fs::path full = dir / "full.h5", resumed = dir / "resumed.h5", ckpt = dir / "run.restart";
   int status = 0;
   waitpid(start_beltlab(run + " --out " + full.string()), &status, 0);
   REQUIRE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
-  // Killed in the coupling, at or after its 25th coupled step (of 40).
-  kill_at_first_restart_file(
-      run + " --out " + resumed.string() + " --checkpoint-every 25 --checkpoint " + ckpt.string(),
-      ckpt);
+  kill_at_first_restart_file(run + " --out " + resumed.string() + " --checkpoint-every " +
+                                 std::to_string(every) + " --checkpoint " + ckpt.string(),
+                             ckpt);
   REQUIRE(!fs::exists(resumed));
+  const int phase = fullmodel::load_restart(ckpt).options.resume->cursor.phase;
   REQUIRE(shell("run --resume " + ckpt.string() + " --quiet", dir / "resume.log") == 0);
   CHECK(same_hdf5(full, resumed, dir));
+  return phase;
+}
+}  // namespace
+
+TEST_CASE(
+    "a pipe run killed by SIGKILL in its coupled steps and resumed gives the unbroken run's "
+    "HDF5 file bitwise",
+    "[restart][pipe][cli]") {
+  // Killed in the coupling, at or after its 25th coupled step (of 40).
+  CHECK(check_pipe_killed_and_resumed(tiny_pipe(), 25, "beltlab_restart_kill_pipe") == 0);
 }
 
 TEST_CASE("pipe with modified Newton resumes within the Newton tolerance", "[restart][pipe]") {
@@ -467,19 +479,7 @@ TEST_CASE(
     "a filled pipe without coupled steps killed by SIGKILL in its static coupling and resumed "
     "gives the unbroken run's HDF5 file bitwise",
     "[restart][pipe][cli]") {
-  const fs::path dir = fresh_dir("beltlab_restart_kill_static_pipe");
-  std::string run = "run " + scenes + "pipe.toml --threads 1 --quiet";
-  for (const auto& o : tiny_static_pipe()) run += " --set " + o.key + "=" + o.value;
-  const fs::path full = dir / "full.h5", resumed = dir / "resumed.h5", ckpt = dir / "run.restart";
-  int status = 0;
-  waitpid(start_beltlab(run + " --out " + full.string()), &status, 0);
-  REQUIRE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
   // The one file at DEM step 1000 (of 1134), inside the second static coupling round.
-  kill_at_first_restart_file(
-      run + " --out " + resumed.string() + " --checkpoint-every 1000 --checkpoint " + ckpt.string(),
-      ckpt);
-  REQUIRE(!fs::exists(resumed));
-  CHECK(fullmodel::load_restart(ckpt).options.resume->cursor.phase == 4);
-  REQUIRE(shell("run --resume " + ckpt.string() + " --quiet", dir / "resume.log") == 0);
-  CHECK(same_hdf5(full, resumed, dir));
+  CHECK(check_pipe_killed_and_resumed(tiny_static_pipe(), 1000,
+                                      "beltlab_restart_kill_static_pipe") == 4);
 }
