@@ -38,9 +38,9 @@ void declare_coupling_keys(io::SceneSchema& s) {
                      "contact mode at omega dt_F = coupling.contact_omega_dt (docs/coupling.md)"));
   s.add(io::real_key("coupling.fem_dt_max", "s", 1e-3, 0.0, 0.1,
                      "largest automatic FEM step (accuracy of the belt's dynamics)", false));
-  // 1: the shipped trough ran with good physics at a measured 1.25 (roll reactions on the
-  // weight to 2e-4, roll force std 0.5 %), the single-particle test at 0.62, and chatters at
-  // about 3 (docs/coupling.md); the run warns above 2.
+  // 1: the shipped trough ran with sound physics at an estimated 1.19 (roll reactions on the
+  // weight to 2e-4, roll force std 0.5 %); the single-particle test is accurate at 0.84 and
+  // chatters at 4.2 (docs/coupling.md); the run warns above 2.
   s.add(io::real_key("coupling.contact_omega_dt", "-", 1.0, 0.0, 2.0,
                      "automatic FEM step: omega dt_F of the stiffest estimated bulk-on-belt "
                      "contact, omega = sqrt(k / m_node)",

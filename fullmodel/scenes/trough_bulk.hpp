@@ -42,14 +42,18 @@ TroughBulk read_trough_bulk(const io::SceneConfig::View& root, const fem::Trough
                             io::RunRecord& record);
 
 struct TroughInsertion {
-  long long requested = 0, failed = 0, dropped = 0;  // dropped: below the side belts
+  long long requested = 0, failed = 0;
+  long long dropped = 0;      // below the side belts (the straight-line test)
+  long long overlapping = 0;  // touching a wall of the system (the belt's real surface)
 };
 
 /// Step e of seed 001 fig. 2: the bulk of `length_m` of belt (solid volume solid_fraction x
 /// area x length) packed at rest into the box x in [x_lo, x_hi] over the loaded width, from half
 /// a largest diameter above `belt_zmin_m` (the belt's lowest point under the box) up, tall
-/// enough that a loose packing (~0.3) holds the bed; particles below the side belts are not
-/// inserted. Warns with the share not inserted; records particles_inserted.
+/// enough that a loose packing (~0.3) holds the bed; particles below the side belts, or
+/// overlapping any wall of `system` (the belt mesh where it rises over the rolls' edges, which
+/// the side-belt line does not follow), are not inserted. Warns with the share not inserted;
+/// records particles_inserted.
 TroughInsertion insert_trough_bulk(dem::DemSystem& system, const TroughBulk& bulk, double length_m,
                                    double x_lo, double x_hi, double belt_zmin_m,
                                    std::mt19937_64& rng, io::RunRecord& record);

@@ -78,3 +78,24 @@ TEST_CASE("coupling: force and energy balances of a short loaded trough run at 1
   CHECK(r.real("energy_transfer_error") < 0.2);
   CHECK(r.real("energy_transfer_loss_J") >= -1e-9);  // a dashpot only removes energy
 }
+
+TEST_CASE("trough: the inserted bulk starts clear of the belt", "[coupling][trough]") {
+  // The shipped trough's 27 k particles (15-20 mm), run for a few coupled steps with the
+  // stability guard's overlap limit at 2 % of R*: a particle placed into the belt (where it rises
+  // over the middle roll's edge, which the side-belt line misses) starts with an overlap of
+  // several per cent of R* and stops the run ("overlap blow-up"; before the wall test in
+  // insert_trough_bulk the shipped trough stopped at 0.40 R* after 150 steps even at a 0.2
+  // limit). Particles inserted at rest and touching overlap by g dt^2 ~ 1e-8 m after a step.
+  auto s = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/trough.toml",
+                                 {{"dem.max_overlap_ratio", "0.02"},
+                                  {"run.settle_time", "0.002"},
+                                  {"run.transport_time", "0.001"},
+                                  {"run.measure_time", "0.0005"}});
+  const io::RunRecord r = fullmodel::run_scene(s, {.threads = 2});
+  CHECK(r.real("particles_inserted") > 25000);
+  CHECK(r.real("lost_particles") == 0);
+  bool warned = false;
+  for (const auto& w : r.warnings)
+    warned = warned || w.find("touching the belt") != std::string::npos;
+  CHECK(warned);  // the candidates it left out are reported
+}
