@@ -69,10 +69,10 @@ void declare_fem_keys(io::SceneSchema& s) {
   s.add(int_key("solver.load_steps", 4, 1, 100000, "load steps of each phase"));
   s.add(real_key("solver.tangent_shift", "-", 1e-6, 0.0, 1.0,
                  "pseudo-transient tangent shift mu0 (x mean diagonal)"));
-  // 0.05 m, one element of the shipped meshes: trough_empty at 4 m/s and 20 kN took 302
-  // iterations without a limit, 48 with it; belt_span 186 -> 129; the other shipped static
-  // scenes unchanged; results equal within the Newton tolerance (docs/fem.md).
-  s.add(real_key("solver.max_increment", "m", 0.05, 0.0, inf,
+  // Off by default: on the slack belt_span (T = 975 N) the limited path ends in another
+  // equilibrium of the frictional contact (sag ratio 0.072 against 0.043, both converged), so it
+  // is set where it was measured to change the path only: the trough files (docs/fem.md).
+  s.add(real_key("solver.max_increment", "m", 0.0, 0.0, inf,
                  "largest Newton increment |dx|_inf per iteration, a longer step is shortened "
                  "to it (0: no limit)"));
   s.add(string_key("solver.failure_state", std::string("fem_failure_state.csv"), {},
