@@ -42,9 +42,11 @@ for t in scene_reader run_reader results_reader; do
     -artifact_prefix=bench/work/fuzz/$t- > "$log" 2>&1
   rc=$?
   set -e
-  execs=$(grep -o "stat::number_of_executed_units: [0-9]*" "$log" | awk '{print $2}')
-  [[ -z "$execs" ]] && execs=$(grep -Eo "#[0-9]+" "$log" | tail -1 | tr -d '#')
-  crashes=$(ls bench/work/fuzz/$t-crash-* bench/work/fuzz/$t-leak-* bench/work/fuzz/$t-timeout-* \
-    2>/dev/null | wc -l)
+  # "Done N runs in T second(s)" ends a run that found nothing; the counts tolerate no match
+  # (under pipefail a grep or ls without match would end the script).
+  execs=$({ grep -o "Done [0-9]* runs" "$log" || grep -Eo "#[0-9]+" "$log" || true; } | tail -1 |
+    tr -dc '0-9')
+  crashes=$({ ls bench/work/fuzz/$t-crash-* bench/work/fuzz/$t-leak-* \
+    bench/work/fuzz/$t-timeout-* 2> /dev/null || true; } | wc -l)
   echo "fuzz_$t: exit $rc, $execs executions, $crashes crashes"
 done
