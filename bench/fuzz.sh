@@ -38,7 +38,7 @@ for t in scene_reader run_reader results_reader; do
   [[ $t == run_reader ]] && max_len=131072
   log=bench/work/fuzz/$t.log
   set +e
-  ./build-fuzz/fuzz/fuzz_$t "$corpus" -max_total_time="$secs" -max_len=$max_len \
+  ./build-fuzz/fuzz/fuzz_$t "$corpus" -max_total_time="$secs" -timeout=30 -max_len=$max_len \
     -artifact_prefix=bench/work/fuzz/$t- > "$log" 2>&1
   rc=$?
   set -e
