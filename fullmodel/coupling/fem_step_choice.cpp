@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "belt_bulk_coupling.hpp"
 #include "fullmodel/dem/contact_models.hpp"
 
 namespace beltlab::coupling {
@@ -35,7 +36,7 @@ bool FemStepOptions::IsValid(std::string* why) const {
 
 FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
                               const std::vector<Vec3>& node_positions,
-                              const std::vector<double>& node_mass_kg,
+                              const std::vector<double>& node_area_m2,
                               double belt_mass_per_area_kg_m2, double dem_dt_s,
                               const FemStepOptions& o) {
   FemStepChoice c;
@@ -43,7 +44,7 @@ FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
   const Vec3 g = bulk.options().gravity;
   const double g_norm = g.norm();
   const Vec3 up = g_norm > 0 ? Vec3(-g / g_norm) : Vec3::Zero();
-  if (p.size() > 0 && !node_positions.empty() && !node_mass_kg.empty() &&
+  if (p.size() > 0 && !node_positions.empty() && !node_area_m2.empty() &&
       belt_mass_per_area_kg_m2 > 0) {
     // The belt's lowest point along gravity: no particle falls further than to it.
     double belt_low = INFINITY;
@@ -55,11 +56,12 @@ FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
     }
     c.landing_speed_m_s = std::max(o.impact_speed_m_s, v_fall);
     c.landing_speed_source = v_fall > o.impact_speed_m_s ? "free fall" : "dem.impact_speed";
-    // The mean belt mass per node and the area it carries: the body of a fine mesh; on a coarse
-    // one (4 elements across) it lies between an edge node's and an interior one's.
+    // The mean area a node carries and its belt mass: the body of a fine mesh; on a coarse one
+    // (4 elements across) it lies between an edge node's and an interior one's.
     double total = 0;
-    for (double v : node_mass_kg) total += v;
-    c.node_mass_kg = total / static_cast<double>(node_mass_kg.size());
+    for (double a : node_area_m2) total += a;
+    const double node_area = total / static_cast<double>(node_area_m2.size());
+    c.node_mass_kg = belt_mass_per_area_kg_m2 * node_area;
     // The stiffest node: a layer of particles of one kind landing on it at once, as many as a
     // hexagonal monolayer puts on the node's area (pi / (2 sqrt 3) = 0.907 of it covered), at
     // least one and at most all there are, each at the stiffness of its impact (the normal
@@ -67,7 +69,6 @@ FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
     // smallest kind gives the stiffest node).
     const int wall_material = bulk.wall(belt_wall).material();
     const bool hertz = bulk.options().law.normal == dem::NormalModel::Hertz;
-    const double node_area = c.node_mass_kg / belt_mass_per_area_kg_m2;
     for (size_t i = 0; i < p.size(); ++i) {
       const dem::PairCoefficients& pc = bulk.materials().pair(p.material[i], wall_material);
       const double k = hertz ? dem::HertzNormal::impact_stiffness(pc, p.mass[i], p.radius[i],
@@ -86,7 +87,10 @@ FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
   if (o.given_dt_s > 0) {
     c.dt_s = o.given_dt_s;
     c.criterion = "given";
-    c.subcycles = std::max(1, static_cast<int>(std::ceil(c.dt_s / dem_dt_s - 1e-9)));
+    CouplingOptions given;  // the coupling's own sub-cycle count for a given step
+    given.fem_dt_s = c.dt_s;
+    given.max_dem_dt_s = dem_dt_s;
+    c.subcycles = given.subcycles();
     return c;
   }
   double target = o.max_dt_s;

@@ -56,12 +56,13 @@ struct FemStepChoice {
 };
 
 /// Chooses dt_F for the bulk `bulk` (belt on its wall `belt_wall`, surface nodes at node_positions
-/// with masses node_mass_kg, rho h = belt_mass_per_area_kg_m2) and the DEM step dem_dt_s. Given:
+/// carrying the areas node_area_m2 (BeltSurface::node_areas), rho h = belt_mass_per_area_kg_m2)
+/// and the DEM step dem_dt_s. Given:
 /// that step, with the estimate reported. Automatic: n dem_dt_s with n = max(1, floor(min(target /
 /// omega, max_dt) / dem_dt)).
 FemStepChoice choose_fem_step(const dem::DemSystem& bulk, int belt_wall,
                               const std::vector<Vec3>& node_positions,
-                              const std::vector<double>& node_mass_kg,
+                              const std::vector<double>& node_area_m2,
                               double belt_mass_per_area_kg_m2, double dem_dt_s,
                               const FemStepOptions& options);
 

@@ -96,8 +96,7 @@ coupling::FemStepChoice choose_coupled_fem_step(const io::SceneConfig::View& roo
   std::string why;
   if (!fo.IsValid(&why)) throw InputError(why);
   return coupling::choose_fem_step(
-      bulk, mesh_wall_index, transfer.surface().positions(x),
-      coupling::belt_node_masses(problem.model(), transfer.surface(), x),
+      bulk, mesh_wall_index, transfer.surface().positions(x), transfer.surface().node_areas(x),
       problem.model().material().density_kg_m3 * problem.model().material().thickness_m,
       bulk.options().dt, fo);
 }

@@ -104,8 +104,8 @@ TEST_CASE("coupling: a particle resting on a span deflects it as a static point 
     fo.omega_dt_target = 1.0;
     fo.impact_speed_m_s = 1.0;
     const coupling::FemStepChoice choice = coupling::choose_fem_step(
-        bulk, wi, surface.positions(span.x), coupling::belt_node_masses(model, surface, span.x),
-        10.0, dem_dt, fo);
+        bulk, wi, surface.positions(span.x), surface.node_areas(span.x),
+        model.material().density_kg_m3 * model.material().thickness_m, dem_dt, fo);
     CHECK(choice.criterion == "bulk_contact");
     CHECK(choice.landing_speed_source == "dem.impact_speed");
     // One particle: one on its node (a monolayer would put 2.6 on the node's area).
