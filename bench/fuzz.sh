@@ -9,7 +9,7 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=cl
   -DCMAKE_CXX_COMPILER=clang++ -DBELTLAB_FUZZ=ON -DBELTLAB_NATIVE=OFF > build-fuzz.log 2>&1
 cmake --build build-fuzz -j "$(nproc)" --target fuzz_scene_reader fuzz_run_reader fuzz_results_reader \
   >> build-fuzz.log 2>&1
-mkdir -p bench/work/fuzz/scene_corpus bench/work/fuzz/results_corpus bench/work/fuzz/run_corpus
+mkdir -p bench/work/fuzz/scene_corpus bench/work/fuzz/results_corpus bench/work/fuzz/run2_corpus
 cp data/scenes/*.toml bench/work/fuzz/scene_corpus/
 # Seeds for the results reader: the smallest beltlab results file it accepts (the two datasets it
 # reads; h5py, latest file format, about 2 kB) and a LIGGGHTS dump. From random bytes alone the
@@ -25,12 +25,14 @@ open(d + "/seed.dump", "w").write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n
     "1 0 0 0.002 0.002\n2 0.004 0 0.002 0.002\n")
 PY
 # Seed for the run reader: a small beltlab run file (the impact scene with its series), written by
-# the normal build (`scripts/beltlab-setup test` makes build/beltlab).
-[ -f bench/work/fuzz/run_corpus/impact.h5 ] ||
-  build/beltlab run data/scenes/impact.toml --out bench/work/fuzz/run_corpus/impact.h5 --quiet
+# the normal build (`scripts/beltlab-setup test` makes build/beltlab). The corpus folder is named
+# by the file format (run2 = beltlab-run-2), so inputs grown from an older format's seed go with it.
+[ -f bench/work/fuzz/run2_corpus/impact.h5 ] ||
+  build/beltlab run data/scenes/impact.toml --out bench/work/fuzz/run2_corpus/impact.h5 --quiet
 echo "machine: $(nproc) cores, $(date -u +%F); $secs s per target, one process"
 for t in scene_reader run_reader results_reader; do
   corpus=bench/work/fuzz/${t%_reader}_corpus
+  [[ $t == run_reader ]] && corpus=bench/work/fuzz/run2_corpus
   [[ $t == results_reader ]] && corpus=bench/work/fuzz/results_corpus
   max_len=4096
   # HDF5 files are larger than scene files

@@ -1,4 +1,4 @@
-// Fuzz target: arbitrary bytes as a beltlab run file (HDF5, the `beltlab-run-1` layout) given to
+// Fuzz target: arbitrary bytes as a beltlab run file (HDF5, the `beltlab-run-2` layout) given to
 // the run reader (io::read_hdf5_image, the reader of io::read_hdf5: the slice's belt_file, a
 // study's point files, the MPI ranks' records). It must give a RunRecord or throw InputError;
 // nothing else.

@@ -1,38 +1,116 @@
 #include "hdf5_datasets.hpp"
 
+#include <algorithm>
+
+#include "fullmodel/core/error.hpp"
+
 namespace beltlab::io {
+
+namespace {
+
+// Every string beltlab writes is fixed-length (NUL-padded, as long as its longest value, at
+// least one byte: HDF5 has no zero-length string type). Variable-length strings live in the
+// file's global heap, and libhdf5 1.10.8 loops forever on a damaged heap collection
+// (H5HG_read -> H5C_protect; reproducer bench/fuzz_findings/run_reader_hang_vlen_attribute.bin).
+// Fixed-length strings sit in the object header or the dataset's storage, which HDF5 reads with
+// bounded loops.
+H5::StrType fixed_string_type(size_t longest) {
+  H5::StrType type(H5::PredType::C_S1, std::max<size_t>(longest, 1));
+  type.setStrpad(H5T_STR_NULLPAD);
+  return type;
+}
+
+// A string read from a file must be fixed-length (see fixed_string_type): a variable-length
+// one is refused before HDF5 touches its heap.
+H5::StrType checked_string_type(const H5::StrType& type, const std::string& what) {
+  if (type.isVariableStr())
+    throw InputError(what +
+                     " is a variable-length string; beltlab reads only fixed-length strings "
+                     "(files of format beltlab-run-2 and later; a beltlab-run-1 file must be "
+                     "written again by rerunning its scene)");
+  return type;
+}
+
+// Splits n NUL-padded strings of `size` bytes each.
+std::vector<std::string> split_fixed(const std::vector<char>& bytes, size_t n, size_t size) {
+  std::vector<std::string> out;
+  out.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const char* s = bytes.data() + i * size;
+    out.emplace_back(s, std::find(s, s + size, '\0'));
+  }
+  return out;
+}
+
+// The HDF5 library's own object-size checks bound a fixed-length string's bytes; this bounds
+// what a damaged header can make us allocate (1 GiB is far above any beltlab file's string).
+constexpr size_t kMaxStringBytes = size_t{1} << 30;
+
+std::vector<char> string_buffer(size_t n, size_t size, const std::string& what) {
+  if (size != 0 && n > kMaxStringBytes / size)
+    throw InputError(what + " claims more than 1 GiB of strings");
+  return std::vector<char>(n * size);
+}
+
+}  // namespace
 
 void write_string_attribute(H5::H5Object& object, const std::string& name,
                             const std::string& value) {
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  const H5::StrType type = fixed_string_type(value.size());
   H5::Attribute a = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  const char* c = value.c_str();
-  a.write(type, &c);
+  std::vector<char> bytes(type.getSize(), '\0');
+  std::copy(value.begin(), value.end(), bytes.begin());
+  a.write(type, bytes.data());
+}
+
+std::string read_string_attribute(const H5::H5Object& object, const std::string& name) {
+  const std::string what = "attribute '" + name + "'";
+  H5::Attribute a = object.openAttribute(name);
+  if (a.getTypeClass() != H5T_STRING) throw InputError(what + " is not a string");
+  const H5::StrType type = checked_string_type(a.getStrType(), what);
+  const hssize_t n = a.getSpace().getSimpleExtentNpoints();
+  if (n != 1) throw InputError(what + " holds " + std::to_string(n) + " values, not one");
+  std::vector<char> bytes = string_buffer(1, type.getSize(), what);
+  a.read(type, bytes.data());
+  return split_fixed(bytes, 1, type.getSize())[0];
+}
+
+void write_string_dataset(H5::Group& group, const std::string& name, const std::string& value) {
+  const H5::StrType type = fixed_string_type(value.size());
+  H5::DataSet d = group.createDataSet(name, type, H5::DataSpace(H5S_SCALAR));
+  std::vector<char> bytes(type.getSize(), '\0');
+  std::copy(value.begin(), value.end(), bytes.begin());
+  d.write(bytes.data(), type);
 }
 
 void write_strings(H5::Group& group, const std::string& name,
                    const std::vector<std::string>& values) {
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  size_t longest = 0;
+  for (const auto& s : values) longest = std::max(longest, s.size());
+  const H5::StrType type = fixed_string_type(longest);
   hsize_t n = values.size();
   H5::DataSpace space(1, &n);
   H5::DataSet d = group.createDataSet(name, type, space);
-  std::vector<const char*> ptrs;
-  for (const auto& s : values) ptrs.push_back(s.c_str());
-  if (n) d.write(ptrs.data(), type);
+  std::vector<char> bytes(n * type.getSize(), '\0');
+  for (size_t i = 0; i < values.size(); ++i)
+    std::copy(values[i].begin(), values[i].end(), bytes.begin() + i * type.getSize());
+  if (n) d.write(bytes.data(), type);
+}
+
+std::vector<std::string> read_strings(const H5::DataSet& d, const std::string& what) {
+  if (d.getTypeClass() != H5T_STRING) throw InputError(what + " is not a string dataset");
+  const H5::StrType type = checked_string_type(d.getStrType(), what);
+  const hssize_t points = d.getSpace().getSimpleExtentNpoints();
+  if (points < 0) throw InputError(what + " has no valid extent");
+  const size_t n = static_cast<size_t>(points);
+  if (!n) return {};
+  std::vector<char> bytes = string_buffer(n, type.getSize(), what);
+  d.read(bytes.data(), type);
+  return split_fixed(bytes, n, type.getSize());
 }
 
 std::vector<std::string> read_strings(H5::Group& group, const std::string& name) {
-  H5::DataSet d = group.openDataSet(name);
-  hsize_t n = 0;
-  d.getSpace().getSimpleExtentDims(&n);
-  std::vector<std::string> out;
-  if (!n) return out;
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-  std::vector<char*> c(n);
-  d.read(c.data(), type);
-  for (auto* s : c) out.emplace_back(s ? s : "");
-  H5::DataSet::vlenReclaim(c.data(), type, d.getSpace());
-  return out;
+  return read_strings(group.openDataSet(name), "dataset '" + name + "'");
 }
 
 }  // namespace beltlab::io

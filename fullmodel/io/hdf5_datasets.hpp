@@ -8,11 +8,18 @@
 
 namespace beltlab::io {
 
+// Strings are fixed-length, NUL-padded (hdf5_datasets.cpp says why); the readers refuse
+// variable-length strings with an InputError naming the object.
 void write_string_attribute(H5::H5Object& object, const std::string& name,
                             const std::string& value);
-/// A 1-D dataset of variable-length strings.
+std::string read_string_attribute(const H5::H5Object& object, const std::string& name);
+/// A scalar string dataset.
+void write_string_dataset(H5::Group& group, const std::string& name, const std::string& value);
+/// A 1-D dataset of strings.
 void write_strings(H5::Group& group, const std::string& name,
                    const std::vector<std::string>& values);
+/// All strings of a string dataset (scalar: one); `what` names it in messages.
+std::vector<std::string> read_strings(const H5::DataSet& d, const std::string& what);
 std::vector<std::string> read_strings(H5::Group& group, const std::string& name);
 
 /// A numeric dataset: 1-D where cols == 1, else (size/cols) x cols; a `unit` attribute unless

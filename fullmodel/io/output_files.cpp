@@ -81,13 +81,6 @@ void int_attribute(H5Object& obj, const std::string& name, long long value) {
   a.write(PredType::NATIVE_LLONG, &value);
 }
 
-void scalar_string_dataset(Group& g, const std::string& name, const std::string& value) {
-  StrType type(PredType::C_S1, H5T_VARIABLE);
-  DataSet ds = g.createDataSet(name, type, DataSpace(H5S_SCALAR));
-  const char* c = value.c_str();
-  ds.write(&c, type);
-}
-
 void double_dataset(Group& g, const std::string& name, const std::vector<double>& data, size_t cols,
                     const std::string& unit) {
   write_numbers(g, name, data, cols, PredType::NATIVE_DOUBLE, unit);
@@ -156,7 +149,7 @@ void write_node(Group& g, const std::string& name, const toml::node& n, const Ru
     return;
   }
   if (n.is_string()) {
-    scalar_string_dataset(g, name, n.as_string()->get());
+    write_string_dataset(g, name, n.as_string()->get());
     return;
   }
   double v = 0;
@@ -169,10 +162,10 @@ void write_node(Group& g, const std::string& name, const toml::node& n, const Ru
   if (!u.empty()) write_string_attribute(ds, "unit", u);
 }
 
-// The beltlab-run-1 layout (docs/results_format.md) into an open, empty file.
+// The kRunFormat layout (docs/results_format.md) into an open, empty file.
 void write_run(H5File& f, const RunRecord& record, const RunMeta& meta) {
   Group root = f.openGroup("/");
-  write_string_attribute(root, "format", "beltlab-run-1");
+  write_string_attribute(root, "format", kRunFormat);
   write_string_attribute(root, "scene", record.scene);
   write_string_attribute(root, "code_version", kVersion);
   write_string_attribute(root, "git_version", kGitVersion);
@@ -183,7 +176,7 @@ void write_run(H5File& f, const RunRecord& record, const RunMeta& meta) {
 
   Group inputs = root.createGroup("inputs");
   if (record.config) {
-    scalar_string_dataset(inputs, "scene_toml", record.config->to_toml());
+    write_string_dataset(inputs, "scene_toml", record.config->to_toml());
     std::vector<std::string> keys, values, units;
     for (const auto& e : record.config->flatten()) {
       keys.push_back(e.key);

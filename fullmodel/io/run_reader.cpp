@@ -13,10 +13,7 @@ namespace {
 using namespace H5;
 
 std::string string_attribute(const H5Object& object, const std::string& name) {
-  Attribute a = object.openAttribute(name);
-  std::string s;
-  a.read(a.getStrType(), s);
-  return s;
+  return read_string_attribute(object, name);
 }
 
 template <class T>
@@ -72,9 +69,7 @@ void read_node(Group& g, const std::string& name, RunRecord& r, const std::strin
   const bool scalar = d.getSpace().getSimpleExtentType() == H5S_SCALAR;
   if (d.getTypeClass() == H5T_STRING) {
     if (scalar) {
-      std::string s;
-      d.read(s, StrType(PredType::C_S1, H5T_VARIABLE));
-      into.insert(name, s);
+      into.insert(name, read_strings(d, "results/" + key)[0]);
     } else {
       toml::array a;
       for (auto& s : read_strings(g, name)) a.push_back(std::move(s));
@@ -127,8 +122,11 @@ void read_fields(Group& g, const std::string& prefix, RunRecord& r) {
 
 RunRecord read_file(H5File& f, const std::string& what) {
   Group root = f.openGroup("/");
-  if (!root.attrExists("format") || string_attribute(root, "format") != "beltlab-run-1")
-    throw InputError("'" + what + "' is not a beltlab results file (format beltlab-run-1)");
+  if (!root.attrExists("format"))
+    throw InputError("'" + what + "' is not a beltlab results file (no format attribute)");
+  if (const std::string format = string_attribute(root, "format"); format != kRunFormat)
+    throw InputError("'" + what + "' has format '" + format + "'; this beltlab reads " +
+                     kRunFormat + " (rerun the scene to write one)");
   RunRecord r;
   r.scene = string_attribute(root, "scene");
   r.stats.seed = static_cast<unsigned long long>(
@@ -138,9 +136,9 @@ RunRecord read_file(H5File& f, const std::string& what) {
 
   Group inputs = root.openGroup("inputs");
   if (inputs.nameExists("scene_toml")) {
-    std::string text;
-    inputs.openDataSet("scene_toml").read(text, StrType(PredType::C_S1, H5T_VARIABLE));
-    r.config = fullmodel::make_scene(toml::parse(text), {}, what);
+    const auto text = read_strings(inputs.openDataSet("scene_toml"), "inputs/scene_toml");
+    if (text.size() != 1) throw InputError("'" + what + "': inputs/scene_toml is not one string");
+    r.config = fullmodel::make_scene(toml::parse(text[0]), {}, what);
   }
 
   Group stats = root.openGroup("stats");
@@ -190,6 +188,11 @@ RunRecord read_with(const Open& open, const std::string& what) {
     return read_file(f, what);
   } catch (const H5::Exception& e) {
     throw InputError("'" + what + "' cannot be read as beltlab results (" + e.getDetailMsg() + ")");
+  } catch (const InputError& e) {
+    // The string readers name the object, not the file.
+    const std::string message = e.what(), prefix = "'" + what + "'";
+    if (message.rfind(prefix, 0) == 0) throw;
+    throw InputError(prefix + ": " + message);
   } catch (const toml::parse_error& e) {
     throw InputError("'" + what + "': inputs/scene_toml is not TOML (" +
                      std::string(e.description()) + ")");

@@ -13,6 +13,11 @@
 
 namespace beltlab::io {
 
+/// The layout of beltlab's HDF5 results files (docs/results_format.md). Run 2 stores every
+/// string fixed-length (run 1 stored them variable-length, which libhdf5 1.10 cannot read safely
+/// from a damaged file: hdf5_datasets.cpp).
+inline constexpr const char* kRunFormat = "beltlab-run-2";
+
 /// A table of samples: one column per quantity, each with its SI unit.
 class TimeSeries {
  public:

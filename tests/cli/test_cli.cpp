@@ -47,12 +47,13 @@ TEST_CASE("run writes HDF5 and JSON, refuses to overwrite them, replaces with --
                         "\"wall_time_s\"", "\"particle_steps_per_s\"", "\"contacts\""})
     CHECK_THAT(ss.str(), Catch::Contains(k));
   // The HDF5 file is readable by h5py (python3-h5py is installed by scripts/install_packages.sh),
-  // with units on results and the inputs echoed.
+  // with units on results and the inputs echoed. Strings are fixed-length (docs/results_format.md),
+  // which h5py returns as bytes.
   const std::string py =
       "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File(sys.argv[1]); "
-      "assert f.attrs['scene']=='impact'; assert 'dem.dt' in [k.decode() for k in "
+      "assert f.attrs['scene'].decode()=='impact'; assert 'dem.dt' in [k.decode() for k in "
       "f['inputs/keys'][:]]; "
-      "assert f['results/dt_s'].attrs['unit']=='s'; assert "
+      "assert f['results/dt_s'].attrs['unit'].decode()=='s'; assert "
       "f['fields/final/particles/position'].shape[1]==3\" " +
       out;
   CHECK(std::system(py.c_str()) == 0);
