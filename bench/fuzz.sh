@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-120}
+stamp=$(date -u +%Y%m%dT%H%M%S)
 command -v clang++ > /dev/null || apt-get install -y -qq clang libclang-rt-14-dev libomp-14-dev
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DBELTLAB_FUZZ=ON -DBELTLAB_NATIVE=OFF > build-fuzz.log 2>&1
@@ -40,15 +41,21 @@ for t in scene_reader run_reader results_reader; do
   [[ $t == run_reader ]] && max_len=131072
   log=bench/work/fuzz/$t.log
   set +e
-  ./build-fuzz/fuzz/fuzz_$t "$corpus" -max_total_time="$secs" -timeout=30 -max_len=$max_len \
-    -artifact_prefix=bench/work/fuzz/$t- > "$log" 2>&1
+  # A fresh folder per run for what it finds, so the count is this run's. Allocations too large
+  # to make return null, as malloc does outside the sanitizer (libhdf5 asks for what a damaged
+  # size field says, checks the null and fails the call: an InputError for beltlab). Leaks inside
+  # libhdf5 on damaged headers are suppressed by module (fuzz/lsan_libhdf5.supp says why).
+  art=bench/work/fuzz/artifacts-$stamp/$t
+  mkdir -p "$art"
+  ASAN_OPTIONS=allocator_may_return_null=1 \
+  LSAN_OPTIONS=suppressions=fuzz/lsan_libhdf5.supp:print_suppressions=0 ./build-fuzz/fuzz/fuzz_$t "$corpus" -max_total_time="$secs" -timeout=30 -max_len=$max_len \
+    -artifact_prefix="$art/" > "$log" 2>&1
   rc=$?
   set -e
   # "Done N runs in T second(s)" ends a run that found nothing; the counts tolerate no match
   # (under pipefail a grep or ls without match would end the script).
   execs=$({ grep -o "Done [0-9]* runs" "$log" || grep -Eo "#[0-9]+" "$log" || true; } | tail -1 |
     tr -dc '0-9')
-  crashes=$({ ls bench/work/fuzz/$t-crash-* bench/work/fuzz/$t-leak-* \
-    bench/work/fuzz/$t-timeout-* 2> /dev/null || true; } | wc -l)
+  crashes=$({ ls "$art" 2> /dev/null || true; } | wc -l)
   echo "fuzz_$t: exit $rc, $execs executions, $crashes crashes"
 done

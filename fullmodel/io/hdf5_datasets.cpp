@@ -54,6 +54,25 @@ std::vector<char> string_buffer(size_t n, size_t size, const std::string& what) 
 
 }  // namespace
 
+size_t stored_values(const H5::DataSet& d, const std::string& what) {
+  const H5::DataSpace space = d.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  if (rank < 0 || rank > 2) throw InputError(what + " has rank " + std::to_string(rank) + ", not 0-2");
+  const hssize_t points = space.getSimpleExtentNpoints();
+  if (points < 0) throw InputError(what + " has no valid extent");
+  const size_t n = static_cast<size_t>(points);
+  if (n == 0) return 0;
+  // Every dataset beltlab writes is contiguous and uncompressed, so it stores its extent times
+  // its element size; more claimed than stored is a damaged header.
+  const size_t element = d.getDataType().getSize();
+  const hsize_t stored = d.getStorageSize();
+  if (element == 0 || n > stored / element)
+    throw InputError(what + " claims " + std::to_string(n) + " values of " +
+                     std::to_string(element) + " bytes but stores " + std::to_string(stored) +
+                     " bytes");
+  return n;
+}
+
 void write_string_attribute(H5::H5Object& object, const std::string& name,
                             const std::string& value) {
   const H5::StrType type = fixed_string_type(value.size());
@@ -100,9 +119,7 @@ void write_strings(H5::Group& group, const std::string& name,
 std::vector<std::string> read_strings(const H5::DataSet& d, const std::string& what) {
   if (d.getTypeClass() != H5T_STRING) throw InputError(what + " is not a string dataset");
   const H5::StrType type = checked_string_type(d.getStrType(), what);
-  const hssize_t points = d.getSpace().getSimpleExtentNpoints();
-  if (points < 0) throw InputError(what + " has no valid extent");
-  const size_t n = static_cast<size_t>(points);
+  const size_t n = stored_values(d, what);
   if (!n) return {};
   std::vector<char> bytes = string_buffer(n, type.getSize(), what);
   d.read(bytes.data(), type);

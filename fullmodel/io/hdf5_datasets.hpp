@@ -35,16 +35,23 @@ H5::DataSet write_numbers(H5::Group& group, const std::string& name, const std::
   return d;
 }
 
+/// The number of values of a dataset of rank 0 (scalar: 1), 1 or 2, after checking that the
+/// file stores them: a damaged header's extent would otherwise size the reader's buffer (the
+/// fuzzer's out-of-memory input, bench/fuzz_findings/run_reader_extent_beyond_storage.bin).
+/// InputError naming `what` for another rank or an extent beyond the stored bytes.
+size_t stored_values(const H5::DataSet& d, const std::string& what);
+
 /// All values of a numeric dataset (row-major).
 template <class T>
-std::vector<T> read_numbers(H5::Group& group, const std::string& name, const H5::PredType& type) {
-  H5::DataSet d = group.openDataSet(name);
-  hsize_t dims[2] = {0, 0};
-  const int rank = d.getSpace().getSimpleExtentDims(dims);
-  const size_t n = rank == 2 ? dims[0] * dims[1] : dims[0];
-  std::vector<T> out(n);
-  if (n) d.read(out.data(), type);
+std::vector<T> read_numbers(const H5::DataSet& d, const H5::PredType& type,
+                            const std::string& what) {
+  std::vector<T> out(stored_values(d, what));
+  if (!out.empty()) d.read(out.data(), type);
   return out;
+}
+template <class T>
+std::vector<T> read_numbers(H5::Group& group, const std::string& name, const H5::PredType& type) {
+  return read_numbers<T>(group.openDataSet(name), type, "dataset '" + name + "'");
 }
 
 }  // namespace beltlab::io

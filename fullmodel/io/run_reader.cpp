@@ -19,7 +19,11 @@ std::string string_attribute(const H5Object& object, const std::string& name) {
 template <class T>
 T number_attribute(const H5Object& object, const std::string& name, const PredType& type) {
   T v{};
-  object.openAttribute(name).read(type, &v);
+  Attribute a = object.openAttribute(name);
+  // One value: H5Aread writes as many as the attribute holds.
+  if (a.getSpace().getSimpleExtentNpoints() != 1)
+    throw InputError("attribute '" + name + "' must hold one value");
+  a.read(type, &v);
   return v;
 }
 
@@ -108,6 +112,7 @@ void read_fields(Group& g, const std::string& prefix, RunRecord& r) {
       continue;
     }
     DataSet d = g.openDataSet(name);
+    stored_values(d, "fields/" + path);  // rank 0-2 (dims has room for 2) and stored extent
     hsize_t dims[2] = {0, 1};
     d.getSpace().getSimpleExtentDims(dims);
     Field f;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "fullmodel/core/error.hpp"
+#include "fullmodel/io/hdf5_datasets.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -147,18 +148,17 @@ static void read_beltlab_h5(const std::string& file, std::vector<Vec3>& pos,
     H5::H5File f(file, H5F_ACC_RDONLY);
     H5::DataSet dp = f.openDataSet("/fields/final/particles/position");
     H5::DataSet dr = f.openDataSet("/fields/final/particles/radius");
-    // The buffers are sized from the dataset shapes, which a damaged file may get wrong.
-    hsize_t dims[2] = {0, 0}, rdims[2] = {0, 0};
+    // The buffers are sized from the dataset shapes, which a damaged file may get wrong:
+    // io::read_numbers checks the rank and that the file stores what the extent claims.
+    const auto buf =
+        io::read_numbers<double>(dp, H5::PredType::NATIVE_DOUBLE, "'" + file + "': position");
+    rad = io::read_numbers<double>(dr, H5::PredType::NATIVE_DOUBLE, "'" + file + "': radius");
+    hsize_t dims[2] = {0, 0};
     if (dp.getSpace().getSimpleExtentNdims() != 2 || dr.getSpace().getSimpleExtentNdims() != 1)
       throw InputError("'" + file + "': particle position must be N x 3 and radius N");
     dp.getSpace().getSimpleExtentDims(dims);
-    dr.getSpace().getSimpleExtentDims(rdims);
-    if (dims[1] != 3 || rdims[0] != dims[0])
+    if (dims[1] != 3 || rad.size() != dims[0])
       throw InputError("'" + file + "': particle position must be N x 3 and radius N");
-    std::vector<double> buf(dims[0] * 3);
-    dp.read(buf.data(), H5::PredType::NATIVE_DOUBLE);
-    rad.resize(dims[0]);
-    dr.read(rad.data(), H5::PredType::NATIVE_DOUBLE);
     pos.resize(dims[0]);
     for (size_t i = 0; i < dims[0]; ++i) pos[i] = Vec3(buf[3 * i], buf[3 * i + 1], buf[3 * i + 2]);
   } catch (const H5::Exception& e) {

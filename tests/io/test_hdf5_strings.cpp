@@ -82,3 +82,22 @@ TEST_CASE("the fuzzer's hanging run file is refused at once", "[io]") {
   CHECK_THROWS_AS(io::read_hdf5_image(bytes.str(), "reproducer"), InputError);
   CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 10.0);
 }
+
+TEST_CASE("every damaged run file the fuzzer found is refused with an InputError", "[io]") {
+  // bench/fuzz_findings/run_reader_*.bin: inputs on which the run reader hung or libhdf5 leaked
+  // (a damaged object header). Each must come back as an InputError naming the file, read both
+  // from disk and as a file image (the two ways beltlab opens run files).
+  int found = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(BELTLAB_SOURCE_DIR) / "bench/fuzz_findings")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("run_reader_", 0) != 0) continue;
+    ++found;
+    INFO(name);
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    CHECK_THROWS_WITH(io::read_hdf5(e.path()), Catch::Contains(e.path().string()));
+    CHECK_THROWS_WITH(io::read_hdf5_image(bytes.str(), name), Catch::Contains(name));
+  }
+  CHECK(found >= 2);
+}
