@@ -57,5 +57,29 @@ for t in scene_reader run_reader results_reader; do
   execs=$({ grep -o "Done [0-9]* runs" "$log" || grep -Eo "#[0-9]+" "$log" || true; } | tail -1 |
     tr -dc '0-9')
   crashes=$({ ls "$art" 2> /dev/null || true; } | wc -l)
-  echo "fuzz_$t: exit $rc, $execs executions, $crashes crashes"
+  echo "fuzz_$t: exit $rc, $execs executions, $crashes crashes in-process"
+  # The targets parse in-process (libFuzzer needs the library's coverage); beltlab itself parses
+  # a user's HDF5 file in a child process (fullmodel/io/isolated_reader.hpp). Every input found
+  # is replayed through the release binary's reader of that kind: contained = an input error
+  # (exit 2) naming the file within the time limit; anything else (a signal, a hang past 150 s,
+  # another exit code) escaped.
+  [[ $t == scene_reader ]] && continue
+  contained=0 escaped=0
+  for f in "$art"/*; do
+    [ -e "$f" ] || continue
+    set +e
+    if [[ $t == run_reader ]]; then
+      timeout 150 build/beltlab run data/scenes/slice.toml --set "slice.belt_file=\"$f\"" \
+        > /dev/null 2>&1
+    else
+      timeout 150 build/beltlab fit-repose "$f" > /dev/null 2>&1
+    fi
+    code=$?
+    set -e
+    if [[ $code == 2 ]]; then contained=$((contained + 1)); else
+      escaped=$((escaped + 1))
+      echo "  escaped (exit $code): $f"
+    fi
+  done
+  echo "fuzz_$t: replayed through build/beltlab: $contained contained, $escaped escaped"
 done

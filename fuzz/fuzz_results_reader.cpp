@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<beltlab::Vec3> x;
   std::vector<double> r;
   try {
-    beltlab::fullmodel::read_particles(path, x, r);
+    beltlab::fullmodel::read_particles(path, x, r, /*isolate_hdf5=*/false);
   } catch (const beltlab::InputError&) {
   }
   unlink(path);

@@ -130,6 +130,23 @@ void BeltBulkCoupling::reset_balance() {
   bulk_e_ = bulk_energy();
 }
 
+CouplingBalance BeltBulkCoupling::balance() const {
+  // bal_ holds the path integrals (works, damping, the bulk's dissipation without its stored
+  // change); belt_e_ and bulk_e_ the energies at the reset.
+  CouplingBalance b = bal_;
+  const BeltEnergy be = belt_energy();
+  const BulkEnergy ke = bulk_energy();
+  b.belt_kinetic_J = be.kinetic - belt_e_.kinetic;
+  b.belt_elastic_J = be.elastic - belt_e_.elastic;
+  b.bulk_kinetic_J = ke.kinetic - bulk_e_.kinetic;
+  b.bulk_elastic_J = ke.elastic - bulk_e_.elastic;
+  b.work_gravity_bulk_J = -(ke.potential - bulk_e_.potential);
+  // The bulk's budget: work of the belt (its deformation and surface motion), of the other
+  // walls and of gravity, minus its change of energy, is what its contacts dissipated.
+  b.bulk_dissipated_J += b.work_gravity_bulk_J - b.bulk_kinetic_J - b.bulk_elastic_J;
+  return b;
+}
+
 template <class Self, class Visit>
 void BeltBulkCoupling::visit_state(Self& c, Visit&& visit) {
   visit(c.bulk_load_);
@@ -231,11 +248,7 @@ CouplingStepReport BeltBulkCoupling::step() {
       bal_.impulse_received_N_s += fm * dt;
     }
   }
-  const BeltEnergy be = belt_energy();
   bal_.belt_damping_J += damping_work(x0, v0);
-  bal_.belt_kinetic_J += be.kinetic - belt_e_.kinetic;
-  bal_.belt_elastic_J += be.elastic - belt_e_.elastic;
-  belt_e_ = be;
   rep.fem_s = seconds_since(t0);
 
   // 2. The bulk sub-cycles over the same interval, the mesh moving at constant velocity.
@@ -282,17 +295,9 @@ CouplingStepReport BeltBulkCoupling::step() {
   bal_.work_other_walls_J += -other_walls_power_dt;
   bal_.impulse_sent_N_s += impulse;
   window_drive_power_ = -drive_power_dt / dt;
-  const BulkEnergy ke = bulk_energy();
-  const double gravity_work = -(ke.potential - bulk_e_.potential);
-  bal_.work_gravity_bulk_J += gravity_work;
-  const double d_stored = (ke.kinetic - bulk_e_.kinetic) + (ke.elastic - bulk_e_.elastic);
-  bal_.bulk_kinetic_J += ke.kinetic - bulk_e_.kinetic;
-  bal_.bulk_elastic_J += ke.elastic - bulk_e_.elastic;
-  // The bulk's budget: work of the belt (its deformation and its surface motion), of the other
-  // walls and of gravity, minus its change of energy, is what its contacts dissipated.
-  bal_.bulk_dissipated_J +=
-      -deform_work - drive_power_dt - other_walls_power_dt + gravity_work - d_stored;
-  bulk_e_ = ke;
+  // The bulk's dissipation without its stored change and gravity's work, which balance() adds
+  // from the energies at the reset and now.
+  bal_.bulk_dissipated_J += -deform_work - drive_power_dt - other_walls_power_dt;
   rep.dem_s = seconds_since(t0);
 
   // 3. The window's mean node forces and stiffness become the next FEM step's bulk load.

@@ -126,7 +126,11 @@ class BeltBulkCoupling {
   int subcycles() const { return subcycles_; }
   double dem_dt() const { return dem_dt_; }
   double time() const { return belt_.time(); }
-  const CouplingBalance& balance() const { return bal_; }
+  /// The balances since start() or the last reset_balance(). The stored energies (belt kinetic
+  /// and elastic, bulk kinetic, elastic and potential) are state functions: their changes are
+  /// taken here, between the reset and now, rather than summed step by step (which cost an
+  /// internal-force pass of the belt and a contact pass of the bulk every coupled step).
+  CouplingBalance balance() const;
   /// The bulk load on the belt's control points, from the last window, N per dof.
   const Eigen::VectorXd& bulk_load() const { return bulk_load_; }
   /// The bulk's forces on the belt's surface nodes (images folded), last window, N.

@@ -98,10 +98,13 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
       // q = G x_e and f_e = G^T g, K_e = G^T H G, with G = [dN_k[a] I3] applied block-wise
       // (G is 5/6 zeros; the dense product would triple the work).
       const Vec15 q = apply_kinematic_map(qp, xl);
-      const ShellPointState s = evaluate_shell_point(q, qp.reference, K != nullptr || viscous);
+      Vec15 q_rate;
+      if (viscous) q_rate = apply_kinematic_map(qp, vl);
+      const ShellPointState s =
+          evaluate_shell_point(q, qp.reference, K != nullptr, viscous ? &q_rate : nullptr);
       energy += s.energy * qp.area;
       Vec15 g = s.gradient;
-      if (viscous) g += tau * (s.material * apply_kinematic_map(qp, vl));
+      if (viscous) g += tau * s.material_rate;
       for (int a = 0; a < n; ++a)
         for (int d = 0; d < 5; ++d)
           fe.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g.segment<3>(3 * d);

@@ -59,7 +59,7 @@ void set_reference_geometry(const Vec15& q0, ShellPointReference& ref) {
 }
 
 ShellPointState evaluate_shell_point(const Vec15& q, const ShellPointReference& ref,
-                                     bool need_hessian) {
+                                     bool need_hessian, const Vec15* q_rate) {
   ShellPointState s;
   const V3 a1 = q.segment<3>(0), a2 = q.segment<3>(3);
   const V3 m = a1.cross(a2);
@@ -95,6 +95,10 @@ ShellPointState evaluate_shell_point(const Vec15& q, const ShellPointReference& 
   s.energy = 0.5 * e.dot(N) + 0.5 * k.dot(M) - 0.5 * ref.transport * a1.dot(a1);
   s.gradient = Je.transpose() * N + Jk.transpose() * M;
   s.gradient.segment<3>(0) -= ref.transport * a1;
+  if (q_rate) {
+    const V3 e_rate = Je * (*q_rate), k_rate = Jk * (*q_rate);
+    s.material_rate = Je.transpose() * (ref.Am * e_rate) + Jk.transpose() * (ref.Db * k_rate);
+  }
   if (!need_hessian) return s;
 
   s.material = Je.transpose() * ref.Am * Je + Jk.transpose() * ref.Db * Jk;

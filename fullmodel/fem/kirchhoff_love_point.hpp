@@ -30,13 +30,19 @@ struct ShellPointState {
   Vec15 gradient = Vec15::Zero();
   Mat15 hessian = Mat15::Zero();   // full tangent (material + geometric)
   Mat15 material = Mat15::Zero();  // material part Je^T Am Je + Jk^T Db Jk (Kelvin-Voigt)
+  // material * q_rate (the Kelvin-Voigt stress's gradient per tau) where a rate was given:
+  // Je^T Am (Je q') + Jk^T Db (Jk q'), the same product without forming the 15 x 15 matrix.
+  Vec15 material_rate = Vec15::Zero();
   Eigen::Vector3d membrane_strain = Eigen::Vector3d::Zero();  // e, covariant
   Eigen::Vector3d curvature = Eigen::Vector3d::Zero();        // k, covariant
 };
 
-/// Evaluates psi, its gradient and Hessian at q. need_hessian = false skips the tangent.
+/// Evaluates psi, its gradient and Hessian at q. need_hessian = false skips the tangent (and
+/// `material`). With q_rate (dq/dt), also material_rate: what a viscous residual needs, at the
+/// cost of matrix-vector products only (a residual without the tangent, as modified Newton
+/// evaluates most, then forms no 15 x 15 product).
 ShellPointState evaluate_shell_point(const Vec15& q, const ShellPointReference& ref,
-                                     bool need_hessian);
+                                     bool need_hessian, const Vec15* q_rate = nullptr);
 
 /// Reference metric and curvature from the reference q.
 void set_reference_geometry(const Vec15& q0, ShellPointReference& ref);

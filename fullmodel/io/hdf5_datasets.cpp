@@ -1,6 +1,9 @@
 #include "hdf5_datasets.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 
 #include "fullmodel/core/error.hpp"
 
@@ -53,6 +56,12 @@ std::vector<char> string_buffer(size_t n, size_t size, const std::string& what) 
 }
 
 }  // namespace
+
+std::string in_memory_file_name() {
+  static std::atomic<unsigned long long> counter{0};
+  return "beltlab-image-" + std::to_string(static_cast<long>(getpid())) + "-" +
+         std::to_string(counter++);
+}
 
 size_t stored_values(const H5::DataSet& d, const std::string& what) {
   const H5::DataSpace space = d.getSpace();

@@ -35,6 +35,12 @@ H5::DataSet write_numbers(H5::Group& group, const std::string& name, const std::
   return d;
 }
 
+/// A name for an in-memory HDF5 file (the core driver, without a backing store), unique in this
+/// process. It is no file's path on purpose: given an image and the name of an existing file,
+/// the core driver opens that file instead (a slice's belt file read back from its image
+/// failed so).
+std::string in_memory_file_name();
+
 /// The number of values of a dataset of rank 0 (scalar: 1), 1 or 2, after checking that the
 /// file stores them: a damaged header's extent would otherwise size the reader's buffer (the
 /// fuzzer's out-of-memory input, bench/fuzz_findings/run_reader_extent_beyond_storage.bin).

@@ -235,11 +235,8 @@ void write_hdf5(const RunRecord& record, const RunMeta& meta, const fs::path& fi
 }
 
 std::string hdf5_image(const RunRecord& record, const RunMeta& meta) {
-  // The core driver without a backing store keeps the whole file in memory; the name only
-  // identifies it within this process, so it must be unique among open images.
-  static std::atomic<unsigned long long> counter{0};
-  const std::string name = "beltlab-image-" + std::to_string(static_cast<long>(getpid())) + "-" +
-                           std::to_string(counter++);
+  // The core driver without a backing store keeps the whole file in memory.
+  const std::string name = in_memory_file_name();
   try {
     H5::Exception::dontPrint();
     FileAccPropList fapl;

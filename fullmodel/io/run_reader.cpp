@@ -5,6 +5,8 @@
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "hdf5_datasets.hpp"
+#include "isolated_reader.hpp"
+#include "output_files.hpp"
 
 namespace beltlab::io {
 
@@ -207,7 +209,15 @@ RunRecord read_with(const Open& open, const std::string& what) {
 }  // namespace
 
 RunRecord read_hdf5(const std::filesystem::path& file) {
-  return read_with([&] { return H5File(file.string(), H5F_ACC_RDONLY); }, file.string());
+  // The child reads the file and sends the record back as an image beltlab wrote (trusted
+  // bytes); reading that image gives the same record (the round trip is exact: run_reader.hpp).
+  const std::string image =
+      run_isolated("'" + file.string() + "'", kIsolatedReadTimeLimit_s, [&] {
+        const RunRecord r =
+            read_with([&] { return H5File(file.string(), H5F_ACC_RDONLY); }, file.string());
+        return hdf5_image(r, {});
+      });
+  return read_hdf5_image(image, file.string());
 }
 
 RunRecord read_hdf5_image(const std::string& image, const std::string& what) {
@@ -218,7 +228,7 @@ RunRecord read_hdf5_image(const std::string& image, const std::string& what) {
         fapl.setCore(1 << 20, false);
         if (H5Pset_file_image(fapl.getId(), const_cast<char*>(image.data()), image.size()) < 0)
           throw InputError("'" + what + "': HDF5 refused the file image");
-        return H5File(what, H5F_ACC_RDONLY, FileCreatPropList::DEFAULT, fapl);
+        return H5File(in_memory_file_name(), H5F_ACC_RDONLY, FileCreatPropList::DEFAULT, fapl);
       },
       what);
 }

@@ -12,9 +12,13 @@
 
 namespace beltlab::io {
 
-/// Throws InputError for a file that is not a beltlab results file.
+/// Throws InputError for a file that is not a beltlab results file. The file is parsed in a
+/// child process (isolated_reader.hpp): a damaged file that crashes or hangs libhdf5 gives an
+/// InputError naming it, within kIsolatedReadTimeLimit_s.
 RunRecord read_hdf5(const std::filesystem::path& file);
-/// The same from the bytes of such a file (hdf5_image); `what` names it in messages.
+/// The same from the bytes of such a file (hdf5_image), in this process; `what` names it in
+/// messages. For images beltlab wrote (MPI ranks' records): damaged bytes from elsewhere go
+/// through read_hdf5, which does not trust libhdf5 with them.
 RunRecord read_hdf5_image(const std::string& image, const std::string& what);
 
 }  // namespace beltlab::io

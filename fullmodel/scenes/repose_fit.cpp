@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -10,6 +11,7 @@
 
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
+#include "fullmodel/io/isolated_reader.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -167,14 +169,40 @@ static void read_beltlab_h5(const std::string& file, std::vector<Vec3>& pos,
   }
 }
 
+// read_beltlab_h5 in a child process: the answer is the particle count, then x y z r per
+// particle, as doubles.
+static void read_beltlab_h5_isolated(const std::string& file, std::vector<Vec3>& pos,
+                                     std::vector<double>& rad) {
+  const std::string bytes = io::run_isolated("'" + file + "'", io::kIsolatedReadTimeLimit_s, [&] {
+    std::vector<Vec3> p;
+    std::vector<double> r;
+    read_beltlab_h5(file, p, r);
+    std::vector<double> flat{static_cast<double>(r.size())};
+    for (size_t i = 0; i < r.size(); ++i) flat.insert(flat.end(), {p[i].x(), p[i].y(), p[i].z(), r[i]});
+    return std::string(reinterpret_cast<const char*>(flat.data()), 8 * flat.size());
+  });
+  std::vector<double> flat(bytes.size() / 8);
+  std::memcpy(flat.data(), bytes.data(), 8 * flat.size());
+  const size_t n = flat.empty() ? 0 : static_cast<size_t>(flat[0]);
+  if (flat.size() != 1 + 4 * n) throw InputError("'" + file + "': the reader's answer is garbled");
+  pos.resize(n);
+  rad.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double* q = flat.data() + 1 + 4 * i;
+    pos[i] = Vec3(q[0], q[1], q[2]);
+    rad[i] = q[3];
+  }
+}
+
 void read_particles(const std::string& file, std::vector<Vec3>& positions,
-                    std::vector<double>& radii) {
+                    std::vector<double>& radii, bool isolate_hdf5) {
   std::ifstream probe(file, std::ios::binary);
   if (!probe) throw InputError("cannot read '" + file + "'");
   char sig[8] = {0};
   probe.read(sig, 8);
   if (std::string(sig, 4) == "\x89HDF")
-    read_beltlab_h5(file, positions, radii);
+    isolate_hdf5 ? read_beltlab_h5_isolated(file, positions, radii)
+                 : read_beltlab_h5(file, positions, radii);
   else
     read_liggghts_dump(file, positions, radii);
 }

@@ -41,8 +41,10 @@ ReposeFit fit_repose_angle(const std::vector<Vec3>& positions, const std::vector
                            const ReposeFitOptions& options);
 
 /// Particle positions and radii of a LIGGGHTS text dump (ITEM: ATOMS with x y z radius), last
-/// snapshot; or of a beltlab HDF5 results file (fields/final/particles).
+/// snapshot; or of a beltlab HDF5 results file (fields/final/particles), parsed in a child
+/// process (io/isolated_reader.hpp: libhdf5 does not survive every damaged file) unless
+/// `isolate_hdf5` is false (the fuzz target, which needs the library's coverage in-process).
 void read_particles(const std::string& file, std::vector<Vec3>& positions,
-                    std::vector<double>& radii);
+                    std::vector<double>& radii, bool isolate_hdf5 = true);
 
 }  // namespace beltlab::fullmodel

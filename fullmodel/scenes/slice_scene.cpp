@@ -294,19 +294,11 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
       px += bulk.particles().mass[i] * bulk.particles().velocity[i].x();
     return px;
   };
-  // Particles that fall off the belt edges (5 cm below its lowest point) have left the slice;
-  // in free fall they would soon outrun the neighbour-list skin every step and force a rebuild
-  // each step. They are parked: their vertical and lateral motion is removed (x is kept, so
-  // the bulk's x momentum and its balance are untouched), and they are counted and warned about.
-  const double z_fallen = zmin - 0.05;
-  auto park_fallen = [&] {
-    auto& pp = bulk.particles();
-    for (size_t i = 0; i < pp.size(); ++i)
-      if (pp.position[i].z() < z_fallen) {
-        pp.velocity[i].y() = pp.velocity[i].z() = 0;
-        pp.omega[i] = Vec3::Zero();
-      }
-  };
+  // Particles that fall off the belt edges have left the slice; they are parked
+  // (park_fallen_particles: x kept, so the bulk's x momentum balance is untouched), counted and
+  // warned about.
+  const double z_fallen = zmin - kFallenBelowBelt_m;
+  auto park_fallen = [&] { park_fallen_particles(bulk.particles(), z_fallen); };
   DemDriver driver(bulk, ctx, rec, root, sl.real("settle_time") + transport_time);
   Phase settle{"settle", sl.real("settle_time"), [&] {
                  double vmax = 0;  // of the particles on the belt

@@ -125,4 +125,15 @@ TroughInsertion insert_trough_bulk(dem::DemSystem& system, const TroughBulk& b, 
   return out;
 }
 
+long long park_fallen_particles(dem::ParticleArrays& particles, double z_fallen_m) {
+  long long parked = 0;
+  for (size_t i = 0; i < particles.size(); ++i)
+    if (particles.position[i].z() < z_fallen_m) {
+      particles.velocity[i].y() = particles.velocity[i].z() = 0;
+      particles.omega[i] = Vec3::Zero();
+      ++parked;
+    }
+  return parked;
+}
+
 }  // namespace beltlab::fullmodel

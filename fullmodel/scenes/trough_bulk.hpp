@@ -60,4 +60,13 @@ TroughInsertion insert_trough_bulk(dem::DemSystem& system, const TroughBulk& bul
 /// Height of the insertion box insert_trough_bulk uses, m (for the DEM domain).
 double trough_insertion_height(const TroughBulk& bulk);
 
+/// How far below the belt's lowest point a particle has fallen off the belt's edges, m.
+inline constexpr double kFallenBelowBelt_m = 0.05;
+/// Parks the particles below `z_fallen_m` (fallen off the belt's edges): their vertical and
+/// lateral velocity and their spin are removed, x is kept (so the bulk's x momentum and its
+/// balance are untouched). In free fall they would soon outrun the neighbour-list skin and force
+/// a rebuild every step: a trough run with 200 fallen particles rebuilt its lists every 2 DEM
+/// steps. Returns how many are parked.
+long long park_fallen_particles(dem::ParticleArrays& particles, double z_fallen_m);
+
 }  // namespace beltlab::fullmodel

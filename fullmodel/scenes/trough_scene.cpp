@@ -150,7 +150,9 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
 
   // After every coupled step k (counted from the start of the coupling): window statistics,
   // series, VTK frames and progress.
+  const double z_fallen = zmin - kFallenBelowBelt_m;
   const auto each_step = [&] {
+    park_fallen_particles(bulk.particles(), z_fallen);
     const long long k = cb.steps() - 1;
     const int newton_iterations = cb.last_step().newton_iterations;
     newton_total += newton_iterations;
@@ -243,7 +245,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   double on_belt_mass = 0;
   long long fallen = 0;
   for (size_t i = 0; i < bulk.particles().size(); ++i) {
-    if (bulk.particles().position[i].z() > zmin - 0.05)
+    if (bulk.particles().position[i].z() >= z_fallen)
       on_belt_mass += bulk.particles().mass[i];
     else
       ++fallen;

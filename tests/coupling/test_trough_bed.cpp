@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/scenes/trough_bulk.hpp"
 
 using namespace beltlab;
 
@@ -98,4 +99,20 @@ TEST_CASE("trough: the inserted bulk starts clear of the belt", "[coupling][trou
   for (const auto& w : r.warnings)
     warned = warned || w.find("touching the belt") != std::string::npos;
   CHECK(warned);  // the candidates it left out are reported
+}
+
+TEST_CASE("trough: particles fallen off the belt are parked, their x motion kept",
+          "[coupling][trough]") {
+  // park_fallen_particles (trough and slice): below the level, the vertical and lateral
+  // velocity and the spin go (in free fall they would outrun the neighbour-list skin and force
+  // a rebuild every step); the x velocity stays, so the bulk's x momentum is untouched. Above
+  // the level nothing changes.
+  dem::ParticleArrays p;
+  p.add(Vec3(0.1, 0.0, -0.5), Vec3(2.0, 0.3, -4.0), Vec3(1, 2, 3), 0.01, 2500, 0);  // fallen
+  p.add(Vec3(0.2, 0.0, 0.1), Vec3(2.0, 0.3, -4.0), Vec3(1, 2, 3), 0.01, 2500, 0);   // on belt
+  CHECK(fullmodel::park_fallen_particles(p, -0.2) == 1);
+  CHECK(p.velocity[0] == Vec3(2.0, 0.0, 0.0));
+  CHECK(p.omega[0] == Vec3::Zero());
+  CHECK(p.velocity[1] == Vec3(2.0, 0.3, -4.0));
+  CHECK(p.omega[1] == Vec3(1, 2, 3));
 }

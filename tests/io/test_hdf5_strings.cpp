@@ -84,9 +84,11 @@ TEST_CASE("the fuzzer's hanging run file is refused at once", "[io]") {
 }
 
 TEST_CASE("every damaged run file the fuzzer found is refused with an InputError", "[io]") {
-  // bench/fuzz_findings/run_reader_*.bin: inputs on which the run reader hung or libhdf5 leaked
-  // (a damaged object header). Each must come back as an InputError naming the file, read both
-  // from disk and as a file image (the two ways beltlab opens run files).
+  // bench/fuzz_findings/run_reader_*.bin: inputs on which the run reader hung, ran out of memory
+  // or libhdf5 misbehaved (a leak, a 240 TB request, a read of freed memory). Each must come back
+  // as an InputError naming the file from io::read_hdf5, which parses in a child process. The
+  // ones beltlab's own checks refuse before libhdf5 goes wrong (not named libhdf5_*) must do so
+  // in this process too, as file images (how MPI ranks' records are read).
   int found = 0;
   for (const auto& e : fs::directory_iterator(fs::path(BELTLAB_SOURCE_DIR) / "bench/fuzz_findings")) {
     const std::string name = e.path().filename().string();
@@ -97,7 +99,8 @@ TEST_CASE("every damaged run file the fuzzer found is refused with an InputError
     std::stringstream bytes;
     bytes << in.rdbuf();
     CHECK_THROWS_WITH(io::read_hdf5(e.path()), Catch::Contains(e.path().string()));
-    CHECK_THROWS_WITH(io::read_hdf5_image(bytes.str(), name), Catch::Contains(name));
+    if (name.find("libhdf5") == std::string::npos)
+      CHECK_THROWS_WITH(io::read_hdf5_image(bytes.str(), name), Catch::Contains(name));
   }
-  CHECK(found >= 2);
+  CHECK(found >= 5);
 }

@@ -7,6 +7,7 @@
 
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/io/output_files.hpp"
+#include "fullmodel/io/run_reader.hpp"
 
 using namespace beltlab;
 namespace fs = std::filesystem;
@@ -53,6 +54,26 @@ TEST_CASE("HDF5 results hold results with units, series and fields", "[io]") {
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string()[0] == '.';
   CHECK(files == 0);
+}
+
+TEST_CASE("a results file read back (in the isolated reader) gives the record written", "[io]") {
+  // io::read_hdf5 parses in a child process and hands the record back as an image: what comes
+  // back is what was written (numbers as reals), from a file at a real path (the core driver
+  // must not open that path instead of the image: a slice's belt file failed so).
+  const fs::path f = fs::temp_directory_path() / "beltlab_test_read_back.h5";
+  fs::remove(f);
+  const io::RunRecord written = sample_record();
+  io::write_hdf5(written, {"beltlab test", "2026-01-01T00:00:00Z"}, f);
+  const io::RunRecord r = io::read_hdf5(f);
+  CHECK(r.scene == "test");
+  CHECK(r.real("sag_max_m") == 0.0123);
+  CHECK(r.real("steps_done") == 42.0);
+  CHECK(r.result_units.at("sag_max_m") == "m");
+  CHECK(r.stats.steps == 42);
+  REQUIRE(r.fields.size() == written.fields.size());
+  CHECK(r.fields[0].data == written.fields[0].data);
+  // Columns come back in name order: energy, time.
+  CHECK(r.series_named("dem").column(0) == std::vector<double>{1.0, 0.5});
 }
 
 TEST_CASE("existing outputs are refused without --overwrite", "[io]") {
