@@ -45,6 +45,16 @@ void declare_coupling_keys(io::SceneSchema& s) {
                      "automatic FEM step: omega dt_F of the stiffest estimated bulk-on-belt "
                      "contact, omega = sqrt(k / m_node)",
                      false));
+  // 1e-6: the bulk load on a node changes by tens of percent from one window to the next, so
+  // a belt residual of 1e-6 of the load scale (inertia, dead loads and 1 % of the internal
+  // forces that hold the pretension) is far below it. On the shipped trough (0.9 s, 27 k
+  // particles) 1e-6 against 1e-8 took 8 104 instead of 12 703 Newton iterations and 117 s
+  // instead of 157 s, and moved the roll forces, sag and load ratio by 0.005-0.23 % and the
+  // flexure resistance by 0.6-2.9 %; another random seed at 1e-8 moved them by 0.07-0.4 % and
+  // 0.4-12 % (bench/RESULTS.md, "trough: cost of a full-fidelity point").
+  s.add(io::real_key("coupling.newton_tolerance", "-", 1e-6, 0.0, 1e-2,
+                     "Newton tolerance of the coupled belt steps, |r| relative to the forces "
+                     "(solver.tolerance is the forming stages')"));
   s.add(io::real_key("coupling.rho_infinity", "-", 1.0, 0.0, 1.0,
                      "generalised-alpha spectral radius of the coupled belt steps"));
   // On by default: 2.3 -> 0.25 factorisations per FEM step on the shipped trough, results
@@ -66,6 +76,7 @@ void declare_coupling_keys(io::SceneSchema& s) {
 
 void apply_coupled_solver_options(const io::SceneConfig::View& root, fem::NewtonSolver& newton) {
   const auto cp = root.sub("coupling");
+  newton.options().relative_tolerance = cp.real("newton_tolerance");
   newton.options().reuse_factorisation = cp.boolean("reuse_factorisation");
   newton.options().reuse_contraction = cp.real("reuse_contraction");
   newton.options().reuse_max_solves = static_cast<int>(cp.integer("reuse_max_steps"));
