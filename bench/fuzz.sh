@@ -47,9 +47,14 @@ for t in scene_reader run_reader results_reader; do
   # libhdf5 on damaged headers are suppressed by module (fuzz/lsan_libhdf5.supp says why).
   art=bench/work/fuzz/artifacts-$stamp/$t
   mkdir -p "$art"
+  # The HDF5 targets meet libhdf5's own memory errors on damaged files (beltlab contains them in
+  # a child process, see below): they fuzz in fork mode and go on past what they find, so a run
+  # covers its whole time and counts every distinct input found.
+  keep_going=()
+  [[ $t != scene_reader ]] && keep_going=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
   ASAN_OPTIONS=allocator_may_return_null=1 \
   LSAN_OPTIONS=suppressions=fuzz/lsan_libhdf5.supp:print_suppressions=0 ./build-fuzz/fuzz/fuzz_$t "$corpus" -max_total_time="$secs" -timeout=30 -max_len=$max_len \
-    -artifact_prefix="$art/" > "$log" 2>&1
+    -artifact_prefix="$art/" "${keep_going[@]}" > "$log" 2>&1
   rc=$?
   set -e
   # "Done N runs in T second(s)" ends a run that found nothing; the counts tolerate no match
