@@ -79,6 +79,17 @@ size_t stored_values(const H5::DataSet& d, const std::string& what) {
     throw InputError(what + " claims " + std::to_string(n) + " values of " +
                      std::to_string(element) + " bytes but stores " + std::to_string(stored) +
                      " bytes");
+  // And the stored bytes lie in the file: a damaged layout message can claim any size (the
+  // fuzzer's input had libhdf5 allocate 2.6 GB for the read of a 100 kB file).
+  hsize_t file_bytes = 0;
+  const hid_t file = H5Iget_file_id(d.getId());
+  if (file >= 0) {
+    if (H5Fget_filesize(file, &file_bytes) < 0) file_bytes = 0;
+    H5Fclose(file);
+  }
+  if (file_bytes > 0 && stored > file_bytes)
+    throw InputError(what + " claims " + std::to_string(stored) + " stored bytes in a file of " +
+                     std::to_string(file_bytes) + " bytes");
   return n;
 }
 

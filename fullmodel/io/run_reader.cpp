@@ -25,6 +25,10 @@ T number_attribute(const H5Object& object, const std::string& name, const PredTy
   // One value: H5Aread writes as many as the attribute holds.
   if (a.getSpace().getSimpleExtentNpoints() != 1)
     throw InputError("attribute '" + name + "' must hold one value");
+  // A number of at most 16 bytes (what a damaged type claims is converted in a buffer of it).
+  if (a.getDataType().getSize() > 16)
+    throw InputError("attribute '" + name + "' is not a number (" +
+                     std::to_string(a.getDataType().getSize()) + " bytes)");
   a.read(type, &v);
   return v;
 }
@@ -87,6 +91,8 @@ void read_node(Group& g, const std::string& name, RunRecord& r, const std::strin
   if (!unit.empty()) r.result_units[key] = unit;
   if (scalar) {
     double v = 0;
+    stored_values(d, "results/" + key);  // the stored bytes hold the value (a damaged type
+                                         // size would have libhdf5 allocate it to convert)
     d.read(&v, PredType::NATIVE_DOUBLE);
     into.insert(name, v);
   } else {
