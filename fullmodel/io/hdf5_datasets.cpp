@@ -66,7 +66,8 @@ std::string in_memory_file_name() {
 size_t stored_values(const H5::DataSet& d, const std::string& what) {
   const H5::DataSpace space = d.getSpace();
   const int rank = space.getSimpleExtentNdims();
-  if (rank < 0 || rank > 2) throw InputError(what + " has rank " + std::to_string(rank) + ", not 0-2");
+  if (rank < 0 || rank > 2)
+    throw InputError(what + " has rank " + std::to_string(rank) + ", not 0-2");
   const hssize_t points = space.getSimpleExtentNpoints();
   if (points < 0) throw InputError(what + " has no valid extent");
   const size_t n = static_cast<size_t>(points);

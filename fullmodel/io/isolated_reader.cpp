@@ -4,11 +4,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <chrono>
 #include <csignal>
-#include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 

@@ -217,12 +217,11 @@ RunRecord read_with(const Open& open, const std::string& what) {
 RunRecord read_hdf5(const std::filesystem::path& file) {
   // The child reads the file and sends the record back as an image beltlab wrote (trusted
   // bytes); reading that image gives the same record (the round trip is exact: run_reader.hpp).
-  const std::string image =
-      run_isolated("'" + file.string() + "'", kIsolatedReadTimeLimit_s, [&] {
-        const RunRecord r =
-            read_with([&] { return H5File(file.string(), H5F_ACC_RDONLY); }, file.string());
-        return hdf5_image(r, {});
-      });
+  const std::string image = run_isolated("'" + file.string() + "'", kIsolatedReadTimeLimit_s, [&] {
+    const RunRecord r =
+        read_with([&] { return H5File(file.string(), H5F_ACC_RDONLY); }, file.string());
+    return hdf5_image(r, {});
+  });
   return read_hdf5_image(image, file.string());
 }
 

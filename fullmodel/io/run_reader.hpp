@@ -1,6 +1,6 @@
 #pragma once
-// Reads a beltlab results file (kRunFormat) (write_hdf5, hdf5_image) back into a RunRecord. It is the
-// inverse of the writer up to what the file keeps: every numeric result comes back as a real
+// Reads a beltlab results file (kRunFormat) (write_hdf5, hdf5_image) back into a RunRecord. It is
+// the inverse of the writer up to what the file keeps: every numeric result comes back as a real
 // (the file stores integers and booleans as reals), lists of mixed values as strings, and the
 // columns of a time series in name order. Writing the record read back gives the same datasets,
 // attributes and values as the file it came from; that is what lets MPI ranks ship records to

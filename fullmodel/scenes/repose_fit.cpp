@@ -3,8 +3,8 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -178,7 +178,8 @@ static void read_beltlab_h5_isolated(const std::string& file, std::vector<Vec3>&
     std::vector<double> r;
     read_beltlab_h5(file, p, r);
     std::vector<double> flat{static_cast<double>(r.size())};
-    for (size_t i = 0; i < r.size(); ++i) flat.insert(flat.end(), {p[i].x(), p[i].y(), p[i].z(), r[i]});
+    for (size_t i = 0; i < r.size(); ++i)
+      flat.insert(flat.end(), {p[i].x(), p[i].y(), p[i].z(), r[i]});
     return std::string(reinterpret_cast<const char*>(flat.data()), 8 * flat.size());
   });
   std::vector<double> flat(bytes.size() / 8);

@@ -7,15 +7,23 @@
 
 using namespace beltlab::fem;
 
-TEST_CASE("shell point: gradient and Hessian match finite differences", "[fem]") {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
-  Vec15 q0;
+namespace {
+/// A curved reference point with orthotropic, coupled laws.
+ShellPointReference curved_reference(Vec15& q0) {
   q0 << 1, 0, 0, 0, 1, 0, 0, 0, 0.5, 0, 0.2, 0.3, 0.1, 0, 0;
   ShellPointReference ref;
   set_reference_geometry(q0, ref);
   ref.Am << 3, 1, 0.2, 1, 2, 0.1, 0.2, 0.1, 1.5;
   ref.Db << 2, 0.5, 0.1, 0.5, 1, 0.05, 0.1, 0.05, 0.7;
+  return ref;
+}
+}  // namespace
+
+TEST_CASE("shell point: gradient and Hessian match finite differences", "[fem]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  Vec15 q0;
+  ShellPointReference ref = curved_reference(q0);
   ref.transport = 0.3;
   Vec15 q = q0;
   for (int i = 0; i < 15; ++i) q[i] += u(rng);
@@ -43,11 +51,7 @@ TEST_CASE("shell point: the Kelvin-Voigt gradient from strain rates", "[fem]") {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
   Vec15 q0;
-  q0 << 1, 0, 0, 0, 1, 0, 0, 0, 0.5, 0, 0.2, 0.3, 0.1, 0, 0;
-  ShellPointReference ref;
-  set_reference_geometry(q0, ref);
-  ref.Am << 3, 1, 0.2, 1, 2, 0.1, 0.2, 0.1, 1.5;
-  ref.Db << 2, 0.5, 0.1, 0.5, 1, 0.05, 0.1, 0.05, 0.7;
+  const ShellPointReference ref = curved_reference(q0);
   Vec15 q = q0, rate, dq;
   for (int i = 0; i < 15; ++i) q[i] += u(rng), rate[i] = u(rng), dq[i] = u(rng);
   const auto s = evaluate_shell_point(q, ref, true, &rate);

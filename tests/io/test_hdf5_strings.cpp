@@ -63,8 +63,8 @@ TEST_CASE("variable-length strings are refused with the object's name", "[io]") 
   CHECK_THROWS_WITH(io::read_string_attribute(root, "format"),
                     Catch::Contains("attribute 'format' is a variable-length string"));
   // The run reader names the file too.
-  CHECK_THROWS_WITH(io::read_hdf5(f), Catch::Contains(f.string()) &&
-                                          Catch::Contains("variable-length string"));
+  CHECK_THROWS_WITH(io::read_hdf5(f),
+                    Catch::Contains(f.string()) && Catch::Contains("variable-length string"));
 }
 
 TEST_CASE("the fuzzer's hanging run file is refused at once", "[io]") {
@@ -90,7 +90,8 @@ TEST_CASE("every damaged run file the fuzzer found is refused with an InputError
   // ones beltlab's own checks refuse before libhdf5 goes wrong (not named libhdf5_*) must do so
   // in this process too, as file images (how MPI ranks' records are read).
   int found = 0;
-  for (const auto& e : fs::directory_iterator(fs::path(BELTLAB_SOURCE_DIR) / "bench/fuzz_findings")) {
+  for (const auto& e :
+       fs::directory_iterator(fs::path(BELTLAB_SOURCE_DIR) / "bench/fuzz_findings")) {
     const std::string name = e.path().filename().string();
     if (name.rfind("run_reader_", 0) != 0) continue;
     ++found;

@@ -21,16 +21,16 @@ TEST_CASE("an isolated reader returns the child's bytes, NUL bytes included", "[
 }
 
 TEST_CASE("an isolated reader passes the child's errors on as InputErrors", "[io]") {
-  CHECK_THROWS_WITH(io::run_isolated("'f.h5'", 10,
-                                     []() -> std::string { throw InputError("'f.h5': no format"); }),
-                    "'f.h5': no format");
+  CHECK_THROWS_WITH(
+      io::run_isolated("'f.h5'", 10,
+                       []() -> std::string { throw InputError("'f.h5': no format"); }),
+      "'f.h5': no format");
   CHECK_THROWS_WITH(
       io::run_isolated("'f.h5'", 10, []() -> std::string { throw std::runtime_error("boom"); }),
       "'f.h5': boom");
 }
 
-TEST_CASE("an isolated reader that crashes or hangs gives an InputError naming the file",
-          "[io]") {
+TEST_CASE("an isolated reader that crashes or hangs gives an InputError naming the file", "[io]") {
   // A crash as libhdf5's on a damaged file would be (the test framework's own SIGSEGV handler,
   // inherited by the child, is taken off first).
   CHECK_THROWS_WITH(io::run_isolated("'bad.h5'", 10,

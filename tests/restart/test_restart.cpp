@@ -298,9 +298,9 @@ TEST_CASE("trough with modified Newton resumes within the Newton tolerance", "[r
   // factorisation more); 1e-5 leaves room for the bulk's growth of it, deterministic here.
   // The coupled steps run at a Newton tolerance of 1e-9 here: at the default 1e-6 the two runs
   // part by 4e-5 to 8e-5 in these figures (the bulk grows the difference), which tells less.
-  const auto [full, again, checkpoint] =
-      run_and_resume_last_checkpoint("trough.toml", tiny_trough({{"coupling.newton_tolerance", "1e-9"}}),
-                                     30, "beltlab_restart_trough_modified");
+  const auto [full, again, checkpoint] = run_and_resume_last_checkpoint(
+      "trough.toml", tiny_trough({{"coupling.newton_tolerance", "1e-9"}}), 30,
+      "beltlab_restart_trough_modified");
   for (const char* k : {"load_ratio", "roll_reaction_sum_N", "sag_max_m", "bulk_weight_on_belt_N"})
     CHECK_THAT(again.real(k), Catch::WithinRel(full.real(k), 1e-5));
 
