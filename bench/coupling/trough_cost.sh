@@ -5,10 +5,10 @@
 #
 # The point is the fidelity benchmark's fine trough (bench/coupling/fidelity.sh): the shipped
 # data/scenes/trough.toml (Hettler's rig, 15-20 mm grit, 50 mm elements, v = 2 m/s, 10 kN) with
-# 0.4 s loading and 0.3 s transport of which a 0.2 s window: 0.9 s simulated. The projection to
-# the seed's 13.5 s scales the wall time by 13.5 / 0.9; the loading (bulk falling, neighbour
-# lists rebuilt often, the FEM step set by the landing) costs more per simulated second than the
-# transport, so the projection is an upper bound.
+# 0.4 s loading and 0.3 s transport, the last 0.2 s of it the window: 0.7 s simulated. The
+# projection to the seed's 13.5 s scales the wall time by 13.5 / 0.7. Measured on a 3.0 s run
+# (0.6 s loading, 2.4 s transport), the transport costs about 15 % more per simulated second than
+# the loading, so the projection is a slight underestimate (bench/RESULTS.md).
 #
 # Usage: bench/coupling/trough_cost.sh REFERENCE_BINARY [BINARY] [OUT_DIR] [THREADS]
 set -euo pipefail
@@ -45,5 +45,5 @@ for key, label in rows:
     print(f"| {label} | {r['reference'].get(key)} | {r['current'].get(key)} |")
 for k in ("reference", "current"):
     t = r[k]["wall_time_s"]
-    print(f"{k}: {t:.0f} s for 0.9 s simulated; projected 13.5 s run: {t / 0.9 * 13.5 / 60:.0f} min")
+    print(f"{k}: {t:.0f} s for 0.7 s simulated; projected 13.5 s run: {t / 0.7 * 13.5 / 60:.0f} min")
 PY

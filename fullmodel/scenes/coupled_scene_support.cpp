@@ -47,7 +47,7 @@ void declare_coupling_keys(io::SceneSchema& s) {
                      false));
   // 1e-6: the bulk load on a node changes by tens of percent from one window to the next, so
   // a belt residual of 1e-6 of the load scale (inertia, dead loads and 1 % of the internal
-  // forces that hold the pretension) is far below it. On the shipped trough (0.9 s, 27 k
+  // forces that hold the pretension) is far below it. On the shipped trough (0.7 s, 27 k
   // particles) 1e-6 against 1e-8 took 8 104 instead of 12 703 Newton iterations and 117 s
   // instead of 157 s, and moved the roll forces, sag and load ratio by 0.005-0.23 % and the
   // flexure resistance by 0.6-2.9 %; another random seed at 1e-8 moved them by 0.07-0.4 % and
