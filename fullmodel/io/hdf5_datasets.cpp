@@ -34,6 +34,15 @@ H5::StrType checked_string_type(const H5::StrType& type, const std::string& what
   return type;
 }
 
+// The strings NUL-padded to `size` bytes each, one after the other (what a fixed-length string
+// type of that size writes).
+std::vector<char> padded(const std::vector<std::string>& values, size_t size) {
+  std::vector<char> bytes(values.size() * size, '\0');
+  for (size_t i = 0; i < values.size(); ++i)
+    std::copy(values[i].begin(), values[i].end(), bytes.begin() + i * size);
+  return bytes;
+}
+
 // Splits n NUL-padded strings of `size` bytes each.
 std::vector<std::string> split_fixed(const std::vector<char>& bytes, size_t n, size_t size) {
   std::vector<std::string> out;
@@ -98,9 +107,7 @@ void write_string_attribute(H5::H5Object& object, const std::string& name,
                             const std::string& value) {
   const H5::StrType type = fixed_string_type(value.size());
   H5::Attribute a = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  std::vector<char> bytes(type.getSize(), '\0');
-  std::copy(value.begin(), value.end(), bytes.begin());
-  a.write(type, bytes.data());
+  a.write(type, padded({value}, type.getSize()).data());
 }
 
 std::string read_string_attribute(const H5::H5Object& object, const std::string& name) {
@@ -118,9 +125,7 @@ std::string read_string_attribute(const H5::H5Object& object, const std::string&
 void write_string_dataset(H5::Group& group, const std::string& name, const std::string& value) {
   const H5::StrType type = fixed_string_type(value.size());
   H5::DataSet d = group.createDataSet(name, type, H5::DataSpace(H5S_SCALAR));
-  std::vector<char> bytes(type.getSize(), '\0');
-  std::copy(value.begin(), value.end(), bytes.begin());
-  d.write(bytes.data(), type);
+  d.write(padded({value}, type.getSize()).data(), type);
 }
 
 void write_strings(H5::Group& group, const std::string& name,
@@ -131,10 +136,7 @@ void write_strings(H5::Group& group, const std::string& name,
   hsize_t n = values.size();
   H5::DataSpace space(1, &n);
   H5::DataSet d = group.createDataSet(name, type, space);
-  std::vector<char> bytes(n * type.getSize(), '\0');
-  for (size_t i = 0; i < values.size(); ++i)
-    std::copy(values[i].begin(), values[i].end(), bytes.begin() + i * type.getSize());
-  if (n) d.write(bytes.data(), type);
+  if (n) d.write(padded(values, type.getSize()).data(), type);
 }
 
 std::vector<std::string> read_strings(const H5::DataSet& d, const std::string& what) {

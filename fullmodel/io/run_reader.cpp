@@ -14,10 +14,6 @@ namespace {
 
 using namespace H5;
 
-std::string string_attribute(const H5Object& object, const std::string& name) {
-  return read_string_attribute(object, name);
-}
-
 template <class T>
 T number_attribute(const H5Object& object, const std::string& name, const PredType& type) {
   T v{};
@@ -44,11 +40,12 @@ bool is_group(const Group& g, const std::string& name) {
 }
 
 std::string unit_attribute(const DataSet& d) {
-  return d.attrExists("unit") ? string_attribute(d, "unit") : std::string();
+  return d.attrExists("unit") ? read_string_attribute(d, "unit") : std::string();
 }
 
-std::vector<double> reals(Group& g, const std::string& name) {
-  return read_numbers<double>(g, name, PredType::NATIVE_DOUBLE);
+/// The values of an open numeric dataset as reals (read_numbers checks its rank and extent).
+std::vector<double> reals(const DataSet& d, const std::string& what) {
+  return read_numbers<double>(d, PredType::NATIVE_DOUBLE, what);
 }
 
 toml::table read_table(Group& g, RunRecord& r, const std::string& prefix, bool top);
@@ -97,7 +94,7 @@ void read_node(Group& g, const std::string& name, RunRecord& r, const std::strin
     into.insert(name, v);
   } else {
     toml::array a;
-    for (double v : reals(g, name)) a.push_back(v);
+    for (double v : reals(d, "results/" + key)) a.push_back(v);
     into.insert(name, std::move(a));
   }
 }
@@ -120,14 +117,13 @@ void read_fields(Group& g, const std::string& prefix, RunRecord& r) {
       continue;
     }
     DataSet d = g.openDataSet(name);
-    stored_values(d, "fields/" + path);  // rank 0-2 (dims has room for 2) and stored extent
+    Field f;
+    f.data = reals(d, "fields/" + path);  // first: it checks the rank (0-2, dims has room for 2)
     hsize_t dims[2] = {0, 1};
     d.getSpace().getSimpleExtentDims(dims);
-    Field f;
     f.path = path;
     f.rows = dims[0];
     f.cols = d.getSpace().getSimpleExtentNdims() == 2 ? dims[1] : 1;
-    f.data = reals(g, name);
     f.unit = unit_attribute(d);
     r.fields.push_back(std::move(f));
   }
@@ -137,11 +133,11 @@ RunRecord read_file(H5File& f, const std::string& what) {
   Group root = f.openGroup("/");
   if (!root.attrExists("format"))
     throw InputError("'" + what + "' is not a beltlab results file (no format attribute)");
-  if (const std::string format = string_attribute(root, "format"); format != kRunFormat)
+  if (const std::string format = read_string_attribute(root, "format"); format != kRunFormat)
     throw InputError("'" + what + "' has format '" + format + "'; this beltlab reads " +
                      kRunFormat + " (rerun the scene to write one)");
   RunRecord r;
-  r.scene = string_attribute(root, "scene");
+  r.scene = read_string_attribute(root, "scene");
   r.stats.seed = static_cast<unsigned long long>(
       number_attribute<long long>(root, "seed", PredType::NATIVE_LLONG));
   r.stats.threads =
@@ -172,8 +168,9 @@ RunRecord read_file(H5File& f, const std::string& what) {
     std::vector<std::string> columns = children(g), units;
     std::vector<std::vector<double>> data;
     for (const auto& c : columns) {
-      units.push_back(unit_attribute(g.openDataSet(c)));
-      data.push_back(reals(g, c));
+      const DataSet d = g.openDataSet(c);
+      units.push_back(unit_attribute(d));
+      data.push_back(reals(d, "time_series/" + name + "/" + c));
     }
     TimeSeries& s = r.add_series(name, columns, units);
     const size_t rows = data.empty() ? 0 : data[0].size();
