@@ -1,6 +1,7 @@
 #include "belt_model.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace beltlab::fem {
 
@@ -26,6 +27,11 @@ BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed,
     : mesh_(std::move(mesh)), material_(std::move(material)), speed_(speed) {
   ppe_ = (mesh_.degree() + 1) * (mesh_.degree() + 1);
   qp_ = mesh_.quadrature(material_, speed_);
+  // The element loops (here and in the contacts) take element e's points at e ppe + k.
+  for (size_t i = 0; i < qp_.size(); ++i)
+    if (qp_[i].element != static_cast<int>(i) / ppe_)
+      throw std::logic_error("BeltModel: quadrature point " + std::to_string(i) +
+                             " is not in element order");
   std::vector<std::vector<int>> cps(mesh_.elements());
   std::vector<std::vector<double>> shifts(mesh_.elements());
   for (int e = 0; e < mesh_.elements(); ++e) {
@@ -39,6 +45,7 @@ BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed,
                                                   mesh_.period_dof(), coupled_cps)
                  : std::make_unique<BlockPattern>(
                        mesh_.dofs(), cps, std::vector<std::vector<double>>{}, -1, coupled_cps);
+  colouring_ = std::make_unique<ElementColouring>(cps);
   mass_ = pattern_->zero_matrix();
   const double rho_h = material_.mass_per_area();
   for (int e = 0; e < mesh_.elements(); ++e) {
@@ -78,10 +85,10 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
   // The Coriolis force of the Eulerian view, 2 rho h v dx'/dX per area (docs/fem.md), acts on
   // the velocity like a damping term but is skew: it moves energy between modes, dissipates none.
   const bool gyroscopic = v && speed_ != 0;
-  double energy = 0;
+  // Per element, summed in element order after the coloured loop (element_colouring.hpp).
   const int ne = mesh_.elements();
-#pragma omp parallel for schedule(dynamic, 16) reduction(+ : energy)
-  for (int e = 0; e < ne; ++e) {
+  std::vector<double> energy(ne, 0.0), period_force(ne, 0.0), period_period(ne, 0.0);
+  colouring_->for_each_element([&](int e) {
     const auto& c = mesh_.element_control_points(e);
     const int n = static_cast<int>(c.size());
     const Eigen::VectorXd xl = gather(x, e);
@@ -102,7 +109,7 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
       if (viscous) q_rate = apply_kinematic_map(qp, vl);
       const ShellPointState s =
           evaluate_shell_point(q, qp.reference, K != nullptr, viscous ? &q_rate : nullptr);
-      energy += s.energy * qp.area;
+      energy[e] += s.energy * qp.area;
       Vec15 g = s.gradient;
       if (viscous) g += tau * s.material_rate;
       for (int a = 0; a < n; ++a)
@@ -110,14 +117,14 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
           fe.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g.segment<3>(3 * d);
       if (gyroscopic) {
         // f_a = int N_a 2 rho h v dx'/dX dA with dx'/dX = (sum_b N_b,xi x'_b) / |A1|.
-        const double c = qp.area * qp.reference.coriolis;
+        const double coriolis = qp.area * qp.reference.coriolis;
         Vec3 dv_dxi = Vec3::Zero();
         for (int b = 0; b < n; ++b) dv_dxi += qp.shape[1][b] * vl.segment<3>(3 * b);
-        for (int a = 0; a < n; ++a) fe.segment<3>(3 * a) += (c * qp.shape[0][a]) * dv_dxi;
+        for (int a = 0; a < n; ++a) fe.segment<3>(3 * a) += (coriolis * qp.shape[0][a]) * dv_dxi;
         if (K && cC != 0)
           for (int a = 0; a < n; ++a)
             for (int b = 0; b < n; ++b) {
-              const double m = cC * c * qp.shape[0][a] * qp.shape[1][b];
+              const double m = cC * coriolis * qp.shape[0][a] * qp.shape[1][b];
               for (int r = 0; r < 3; ++r) Ke(3 * a + r, 3 * b + r) += m;
             }
       }
@@ -138,23 +145,20 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
     }
     const auto& shift = mesh_.element_period_shifts(e);
     for (int a = 0; a < n; ++a) {
-      for (int r = 0; r < 3; ++r) {
-#pragma omp atomic
-        f[3 * c[a] + r] += fe[3 * a + r];
-      }
+      f.segment<3>(3 * c[a]) += fe.segment<3>(3 * a);
       // The x force on a wrapped point also acts on the period (the force through the seam).
-      if (shift[a] != 0) {
-        const double fp = shift[a] * fe[3 * a];
-#pragma omp atomic
-        f[mesh_.period_dof()] += fp;
-      }
+      if (shift[a] != 0) period_force[e] += shift[a] * fe[3 * a];
     }
-    if (K) pattern_->add(*K, e, Ke);
+    if (K) pattern_->add(*K, e, Ke, 1.0, &period_period[e]);
+  });
+  if (mesh_.periodic_x()) {
+    f[mesh_.period_dof()] += ordered_sum(period_force);
+    if (K) pattern_->add_period_period(*K, ordered_sum(period_period));
   }
   const double alpha = material_.mass_damping_1_s;
   if (alpha > 0 && v) f += alpha * (mass_ * (*v));
   if (alpha > 0 && K && cC != 0) *K += (cC * alpha) * mass_;
-  return energy;
+  return ordered_sum(energy);
 }
 
 Eigen::VectorXd BeltModel::traction_load(const Vec3& t) const {

@@ -7,6 +7,7 @@
 
 #include "belt_mesh.hpp"
 #include "block_pattern.hpp"
+#include "element_colouring.hpp"
 
 namespace beltlab::fem {
 
@@ -23,6 +24,9 @@ class BeltModel {
   const BeltMesh& mesh() const { return mesh_; }
   const BeltMaterial& material() const { return material_; }
   const BlockPattern& pattern() const { return *pattern_; }
+  /// Colours of the elements for assembly (element_colouring.hpp): every element-wise sum over
+  /// the belt goes through it, so that results do not depend on the number of threads.
+  const ElementColouring& colouring() const { return *colouring_; }
   int dofs() const { return mesh_.dofs(); }
   double belt_speed() const { return speed_; }
   const std::vector<ShellQuadraturePoint>& quadrature() const { return qp_; }
@@ -66,6 +70,7 @@ class BeltModel {
   int ppe_;
   std::vector<ShellQuadraturePoint> qp_;
   std::unique_ptr<BlockPattern> pattern_;
+  std::unique_ptr<ElementColouring> colouring_;
   SparseMatrix mass_;
 };
 

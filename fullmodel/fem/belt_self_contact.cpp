@@ -188,37 +188,46 @@ void BeltSelfContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMa
                           bool& symmetric, double tangent_scale) const {
   const auto& mesh = model_.mesh();
   const auto& qps = model_.quadrature();
-  double scale = 0;
+  // Each slave point's contribution is computed in parallel and added in slave order, so that
+  // the sums do not depend on the number of threads (a pair spans two elements, which an
+  // element colouring cannot keep apart).
+  struct PointContribution {
+    bool active = false;
+    double force = 0;
+    Projection pr;
+    Eigen::MatrixXd Ke;  // empty: no tangent (out of reach, or none asked for)
+  };
   const int ns = static_cast<int>(slaves_.size());
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : scale)
+  std::vector<PointContribution> point(ns);
+#pragma omp parallel for schedule(dynamic, 64)
   for (int k = 0; k < ns; ++k) {
-    const Projection pr = project(x, k);
-    if (!pr.found || pr.distance >= thickness_) continue;
-    const auto& q = qps[slaves_[k]];
-    const double force = point_force_N(k, pr);
-    scale += force;
-    const auto& cs = mesh.element_control_points(q.element);
-    const auto& cm = mesh.element_control_points(pr.at.element);
-    const int n_s = static_cast<int>(cs.size()), n_m = static_cast<int>(cm.size());
-    // f = dPi/dx = -k_n (t - g) w dg/dx, dg/dx_slave,a = N_a n, dg/dx_master,b = -N_b n.
-    for (int a = 0; a < n_s; ++a)
-      for (int i = 0; i < 3; ++i) {
-#pragma omp atomic
-        f[3 * cs[a] + i] -= force * q.shape[0][a] * pr.normal[i];
-      }
-    for (int b = 0; b < n_m; ++b)
-      for (int i = 0; i < 3; ++i) {
-#pragma omp atomic
-        f[3 * cm[b] + i] += force * pr.at.shape[0][b] * pr.normal[i];
-      }
-    if (!K) continue;
+    PointContribution& pc = point[k];
+    pc.pr = project(x, k);
+    if (!pc.pr.found || pc.pr.distance >= thickness_) continue;
+    pc.active = true;
+    pc.force = point_force_N(k, pc.pr);
     // Beyond the pattern's reach (a trial state of a line search may slide the layers far):
     // the force counts, its tangent is left out; summary() reports such points at a state.
-    if (!within_reach(k, pr)) continue;
-    const Eigen::MatrixXd Ke = contact_tangent(x, k, pr);
+    if (K && within_reach(k, pc.pr)) pc.Ke = contact_tangent(x, k, pc.pr);
+  }
+  double scale = 0;
+  for (int k = 0; k < ns; ++k) {
+    const PointContribution& pc = point[k];
+    if (!pc.active) continue;
+    const auto& q = qps[slaves_[k]];
+    const Projection& pr = pc.pr;
+    scale += pc.force;
+    const auto& cs = mesh.element_control_points(q.element);
+    const auto& cm = mesh.element_control_points(pr.at.element);
+    // f = dPi/dx = -k_n (t - g) w dg/dx, dg/dx_slave,a = N_a n, dg/dx_master,b = -N_b n.
+    for (size_t a = 0; a < cs.size(); ++a)
+      f.segment<3>(3 * cs[a]) -= (pc.force * q.shape[0][a]) * pr.normal;
+    for (size_t b = 0; b < cm.size(); ++b)
+      f.segment<3>(3 * cm[b]) += (pc.force * pr.at.shape[0][b]) * pr.normal;
+    if (pc.Ke.size() == 0) continue;
     std::vector<int> cps(cs);
     cps.insert(cps.end(), cm.begin(), cm.end());
-    if (!model_.pattern().add_dense(*K, cps, Ke, tangent_scale))
+    if (!model_.pattern().add_dense(*K, cps, pc.Ke, tangent_scale))
       throw std::logic_error("BeltSelfContact: a block within reach is not in the pattern");
   }
   scale_ = scale;

@@ -67,14 +67,19 @@ BlockPattern::BlockPattern(int dofs, const std::vector<std::vector<int>>& elemen
       }
 }
 
-void BlockPattern::add(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke, double scale) const {
+void BlockPattern::add(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke, double scale,
+                       double* period_period) const {
   add_blocks(K, e, Ke, scale);
-  if (period_dof_ >= 0) add_period_terms(K, e, Ke, scale, shifts_[e]);
+  if (period_dof_ >= 0) add_period_terms(K, e, Ke, scale, shifts_[e], period_period);
+}
+
+void BlockPattern::add_period_period(SparseMatrix& K, double value) const {
+  if (period_dof_ >= 0) K.valuePtr()[period_period_] += value;
 }
 
 namespace {
 /// Adds scale Ke into K's value array, block (a, b) column s at value index
-/// base[(a n + b) 3 + s] (its 3 rows consecutive). Atomic: elements may be added concurrently.
+/// base[(a n + b) 3 + s] (its 3 rows consecutive).
 void scatter_blocks(SparseMatrix& K, int n, const std::vector<int>& base, const Eigen::MatrixXd& Ke,
                     double scale) {
   double* v = K.valuePtr();
@@ -83,9 +88,7 @@ void scatter_blocks(SparseMatrix& K, int n, const std::vector<int>& base, const 
       for (int s = 0; s < 3; ++s) {
         const int i0 = base[(static_cast<size_t>(a) * n + b) * 3 + s];
         for (int r = 0; r < 3; ++r) {
-          const double val = scale * Ke(3 * a + r, 3 * b + s);
-#pragma omp atomic
-          v[i0 + r] += val;
+          v[i0 + r] += scale * Ke(3 * a + r, 3 * b + s);
         }
       }
 }
@@ -97,13 +100,13 @@ void BlockPattern::add_blocks(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke,
 }
 
 void BlockPattern::add(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke, double scale,
-                       const std::vector<double>& shifts) const {
+                       const std::vector<double>& shifts, double* period_period) const {
   add_blocks(K, e, Ke, scale);
-  if (period_dof_ >= 0) add_period_terms(K, e, Ke, scale, shifts);
+  if (period_dof_ >= 0) add_period_terms(K, e, Ke, scale, shifts, period_period);
 }
 
 void BlockPattern::add_period_terms(SparseMatrix& K, int e, const Eigen::MatrixXd& Ke, double scale,
-                                    const std::vector<double>& s) const {
+                                    const std::vector<double>& s, double* period_period) const {
   // G^T Ke G with x_local(3a) = x(3 cp_a) + s_a P: the P column gets Ke(:, 3b) s_b, the P row
   // s_a Ke(3a, :), the (P, P) entry s_a Ke(3a, 3b) s_b.
   const int n = element_size_[e];
@@ -119,16 +122,12 @@ void BlockPattern::add_period_terms(SparseMatrix& K, int e, const Eigen::MatrixX
   double pp = 0;
   for (int a = 0; a < n; ++a) pp += s[a] * col[3 * a];
   double* v = K.valuePtr();
+  // The (k, P) and (P, k) entries belong to the element's own control points.
   for (int k = 0; k < 3 * n; ++k) {
-    const double c = scale * col[k], r = scale * row[k];
-#pragma omp atomic
-    v[to_period_[e][k]] += c;
-#pragma omp atomic
-    v[from_period_[e][k]] += r;
+    v[to_period_[e][k]] += scale * col[k];
+    v[from_period_[e][k]] += scale * row[k];
   }
-  const double d = scale * pp;
-#pragma omp atomic
-  v[period_period_] += d;
+  (period_period ? *period_period : v[period_period_]) += scale * pp;
 }
 
 void BlockPattern::fix_dofs(SparseMatrix& K, const std::vector<char>& fixed) {

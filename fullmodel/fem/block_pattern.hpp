@@ -24,15 +24,21 @@ class BlockPattern {
   int dofs() const { return dofs_; }
   /// A zero matrix with the pattern.
   SparseMatrix zero_matrix() const { return pattern_; }
-  /// Adds the dense element matrix Ke (3n x 3n, n = element_cps[e].size()) to K, scaled.
-  /// Thread safe (atomic adds) when K has this pattern.
-  void add(SparseMatrix& K, int element, const Eigen::MatrixXd& Ke, double scale = 1.0) const;
+  /// Adds the dense element matrix Ke (3n x 3n, n = element_cps[e].size()) to K, scaled (K must
+  /// have this pattern). No atomics: concurrent calls must be on elements that share no control
+  /// point (ElementColouring). The (P, P) term is shared by all elements: given period_period,
+  /// it is added to *period_period instead (for the caller to sum in a fixed order and add with
+  /// add_period_period); without it, into K (serial use only).
+  void add(SparseMatrix& K, int element, const Eigen::MatrixXd& Ke, double scale = 1.0,
+           double* period_period = nullptr) const;
   /// As add, with the x coordinates of the element's points depending on P with these
   /// coefficients instead of the element's shifts (roll contact: minus the roll's own shift).
   void add(SparseMatrix& K, int element, const Eigen::MatrixXd& Ke, double scale,
-           const std::vector<double>& period_shifts) const;
+           const std::vector<double>& period_shifts, double* period_period = nullptr) const;
+  /// Adds value to the (P, P) entry; nothing without a period dof.
+  void add_period_period(SparseMatrix& K, double value) const;
   /// Adds the dense matrix Ke (3n x 3n) over the control points cps (any, e.g. of two elements
-  /// in contact), scaled, looking each entry up in K's pattern (thread safe, atomic adds).
+  /// in contact), scaled, looking each entry up in K's pattern (serial use).
   /// Returns false, adding nothing, if a block is not in the pattern.
   bool add_dense(SparseMatrix& K, const std::vector<int>& cps, const Eigen::MatrixXd& Ke,
                  double scale = 1.0) const;
@@ -55,7 +61,7 @@ class BlockPattern {
   int period_period_ = -1;
   void add_blocks(SparseMatrix& K, int element, const Eigen::MatrixXd& Ke, double scale) const;
   void add_period_terms(SparseMatrix& K, int element, const Eigen::MatrixXd& Ke, double scale,
-                        const std::vector<double>& shifts) const;
+                        const std::vector<double>& shifts, double* period_period) const;
 };
 
 }  // namespace beltlab::fem

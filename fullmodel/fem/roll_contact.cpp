@@ -1,5 +1,6 @@
 #include "roll_contact.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -110,53 +111,54 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   const auto& mesh = model_.mesh();
   const bool periodic = mesh.periodic_x();
   const double P = mesh.period(x);
-  double scale = 0;
-  bool sym = true;
-  const int nq = static_cast<int>(qps.size());
-  for (size_t r = 0; r < rolls_.size(); ++r) {
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : scale) reduction(&& : sym)
-    for (int k = 0; k < nq; ++k) {
-      const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
-      const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);
-      if (!pf.active) continue;
-      scale += pf.F.norm();
-      if (pf.slip) sym = false;
-      const auto& q = qps[k];
-      const auto& c = mesh.element_control_points(q.element);
-      const int n = static_cast<int>(c.size());
-      for (int a = 0; a < n; ++a)
-        for (int i = 0; i < 3; ++i) {
-#pragma omp atomic
-          f[3 * c[a] + i] -= q.shape[0][a] * pf.F[i];
+  // Element by element, the colours in order (element_colouring.hpp), so that the sums do not
+  // depend on the number of threads; what all elements share is summed per element, then in
+  // element order.
+  const int ne = mesh.elements(), ppe = model_.points_per_element();
+  std::vector<double> scale(ne, 0.0), period_force(ne, 0.0), period_period(ne, 0.0);
+  std::vector<char> slipping(ne, 0);
+  model_.colouring().for_each_element([&](int e) {
+    const auto& c = mesh.element_control_points(e);
+    const int n = static_cast<int>(c.size());
+    for (size_t r = 0; r < rolls_.size(); ++r)
+      for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
+        const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
+        const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);
+        if (!pf.active) continue;
+        scale[e] += pf.F.norm();
+        if (pf.slip) slipping[e] = 1;
+        const auto& q = qps[k];
+        for (int a = 0; a < n; ++a) f.segment<3>(3 * c[a]) -= q.shape[0][a] * pf.F;
+        // Periodic: the point's x in the roll frame is sum N_a (x_a + s_a P) - offset(P), so
+        // its x force acts on P with sum N_a s_a - d offset/dP, and each local point's
+        // coefficient for the tangent is s_a - d offset/dP (sum N_a = 1).
+        std::vector<double> shifts;
+        if (periodic) {
+          shifts = mesh.element_period_shifts(e);
+          double dxdP = 0;
+          for (int a = 0; a < n; ++a) {
+            dxdP += q.shape[0][a] * shifts[a];
+            shifts[a] += rel.d_dP;
+          }
+          period_force[e] -= (dxdP + rel.d_dP) * pf.F.x();
         }
-      // Periodic: the point's x in the roll frame is sum N_a (x_a + s_a P) - offset(P), so its
-      // x force acts on P with sum N_a s_a - d offset/dP, and each local point's coefficient
-      // for the tangent is s_a - d offset/dP (sum N_a = 1).
-      std::vector<double> shifts;
-      if (periodic) {
-        shifts = mesh.element_period_shifts(q.element);
-        double dxdP = 0;
-        for (int a = 0; a < n; ++a) {
-          dxdP += q.shape[0][a] * shifts[a];
-          shifts[a] += rel.d_dP;
-        }
-        const double fp = (dxdP + rel.d_dP) * pf.F.x();
-#pragma omp atomic
-        f[mesh.period_dof()] -= fp;
+        if (!K) continue;
+        Eigen::MatrixXd Ke(3 * n, 3 * n);
+        for (int a = 0; a < n; ++a)
+          for (int b = 0; b < n; ++b)
+            Ke.block<3, 3>(3 * a, 3 * b) = -q.shape[0][a] * q.shape[0][b] * pf.dF;
+        if (periodic)
+          model_.pattern().add(*K, e, Ke, tangent_scale, shifts, &period_period[e]);
+        else
+          model_.pattern().add(*K, e, Ke, tangent_scale);
       }
-      if (!K) continue;
-      Eigen::MatrixXd Ke(3 * n, 3 * n);
-      for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b)
-          Ke.block<3, 3>(3 * a, 3 * b) = -q.shape[0][a] * q.shape[0][b] * pf.dF;
-      if (periodic)
-        model_.pattern().add(*K, q.element, Ke, tangent_scale, shifts);
-      else
-        model_.pattern().add(*K, q.element, Ke, tangent_scale);
-    }
+  });
+  if (periodic) {
+    f[mesh.period_dof()] += ordered_sum(period_force);
+    if (K) model_.pattern().add_period_period(*K, ordered_sum(period_period));
   }
-  if (!sym) symmetric = false;
-  scale_ = scale;
+  if (std::find(slipping.begin(), slipping.end(), 1) != slipping.end()) symmetric = false;
+  scale_ = ordered_sum(scale);
 }
 
 void RollContact::commit(const Eigen::VectorXd& x) {

@@ -4,11 +4,10 @@
 #include <cmath>
 #include <memory>
 
-#include <omp.h>
-
 #include "fullmodel/dem/dem_system.hpp"
 #include "fullmodel/dem/mesh_wall.hpp"
 #include "fullmodel/dem/wall.hpp"
+#include "tests/thread_scope.hpp"
 
 namespace beltlab::dem::testing {
 
@@ -102,15 +101,10 @@ inline ImpactResult run_impact(DemSystem& sys, long max_steps, int extra_steps =
   return r;
 }
 
-/// Runs a scope with a fixed OpenMP thread count. The verification scenes hold one to a few
-/// hundred particles, where two threads only add barrier cost (and on a loaded machine, spinning
-/// threads make a 1 s test take a minute); thread equivalence is tested on its own
-/// (test_neighbour.cpp).
-struct ThreadScope {
-  int saved;
-  explicit ThreadScope(int n) : saved(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~ThreadScope() { omp_set_num_threads(saved); }
-};
+/// The verification scenes hold one to a few hundred particles, where two threads only add
+/// barrier cost (and on a loaded machine, spinning threads make a 1 s test take a minute); they
+/// run in a ThreadScope(1). Thread equivalence is tested on its own (test_neighbour.cpp).
+using beltlab::testing::ThreadScope;
 
 inline double rel_err(double measured, double expected) {
   return std::abs(measured - expected) / std::abs(expected);
