@@ -61,17 +61,35 @@ void DemSystem::wrap(Vec3& x) const {
 bool DemSystem::needs_rebuild() const {
   if (!forces_valid_ || built_position_.size() != p_.size()) return true;
   const int n = static_cast<int>(p_.size());
-  double dmax2 = 0;
-#pragma omp parallel for reduction(max \
-                                   : dmax2) schedule(static) if (n >= opt_.min_parallel_particles)
+  // Pairs: a pair's distance changes by at most |d_i - d_j| = |(d_i - c) - (d_j - c)| for any
+  // common c, so the pair list holds while every displacement stays within half the skin of c.
+  // With c = 0 that is the largest displacement; with c the centre of the displacements'
+  // bounding box, |d_i - c| is at most half its diagonal, the bound that lets a bulk carried
+  // along by the belt as a whole keep its list. The smaller of the two counts. The walls do not
+  // move with the bulk: there the particle's own displacement plus the wall's counts, against the
+  // skin. (Min and max are exact in any order: the same rebuilds at any thread count.)
+  double dmax2 = 0, lo0 = INFINITY, lo1 = INFINITY, lo2 = INFINITY;
+  double hi0 = -INFINITY, hi1 = -INFINITY, hi2 = -INFINITY;
+#pragma omp parallel for reduction(max                                                \
+                                   : dmax2, hi0, hi1, hi2) reduction(min              \
+                                                                     : lo0, lo1, lo2) \
+    schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
-    const double d2 = displacement(p_.position[i], built_position_[i]).squaredNorm();
-    dmax2 = std::max(dmax2, d2);
+    const Vec3 d = displacement(p_.position[i], built_position_[i]);
+    dmax2 = std::max(dmax2, d.squaredNorm());
+    lo0 = std::min(lo0, d.x());
+    lo1 = std::min(lo1, d.y());
+    lo2 = std::min(lo2, d.z());
+    hi0 = std::max(hi0, d.x());
+    hi1 = std::max(hi1, d.y());
+    hi2 = std::max(hi2, d.z());
   }
   const double dmax = std::sqrt(dmax2);
+  const double spread = n > 0 ? 0.5 * Vec3(hi0 - lo0, hi1 - lo1, hi2 - lo2).norm() : 0.0;
+  if (std::min(dmax, spread) > 0.5 * opt_.skin) return true;
   double wmax = 0;
   for (const auto& w : walls_) wmax = std::max(wmax, w->displacement_since_build());
-  return dmax > 0.5 * opt_.skin || dmax + wmax > opt_.skin;
+  return dmax + wmax > opt_.skin;
 }
 
 void DemSystem::rebuild() {

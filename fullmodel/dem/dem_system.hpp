@@ -2,8 +2,9 @@
 // The DEM engine: particles, walls, neighbour lists and the velocity-Verlet integrator.
 //
 // Neighbour search: linked cells (cell_grid.hpp) + a Verlet half list with a skin, rebuilt when
-// the largest particle displacement exceeds half the skin (or particle plus wall displacement
-// exceeds the skin); particles are reordered by cell every `reorder_every` rebuilds for locality.
+// a particle's displacement relative to the others' common motion exceeds half the skin, or a
+// particle's displacement plus a wall's exceeds the skin (needs_rebuild);
+// particles are reordered by cell every `reorder_every` rebuilds for locality.
 // Contact histories survive rebuilds and reorders (matched by particle id).
 // Threads: OpenMP over particles; each thread sums pair forces into its own buffer (no atomics),
 // reduced once per step.

@@ -29,7 +29,8 @@ class ElementColouring {
   void for_each_element(ElementFn&& fn) const {
     for (const auto& group : groups_) {
       const int n = static_cast<int>(group.size());
-#pragma omp parallel for schedule(dynamic, 16)
+      // Chunks of one: a colour holds tens of elements, whose costs differ (contact).
+#pragma omp parallel for schedule(dynamic, 1)
       for (int i = 0; i < n; ++i) fn(group[i]);
     }
   }

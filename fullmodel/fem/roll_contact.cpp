@@ -117,10 +117,32 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   const int ne = mesh.elements(), ppe = model_.points_per_element();
   std::vector<double> scale(ne, 0.0), period_force(ne, 0.0), period_period(ne, 0.0);
   std::vector<char> slipping(ne, 0);
+  // Each roll's bounding sphere (point_force's first test), to skip the elements whose points
+  // are all beyond it: a station's rolls touch a few of the belt's elements.
+  std::vector<Vec3> roll_centre(rolls_.size());
+  std::vector<double> roll_bound(rolls_.size());
+  for (size_t r = 0; r < rolls_.size(); ++r) {
+    roll_centre[r] = rolls_[r].inner_end + 0.5 * rolls_[r].length_m * rolls_[r].axis;
+    roll_bound[r] = std::hypot(0.5 * rolls_[r].length_m, rolls_[r].radius_m) + half_thickness_;
+  }
   model_.colouring().for_each_element([&](int e) {
     const auto& c = mesh.element_control_points(e);
     const int n = static_cast<int>(c.size());
-    for (size_t r = 0; r < rolls_.size(); ++r)
+    Vec3 centre = Vec3::Zero();
+    for (int k = e * ppe; k < (e + 1) * ppe; ++k) centre += pos[k];
+    centre /= ppe;
+    double radius = 0;
+    for (int k = e * ppe; k < (e + 1) * ppe; ++k)
+      radius = std::max(radius, (pos[k] - centre).norm());
+    for (size_t r = 0; r < rolls_.size(); ++r) {
+      // The element's centre in the roll's frame. A point of it taken at another periodic image
+      // than the centre lies about half a period from the roll, beyond its bound if P/2 exceeds
+      // the bound plus the element's diameter; otherwise the element is not skipped.
+      Vec3 at = centre;
+      at.x() -= image_offset(static_cast<int>(r), centre.x(), P).offset;
+      const double reach = roll_bound[r] + radius;
+      const bool images_apart = !periodic || 0.5 * P > roll_bound[r] + 2 * radius;
+      if (images_apart && (at - roll_centre[r]).squaredNorm() > reach * reach) continue;
       for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
         const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
         const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);
@@ -152,6 +174,7 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
         else
           model_.pattern().add(*K, e, Ke, tangent_scale);
       }
+    }
   });
   if (periodic) {
     f[mesh.period_dof()] += ordered_sum(period_force);

@@ -14,6 +14,11 @@ using namespace beltlab::dem::testing;
 
 namespace {
 
+// Confined: a compressed crystal in a box of planes drifting with it. Gas: the same lattice
+// bursting in a wider box. Drifting gas: the gas without walls, all of it carried at 2 m/s
+// along x (a bulk carried by a belt, as far as the pair list is concerned).
+enum class Scene { Confined, Gas, DriftingGas };
+
 struct State {
   std::map<int64_t, std::array<Vec3, 3>> by_id;  // x, v, omega
   long long rebuilds = 0, contacts = 0;          // contacts: pair contacts summed over the steps
@@ -22,7 +27,8 @@ struct State {
 // 343 grit spheres on a 7^3 lattice, spacing 1.99 r (every neighbour pair touching, so that
 // sticking contacts with tangential and rolling history persist), random velocities and spins,
 // friction, damping, rolling resistance, in a closed box of planes, with gravity.
-State run(bool confined, double skin, int reorder_every, int threads, int steps) {
+State run(Scene scene, double skin, int reorder_every, int threads, int steps) {
+  const bool confined = scene == Scene::Confined;
   ThreadScope scope(threads);
   const double r = 2e-3;
   MaterialTable t;
@@ -40,6 +46,7 @@ State run(bool confined, double skin, int reorder_every, int threads, int steps)
   o.domain_max = Vec3(0.04, 0.04, 0.04);
   o.law.rolling = RollingModel::Epsd2;
   o.min_parallel_particles = 0;  // 343 particles: force the thread team on, it is what is tested
+  if (scene == Scene::DriftingGas) o.gravity = Vec3::Zero();  // no walls to hold it
   DemSystem sys(o, t);
   // The lattice is confined by six planes that overlap the outer spheres as much as the spheres
   // overlap each other (0.01 r): a compressed crystal whose contacts persist, and jiggle.
@@ -51,12 +58,15 @@ State run(bool confined, double skin, int reorder_every, int threads, int steps)
   // boundaries while their contacts persist, and since the rows are jittered in y (+-0.05 r)
   // the cell order of touching neighbours flips now and then, so that a reorder turns a pair
   // (i, j) of the half list into (j, i) with a loaded tangential and rolling spring.
-  const Vec3 drift = confined ? Vec3(0, 0.5, 0) : Vec3::Zero();
+  const Vec3 drift = confined                      ? Vec3(0, 0.5, 0)
+                     : scene == Scene::DriftingGas ? Vec3(2.0, 0, 0)
+                                                   : Vec3::Zero();
   const Vec3 lo = Vec3::Constant(x0 - 0.995 * r - gap),
              hi = Vec3::Constant(x0 + 6 * a + 0.995 * r + gap);
   const Vec3 normals[6] = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
                            Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   for (const Vec3& nrm : normals) {
+    if (scene == Scene::DriftingGas) break;
     auto w = std::make_unique<PlaneWall>(nrm.sum() > 0 ? lo : hi, nrm, drift);
     w->set_material(ia);
     sys.add_wall(std::move(w));
@@ -104,12 +114,14 @@ constexpr int kSteps = 400;  // 0.8 ms: several rebuilds at the small skin
 }  // namespace
 
 TEST_CASE("neighbour list: skin and reordering do not change results", "[dem][neighbour]") {
-  const bool confined = GENERATE(true, false);
-  const State a = run(confined, 1e-5, 0, 1, kSteps);
-  const State b = run(confined, 1e-3, 0, 1, kSteps);
-  const State c = run(confined, 1e-5, 1, 1, kSteps);
-  const State d = run(confined, 1e-5, 10, 1, kSteps);
-  INFO((confined ? "confined" : "gas")
+  const Scene scene = GENERATE(Scene::Confined, Scene::Gas, Scene::DriftingGas);
+  const State a = run(scene, 1e-5, 0, 1, kSteps);
+  const State b = run(scene, 1e-3, 0, 1, kSteps);
+  const State c = run(scene, 1e-5, 1, 1, kSteps);
+  const State d = run(scene, 1e-5, 10, 1, kSteps);
+  INFO((scene == Scene::Confined ? "confined"
+        : scene == Scene::Gas    ? "gas"
+                                 : "drifting gas")
        << ": rebuilds skin 1e-5 " << a.rebuilds << ", skin 1e-3 " << b.rebuilds
        << "; contact-steps " << a.contacts << "; diff skin " << difference(a, b)
        << ", reorder every rebuild " << difference(a, c) << ", every 10 " << difference(a, d));
@@ -127,11 +139,31 @@ TEST_CASE("neighbour list: skin and reordering do not change results", "[dem][ne
 }
 
 TEST_CASE("neighbour list: 1 and 2 threads agree to round-off", "[dem][neighbour][threads]") {
-  const bool confined = GENERATE(true, false);
-  const State one = run(confined, 1e-5, 10, 1, kSteps);
-  const State two = run(confined, 1e-5, 10, 2, kSteps);
-  INFO((confined ? "confined" : "gas") << ": 1 vs 2 threads: " << difference(one, two));
+  const Scene scene = GENERATE(Scene::Confined, Scene::Gas);
+  const State one = run(scene, 1e-5, 10, 1, kSteps);
+  const State two = run(scene, 1e-5, 10, 2, kSteps);
+  INFO((scene == Scene::Confined ? "confined" : "gas")
+       << ": 1 vs 2 threads: " << difference(one, two));
   // Two threads sum pair forces into two buffers: again round-off only (measured 7.8e-13
   // confined, 4e-15 gas), same 1e-11 as above.
   CHECK(difference(one, two) < 1e-11);
+}
+
+TEST_CASE("neighbour list: a bulk carried as a whole keeps its pair list", "[dem][neighbour]") {
+  // The bursting gas, once at rest and once carried at 2 m/s along x (1.6 mm over the run, 3.2
+  // half-skins of 0.5 mm): the pair list is rebuilt on the particles' motion relative to each
+  // other (DemSystem::needs_rebuild), so the drift adds no rebuild, and the results are those
+  // of a 1e-5 m skin (rebuilt every few steps) to the bit (see the test above for why).
+  const State still = run(Scene::Gas, 1e-3, 0, 1, kSteps);
+  const State carried = run(Scene::DriftingGas, 1e-3, 0, 1, kSteps);
+  const State fine = run(Scene::DriftingGas, 1e-5, 0, 1, kSteps);
+  INFO("rebuilds: at rest " << still.rebuilds << ", carried " << carried.rebuilds
+                            << ", carried with a 1e-5 m skin " << fine.rebuilds);
+  REQUIRE(fine.rebuilds >= 10);
+  // Measured: 1 at rest, 2 carried (the bound on the relative motion, half the diagonal of the
+  // displacements' bounding box, is up to sqrt(3) looser than the largest displacement of the
+  // gas at rest: one more is allowed). Rebuilding on the absolute displacement, the drift
+  // alone would add 3 (1.6 mm / 0.5 mm).
+  CHECK(carried.rebuilds <= still.rebuilds + 1);
+  CHECK(difference(carried, fine) == 0.0);
 }
