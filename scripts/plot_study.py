@@ -7,7 +7,9 @@ seed000: the six roll forces of the middle panel against the pipe rotation angle
 case (seed 000). seed001: load ratio against belt speed with the Krause-Hettler value (seed 001
 fig. 3); middle and side roll normal forces against Krause-Hettler; bulk flexure resistance
 against pretension and against speed with Hettler's eq. (4) (bulk share, DIN 22101) overlaid
-(figs. 9-10); sag ratio against pretension. Every plot names the study variant (full / quick).
+(figs. 9-10); sag ratio against pretension; and findings.md beside study.json (the seed's
+findings against the study, scripts/seed001_findings.py). Every plot names the study variant
+(full / quick).
 A study file's study (the table has "axes", docs/studies.md): one plot per scalar output against
 the first swept key, one line per value of the second (if any; with more swept keys, one line
 per combination of the keys after the first); replicates are drawn as dots, the line through
@@ -239,6 +241,11 @@ def main():
         plot_seed000(table, sys.argv[2])
     elif table.get("study") == "seed001":
         plot_seed001(table, sys.argv[2], h5_file)
+        # The seed's findings against this study, beside study.json (refreshed with it).
+        import seed001_findings
+
+        folder = os.path.dirname(os.path.abspath(sys.argv[1]))
+        seed001_findings.write(folder, os.path.join(folder, "findings.md"))
     else:
         sys.exit(f"plot_study.py: no plots for study '{table.get('study')}'")
 

@@ -8,3 +8,8 @@ target_compile_definitions(beltlab_tests PRIVATE BELTLAB_SOURCE_DIR="${CMAKE_SOU
 add_dependencies(beltlab_tests beltlab)
 include(Catch)
 catch_discover_tests(beltlab_tests PROPERTIES TIMEOUT 900)
+# The verdict rules of the seed-001 findings table (scripts/seed001_findings.py) on a synthetic
+# study made to agree with every finding and one made to contradict every one.
+add_test(NAME "seed001 findings: the verdict rules on synthetic studies"
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/seed001_findings.py --self-test)
+set_tests_properties("seed001 findings: the verdict rules on synthetic studies" PROPERTIES TIMEOUT 120)
