@@ -43,6 +43,25 @@ int DemSystem::add_wall(std::unique_ptr<Wall> wall) {
   return static_cast<int>(walls_.size()) - 1;
 }
 
+void DemSystem::prepare_wall_queries() {
+  for (auto& w : walls_) w->prepare_build();
+}
+
+bool DemSystem::sphere_overlaps_wall(const Vec3& centre, double radius) const {
+  std::vector<int> features;
+  std::vector<WallContact> touching;
+  for (const auto& w : walls_) {
+    features.clear();
+    w->near_features(centre, radius, 0.0, features);
+    if (features.empty()) continue;
+    touching.clear();
+    w->contacts(centre, radius, features.data(), static_cast<int>(features.size()), touching);
+    for (const auto& c : touching)
+      if (c.overlap > 0) return true;
+  }
+  return false;
+}
+
 Vec3 DemSystem::displacement(const Vec3& a, const Vec3& b) const {
   Vec3 d = a - b;
   if (any_periodic_)
@@ -220,7 +239,7 @@ void DemSystem::rebuild() {
   }
 
   // 4. Wall candidates per particle.
-  for (auto& w : walls_) w->prepare_build();
+  prepare_wall_queries();
   std::vector<std::vector<int>> wid(nthreads), wfeat(nthreads);
   std::vector<std::vector<ContactHistory>> wh(nthreads);
   std::vector<std::vector<unsigned char>> wt(nthreads);

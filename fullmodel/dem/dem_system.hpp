@@ -74,6 +74,13 @@ class DemSystem {
   Wall& wall(int i) { return *walls_[i]; }
   const Wall& wall(int i) const { return *walls_[i]; }
   int wall_count() const { return static_cast<int>(walls_.size()); }
+  /// Readies the walls' feature search for sphere_overlaps_wall (after walls moved or were
+  /// added; a neighbour rebuild does it too).
+  void prepare_wall_queries();
+  /// True if a sphere at centre (m) of radius r (m) would overlap any wall: a placement check
+  /// (insertion), before the particle exists. Needs prepare_wall_queries() since the walls last
+  /// changed.
+  bool sphere_overlaps_wall(const Vec3& centre, double radius) const;
   void set_observer(ContactObserver* o) { observer_ = o; }
   void set_dt(double dt) { opt_.dt = dt; }
   void set_gravity(const Vec3& g) { opt_.gravity = g; }

@@ -83,22 +83,7 @@ TroughInsertion insert_trough_bulk(dem::DemSystem& system, const TroughBulk& b, 
   // ejecting it: the straight side-belt line below misses where the belt rises over the middle
   // roll's edge and the gap (measured before this check on the shipped trough: a particle at
   // 24 m/s after 6 ms, overlaps of 0.4 R*, 200 particles off the belt in a 0.9 s run).
-  for (int w = 0; w < system.wall_count(); ++w) system.wall(w).prepare_build();
-  std::vector<int> features;
-  std::vector<dem::WallContact> touching;
-  auto overlaps_a_wall = [&](const Vec3& p, double r) {
-    for (int w = 0; w < system.wall_count(); ++w) {
-      const dem::Wall& wall = system.wall(w);
-      features.clear();
-      wall.near_features(p, r, 0.0, features);
-      if (features.empty()) continue;
-      touching.clear();
-      wall.contacts(p, r, features.data(), static_cast<int>(features.size()), touching);
-      for (const auto& c : touching)
-        if (c.overlap > 0) return true;
-    }
-    return false;
-  };
+  system.prepare_wall_queries();
   // zmin stands for the belt's centre height at the flat part, for the side-belt test.
   for (size_t i = 0; i < packed.positions.size(); ++i) {
     const Vec3& p = packed.positions[i];
@@ -108,7 +93,7 @@ TroughInsertion insert_trough_bulk(dem::DemSystem& system, const TroughBulk& b, 
       ++out.dropped;
       continue;
     }
-    if (overlaps_a_wall(p, r)) {
+    if (system.sphere_overlaps_wall(p, r)) {
       ++out.overlapping;
       continue;
     }

@@ -282,3 +282,28 @@ TEST_CASE("mesh wall: near an edge or vertex, within round-off, one contact", "[
   INFO(bad << " of " << cases << " positions wrong");
   CHECK(bad == 0);
 }
+
+TEST_CASE("placement check: a sphere overlaps a wall exactly when it touches it", "[dem][mesh]") {
+  // DemSystem::sphere_overlaps_wall (the insertion's check, trough_bulk.cpp): a sphere of
+  // r = 5 mm above the flat mesh and a plane at z = 0.04 m, at gaps of -1e-6 and +1e-6 m to
+  // each, over a vertex, an edge and a face: the answer follows the sign of the gap (1e-6 m is
+  // 1e3 times the closest-point round-off at these sizes).
+  Scene sc(0.5, Vec3::Zero(), 1e-9);
+  DemSystem sys(sc.o, sc.table);
+  auto mesh = flat_mesh(0.02, 8);
+  mesh->set_material(sc.iw);
+  sys.add_wall(std::move(mesh));
+  auto lid = std::make_unique<PlaneWall>(Vec3(0, 0, 0.04), Vec3(0, 0, -1));
+  lid->set_material(sc.iw);
+  sys.add_wall(std::move(lid));
+  sys.prepare_wall_queries();
+  const double r = 5e-3, h = 0.04 / 8;
+  for (const Vec3& at : {Vec3(0, 0, 0), Vec3(0.5 * h, 0, 0), Vec3(2.0 / 3.0 * h, h / 3.0, 0)})
+    for (double gap : {-1e-6, 1e-6}) {
+      INFO("over (" << at.transpose() << "), gap " << gap);
+      CHECK(sys.sphere_overlaps_wall(at + Vec3(0, 0, r + gap), r) == (gap < 0));
+      CHECK(sys.sphere_overlaps_wall(at + Vec3(0, 0, 0.04 - r - gap), r) == (gap < 0));
+    }
+  // Between the two, touching neither.
+  CHECK_FALSE(sys.sphere_overlaps_wall(Vec3(0, 0, 0.02), r));
+}
