@@ -87,18 +87,25 @@ def plot_seed001(table, folder, h5_file):
     ax.legend(fontsize=7)
     save(fig, folder, "seed001_load_ratio.png")
 
+    # Against Krause-Hettler at the bed's own load where the study has it (the bed weighs less
+    # than the DIN section; scripts/seed001_findings.py), else at the section's.
+    at_bed = bool(pts) and all("middle_normal_over_krause_hettler_at_bed_load" in p["outputs"]
+                               for p in pts)
+    sfx = "_at_bed_load" if at_bed else ""
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for F in pres:
-        x, y = series("belt_speed_m_s", "pretension_N", F, o("middle_normal_over_krause_hettler"))
+        x, y = series("belt_speed_m_s", "pretension_N", F,
+                      o("middle_normal_over_krause_hettler" + sfx))
         ax.plot(x, y, marker="o", label=f"middle roll, Fpre {F / 1e3:g} kN")
         x, y = series("belt_speed_m_s", "pretension_N", F,
-                      o("side_inner_bearing_over_krause_hettler"))
+                      o("side_inner_bearing_over_krause_hettler" + sfx))
         ax.plot(x, y, marker="s", ls=":", label=f"side inner bearing, Fpre {F / 1e3:g} kN")
     ax.axhline(1.0, color="k", lw=0.8)
     ax.axhspan(1.03, 1.11, color="C0", alpha=0.1, label="seed 001: middle +3 ... 11 %")
     ax.axhspan(0.60, 0.75, color="C1", alpha=0.1, label="seed 001: side inner -25 ... 40 %")
     ax.set_xlabel("belt speed v, m/s")
-    ax.set_ylabel("coupled / Krause-Hettler")
+    ax.set_ylabel("coupled / Krause-Hettler" + (" at the bed's load" if at_bed else
+                                                 " (full DIN section)"))
     ax.set_title(f"seed 001: roll forces against Krause-Hettler ({variant})")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=6, ncol=2)

@@ -100,8 +100,15 @@ def finding_load_ratio(s):
 
 
 def finding_roll_forces(s):
-    mid = s.all("middle_normal_over_krause_hettler")
-    inner = s.all("side_inner_bearing_over_krause_hettler")
+    # The coupled bed weighs less than the DIN section it is inserted into (particles not placed,
+    # fallen off): compared with Krause-Hettler at the bed's own load where the study has it
+    # (the trough scene's `*_at_bed_load` outputs), else with the section's (then the bed's
+    # deficit counts as a difference of the roll forces, and the row says so).
+    at_bed = all(o.get("middle_normal_over_krause_hettler_at_bed_load") is not None
+                 for o in s.trough.values())
+    suffix = "_at_bed_load" if at_bed else ""
+    mid = s.all("middle_normal_over_krause_hettler" + suffix)
+    inner = s.all("side_inner_bearing_over_krause_hettler" + suffix)
     m_in = sum(1 for x in mid if 1.03 <= x <= 1.11)
     i_in = sum(1 for x in inner if 0.60 <= x <= 0.75)
     n = len(mid)
@@ -109,10 +116,18 @@ def finding_roll_forces(s):
     inner_trend = all(x < 1 for x in inner)
     verdict = ("reproduced" if m_in == n and i_in == n else
                "partly" if mid_trend or inner_trend else "not reproduced")
+    basis = ("Krause-Hettler at the bed's own load" if at_bed else
+             "Krause-Hettler for the full DIN section (this study has no `_at_bed_load` outputs; "
+             "the bed is lighter than the section, which lowers both ratios)")
+    section = ""
+    if at_bed:
+        section = (f"; against the full section: middle "
+                   f"{span(s.all('middle_normal_over_krause_hettler'))}, side inner bearing "
+                   f"{span(s.all('side_inner_bearing_over_krause_hettler'))}")
     return ("Middle-roll radial force 3-11 % above Krause-Hettler; side roll's inner bearing "
             "25-40 % below",
-            f"middle / Krause-Hettler {span(mid)} ({m_in} of {n} points in 1.03-1.11); side inner "
-            f"bearing / Krause-Hettler {span(inner)} ({i_in} of {n} in 0.60-0.75)",
+            f"{basis}: middle {span(mid)} ({m_in} of {n} points in 1.03-1.11), side inner "
+            f"bearing {span(inner)} ({i_in} of {n} in 0.60-0.75){section}",
             "rule: reproduced if every point is in both ranges, partly if the signs hold "
             "(middle above, inner bearing below) at every point",
             "seed001_roll_forces_vs_krause_hettler.png", verdict)

@@ -213,28 +213,32 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   rec.set("load_ratio", ratio.mean, "-");
   // The analytic baseline of seed 001's comparison (baselines/krause_hettler.hpp), with the belt
   // weight, for the full DIN cross section (compare at bulk.fill = 1).
-  {
-    baselines::KrauseHettlerInput kh;
-    kh.trough = geo;
-    kh.bulk.bulk_density_kg_m3 = rho_bulk;
-    kh.bulk.internal_friction_angle_deg = bk.real("internal_friction_angle");
-    kh.bulk.wall_friction_angle_deg = bk.real("wall_friction_angle");
-    kh.idler_spacing_m = lT;
-    kh.include_belt_weight = true;
-    kh.belt_mass_per_area_kg_m2 = model.material().density_kg_m3 * model.material().thickness_m;
-    kh.gravity_m_s2 = g.norm();
-    const auto k = baselines::krause_hettler_loads(kh);
-    rec.set("krause_hettler_middle_normal_N", k.middle_roll_normal_n, "N");
-    rec.set("krause_hettler_side_normal_N", k.side_roll_normal_n, "N");
-    rec.set("krause_hettler_side_inner_bearing_N", k.side_inner_bearing_n, "N");
-    rec.set("krause_hettler_load_ratio", k.load_ratio, "-");
-    const size_t c = 3 * mid + 1, l = 3 * mid, r = 3 * mid + 2;
-    rec.set("middle_normal_over_krause_hettler",
-            roll_window[c].normal.mean / k.middle_roll_normal_n, "-");
-    rec.set("side_inner_bearing_over_krause_hettler",
-            0.5 * (roll_window[l].inner.mean + roll_window[r].inner.mean) / k.side_inner_bearing_n,
+  baselines::KrauseHettlerInput kh;
+  kh.trough = geo;
+  kh.bulk.bulk_density_kg_m3 = rho_bulk;
+  kh.bulk.internal_friction_angle_deg = bk.real("internal_friction_angle");
+  kh.bulk.wall_friction_angle_deg = bk.real("wall_friction_angle");
+  kh.idler_spacing_m = lT;
+  kh.include_belt_weight = true;
+  kh.belt_mass_per_area_kg_m2 = model.material().density_kg_m3 * model.material().thickness_m;
+  kh.gravity_m_s2 = g.norm();
+  const size_t centre = 3 * mid + 1, left = 3 * mid, right = 3 * mid + 2;
+  // Records Krause-Hettler's loads for kh and the middle roll and side inner bearings over them.
+  const auto record_krause_hettler = [&](const std::string& suffix) {
+    const baselines::KrauseHettlerLoads k = baselines::krause_hettler_loads(kh);
+    rec.set("krause_hettler_middle_normal_N" + suffix, k.middle_roll_normal_n, "N");
+    rec.set("krause_hettler_side_normal_N" + suffix, k.side_roll_normal_n, "N");
+    rec.set("krause_hettler_side_inner_bearing_N" + suffix, k.side_inner_bearing_n, "N");
+    rec.set("krause_hettler_load_ratio" + suffix, k.load_ratio, "-");
+    rec.set("middle_normal_over_krause_hettler" + suffix,
+            roll_window[centre].normal.mean / k.middle_roll_normal_n, "-");
+    rec.set("side_inner_bearing_over_krause_hettler" + suffix,
+            0.5 * (roll_window[left].inner.mean + roll_window[right].inner.mean) /
+                k.side_inner_bearing_n,
             "-");
-  }
+    return k;
+  };
+  const double section_weight_N_per_m = record_krause_hettler("").bulk_weight_per_length_n_m;
   rec.set("load_ratio_std", ratio.std(), "-");
   rec.set("sag_max_m", sag.mean, "m");
   rec.set("sag_ratio", sag.mean / lT, "-");
@@ -252,6 +256,18 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   }
   rec.set("particles_fallen_off", fallen);
   rec.set("bulk_weight_on_belt_N", on_belt_mass * g.norm(), "N");
+  // Krause-Hettler at the bed's own load too: the bed on the belt weighs less than the DIN
+  // section it was inserted into (particles not placed, fallen off, the packing), and
+  // Krause-Hettler's pressures scale with rho g at a fixed section, so the section at the
+  // density that gives the bed's weight per length compares the roll forces without that
+  // deficit (measured on the seed001 study: the bed 11 % under the section, bench/RESULTS.md).
+  const int spans = rig->stations - 1;
+  const double bed_weight_N_per_m = on_belt_mass * g.norm() / (spans * lT);
+  if (section_weight_N_per_m > 0 && bed_weight_N_per_m > 0) {
+    kh.bulk.bulk_density_kg_m3 = rho_bulk * bed_weight_N_per_m / section_weight_N_per_m;
+    rec.set("krause_hettler_bulk_density_at_bed_load_kg_m3", kh.bulk.bulk_density_kg_m3, "kg/m3");
+    record_krause_hettler("_at_bed_load");
+  }
   rec.set("roll_reaction_error",
           (roll_sum.mean - (on_belt_mass * g.norm() - rig->weight.sum())) /
               (on_belt_mass * g.norm() - rig->weight.sum()),
@@ -259,7 +275,6 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   // Flexure resistance per idler spacing: the drive's power on the bulk over v (the force the
   // belt's surface motion must overcome), per span of the period; and the bulk's dissipated
   // power over v. In a stationary state they agree; their difference is the departure from it.
-  const int spans = rig->stations - 1;
   const auto& bal = coupled.balance();
   const double window = n_measure * co.fem_dt_s;
   if (v > 0) {

@@ -52,6 +52,19 @@ TEST_CASE("coupling: a settled bed on the trough loads the rolls with belt and b
   // none) and the roll-contact penalty energy, not measured; 1 % of the largest term
   // (measured -0.34 %).
   CHECK(std::abs(r.real("energy_balance_error")) < 0.01);
+  // Krause-Hettler at the bed's own load: the DIN section (here twice the inserted half section)
+  // at the density that gives the bed's weight per metre of the 2 m period, and the middle roll
+  // over it is the same roll force as over the section's baseline (round-off: 1e-12).
+  const double section_m2 = r.real("bulk_cross_section_m2") / 0.5;
+  const double rho = r.config->root().sub("bulk").real("bulk_density");
+  const double g = 9.81;  // the scene's gravity (data/scenes/trough.toml)
+  CHECK(r.real("krause_hettler_bulk_density_at_bed_load_kg_m3") ==
+        Approx(rho * (bulk / 2.0) / (rho * g * section_m2)).epsilon(1e-12));
+  CHECK(
+      r.real("middle_normal_over_krause_hettler_at_bed_load") *
+          r.real("krause_hettler_middle_normal_N_at_bed_load") ==
+      Approx(r.real("middle_normal_over_krause_hettler") * r.real("krause_hettler_middle_normal_N"))
+          .epsilon(1e-12));
 }
 
 TEST_CASE("coupling: force and energy balances of a short loaded trough run at 1 m/s",
