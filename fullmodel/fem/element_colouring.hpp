@@ -25,15 +25,21 @@ class ElementColouring {
 
   /// Calls fn(e) for every element: the colours in order, the elements of a colour in
   /// parallel. fn may write the entries of its element's control points without atomics.
+  /// One thread team serves all colours (a barrier between colours, no fork per colour); below
+  /// kMinParallelElements elements the loop runs on one thread (a colour of a few elements
+  /// costs less than waking the team: the 40-element span of the single-particle test ran
+  /// several times slower in parallel on a busy machine).
   template <class ElementFn>
   void for_each_element(ElementFn&& fn) const {
+#pragma omp parallel if (elements_ >= kMinParallelElements)
     for (const auto& group : groups_) {
       const int n = static_cast<int>(group.size());
       // Chunks of one: a colour holds tens of elements, whose costs differ (contact).
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp for schedule(dynamic, 1)
       for (int i = 0; i < n; ++i) fn(group[i]);
     }
   }
+  static constexpr int kMinParallelElements = 256;
 
  private:
   std::vector<std::vector<int>> groups_;
