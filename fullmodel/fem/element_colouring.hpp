@@ -21,7 +21,6 @@ class ElementColouring {
   int colours() const { return static_cast<int>(groups_.size()); }
   /// The elements of colour c, ascending.
   const std::vector<int>& elements(int colour) const { return groups_[colour]; }
-  int element_count() const { return elements_; }
 
   /// Calls fn(e) for every element: the colours in order, the elements of a colour in
   /// parallel. fn may write the entries of its element's control points without atomics.

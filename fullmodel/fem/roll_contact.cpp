@@ -69,13 +69,18 @@ std::vector<Vec3> RollContact::point_positions(const Eigen::VectorXd& x) const {
   return out;
 }
 
+RollContact::BoundingSphere RollContact::bounding_sphere(int r) const {
+  const IdlerRoll& roll = rolls_[r];
+  return {roll.inner_end + 0.5 * roll.length_m * roll.axis,
+          std::hypot(0.5 * roll.length_m, roll.radius_m) + half_thickness_};
+}
+
 RollContact::PointForce RollContact::point_force(int r, int k, const Vec3& x,
                                                  const Vec3& x_committed) const {
   PointForce pf;
   const IdlerRoll& roll = rolls_[r];
-  const Vec3 centre = roll.inner_end + 0.5 * roll.length_m * roll.axis;
-  const double bound = std::hypot(0.5 * roll.length_m, roll.radius_m) + half_thickness_;
-  if ((x - centre).squaredNorm() > bound * bound) return pf;
+  const BoundingSphere sphere = bounding_sphere(r);
+  if ((x - sphere.centre).squaredNorm() > sphere.radius_m * sphere.radius_m) return pf;
   const auto D = roll.distance(x);
   const double g = D.d - half_thickness_;
   if (g >= 0) return pf;
@@ -119,12 +124,8 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   std::vector<char> slipping(ne, 0);
   // Each roll's bounding sphere (point_force's first test), to skip the elements whose points
   // are all beyond it: a station's rolls touch a few of the belt's elements.
-  std::vector<Vec3> roll_centre(rolls_.size());
-  std::vector<double> roll_bound(rolls_.size());
-  for (size_t r = 0; r < rolls_.size(); ++r) {
-    roll_centre[r] = rolls_[r].inner_end + 0.5 * rolls_[r].length_m * rolls_[r].axis;
-    roll_bound[r] = std::hypot(0.5 * rolls_[r].length_m, rolls_[r].radius_m) + half_thickness_;
-  }
+  std::vector<BoundingSphere> sphere;
+  for (size_t r = 0; r < rolls_.size(); ++r) sphere.push_back(bounding_sphere(static_cast<int>(r)));
   model_.colouring().for_each_element([&](int e) {
     const auto& c = mesh.element_control_points(e);
     const int n = static_cast<int>(c.size());
@@ -140,9 +141,9 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
       // the bound plus the element's diameter; otherwise the element is not skipped.
       Vec3 at = centre;
       at.x() -= image_offset(static_cast<int>(r), centre.x(), P).offset;
-      const double reach = roll_bound[r] + radius;
-      const bool images_apart = !periodic || 0.5 * P > roll_bound[r] + 2 * radius;
-      if (images_apart && (at - roll_centre[r]).squaredNorm() > reach * reach) continue;
+      const double reach = sphere[r].radius_m + radius;
+      const bool images_apart = !periodic || 0.5 * P > sphere[r].radius_m + 2 * radius;
+      if (images_apart && (at - sphere[r].centre).squaredNorm() > reach * reach) continue;
       for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
         const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
         const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);

@@ -75,6 +75,13 @@ class RollContact : public ForceContribution {
     bool slip = false;
     double s = 0, u_t = 0;
   };
+  /// The sphere around roll r beyond which no belt point touches it (the roll's half length
+  /// and radius, plus the belt's half thickness).
+  struct BoundingSphere {
+    Vec3 centre;
+    double radius_m;
+  };
+  BoundingSphere bounding_sphere(int roll) const;
   /// x: the belt point relative to the roll's current frame; x_committed likewise at the last
   /// commit (friction).
   PointForce point_force(int roll, int qp, const Vec3& x, const Vec3& x_committed) const;

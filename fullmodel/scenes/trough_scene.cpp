@@ -255,22 +255,22 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
       ++fallen;
   }
   rec.set("particles_fallen_off", fallen);
-  rec.set("bulk_weight_on_belt_N", on_belt_mass * g.norm(), "N");
+  const double bed_weight_N = on_belt_mass * g.norm();
+  rec.set("bulk_weight_on_belt_N", bed_weight_N, "N");
   // Krause-Hettler at the bed's own load too: the bed on the belt weighs less than the DIN
   // section it was inserted into (particles not placed, fallen off, the packing), and
   // Krause-Hettler's pressures scale with rho g at a fixed section, so the section at the
   // density that gives the bed's weight per length compares the roll forces without that
   // deficit (measured on the seed001 study: the bed 11 % under the section, bench/RESULTS.md).
   const int spans = rig->stations - 1;
-  const double bed_weight_N_per_m = on_belt_mass * g.norm() / (spans * lT);
+  const double bed_weight_N_per_m = bed_weight_N / (spans * lT);
   if (section_weight_N_per_m > 0 && bed_weight_N_per_m > 0) {
     kh.bulk.bulk_density_kg_m3 = rho_bulk * bed_weight_N_per_m / section_weight_N_per_m;
     rec.set("krause_hettler_bulk_density_at_bed_load_kg_m3", kh.bulk.bulk_density_kg_m3, "kg/m3");
     record_krause_hettler("_at_bed_load");
   }
   rec.set("roll_reaction_error",
-          (roll_sum.mean - (on_belt_mass * g.norm() - rig->weight.sum())) /
-              (on_belt_mass * g.norm() - rig->weight.sum()),
+          (roll_sum.mean - (bed_weight_N - rig->weight.sum())) / (bed_weight_N - rig->weight.sum()),
           "-");
   // Flexure resistance per idler spacing: the drive's power on the bulk over v (the force the
   // belt's surface motion must overcome), per span of the period; and the bulk's dissipated
