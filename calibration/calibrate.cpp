@@ -1,14 +1,10 @@
 #include "calibrate.hpp"
 
-#include <unistd.h>
-
-#include <H5Cpp.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <numeric>
 #include <random>
 #include <set>
 #include <sstream>
@@ -17,7 +13,6 @@
 #include "design.hpp"
 #include "fullmodel/core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
-#include "fullmodel/io/hdf5_datasets.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "surrogate.hpp"
 #include "weighted_fit.hpp"
@@ -506,120 +501,6 @@ RunResult DemSimulator::accept(int target, const std::vector<double>& params,
                    runs_dir_ / fname);
   }
   return r;
-}
-
-// ------------------------------------------------------------------ run store
-
-namespace {
-
-using namespace H5;
-
-using io::read_numbers;
-using io::read_strings;
-using io::write_numbers;
-using io::write_strings;
-
-}  // namespace
-
-RunStore::RunStore(fs::path file, std::vector<std::string> names, bool fresh)
-    : file_(std::move(file)), names_(std::move(names)) {
-  if (fresh || !fs::exists(file_)) return;
-  try {
-    H5::Exception::dontPrint();
-    H5File f(file_.string(), H5F_ACC_RDONLY);
-    const auto stored_names = read_strings(f, "parameter_names");
-    if (stored_names != names_) {
-      std::string a, b;
-      for (const auto& s : stored_names) a += (a.empty() ? "" : ", ") + s;
-      for (const auto& s : names_) b += (b.empty() ? "" : ", ") + s;
-      throw InputError("runs file '" + file_.string() + "' holds runs over parameters [" + a +
-                       "], this calibration has [" + b + "]; pass --fresh or another --runs");
-    }
-    const auto target = read_strings(f, "target"), key = read_strings(f, "key"),
-               phase = read_strings(f, "phase");
-    const auto seed = read_numbers<unsigned long long>(f, "seed", PredType::NATIVE_ULLONG);
-    const auto round = read_numbers<int>(f, "round", PredType::NATIVE_INT);
-    const auto params = read_numbers<double>(f, "params", PredType::NATIVE_DOUBLE);
-    const auto value = read_numbers<double>(f, "value", PredType::NATIVE_DOUBLE);
-    const auto se = read_numbers<double>(f, "std_error", PredType::NATIVE_DOUBLE);
-    const auto wt = read_numbers<double>(f, "wall_time_s", PredType::NATIVE_DOUBLE);
-    // Stores written before runs were batched have no sequence; they were written in order.
-    std::vector<long long> sequence(key.size());
-    std::iota(sequence.begin(), sequence.end(), 0LL);
-    if (f.nameExists("sequence"))
-      sequence = read_numbers<long long>(f, "sequence", PredType::NATIVE_LLONG);
-    const size_t p = names_.size();
-    for (size_t i = 0; i < key.size(); ++i) {
-      StoredRun r;
-      r.target = target[i];
-      r.key = key[i];
-      r.phase = phase[i];
-      r.seed = seed[i];
-      r.round = round[i];
-      r.params.assign(params.begin() + i * p, params.begin() + (i + 1) * p);
-      r.value = value[i];
-      r.std_error = se[i];
-      r.wall_time_s = wt[i];
-      r.sequence = sequence.at(i);
-      index_[r.key] = runs_.size();
-      runs_.push_back(std::move(r));
-    }
-  } catch (const H5::Exception& e) {
-    throw InputError("runs file '" + file_.string() + "' cannot be read (" + e.getDetailMsg() +
-                     "); pass --fresh to start over or --runs to use another file");
-  }
-}
-
-const StoredRun* RunStore::find(const std::string& key) const {
-  auto it = index_.find(key);
-  return it == index_.end() ? nullptr : &runs_[it->second];
-}
-
-void RunStore::add(const StoredRun& run) {
-  const auto at = std::upper_bound(runs_.begin(), runs_.end(), run.sequence,
-                                   [](long long s, const StoredRun& r) { return s < r.sequence; });
-  runs_.insert(at, run);
-  index_.clear();
-  for (size_t i = 0; i < runs_.size(); ++i) index_[runs_[i].key] = i;
-  write();
-}
-
-void RunStore::write() const {
-  const fs::path tmp =
-      file_.parent_path() / ("." + file_.filename().string() + ".tmp-" + std::to_string(getpid()));
-  {
-    H5::Exception::dontPrint();
-    H5File f(tmp.string(), H5F_ACC_TRUNC);
-    write_strings(f, "parameter_names", names_);
-    std::vector<std::string> target, key, phase;
-    std::vector<unsigned long long> seed;
-    std::vector<int> round;
-    std::vector<long long> sequence;
-    std::vector<double> params, value, se, wt;
-    for (const auto& r : runs_) {
-      sequence.push_back(r.sequence);
-      target.push_back(r.target);
-      key.push_back(r.key);
-      phase.push_back(r.phase);
-      seed.push_back(r.seed);
-      round.push_back(r.round);
-      params.insert(params.end(), r.params.begin(), r.params.end());
-      value.push_back(r.value);
-      se.push_back(r.std_error);
-      wt.push_back(r.wall_time_s);
-    }
-    write_strings(f, "target", target);
-    write_strings(f, "key", key);
-    write_strings(f, "phase", phase);
-    write_numbers(f, "seed", seed, 1, PredType::NATIVE_ULLONG, "-");
-    write_numbers(f, "round", round, 1, PredType::NATIVE_INT, "-");
-    write_numbers(f, "params", params, names_.size(), PredType::NATIVE_DOUBLE, "-");
-    write_numbers(f, "value", value, 1, PredType::NATIVE_DOUBLE, "target unit");
-    write_numbers(f, "std_error", se, 1, PredType::NATIVE_DOUBLE, "target unit");
-    write_numbers(f, "wall_time_s", wt, 1, PredType::NATIVE_DOUBLE, "s");
-    write_numbers(f, "sequence", sequence, 1, PredType::NATIVE_LLONG, "-");
-  }
-  fs::rename(tmp, file_);
 }
 
 // ------------------------------------------------------------------ the calibration loop

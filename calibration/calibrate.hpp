@@ -19,6 +19,7 @@
 #include "batch/job.hpp"
 #include "fullmodel/io/run_record.hpp"
 #include "fullmodel/io/scene_config.hpp"
+#include "run_store.hpp"
 
 namespace beltlab::calibration {
 
@@ -138,37 +139,6 @@ class DemSimulator : public Simulator {
   std::filesystem::path runs_dir_;
   int threads_;
   bool quiet_;
-};
-
-struct StoredRun {
-  std::string target, key, phase;
-  unsigned long long seed = 0;
-  int round = 0;
-  std::vector<double> params;  // physical, every parameter
-  double value = 0, std_error = 0, wall_time_s = 0;
-  /// The run's place in the calibration's sequence of runs (reused ones included), which does
-  /// not depend on when it finished: the store keeps its runs in this order.
-  long long sequence = 0;
-};
-
-/// The HDF5 file of all DEM runs of a calibration, rewritten atomically after every run. Runs
-/// are kept in sequence order, so that a batch whose runs finish in any order (MPI) leaves the
-/// same file as runs made one after the other.
-class RunStore {
- public:
-  /// Opens (or creates on first add) `file`; fresh: ignore what it holds.
-  RunStore(std::filesystem::path file, std::vector<std::string> parameter_names, bool fresh);
-  const StoredRun* find(const std::string& key) const;
-  void add(const StoredRun& run);
-  const std::vector<StoredRun>& runs() const { return runs_; }
-  const std::filesystem::path& file() const { return file_; }
-
- private:
-  void write() const;
-  std::filesystem::path file_;
-  std::vector<std::string> names_;
-  std::vector<StoredRun> runs_;
-  std::map<std::string, size_t> index_;
 };
 
 struct CalibrationOptions {

@@ -72,6 +72,33 @@ std::string in_memory_file_name() {
          std::to_string(counter++);
 }
 
+std::string hdf5_image(const std::string& what, const std::function<void(H5::H5File&)>& write) {
+  try {
+    H5::Exception::dontPrint();
+    H5::FileAccPropList fapl;
+    fapl.setCore(1 << 20, false);
+    H5::H5File f(in_memory_file_name(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, fapl);
+    write(f);
+    f.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t n = H5Fget_file_image(f.getId(), nullptr, 0);
+    if (n < 0) throw OutputError("HDF5 image of " + what + ": size query failed");
+    std::string image(static_cast<size_t>(n), '\0');
+    if (H5Fget_file_image(f.getId(), image.data(), image.size()) != n)
+      throw OutputError("HDF5 image of " + what + ": copy failed");
+    return image;
+  } catch (const H5::Exception& e) {
+    throw OutputError("HDF5 image of " + what + " failed: " + e.getDetailMsg());
+  }
+}
+
+H5::H5File open_hdf5_image(const std::string& image, const std::string& what) {
+  H5::FileAccPropList fapl;
+  fapl.setCore(1 << 20, false);
+  if (H5Pset_file_image(fapl.getId(), const_cast<char*>(image.data()), image.size()) < 0)
+    throw InputError("'" + what + "': HDF5 refused the file image");
+  return H5::H5File(in_memory_file_name(), H5F_ACC_RDONLY, H5::FileCreatPropList::DEFAULT, fapl);
+}
+
 size_t stored_values(const H5::DataSet& d, const std::string& what) {
   const H5::DataSpace space = d.getSpace();
   const int rank = space.getSimpleExtentNdims();

@@ -3,6 +3,7 @@
 // calibration run stores): string and numeric datasets with a `unit` attribute.
 #include <H5Cpp.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,15 @@ H5::DataSet write_numbers(H5::Group& group, const std::string& name, const std::
 /// the core driver opens that file instead (a slice's belt file read back from its image
 /// failed so).
 std::string in_memory_file_name();
+
+/// The bytes of an HDF5 file that `write` fills, made in memory (the core driver without a
+/// backing store): what a writer sends between processes, or renames into place. `what` names
+/// the content in an OutputError.
+std::string hdf5_image(const std::string& what, const std::function<void(H5::H5File&)>& write);
+
+/// Opens HDF5 file bytes (an image) read-only in memory; HDF5 copies them, so `image` may go.
+/// `what` names them in an InputError.
+H5::H5File open_hdf5_image(const std::string& image, const std::string& what);
 
 /// The number of values of a dataset of rank 0 (scalar: 1), 1 or 2, after checking that the
 /// file stores them: a damaged header's extent would otherwise size the reader's buffer (the

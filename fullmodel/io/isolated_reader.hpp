@@ -3,10 +3,10 @@
 // damaged file: the fuzzers found it looping forever, asking for 240 TB, and reading freed memory
 // (heap-use-after-free in H5O__attr_open_by_name) on inputs in bench/fuzz_findings/. beltlab's
 // own checks cannot reach inside the library, so the files a user hands over (a slice's
-// belt_file, a study's point files, fit-repose inputs) are parsed by a forked child that sends
-// back what it read as bytes; a crash, a hang past the time limit or any error in the child
-// becomes an InputError naming the file in the parent, which never runs the library on the
-// damaged bytes itself.
+// belt_file, a study's point files, fit-repose inputs, a calibration's runs file) are parsed by a
+// forked child that sends back what it read as bytes; a crash, a hang past the time limit or any
+// error in the child becomes an InputError naming the file in the parent, which never runs the
+// library on the damaged bytes itself.
 #include <functional>
 #include <string>
 

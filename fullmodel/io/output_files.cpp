@@ -235,24 +235,7 @@ void write_hdf5(const RunRecord& record, const RunMeta& meta, const fs::path& fi
 }
 
 std::string hdf5_image(const RunRecord& record, const RunMeta& meta) {
-  // The core driver without a backing store keeps the whole file in memory.
-  const std::string name = in_memory_file_name();
-  try {
-    H5::Exception::dontPrint();
-    FileAccPropList fapl;
-    fapl.setCore(1 << 20, false);
-    H5File f(name, H5F_ACC_TRUNC, FileCreatPropList::DEFAULT, fapl);
-    write_run(f, record, meta);
-    f.flush(H5F_SCOPE_GLOBAL);
-    const ssize_t n = H5Fget_file_image(f.getId(), nullptr, 0);
-    if (n < 0) throw OutputError("HDF5 image of a run record: size query failed");
-    std::string image(static_cast<size_t>(n), '\0');
-    if (H5Fget_file_image(f.getId(), image.data(), image.size()) != n)
-      throw OutputError("HDF5 image of a run record: copy failed");
-    return image;
-  } catch (const H5::Exception& e) {
-    throw OutputError("HDF5 image of a run record failed: " + e.getDetailMsg());
-  }
+  return hdf5_image("a run record", [&](H5File& f) { write_run(f, record, meta); });
 }
 
 toml::table summary_table(const RunRecord& record, const RunMeta& meta) {

@@ -223,16 +223,7 @@ RunRecord read_hdf5(const std::filesystem::path& file) {
 }
 
 RunRecord read_hdf5_image(const std::string& image, const std::string& what) {
-  return read_with(
-      [&] {
-        // The core driver opens the bytes in place; HDF5 copies them, so `image` may go.
-        FileAccPropList fapl;
-        fapl.setCore(1 << 20, false);
-        if (H5Pset_file_image(fapl.getId(), const_cast<char*>(image.data()), image.size()) < 0)
-          throw InputError("'" + what + "': HDF5 refused the file image");
-        return H5File(in_memory_file_name(), H5F_ACC_RDONLY, FileCreatPropList::DEFAULT, fapl);
-      },
-      what);
+  return read_with([&] { return open_hdf5_image(image, what); }, what);
 }
 
 }  // namespace beltlab::io

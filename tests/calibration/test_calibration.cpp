@@ -473,3 +473,87 @@ TEST_CASE(
   CHECK(counting.calls == 0);
   CHECK(value_of(rep2, "mu_w") == value_of(rep, "mu_w"));
 }
+
+TEST_CASE("the shipped Hettler calibration binds material, sizes and parameters in every target",
+          "[calibration]") {
+  // data/calibration/hettler_grit.toml: three targets in three scene templates (lifting
+  // cylinder, wall friction cell, poured bulk density). Each scene must get the material file's
+  // grit (density, stiffness, sizes) and the calibrated frictions, and a parameter whose pairs
+  // are not in a scene must not enter that target's surrogate. No DEM runs.
+  const fs::path root(BELTLAB_SOURCE_DIR);
+  const auto cfg = read_calibration_config(root / "data/calibration/hettler_grit.toml");
+  REQUIRE(cfg.targets.size() == 3);
+  REQUIRE(cfg.parameters.size() == 3);
+  CHECK(cfg.budget >= (cfg.automatic_initial_points() + 1) * cfg.runs_per_point());
+  const DemSimulator sim(cfg, {}, 1, true);
+  const std::vector<double> params = {0.41, 0.17, 0.63};  // mu_s, mu_r, mu_w
+  for (int t = 0; t < 3; ++t) {
+    INFO("target " << cfg.targets[t].name);
+    const toml::table scene = sim.scene_table(t, params);
+    const std::string kind = scene["scene"].value_or(std::string());
+    CHECK(scene["materials"]["grit"]["density"].value_or(0.0) == 2550.0);
+    CHECK(scene["materials"]["grit"]["youngs_modulus"].value_or(0.0) == 2.0e7);
+    bool grit_grit = false;
+    for (const auto& e : *scene["pairs"].as_array()) {
+      const auto& pt = *e.as_table();
+      const auto& mm = *pt["materials"].as_array();
+      const std::string a = mm[0].value_or(std::string()), b = mm[1].value_or(std::string());
+      if (a == "grit" && b == "grit") {
+        grit_grit = true;
+        CHECK(pt["friction"].value_or(0.0) == params[0]);
+        CHECK(pt["rolling_friction"].value_or(0.0) == params[1]);
+      }
+      if ((a == "grit") != (b == "grit")) {
+        CHECK(pt["restitution"].value_or(0.0) == 0.5);  // the material file's
+        if (a == "belt" || b == "belt") CHECK(pt["friction"].value_or(0.0) == params[2]);
+      }
+    }
+    CHECK(grit_grit);
+    // Every target's grains are the material file's 10-20 mm classes.
+    const auto* d = scene[kind]["diameters"].as_array();
+    REQUIRE(d);
+    REQUIRE(d->size() == 3);
+    CHECK((*d)[2].value_or(0.0) == 0.020);
+    CHECK(sim.affects(t, 0));  // mu_s: every target has grit on grit
+    CHECK(sim.affects(t, 2) == (cfg.targets[t].name == "wall_friction"));  // mu_w: the belt
+  }
+}
+
+TEST_CASE("the bulk density target: the poured density falls as friction rises",
+          "[calibration][dem]") {
+  // data/scenes/bulk_density.toml on a smaller box (1000 grains of 10-20 mm, 4 s a run). Poured
+  // frictional spheres pack the looser the higher their friction: from random close packing
+  // (0.64) without friction to random loose packing (0.55) at high friction (Silbert, Phys. Rev.
+  // E 74, 2006; Song, Wang, Makse, Nature 453, 2008), and rolling friction loosens them further.
+  // The box walls and the rough top lower both values here. Measured on the shipped box (3000
+  // grains): 1414-1426 kg/m3 at (mu_s, mu_r) = (0.2, 0), 1216 at (0.9, 0.5); on this box 1341-
+  // 1368 (seeds 1-3) and 1208. Checked: the high-friction bed is at least 5 % lighter (the
+  // seed-to-seed scatter on this box is about 1 %, the change 10 %), and both packing
+  // fractions are between 0.40 and 0.64.
+  const fs::path root(BELTLAB_SOURCE_DIR);
+  auto run = [&](double mu_s, double mu_r) {
+    const auto scene = fullmodel::load_scene(
+        root / "data/scenes/bulk_density.toml",
+        {io::parse_override("packing.particles=1000"),
+         io::parse_override("packing.box_size=[0.16, 0.16, 0.35]"),
+         io::parse_override("pairs.0.friction=" + std::to_string(mu_s)),
+         io::parse_override("pairs.0.rolling_friction=" + std::to_string(mu_r))});
+    fullmodel::RunOptions options;
+    options.quiet = true;
+    options.threads = 1;
+    return fullmodel::run_scene(scene, options);
+  };
+  const auto smooth = run(0.2, 0.0), rough = run(0.9, 0.5);
+  const double phi_smooth = smooth.real("packing_fraction"),
+               phi_rough = rough.real("packing_fraction");
+  INFO("packing fraction " << phi_smooth << " (mu_s 0.2, mu_r 0) and " << phi_rough
+                           << " (mu_s 0.9, mu_r 0.5); bulk density "
+                           << smooth.real("bulk_density_kg_m3") << " and "
+                           << rough.real("bulk_density_kg_m3") << " kg/m3");
+  CHECK(rough.real("bulk_density_kg_m3") < 0.95 * smooth.real("bulk_density_kg_m3"));
+  for (double phi : {phi_smooth, phi_rough}) {
+    CHECK(phi > 0.40);
+    CHECK(phi < 0.64);
+  }
+  CHECK(smooth.real("particles_inserted") == 1000);
+}

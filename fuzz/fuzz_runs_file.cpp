@@ -1,0 +1,18 @@
+// Fuzz target: arbitrary bytes as a calibration runs file (HDF5, docs/calibration.md "Restart")
+// given to its reader (calibration::read_runs_file_image, what RunStore reads a restarted
+// calibration's file with, in a child process). It must give the runs or throw InputError;
+// nothing else.
+#include <cstdint>
+#include <string>
+
+#include "calibration/run_store.hpp"
+#include "fullmodel/core/error.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string image(reinterpret_cast<const char*>(data), size);
+  try {
+    (void)beltlab::calibration::read_runs_file_image(image, "fuzz input");
+  } catch (const beltlab::InputError&) {
+  }
+  return 0;
+}
