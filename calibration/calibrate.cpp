@@ -953,6 +953,14 @@ toml::table calibrate(const CalibrationConfig& cfg, Simulator& sim, RunStore& st
                                 "trade-off curve (see trade_off), not a unique answer");
       }
       pt.insert("at_bound", static_cast<bool>(fin.at_bound[k]));
+      // The covariance is that of the weighted fit at the reported point. Where a target is
+      // not met there, the point is not a solution and the spread around it says nothing of
+      // where the solution is: on the Hettler set-up's synthetic truth (docs/calibration.md) a
+      // point 3.6-11 standard errors from the truth was reported so.
+      if (status != "converged")
+        pt.insert("caveat",
+                  "not every target is met at this point: the standard error is the weighted "
+                  "fit's spread around it, not a confidence interval for the solution");
     }
     pt.insert("identifiable", static_cast<bool>(identifiable[i]));
     out.insert(ps.name, pt);
@@ -1145,7 +1153,11 @@ int run_calibrate_command(const CalibrateCommand& cmd) {
     for (const auto& p : cfg.parameters) {
       const auto* t = rep[p.name].as_table();
       std::printf("  %s = %.4g", p.name.c_str(), (*t)["value"].value_or(0.0));
-      if (auto se = (*t)["std_error"].value<double>()) std::printf(" +- %.2g", *se);
+      if (auto se = (*t)["std_error"].value<double>())
+        std::printf(" +- %.2g%s", *se,
+                    (*t)["caveat"] ? " (targets not met: not a confidence "
+                                     "interval)"
+                                   : "");
       if (const auto* r = (*t)["trade_off_range"].as_array())
         std::printf("  (not identifiable; trade-off range %.3g ... %.3g)", (*r)[0].value_or(0.0),
                     (*r)[1].value_or(0.0));
