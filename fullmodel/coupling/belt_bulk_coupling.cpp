@@ -39,7 +39,8 @@ int CouplingOptions::subcycles() const {
 }
 
 double CouplingBalance::work_in_J() const {
-  return work_belt_loads_J + work_gravity_bulk_J + work_drive_J + work_other_walls_J;
+  return work_belt_loads_J + work_gravity_bulk_J + work_drive_J + work_other_walls_J +
+         work_belt_contacts_J;
 }
 double CouplingBalance::stored_change_J() const {
   return belt_kinetic_J + belt_elastic_J + bulk_kinetic_J + bulk_elastic_J;
@@ -49,10 +50,10 @@ double CouplingBalance::dissipated_J() const {
 }
 
 double CouplingBalance::energy_error() const {
-  const double terms[] = {work_belt_loads_J,  work_gravity_bulk_J, work_drive_J,
-                          work_other_walls_J, belt_kinetic_J,      belt_elastic_J,
-                          bulk_kinetic_J,     bulk_elastic_J,      belt_damping_J,
-                          bulk_dissipated_J};
+  const double terms[] = {work_belt_loads_J,  work_gravity_bulk_J,  work_drive_J,
+                          work_other_walls_J, work_belt_contacts_J, belt_kinetic_J,
+                          belt_elastic_J,     bulk_kinetic_J,       bulk_elastic_J,
+                          belt_damping_J,     bulk_dissipated_J};
   double sum = 0;
   for (double t : terms) sum += std::abs(t);
   const double scale = std::max({std::abs(work_in_J()), 0.1 * sum, 1e-12});
@@ -113,10 +114,9 @@ double BeltBulkCoupling::damping_work(const Eigen::VectorXd& x0, const Eigen::Ve
   // powers would count a mode ringing at the step's Nyquist frequency as dissipating.
   // On a moving belt f(x, v) - f(x, 0) also holds the Coriolis force, whose work is zero on a
   // periodic belt and, with open ends, the kinetic energy the belt carries out through them.
-  Eigen::VectorXd f_total, f_elastic;
-  model.internal_forces(xf, &vf, f_total, nullptr);
-  model.internal_forces(xf, nullptr, f_elastic, nullptr);
-  return (f_total - f_elastic).dot(belt_.position() - x0);
+  Eigen::VectorXd f_total, f_rate;
+  model.internal_forces(xf, &vf, f_total, nullptr, 1.0, 0.0, &f_rate);
+  return f_rate.dot(belt_.position() - x0);
 }
 
 BeltBulkCoupling::BulkEnergy BeltBulkCoupling::bulk_energy() const {
@@ -156,10 +156,11 @@ void BeltBulkCoupling::visit_state(Self& c, Visit&& visit) {
   visit(c.window_force_);
   visit(c.window_drive_power_);
   auto& b = c.bal_;
-  for (auto* d : {&b.max_force_transfer_error, &b.work_bulk_on_belt_dem_J,
-                  &b.work_bulk_on_belt_fem_J, &b.work_belt_loads_J, &b.work_gravity_bulk_J,
-                  &b.work_drive_J, &b.work_other_walls_J, &b.belt_kinetic_J, &b.belt_elastic_J,
-                  &b.bulk_kinetic_J, &b.bulk_elastic_J, &b.belt_damping_J, &b.bulk_dissipated_J})
+  for (auto* d :
+       {&b.max_force_transfer_error, &b.work_bulk_on_belt_dem_J, &b.work_bulk_on_belt_fem_J,
+        &b.work_belt_loads_J, &b.work_gravity_bulk_J, &b.work_drive_J, &b.work_other_walls_J,
+        &b.work_belt_contacts_J, &b.belt_kinetic_J, &b.belt_elastic_J, &b.bulk_kinetic_J,
+        &b.bulk_elastic_J, &b.belt_damping_J, &b.bulk_dissipated_J})
     visit(*d);
   visit(b.impulse_sent_N_s);
   visit(b.impulse_received_N_s);
@@ -209,6 +210,12 @@ void BeltBulkCoupling::start() {
   node_mass_ = belt_node_masses(prob_.model(), transfer_.surface(), belt_.position());
   if (!load_registered_) prob_.contributions.push_back(&load_);
   load_registered_ = true;
+  // The work of every other contribution (rolls, self-contact, end moments) enters the balance;
+  // the bulk load's is the transfer's (work_bulk_on_belt_fem_J).
+  std::vector<const fem::ForceContribution*> measured;
+  for (const auto* c : prob_.contributions)
+    if (c != &load_) measured.push_back(c);
+  belt_.measure_work_of(std::move(measured));
   transfer_.dem_nodes(belt_.position(), belt_.velocity(), nodes_, node_velocity_);
   wall_.set_nodes(nodes_, node_velocity_);
   bulk_.set_dt(dem_dt_);
@@ -249,6 +256,7 @@ CouplingStepReport BeltBulkCoupling::step() {
     }
   }
   bal_.belt_damping_J += damping_work(x0, v0);
+  bal_.work_belt_contacts_J += belt_.measured_work_J();
   rep.fem_s = seconds_since(t0);
 
   // 2. The bulk sub-cycles over the same interval, the mesh moving at constant velocity.

@@ -26,9 +26,10 @@
 //     surface motion) = change of stored energy (belt kinetic + elastic, bulk kinetic +
 //     rotational + contact elastic) + dissipated (belt Kelvin-Voigt and mass damping, measured;
 //     bulk dissipation, from the bulk's own budget: work of all walls on it minus its change of
-//     energy; the transfer loss). What this checks: the belt's integration (the residual holds
-//     the generalised-alpha numerical dissipation and the roll-contact penalty energy and
-//     friction, not measured separately) and the bookkeeping of the transfer; the bulk's
+//     energy; the transfer loss); the rolls' and the self-contact's work on the belt is work
+//     in (their penalty energy and friction are not the belt's). What this checks: the belt's
+//     integration (the residual holds the generalised-alpha numerical dissipation) and the
+//     bookkeeping of the transfer; the bulk's
 //     dissipation is derived, not measured at the contacts, so it does not check the DEM's
 //     contact law (tests/dem/test_energy.cpp does).
 #include <chrono>
@@ -67,6 +68,10 @@ struct CouplingBalance {
   double work_gravity_bulk_J = 0;  // -change of the bulk's potential energy
   double work_drive_J = 0;         // the belt's surface motion on the bulk
   double work_other_walls_J = 0;   // other DEM walls (slice walls, skirts) on the bulk
+  // The rolls, the belt's self-contact and end moments on the belt: their penalty energy and
+  // friction are not belt energies, so their work enters here (with fixed rolls it is minus
+  // the change of the penalty energy minus what friction dissipated).
+  double work_belt_contacts_J = 0;
   // Stored (change since start).
   double belt_kinetic_J = 0, belt_elastic_J = 0;
   double bulk_kinetic_J = 0, bulk_elastic_J = 0;  // bulk kinetic includes rotation

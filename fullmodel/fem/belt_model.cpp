@@ -78,8 +78,10 @@ Eigen::VectorXd BeltModel::gather(const Eigen::VectorXd& x, int e) const {
 }
 
 double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorXd* v,
-                                  Eigen::VectorXd& f, SparseMatrix* K, double cK, double cC) const {
+                                  Eigen::VectorXd& f, SparseMatrix* K, double cK, double cC,
+                                  Eigen::VectorXd* f_rate) const {
   f.setZero(dofs());
+  if (f_rate) f_rate->setZero(dofs());
   const double tau = material_.kelvin_voigt_time_s;
   const bool viscous = v && tau > 0;
   // The Coriolis force of the Eulerian view, 2 rho h v dx'/dX per area (docs/fem.md), acts on
@@ -88,6 +90,7 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
   // Per element, summed in element order after the coloured loop (element_colouring.hpp).
   const int ne = mesh_.elements();
   std::vector<double> energy(ne, 0.0), period_force(ne, 0.0), period_period(ne, 0.0);
+  std::vector<double> period_force_rate(f_rate ? ne : 0, 0.0);
   colouring_->for_each_element([&](int e) {
     const auto& c = mesh_.element_control_points(e);
     const int n = static_cast<int>(c.size());
@@ -95,7 +98,8 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
     Eigen::VectorXd vl;
     if (viscous || gyroscopic)
       vl = gather(*v, e);  // periodic: v[P] = dP/dt moves the wrapped points
-    Eigen::VectorXd fe = Eigen::VectorXd::Zero(3 * n);
+    Eigen::VectorXd fe = Eigen::VectorXd::Zero(3 * n), fe_rate;
+    if (f_rate) fe_rate = Eigen::VectorXd::Zero(3 * n);
     Eigen::MatrixXd Ke;
     if (K) Ke = Eigen::MatrixXd::Zero(3 * n, 3 * n);
     Eigen::Matrix<double, 15, Eigen::Dynamic> T(15, 3 * n);
@@ -115,12 +119,21 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
       for (int a = 0; a < n; ++a)
         for (int d = 0; d < 5; ++d)
           fe.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g.segment<3>(3 * d);
+      if (f_rate && viscous) {
+        const Vec15 g_rate = tau * s.material_rate;
+        for (int a = 0; a < n; ++a)
+          for (int d = 0; d < 5; ++d)
+            fe_rate.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g_rate.segment<3>(3 * d);
+      }
       if (gyroscopic) {
         // f_a = int N_a 2 rho h v dx'/dX dA with dx'/dX = (sum_b N_b,xi x'_b) / |A1|.
         const double coriolis = qp.area * qp.reference.coriolis;
         Vec3 dv_dxi = Vec3::Zero();
         for (int b = 0; b < n; ++b) dv_dxi += qp.shape[1][b] * vl.segment<3>(3 * b);
         for (int a = 0; a < n; ++a) fe.segment<3>(3 * a) += (coriolis * qp.shape[0][a]) * dv_dxi;
+        if (f_rate)
+          for (int a = 0; a < n; ++a)
+            fe_rate.segment<3>(3 * a) += (coriolis * qp.shape[0][a]) * dv_dxi;
         if (K && cC != 0)
           for (int a = 0; a < n; ++a)
             for (int b = 0; b < n; ++b) {
@@ -148,15 +161,24 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
       f.segment<3>(3 * c[a]) += fe.segment<3>(3 * a);
       // The x force on a wrapped point also acts on the period (the force through the seam).
       if (shift[a] != 0) period_force[e] += shift[a] * fe[3 * a];
+      if (f_rate) {
+        f_rate->segment<3>(3 * c[a]) += fe_rate.segment<3>(3 * a);
+        if (shift[a] != 0) period_force_rate[e] += shift[a] * fe_rate[3 * a];
+      }
     }
     if (K) pattern_->add(*K, e, Ke, 1.0, &period_period[e]);
   });
   if (mesh_.periodic_x()) {
     f[mesh_.period_dof()] += ordered_sum(period_force);
+    if (f_rate) (*f_rate)[mesh_.period_dof()] += ordered_sum(period_force_rate);
     if (K) pattern_->add_period_period(*K, ordered_sum(period_period));
   }
   const double alpha = material_.mass_damping_1_s;
-  if (alpha > 0 && v) f += alpha * (mass_ * (*v));
+  if (alpha > 0 && v) {
+    const Eigen::VectorXd f_mass = alpha * (mass_ * (*v));
+    f += f_mass;
+    if (f_rate) *f_rate += f_mass;
+  }
   if (alpha > 0 && K && cC != 0) *K += (cC * alpha) * mass_;
   return ordered_sum(energy);
 }

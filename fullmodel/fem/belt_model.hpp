@@ -37,9 +37,12 @@ class BeltModel {
 
   /// Internal force f(x, v) = f_elastic(x) + tau_KV K_material(x) v + alpha M v, and, if K is
   /// given, adds cK dfe/dx + cC (tau_KV K_material + alpha M) to it (K must have the pattern).
-  /// v may be null (static). Returns the elastic energy.
+  /// v may be null (static). If f_rate is given, it is set to the part of f that depends on v
+  /// (Kelvin-Voigt, mass-proportional damping and, on a moving belt, the Coriolis force): the
+  /// same f(x, v) - f(x, 0) in one pass instead of two. Returns the elastic energy.
   double internal_forces(const Eigen::VectorXd& x, const Eigen::VectorXd* v, Eigen::VectorXd& f,
-                         SparseMatrix* K, double cK = 1.0, double cC = 0.0) const;
+                         SparseMatrix* K, double cK = 1.0, double cC = 0.0,
+                         Eigen::VectorXd* f_rate = nullptr) const;
 
   /// Dead load of gravity g on the belt mass, N per dof.
   Eigen::VectorXd gravity_load(const Vec3& g) const;

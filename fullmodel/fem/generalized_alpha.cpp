@@ -100,6 +100,15 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
   const auto rep = newton.solve(sys, x1, "dynamic step at t = " + std::to_string(t_ + dt) + " s");
   Eigen::VectorXd v1, a1;
   kinematics(x1, v1, a1);
+  measured_work_J_ = 0;
+  if (!measured_.empty()) {
+    // Before the commit: the contributions' friction state is still the step's.
+    const Eigen::VectorXd xf = (1 - af) * x1 + af * x0;
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(x1.size());
+    bool symmetric = true;
+    for (const auto* c : measured_) c->add(xf, f, nullptr, symmetric);
+    measured_work_J_ = -f.dot(x1 - x0);
+  }
   x_ = x1;
   v_ = v1;
   a_ = a1;

@@ -5,6 +5,8 @@
 // Equilibrium at the intermediate point: M a(n+1-am) + f_int(x(n+1-af), v(n+1-af))
 // + contributions(x(n+1-af)) = f_ext, solved for x(n+1) by Newton; Kelvin-Voigt and mass-
 // proportional damping enter through f_int (BeltModel::internal_forces).
+#include <vector>
+
 #include "belt_problem.hpp"
 
 namespace beltlab::fem {
@@ -29,6 +31,18 @@ class GeneralizedAlpha {
   double alpha_m() const { return am_; }
   double alpha_f() const { return af_; }
 
+  /// From the next step on, measures the work that these force contributions (rolls, the belt's
+  /// self-contact, end moments) do on the belt in each step: -sum_c f_c(x_f) . (x(n+1) - x(n)),
+  /// the forces as the scheme applies them (at the alpha_f point, with the friction state of
+  /// the step, before its commit). Penalty contact stores energy and friction dissipates it, so
+  /// an energy balance of the belt needs this work (coupling::CouplingBalance). Costs one
+  /// evaluation of each contribution per step; an empty list turns it off.
+  void measure_work_of(std::vector<const ForceContribution*> contributions) {
+    measured_ = std::move(contributions);
+  }
+  /// That work over the last step, J (0 when nothing is measured).
+  double measured_work_J() const { return measured_work_J_; }
+
  private:
   Eigen::VectorXd resisting(const Eigen::VectorXd& x, const Eigen::VectorXd& v, SparseMatrix* K,
                             double cK, double cC, bool& symmetric) const;
@@ -36,6 +50,8 @@ class GeneralizedAlpha {
   double am_, af_, beta_, gamma_;
   Eigen::VectorXd x_, v_, a_;
   double t_ = 0;
+  std::vector<const ForceContribution*> measured_;
+  double measured_work_J_ = 0;
 };
 
 }  // namespace beltlab::fem

@@ -198,7 +198,7 @@ void CoupledBelt::advance(const Phase& ph, int index, long long first, double ph
 }
 
 namespace {
-constexpr char kCoupledMagic[8] = {'B', 'E', 'L', 'T', 'C', 'P', 'L', '1'};
+constexpr char kCoupledMagic[8] = {'B', 'E', 'L', 'T', 'C', 'P', 'L', '2'};
 }  // namespace
 
 CoupledBelt::SolverCounts CoupledBelt::counts() const {
@@ -322,6 +322,7 @@ void record_coupling_balances(const coupling::BeltBulkCoupling& coupled, double 
   rec.set("energy_balance_error", bal.energy_error(), "-");
   rec.set("energy_transfer_error", bal.energy_transfer_error(), "-");
   rec.set("energy_work_in_J", bal.work_in_J(), "J");
+  rec.set("energy_work_belt_contacts_J", bal.work_belt_contacts_J, "J");
   rec.set("energy_stored_change_J", bal.stored_change_J(), "J");
   rec.set("energy_dissipated_J", bal.dissipated_J(), "J");
   rec.set("energy_bulk_dissipated_J", bal.bulk_dissipated_J, "J");

@@ -63,6 +63,15 @@ TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[c
   CHECK(std::abs(r.real("static_roll_reaction_error")) < 0.03);
   // Both lumpings are partitions of unity: round-off only.
   CHECK(r.real("force_balance_error") < 1e-12);
+  // The energy budget of the coupled window closes once the rolls' and the overlap's work on
+  // the belt is counted (their penalty energy changes as the bed settles; without it a quick
+  // VF80 window gave -2.0): the residual is the integrator's numerical dissipation and
+  // round-off. Measured 7e-9 here (the contacts did 2.0 mJ of 2.7 mJ work in), 1.7e-6 over a
+  // quick VF80 window of 50 ms; 1e-3 is far below any missing term of that size.
+  INFO("energy balance error " << r.real("energy_balance_error") << ", contacts' work "
+                               << r.real("energy_work_belt_contacts_J") << " J, work in "
+                               << r.real("energy_work_in_J") << " J");
+  CHECK(std::abs(r.real("energy_balance_error")) < 1e-3);
   // The static coupling converges: the second round moves a middle-panel roll force by a few
   // per cent of the panel's sum at most (the bed re-settling by the belt's small deflection).
   CHECK(r.real("static_coupling_change") < 0.05);

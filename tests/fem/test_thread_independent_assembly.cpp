@@ -158,3 +158,25 @@ TEST_CASE("assembly: belt self-contact gives the same bits at 1, 2 and 3 threads
   REQUIRE(contact.summary(x).points_in_contact > 0);
   check_same_bits(model, &contact, x, Eigen::VectorXd::Zero(x.size()));
 }
+
+TEST_CASE("internal forces: the velocity-dependent part in one pass is f(x, v) - f(x, 0)",
+          "[fem]") {
+  // The coupling's damping work takes f_rate from the same pass as f (BeltModel::internal_forces)
+  // instead of a second, static pass: Kelvin-Voigt, mass-proportional damping and the Coriolis
+  // force of the moving, periodic strip (with its period dof). Equal up to the round-off of
+  // the difference of two passes: 1e-12 of |f|.
+  StripSpec spec = test::strip(1.2, 0.4, 24, 4);
+  spec.periodic_x = true;
+  BeltMaterial material = test::material(2.0, 1.0, 0.5, 0.1, 1e5, 0.01);
+  material.kelvin_voigt_time_s = 1e-3;
+  material.mass_damping_1_s = 0.7;
+  const BeltModel model{BeltMesh(spec), material, 3.0};
+  const Eigen::VectorXd x = perturbed(model.mesh(), 1.2);
+  const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(x.size(), -0.2, 0.3);
+  Eigen::VectorXd f, f_rate, f_static;
+  const double e1 = model.internal_forces(x, &v, f, nullptr, 1.0, 0.0, &f_rate);
+  const double e0 = model.internal_forces(x, nullptr, f_static, nullptr);
+  REQUIRE(f_rate.norm() > 1e-3 * f.norm());  // the rate terms are not negligible here
+  CHECK((f_rate - (f - f_static)).norm() <= 1e-12 * f.norm());
+  CHECK(e1 == e0);  // the elastic energy does not depend on v
+}
