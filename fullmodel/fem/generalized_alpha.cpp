@@ -1,5 +1,6 @@
 #include "generalized_alpha.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,13 +20,24 @@ GeneralizedAlpha::GeneralizedAlpha(BeltProblem& problem, double rho) : prob_(pro
 }
 
 Eigen::VectorXd GeneralizedAlpha::resisting(const Eigen::VectorXd& x, const Eigen::VectorXd& v,
-                                            SparseMatrix* K, double cK, double cC,
-                                            bool& symmetric) const {
+                                            SparseMatrix* K, double cK, double cC, bool& symmetric,
+                                            Eigen::VectorXd* f_measured) const {
   Eigen::VectorXd f;
   prob_.model().internal_forces(x, &v, f, K, cK, cC);
   // The Coriolis term of a moving belt adds cC G, G unsymmetric, to the tangent.
   if (K && cC != 0 && prob_.model().belt_speed() != 0) symmetric = false;
-  for (const auto* c : prob_.contributions) c->add(x, f, K, symmetric, cK);
+  if (f_measured) f_measured->setZero(f.size());
+  Eigen::VectorXd before;
+  for (const auto* c : prob_.contributions) {
+    const bool measured =
+        f_measured && std::find(measured_.begin(), measured_.end(), c) != measured_.end();
+    // A measured contribution's force is what its add() changed f by: f itself is summed as
+    // without the measurement, to the bit (the difference's round-off, 1e-16 of |f| per dof,
+    // is far below any energy the balance resolves).
+    if (measured) before = f;
+    c->add(x, f, K, symmetric, cK);
+    if (measured) *f_measured += f - before;
+  }
   return f;
 }
 
@@ -78,13 +90,18 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
     sys.reuse_key = key.str();
   }
   const SparseMatrix& M = prob_.model().mass();
+  // The measured contributions' force at the last evaluation, and the x1 it was made at.
+  Eigen::VectorXd measured_f, measured_at;
+  const bool measure = !measured_.empty();
   sys.evaluate = [&, dt](const Eigen::VectorXd& x1, Eigen::VectorXd& r, SparseMatrix* K,
                          bool& symmetric, double& scale) {
     Eigen::VectorXd v1, a1;
     kinematics(x1, v1, a1);
     const Eigen::VectorXd xf = (1 - af) * x1 + af * x0, vf = (1 - af) * v1 + af * v0;
     const Eigen::VectorXd am_acc = (1 - am) * a1 + am * a0;
-    const Eigen::VectorXd f = resisting(xf, vf, K, 1 - af, (1 - af) * g / (b * dt), symmetric);
+    const Eigen::VectorXd f = resisting(xf, vf, K, 1 - af, (1 - af) * g / (b * dt), symmetric,
+                                        measure ? &measured_f : nullptr);
+    if (measure) measured_at = x1;
     const Eigen::VectorXd inertia = M * am_acc;
     r = prob_.base_load + lambda * prob_.dead_load - inertia - f;
     if (K) *K += ((1 - am) / (b * dt * dt)) * M;
@@ -101,13 +118,17 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
   Eigen::VectorXd v1, a1;
   kinematics(x1, v1, a1);
   measured_work_J_ = 0;
-  if (!measured_.empty()) {
-    // Before the commit: the contributions' friction state is still the step's.
-    const Eigen::VectorXd xf = (1 - af) * x1 + af * x0;
-    Eigen::VectorXd f = Eigen::VectorXd::Zero(x1.size());
-    bool symmetric = true;
-    for (const auto* c : measured_) c->add(xf, f, nullptr, symmetric);
-    measured_work_J_ = -f.dot(x1 - x0);
+  if (measure) {
+    // The solve's last evaluation is almost always at the converged x1 (an accepted iterate);
+    // where it was not (a rejected trial), the force is evaluated there, before the commit:
+    // the contributions' friction state is still the step's.
+    if (measured_at.size() != x1.size() || measured_at != x1) {
+      const Eigen::VectorXd xf = (1 - af) * x1 + af * x0;
+      measured_f = Eigen::VectorXd::Zero(x1.size());
+      bool symmetric = true;
+      for (const auto* c : measured_) c->add(xf, measured_f, nullptr, symmetric);
+    }
+    measured_work_J_ = -measured_f.dot(x1 - x0);
   }
   x_ = x1;
   v_ = v1;

@@ -35,8 +35,9 @@ class GeneralizedAlpha {
   /// self-contact, end moments) do on the belt in each step: -sum_c f_c(x_f) . (x(n+1) - x(n)),
   /// the forces as the scheme applies them (at the alpha_f point, with the friction state of
   /// the step, before its commit). Penalty contact stores energy and friction dissipates it, so
-  /// an energy balance of the belt needs this work (coupling::CouplingBalance). Costs one
-  /// evaluation of each contribution per step; an empty list turns it off.
+  /// an energy balance of the belt needs this work (coupling::CouplingBalance). Taken from the
+  /// Newton solve's evaluation at the converged state (another evaluation only where the last
+  /// one was elsewhere); an empty list turns it off.
   void measure_work_of(std::vector<const ForceContribution*> contributions) {
     measured_ = std::move(contributions);
   }
@@ -44,8 +45,11 @@ class GeneralizedAlpha {
   double measured_work_J() const { return measured_work_J_; }
 
  private:
+  /// f_int(x, v) + contributions(x); with f_measured, the measured contributions' part of it
+  /// is also set there (measure_work_of).
   Eigen::VectorXd resisting(const Eigen::VectorXd& x, const Eigen::VectorXd& v, SparseMatrix* K,
-                            double cK, double cC, bool& symmetric) const;
+                            double cK, double cC, bool& symmetric,
+                            Eigen::VectorXd* f_measured = nullptr) const;
   BeltProblem& prob_;
   double am_, af_, beta_, gamma_;
   Eigen::VectorXd x_, v_, a_;
