@@ -48,10 +48,11 @@ TEST_CASE("coupling: a settled bed on the trough loads the rolls with belt and b
   CHECK(std::abs(r.real("roll_reaction_error")) < 0.005);
   // Both lumpings are partitions of unity: round-off only.
   CHECK(r.real("force_balance_error") < 1e-12);
-  // The energy budget over the window: the residual is the belt integrator's (rho_inf = 1:
-  // none) and the roll-contact penalty energy, not measured; 1 % of the largest term
-  // (measured -0.34 %).
-  CHECK(std::abs(r.real("energy_balance_error")) < 0.01);
+  // The energy budget over the window, the rolls' work on the belt counted: the residual is the
+  // belt integrator's (rho_inf = 1: none) and round-off. Measured 1.9e-5 (-0.34 % before the
+  // rolls' penalty energy and friction were counted); 1e-3 flags any term missing from the
+  // budget that is 0.1 % of the largest.
+  CHECK(std::abs(r.real("energy_balance_error")) < 1e-3);
   // Krause-Hettler at the bed's own load: the DIN section (here twice the inserted half section)
   // at the density that gives the bed's weight per metre of the 2 m period, and the middle roll
   // over it is the same roll force as over the section's baseline (round-off: 1e-12).
@@ -80,10 +81,10 @@ TEST_CASE("coupling: force and energy balances of a short loaded trough run at 1
                        << r.real("energy_transfer_error") << ", impulse error "
                        << r.real("impulse_balance_error"));
   CHECK(r.real("force_balance_error") < 1e-12);  // partitions of unity: round-off
-  // Work in (gravity, drive, pretension) = stored + dissipated: the residual is the roll-contact
-  // penalty energy and friction (0 here) and round-off; 1 % (measured -0.09 % with 0.4 s of
-  // loading and 0.15 s of transport).
-  CHECK(std::abs(r.real("energy_balance_error")) < 0.01);
+  // Work in (gravity, drive, pretension, the rolls on the belt) = stored + dissipated: the
+  // residual is round-off. Measured 1.1e-6 (-0.09 % before the rolls' work was counted); 1e-3
+  // flags a missing term of 0.1 % of the largest.
+  CHECK(std::abs(r.real("energy_balance_error")) < 1e-3);
   // The impulse the FEM received against what the DEM sent over the window differs by the
   // one-step lag and the linearisation: measured 0.34 %; 2 % flags a lost or doubled load.
   CHECK(r.real("impulse_balance_error") < 0.02);
