@@ -111,18 +111,8 @@ RunsFileContent read_runs(H5File& f, const std::string& what) {
 // The runs file as read through `open`; HDF5's own errors become InputErrors naming `what`.
 template <class Open>
 RunsFileContent read_with(const Open& open, const std::string& what) {
-  try {
-    H5::Exception::dontPrint();
-    H5File f = open();
-    return read_runs(f, what);
-  } catch (const H5::Exception& e) {
-    throw InputError(what + " cannot be read (" + e.getDetailMsg() + ")");
-  } catch (const InputError& e) {
-    // The dataset readers name the object, not the file.
-    const std::string message = e.what();
-    if (message.rfind(what, 0) == 0) throw;
-    throw InputError(what + ": " + message);
-  }
+  return io::read_hdf5_named(what, "cannot be read", open,
+                             [&](H5File& f) { return read_runs(f, what); });
 }
 
 }  // namespace

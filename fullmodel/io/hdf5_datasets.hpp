@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "fullmodel/core/error.hpp"
+
 namespace beltlab::io {
 
 // Strings are fixed-length, NUL-padded (hdf5_datasets.cpp says why); the readers refuse
@@ -50,6 +52,25 @@ std::string hdf5_image(const std::string& what, const std::function<void(H5::H5F
 /// Opens HDF5 file bytes (an image) read-only in memory; HDF5 copies them, so `image` may go.
 /// `what` names them in an InputError.
 H5::H5File open_hdf5_image(const std::string& image, const std::string& what);
+
+/// read(file) on the file that open() gives, every error an InputError that starts with `what`
+/// (the file's name, quoted): HDF5's own as "<what> <cannot> (<detail>)", and the dataset
+/// readers' InputErrors, which name the object, not the file, as "<what>: <message>".
+template <class Open, class Read>
+auto read_hdf5_named(const std::string& what, const std::string& cannot, const Open& open,
+                     const Read& read) {
+  try {
+    H5::Exception::dontPrint();
+    H5::H5File f = open();
+    return read(f);
+  } catch (const H5::Exception& e) {
+    throw InputError(what + " " + cannot + " (" + e.getDetailMsg() + ")");
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    if (message.rfind(what, 0) == 0) throw;
+    throw InputError(what + ": " + message);
+  }
+}
 
 /// The number of values of a dataset of rank 0 (scalar: 1), 1 or 2, after checking that the
 /// file stores them: a damaged header's extent would otherwise size the reader's buffer (the

@@ -193,16 +193,8 @@ RunRecord read_file(H5File& f, const std::string& what) {
 template <class Open>
 RunRecord read_with(const Open& open, const std::string& what) {
   try {
-    H5::Exception::dontPrint();
-    H5File f = open();
-    return read_file(f, what);
-  } catch (const H5::Exception& e) {
-    throw InputError("'" + what + "' cannot be read as beltlab results (" + e.getDetailMsg() + ")");
-  } catch (const InputError& e) {
-    // The string readers name the object, not the file.
-    const std::string message = e.what(), prefix = "'" + what + "'";
-    if (message.rfind(prefix, 0) == 0) throw;
-    throw InputError(prefix + ": " + message);
+    return read_hdf5_named("'" + what + "'", "cannot be read as beltlab results", open,
+                           [&](H5File& f) { return read_file(f, what); });
   } catch (const toml::parse_error& e) {
     throw InputError("'" + what + "': inputs/scene_toml is not TOML (" +
                      std::string(e.description()) + ")");
