@@ -122,7 +122,7 @@ std::string runs_file_image(const RunsFileContent& content) {
 }
 
 RunsFileContent read_runs_file_image(const std::string& image, const std::string& what) {
-  return read_with([&] { return io::open_hdf5_image(image, what); }, what);
+  return read_with([&] { return io::open_hdf5_image(image); }, what);
 }
 
 RunStore::RunStore(fs::path file, std::vector<std::string> names, bool fresh)

@@ -91,11 +91,11 @@ std::string hdf5_image(const std::string& what, const std::function<void(H5::H5F
   }
 }
 
-H5::H5File open_hdf5_image(const std::string& image, const std::string& what) {
+H5::H5File open_hdf5_image(const std::string& image) {
   H5::FileAccPropList fapl;
   fapl.setCore(1 << 20, false);
   if (H5Pset_file_image(fapl.getId(), const_cast<char*>(image.data()), image.size()) < 0)
-    throw InputError("'" + what + "': HDF5 refused the file image");
+    throw InputError("HDF5 refused the file image");
   return H5::H5File(in_memory_file_name(), H5F_ACC_RDONLY, H5::FileCreatPropList::DEFAULT, fapl);
 }
 

@@ -50,8 +50,8 @@ std::string in_memory_file_name();
 std::string hdf5_image(const std::string& what, const std::function<void(H5::H5File&)>& write);
 
 /// Opens HDF5 file bytes (an image) read-only in memory; HDF5 copies them, so `image` may go.
-/// `what` names them in an InputError.
-H5::H5File open_hdf5_image(const std::string& image, const std::string& what);
+/// Its InputError does not name the bytes: open it inside read_hdf5_named, which does.
+H5::H5File open_hdf5_image(const std::string& image);
 
 /// read(file) on the file that open() gives, every error an InputError that starts with `what`
 /// (the file's name, quoted): HDF5's own as "<what> <cannot> (<detail>)", and the dataset

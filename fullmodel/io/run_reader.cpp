@@ -215,7 +215,7 @@ RunRecord read_hdf5(const std::filesystem::path& file) {
 }
 
 RunRecord read_hdf5_image(const std::string& image, const std::string& what) {
-  return read_with([&] { return open_hdf5_image(image, what); }, what);
+  return read_with([&] { return open_hdf5_image(image); }, what);
 }
 
 }  // namespace beltlab::io
