@@ -43,6 +43,10 @@ void BeltProblem::commit(const Eigen::VectorXd& x) {
   for (auto* c : contributions) c->commit(x);
 }
 
+void BeltProblem::begin_step(double dt, double evaluation_fraction) {
+  for (auto* c : contributions) c->begin_step(dt, evaluation_fraction);
+}
+
 LoadRamp LoadRamp::start(double lambda0, int steps) {
   LoadRamp r;
   r.load_factor = lambda0;

@@ -57,6 +57,8 @@ class BeltProblem {
                    const std::string& label,
                    const std::function<void(const LoadRamp& ramp)>& after_increment);
   void commit(const Eigen::VectorXd& x);
+  /// ForceContribution::begin_step for every contribution.
+  void begin_step(double dt_s, double evaluation_fraction);
 
  private:
   const BeltModel& model_;

@@ -110,6 +110,8 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
     scale =
         std::max({inertia.norm(), f.norm() * 1e-2, prob_.dead_load.norm(), prob_.base_load.norm()});
   };
+  // The forces are evaluated at the alpha_f point, (1 - af) of the way through the step.
+  prob_.begin_step(dt, 1 - af);
   // Predictor: constant velocity.
   Eigen::VectorXd x1 = x0 + dt * v0;
   for (Eigen::Index i = 0; i < x1.size(); ++i)

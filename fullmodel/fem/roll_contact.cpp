@@ -17,8 +17,77 @@ RollContact::RollContact(const BeltModel& model, std::vector<IdlerRoll> rolls,
   slip_.assign(rolls_.size() * nq, 0.0);
   const auto& mesh = model_.mesh();
   committed_ = point_positions(mesh.reference());
+  committed_tangent_ = point_tangents(mesh.reference());
   committed_period_ = mesh.period(mesh.reference());
+  for (const Vec3& t : committed_tangent_) a1_norm_.push_back(t.norm());
+  build_rows();
+  transport_history(0);
   set_period_origin(mesh.x0());
+}
+
+void RollContact::build_rows() {
+  const auto& qps = model_.quadrature();
+  std::vector<int> order(qps.size());
+  for (size_t k = 0; k < qps.size(); ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return qps[a].eta != qps[b].eta ? qps[a].eta < qps[b].eta : qps[a].xi < qps[b].xi;
+  });
+  // The points of one row share eta to the bit (the same element row and Gauss point); the
+  // tolerance only guards against a future quadrature that computes eta per element.
+  const double tol = 1e-9 * std::max(1.0, model_.mesh().width());
+  row_.assign(qps.size(), 0);
+  position_in_row_.assign(qps.size(), 0);
+  for (size_t i = 0; i < order.size(); ++i) {
+    if (i == 0 || qps[order[i]].eta - qps[order[i - 1]].eta > tol) rows_.emplace_back();
+    row_[order[i]] = static_cast<int>(rows_.size()) - 1;
+    position_in_row_[order[i]] = static_cast<int>(rows_.back().size());
+    rows_.back().push_back(order[i]);
+  }
+}
+
+void RollContact::transport_history(double distance) {
+  const auto& qps = model_.quadrature();
+  const size_t nq = qps.size(), nr = rolls_.size();
+  slip_now_.resize(slip_.size());
+  committed_now_.resize(nq);
+  if (distance == 0) {
+    slip_now_ = slip_;
+    committed_now_ = committed_;
+    return;
+  }
+  const auto& mesh = model_.mesh();
+  const bool periodic = mesh.periodic_x();
+  const double L = mesh.length();
+  for (size_t k = 0; k < nq; ++k) {
+    // The material at X_k now was at X_k - d; X runs at v / |A1|, as in the shell's transport
+    // term (docs/fem.md).
+    const double d = distance / a1_norm_[k];
+    committed_now_[k] = committed_[k] - d * committed_tangent_[k];
+    const auto& row = rows_[row_[k]];
+    const long m = static_cast<long>(row.size());
+    // X of the j-th point of the row, j taken periodically (an image one period on) or clamped
+    // to the row (open ends: the upstream end keeps its own history).
+    auto wrap = [&](long j) { return periodic ? ((j % m) + m) % m : std::clamp(j, 0L, m - 1); };
+    auto X = [&](long j) {
+      const double shift = periodic ? L * static_cast<double>((j - wrap(j)) / m) : 0.0;
+      return qps[row[wrap(j)]].xi + shift;
+    };
+    const double t = qps[k].xi - d;
+    long j = position_in_row_[k];
+    while (j > -m && X(j) > t) --j;
+    while (j < 2 * m && X(j + 1) < t) ++j;
+    const double span = X(j + 1) - X(j);
+    const double w = span > 0 ? std::clamp((t - X(j)) / span, 0.0, 1.0) : 0.0;
+    const int lo = row[wrap(j)], hi = row[wrap(j + 1)];
+    for (size_t r = 0; r < nr; ++r)
+      slip_now_[r * nq + k] = (1 - w) * slip_[r * nq + lo] + w * slip_[r * nq + hi];
+  }
+}
+
+void RollContact::begin_step(double dt, double evaluation_fraction) {
+  const double v = model_.belt_speed();
+  commit_transport_m_ = v * dt;
+  transport_history(v * evaluation_fraction * dt);
 }
 
 void RollContact::set_period_origin(double x) {
@@ -43,7 +112,7 @@ RollContact::ImageOffset RollContact::image_offset(int r, double xp, double P) c
 }
 
 RollContact::Relative RollContact::relative(int r, int k, const Vec3& xp, double P) const {
-  Relative out{xp, committed_[k], 0.0};
+  Relative out{xp, committed_now_[k], 0.0};
   if (!model_.mesh().periodic_x()) return out;
   const auto img = image_offset(r, xp.x(), P);
   out.x.x() -= img.offset;
@@ -56,6 +125,14 @@ RollContact::Relative RollContact::relative(int r, int k, const Vec3& xp, double
 }
 
 std::vector<Vec3> RollContact::point_positions(const Eigen::VectorXd& x) const {
+  return interpolate_points(x, 0);
+}
+
+std::vector<Vec3> RollContact::point_tangents(const Eigen::VectorXd& x) const {
+  return interpolate_points(x, 1);
+}
+
+std::vector<Vec3> RollContact::interpolate_points(const Eigen::VectorXd& x, int derivative) const {
   const auto& qps = model_.quadrature();
   const auto& mesh = model_.mesh();
   std::vector<Vec3> out(qps.size());
@@ -63,7 +140,7 @@ std::vector<Vec3> RollContact::point_positions(const Eigen::VectorXd& x) const {
   for (size_t k = 0; k < qps.size(); ++k) {
     const int e = qps[k].element, n = static_cast<int>(mesh.element_control_points(e).size());
     Vec3 p = Vec3::Zero();
-    for (int a = 0; a < n; ++a) p += qps[k].shape[0][a] * mesh.element_point(x, e, a);
+    for (int a = 0; a < n; ++a) p += qps[k].shape[derivative][a] * mesh.element_point(x, e, a);
     out[k] = p;
   }
   return out;
@@ -93,7 +170,7 @@ RollContact::PointForce RollContact::point_force(int r, int k, const Vec3& x,
   if (p_.friction > 0) {
     const Vec3& a = roll.axis;
     const size_t nq = model_.quadrature().size();
-    const double ut = slip_[r * nq + k] + (x - x_committed).dot(a);
+    const double ut = slip_now_[r * nq + k] + (x - x_committed).dot(a);
     const double kt = p_.tangential_penalty_Pa_m, cap = p_.friction * p;
     pf.u_t = ut;
     if (std::abs(kt * ut) <= cap) {
@@ -189,6 +266,9 @@ void RollContact::commit(const Eigen::VectorXd& x) {
   const auto pos = point_positions(x);
   const size_t nq = pos.size();
   const double P = model_.mesh().period(x);
+  // The history carried over the whole step; the evaluations below read it, the loop writes
+  // the new one into slip_.
+  transport_history(commit_transport_m_);
   if (p_.friction > 0)
     for (size_t r = 0; r < rolls_.size(); ++r)
       for (size_t k = 0; k < nq; ++k) {
@@ -207,18 +287,26 @@ void RollContact::commit(const Eigen::VectorXd& x) {
         }
       }
   committed_ = pos;
+  committed_tangent_ = point_tangents(x);
   committed_period_ = P;
+  commit_transport_m_ = 0;
+  transport_history(0);
 }
 
 void RollContact::restore_committed_state(CommittedState state) {
-  if (state.slip.size() != slip_.size() || state.positions.size() != committed_.size())
+  if (state.slip.size() != slip_.size() || state.positions.size() != committed_.size() ||
+      state.tangents.size() != committed_.size())
     throw std::invalid_argument(
-        "RollContact::restore_committed_state: " + std::to_string(state.slip.size()) +
-        " slips and " + std::to_string(state.positions.size()) + " points for " +
-        std::to_string(slip_.size()) + " and " + std::to_string(committed_.size()));
+        "RollContact::restore_committed_state: " + std::to_string(state.slip.size()) + " slips, " +
+        std::to_string(state.positions.size()) + " points and " +
+        std::to_string(state.tangents.size()) + " tangents for " + std::to_string(slip_.size()) +
+        " and " + std::to_string(committed_.size()));
   slip_ = std::move(state.slip);
   committed_ = std::move(state.positions);
+  committed_tangent_ = std::move(state.tangents);
   committed_period_ = state.period;
+  commit_transport_m_ = 0;
+  transport_history(0);
 }
 
 std::vector<RollForces> RollContact::roll_forces(const Eigen::VectorXd& x) const {

@@ -6,6 +6,16 @@
 // return mapping (Wriggers, Computational Contact Mechanics, 2nd ed., sec. 5.2). Sliding makes
 // the tangent unsymmetric (the cap depends on p), which is why UMFPACK is kept for those solves.
 //
+// The elastic slip belongs to the belt's material, which moves through the Eulerian mesh at the
+// belt speed v (docs/fem.md "Eulerian moving belt"): over a dynamic step the history that a
+// quadrature point at X sees is the one committed at X - v dt / |A1| (linear interpolation
+// between the quadrature points of its row along X), and its slip increment is the material's
+// axial motion, x(X, t + dt) - x(X - v dt / |A1|, t) (the committed position carried upstream
+// by its tangent x,X). This is the brush model of rolling contact (Johnson, Contact Mechanics,
+// sec. 8.4): material enters the contact with no slip. Kept at a fixed X, the history would
+// hold any axial force a transient left there, and the idler loads would depend on the FEM step
+// (docs/coupling.md "Accuracy of the step"). Static solves have no transport (v dt = 0).
+//
 // On a belt periodic in x the rolls are periodic with it: a roll given at x sits at
 // o + (x - o) P/L in the current state (P the current, L the reference period, o the origin,
 // set_period_origin, best the belt point held in x), so that the
@@ -41,6 +51,7 @@ class RollContact : public ForceContribution {
   RollContact(const BeltModel& model, std::vector<IdlerRoll> rolls, ContactParameters params);
   void add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K, bool& symmetric,
            double tangent_scale = 1.0) const override;
+  void begin_step(double dt_s, double evaluation_fraction) override;
   void commit(const Eigen::VectorXd& x) override;
   double force_scale() const override { return scale_; }
 
@@ -54,14 +65,16 @@ class RollContact : public ForceContribution {
   /// Forces on each roll at x (after the last commit's friction state).
   std::vector<RollForces> roll_forces(const Eigen::VectorXd& x) const;
   /// The friction history of the last commit: per (roll, quadrature point) the elastic slip,
-  /// and the quadrature points' positions and the period at the commit. With x, all that an
-  /// evaluation reads that changes during a run (a restart saves and restores it).
+  /// and the quadrature points' positions, tangents x,X and the period at the commit. With x,
+  /// all that an evaluation reads that changes during a run (a restart saves and restores it).
   struct CommittedState {
     std::vector<double> slip;
-    std::vector<Vec3> positions;
+    std::vector<Vec3> positions, tangents;
     double period = 0;
   };
-  CommittedState committed_state() const { return {slip_, committed_, committed_period_}; }
+  CommittedState committed_state() const {
+    return {slip_, committed_, committed_tangent_, committed_period_};
+  }
   /// std::invalid_argument if the sizes do not fit this contact's rolls and quadrature.
   void restore_committed_state(CommittedState state);
   /// Smallest gap between each roll and the belt at x, m.
@@ -86,6 +99,16 @@ class RollContact : public ForceContribution {
   /// commit (friction).
   PointForce point_force(int roll, int qp, const Vec3& x, const Vec3& x_committed) const;
   std::vector<Vec3> point_positions(const Eigen::VectorXd& x) const;
+  /// The quadrature points' tangents x,X (m/m) at x.
+  std::vector<Vec3> point_tangents(const Eigen::VectorXd& x) const;
+  /// sum_a N_a x_a at each quadrature point, N its shape function (derivative 0) or one of its
+  /// derivatives (ShellQuadraturePoint::shape).
+  std::vector<Vec3> interpolate_points(const Eigen::VectorXd& x, int derivative) const;
+  /// Sets the history the evaluations read (slip_now_, committed_now_) to the committed one
+  /// carried distance_m downstream with the material (class comment).
+  void transport_history(double distance_m);
+  /// The quadrature points' rows along X (equal eta), each sorted by X.
+  void build_rows();
   /// Periodic belt: the x offset subtracted from a belt point at x_point to put it in roll r's
   /// frame at period P (roll displacement plus the nearest image), and its derivative in P.
   struct ImageOffset {
@@ -104,10 +127,18 @@ class RollContact : public ForceContribution {
   std::vector<IdlerRoll> rolls_;
   ContactParameters p_;
   double half_thickness_;
-  // Friction history per (roll, quadrature point): elastic slip and committed position.
-  std::vector<double> slip_;
-  std::vector<Vec3> committed_;
+  // Friction history per (roll, quadrature point): elastic slip and committed position, and
+  // the same carried with the material to the point of evaluation (transport_history).
+  std::vector<double> slip_, slip_now_;
+  std::vector<Vec3> committed_, committed_tangent_, committed_now_;
   double committed_period_ = 0;
+  // The belt speed's reach per step: the commit's (v dt) once begin_step has set it.
+  double commit_transport_m_ = 0;
+  // Rows along X: row_[k] the row of point k, rows_[row] its points by increasing X;
+  // position_in_row_[k] the index of k there; a1_norm_[k] = |A1| of the reference at k.
+  std::vector<std::vector<int>> rows_;
+  std::vector<int> row_, position_in_row_;
+  std::vector<double> a1_norm_;
   // Periodic: each roll's reference position as a fraction of the period, (x - o)/L.
   std::vector<double> period_fraction_;
   double period_origin_ = 0;

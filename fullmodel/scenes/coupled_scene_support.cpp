@@ -198,7 +198,7 @@ void CoupledBelt::advance(const Phase& ph, int index, long long first, double ph
 }
 
 namespace {
-constexpr char kCoupledMagic[8] = {'B', 'E', 'L', 'T', 'C', 'P', 'L', '2'};
+constexpr char kCoupledMagic[8] = {'B', 'E', 'L', 'T', 'C', 'P', 'L', '3'};
 }  // namespace
 
 CoupledBelt::SolverCounts CoupledBelt::counts() const {

@@ -254,6 +254,7 @@ void RollFrictionHistory::fields(io::BinaryWriter& w) const {
   const auto friction = contact.committed_state();
   w(friction.slip);
   w(friction.positions);
+  w(friction.tangents);
   w(friction.period);
 }
 
@@ -261,10 +262,12 @@ void RollFrictionHistory::fields(io::BinaryReader& r) {
   fem::RollContact::CommittedState friction;
   r(friction.slip);
   r(friction.positions);
+  r(friction.tangents);
   r(friction.period);
   const auto here = contact.committed_state();
   if (friction.slip.size() != here.slip.size() ||
-      friction.positions.size() != here.positions.size())
+      friction.positions.size() != here.positions.size() ||
+      friction.tangents.size() != here.positions.size())
     r.fail("the roll contact's friction history does not fit the scene's rolls");
   contact.restore_committed_state(std::move(friction));
 }

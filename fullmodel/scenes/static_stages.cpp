@@ -9,7 +9,7 @@
 namespace beltlab::fullmodel {
 
 namespace {
-constexpr char kStaticMagic[8] = {'B', 'E', 'L', 'T', 'S', 'T', 'A', '1'};
+constexpr char kStaticMagic[8] = {'B', 'E', 'L', 'T', 'S', 'T', 'A', '2'};
 }  // namespace
 
 StaticStages::StaticStages(fem::BeltProblem& problem, fem::NewtonSolver& newton, Eigen::VectorXd& x,
