@@ -45,6 +45,13 @@ void PipeScene::declare_keys(io::SceneSchema& s) const {
                      "for each static coupling round (and the bed re-settles after it)"));
   s.add(io::int_key("run.static_iterations", 3, 1, 100,
                     "rounds of static coupling (bed forces -> static belt -> bed re-settles)"));
+  s.add(io::real_key("run.static_support_tolerance", "-", 0.005, 1e-6, 0.5,
+                     "a static coupling window's mean bed forces on the belt count once they "
+                     "carry the bed's weight to this fraction (a bed still re-settling after the "
+                     "belt moved carries less or more); otherwise the next window is taken"));
+  s.add(io::int_key("run.static_max_windows", 8, 1, 1000,
+                    "most run.preload_window windows a static coupling round takes to find a "
+                    "bed that carries its weight (then it warns and takes the last)"));
   s.add(io::real_key("run.couple_time", "s", 0.1, 0.0, 1e4,
                      "coupled belt and bulk before the window (the belt takes the bulk load)"));
   s.add(io::real_key("run.measure_time", "s", 0.05, 0.0, 1e4,
@@ -292,20 +299,59 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   const double window_s = static_cast<double>(n_avg) * bulk.options().dt;
   const int iterations = static_cast<int>(run_keys.integer("static_iterations"));
   const int load_steps = static_cast<int>(root.sub("solver").integer("load_steps"));
+  const double support_tolerance = run_keys.real("static_support_tolerance");
+  const int max_windows = static_cast<int>(run_keys.integer("static_max_windows"));
   std::vector<Vec3> mean;
   std::vector<double> last_mid;
   double change = NAN;
+  // The window being averaged: its steps so far, how many windows the round took, and whether
+  // the last complete one carried the bed's weight (then the round's mean is frozen). The mean
+  // of the forces on the belt is the bed's weight less its rate of change of momentum over the
+  // window: a bed still falling onto (or rebounding from) the belt's new shape does not carry
+  // its weight, and its forces would load the belt by that much less (measured on VF80 with the
+  // overlap at 180 deg: -4.8 % of the belt + bulk weight from one 0.05 s window, 4e-4 from 0.15 s).
+  long long window_steps = 0;
+  int windows = 0;
+  bool supported = false;
+  double support_error = NAN;
+  const Vec3 down = g.normalized();
   for (int it = 0; it < iterations; ++it) {
     const std::string label = "static coupling " + std::to_string(it + 1);
-    Phase forces(label + ": bed forces", window_s);
+    Phase forces(label + ": bed forces", window_s * max_windows, [&] { return supported; });
     forces.start = [&](bool resumed) {
-      if (!resumed) mean.assign(nodes.size(), Vec3::Zero());
+      if (resumed) return;
+      mean.assign(nodes.size(), Vec3::Zero());
+      window_steps = 0;
+      windows = 0;
+      supported = false;
     };
     forces.each_step = [&] {
+      if (supported) return;  // the stop rule is checked every 100 steps: the mean is kept
       const auto& f = belt_wall.nodal_forces();
       for (size_t n = 0; n < mean.size(); ++n) mean[n] += f[n] / static_cast<double>(n_avg);
+      if (++window_steps < n_avg) return;
+      ++windows;
+      Vec3 total = Vec3::Zero();
+      for (const auto& m : mean) total += m;
+      const double weight = bulk.particles().total_mass() * g.norm();
+      support_error = (total.dot(down) - weight) / weight;
+      supported = std::abs(support_error) <= support_tolerance;
+      // Another window unless this one held or it was the last: the last is kept either way.
+      if (!supported && windows < max_windows) {
+        mean.assign(nodes.size(), Vec3::Zero());
+        window_steps = 0;
+      }
     };
     forces.end = [&, label](double) {
+      if (!supported)
+        rec.warn(label + ": the bed's mean forces on the belt carry its weight to " +
+                 std::to_string(100 * support_error) + " % after " + std::to_string(windows) +
+                 " windows of run.preload_window (run.static_support_tolerance " +
+                 std::to_string(100 * support_tolerance) +
+                 " %): the bed is still moving; raise run.static_max_windows or "
+                 "run.preload_window");
+      rec.set("static_bed_support_error", support_error, "-");
+      rec.set("static_bed_windows", static_cast<long long>(windows));
       prob.base_load = rig->pull + rig->weight;
       prob.dead_load = transfer.belt_loads(model, mean);
       prob.solve_static(newton, rig->x, load_steps, label + " (" + load_case + ")");
@@ -353,6 +399,10 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
     checkpoints.bind("round_start_s", round_start);
     checkpoints.bind("bed_filled", filled);
     checkpoints.bind("mean_node_forces", mean);
+    checkpoints.bind("static_window_steps", window_steps);
+    checkpoints.bind("static_windows", windows);
+    checkpoints.bind("static_supported", supported);
+    checkpoints.bind("static_support_error", support_error);
     checkpoints.bind("static_last_middle_N", last_mid);
     checkpoints.bind("static_change", change);
   }

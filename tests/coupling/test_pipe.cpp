@@ -57,10 +57,16 @@ TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[c
   CHECK(std::abs(r.real("fill_achieved") / 0.4 - 1) < 0.03);
   CHECK(r.real("lost_particles") == 0);
   // The static load path: the belt loaded with the settled bed's mean contact forces puts
-  // belt + bulk weight on the rolls, up to the bed's residual motion (rms speed about 0.02 m/s
-  // after the settling, and the re-settling after the belt's deflection; the forces are averaged
-  // over 50 ms windows): within 3 % (measured 0.16 % after one round, 1.4 % after two).
-  CHECK(std::abs(r.real("static_roll_reaction_error")) < 0.03);
+  // belt + bulk weight on the rolls. Each round's window counts once the bed's mean forces carry
+  // its weight to run.static_support_tolerance (0.5 %): a bed still re-settling after the belt
+  // moved carries less or more (1.4 % here after two rounds of one 50 ms window each, before
+  // 2026-12-18; -4.8 % on the full VF80 with the overlap at 180 deg). The rolls then carry belt
+  // + bulk weight to that tolerance times the bulk's share of the weight, plus the static
+  // solve's residual (1e-6 of the force scale): 0.6 %.
+  INFO("bed support error " << r.real("static_bed_support_error") << " after "
+                            << r.real("static_bed_windows") << " windows");
+  CHECK(std::abs(r.real("static_bed_support_error")) <= 0.005);
+  CHECK(std::abs(r.real("static_roll_reaction_error")) < 0.006);
   // Both lumpings are partitions of unity: round-off only.
   CHECK(r.real("force_balance_error") < 1e-12);
   // The energy budget of the coupled window closes once the rolls' and the overlap's work on
@@ -75,4 +81,25 @@ TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[c
   // The static coupling converges: the second round moves a middle-panel roll force by a few
   // per cent of the panel's sum at most (the bed re-settling by the belt's small deflection).
   CHECK(r.real("static_coupling_change") < 0.05);
+}
+
+TEST_CASE("pipe: a static coupling window whose bed does not carry its weight is not taken",
+          "[coupling][pipe]") {
+  // A tolerance that no window meets (the bed's forces scatter by more than 1e-6 of its weight
+  // from window to window): every round takes all run.static_max_windows windows and warns,
+  // naming the keys, and the last window's forces still load the belt.
+  const io::RunRecord r = run_small_pipe("VF40", {{"run.settle_time", "0.6"},
+                                                  {"run.measure_time", "0"},
+                                                  {"run.static_iterations", "1"},
+                                                  {"run.insertion_rounds", "1"},
+                                                  {"run.static_support_tolerance", "1e-6"},
+                                                  {"run.static_max_windows", "2"}});
+  CHECK(r.real("static_bed_windows") == 2);
+  CHECK(std::abs(r.real("static_bed_support_error")) > 1e-6);
+  bool warned = false;
+  for (const auto& w : r.warnings)
+    warned = warned || (w.find("run.static_max_windows") != std::string::npos &&
+                        w.find("carry its weight") != std::string::npos);
+  CHECK(warned);
+  CHECK(r.real("static_roll_reaction_sum_z_N") > r.real("belt_weight_N"));
 }

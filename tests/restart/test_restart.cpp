@@ -441,12 +441,17 @@ TEST_CASE("pipe with modified Newton resumes within the Newton tolerance", "[res
 
 namespace {
 // The tiny pipe without coupled steps (run.measure_time = 0, as the shipped file): two insertion
-// rounds, two static coupling rounds; its solver steps are the DEM steps of these phases.
+// rounds, two static coupling rounds; its solver steps are the DEM steps of these phases. Each
+// round's bed forces take two windows: a support tolerance no window meets (1e-6 of the bed's
+// weight) and at most two windows, so that the phases' steps are known and a file can fall in a
+// round's second window (the window's count and outcome restored).
 std::vector<io::Override> tiny_static_pipe() {
   auto o = tiny_pipe(false);  // later overrides win: the coupled steps' keys go unused
-  o.insert(
-      o.end(),
-      {{"run.insertion_rounds", "2"}, {"run.static_iterations", "2"}, {"run.measure_time", "0"}});
+  o.insert(o.end(), {{"run.insertion_rounds", "2"},
+                     {"run.static_iterations", "2"},
+                     {"run.measure_time", "0"},
+                     {"run.static_support_tolerance", "1e-6"},
+                     {"run.static_max_windows", "2"}});
   return o;
 }
 const std::vector<std::string> kStaticPipeClock = {"wall_time_s", "factorise_time_s",
@@ -454,26 +459,31 @@ const std::vector<std::string> kStaticPipeClock = {"wall_time_s", "factorise_tim
 }  // namespace
 
 // Its DEM steps (dt 0.124 ms): the settling rounds 1-405 and 406-810 (neither bed at rest, each
-// its 0.05 s), then two static coupling rounds of a bed-forces phase and a re-settling phase of 81
-// steps each (10 ms): 811-891, 892-972, 973-1053, 1054-1134.
+// its 0.05 s), then two static coupling rounds of a bed-forces phase of two 81-step windows
+// (10 ms each) and a re-settling phase of 81 steps: 811-972 (windows 811-891, 892-972),
+// 973-1053, 1054-1215, 1216-1296. A run writes a file every N steps: its last is the one resumed.
 TEST_CASE("a filled pipe without coupled steps resumes bitwise in its settling rounds",
           "[restart][pipe]") {
-  // The file at step 600, in the second round, after its insertion (particles and RNG from the
+  // The file at step 700, in the second round, after its insertion (particles and RNG from the
   // file, the round's start and the last insertion's unplaced count bound).
-  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 600,
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 700,
                                           "beltlab_restart_pipe_settling", 1,
                                           kStaticPipeClock) == 1);
 }
 
 TEST_CASE("a filled pipe without coupled steps resumes bitwise in its static coupling",
           "[restart][pipe]") {
-  // At step 1000, inside the second round's bed forces: after the first static solve (belt x,
+  // At step 1100, inside the second round's bed forces: after the first static solve (belt x,
   // friction history, solver counts, the last roll forces restored), with the mean node forces
-  // half summed. At step 891, the last of the first round's bed forces: the resumed run enters
-  // the phase after its last step and does its static solve.
-  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 1000,
+  // of its first window half summed. At step 900, in the first round's second window (the
+  // first window's count and outcome restored). At step 972, the last of the first round's bed
+  // forces: the resumed run enters the phase after its last step and does its static solve.
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 1100,
                                           "beltlab_restart_pipe_static", 1, kStaticPipeClock) == 4);
-  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 891,
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 900,
+                                          "beltlab_restart_pipe_static_window", 1,
+                                          kStaticPipeClock) == 2);
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 972,
                                           "beltlab_restart_pipe_static_end", 1,
                                           kStaticPipeClock) == 2);
 }
@@ -482,7 +492,7 @@ TEST_CASE(
     "a filled pipe without coupled steps killed by SIGKILL in its static coupling and resumed "
     "gives the unbroken run's HDF5 file bitwise",
     "[restart][pipe][cli]") {
-  // The one file at DEM step 1000 (of 1134), inside the second static coupling round.
-  CHECK(check_pipe_killed_and_resumed(tiny_static_pipe(), 1000,
+  // The one file at DEM step 1100 (of 1296), inside the second static coupling round.
+  CHECK(check_pipe_killed_and_resumed(tiny_static_pipe(), 1100,
                                       "beltlab_restart_kill_static_pipe") == 4);
 }
