@@ -21,14 +21,17 @@ endif()
 
 include(cmake/Dependencies.cmake)
 
-# Code version, echoed into every results file.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE BELTLAB_GIT_VERSION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT BELTLAB_GIT_VERSION)
-  set(BELTLAB_GIT_VERSION "unknown")
-endif()
-configure_file(fullmodel/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/beltlab/version.hpp @ONLY)
+# Code version, echoed into every results file: stamped at configure time (so that the header
+# exists) and again at every build (cmake/stamp_version.cmake).
+set(BELTLAB_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+  -DIN=${CMAKE_SOURCE_DIR}/fullmodel/core/version.hpp.in
+  -DOUT=${CMAKE_BINARY_DIR}/generated/beltlab/version.hpp)
+execute_process(COMMAND ${CMAKE_COMMAND} ${BELTLAB_VERSION_ARGS}
+  -P ${CMAKE_SOURCE_DIR}/cmake/stamp_version.cmake)
+add_custom_target(beltlab_version
+  COMMAND ${CMAKE_COMMAND} ${BELTLAB_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/stamp_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/beltlab/version.hpp
+  COMMENT "Stamping the code version" VERBATIM)
 
 add_subdirectory(fullmodel)
 add_subdirectory(batch)
@@ -36,6 +39,9 @@ add_subdirectory(calibration)
 add_subdirectory(baselines)
 add_subdirectory(studies)
 add_subdirectory(cli)
+# beltlab_fullmodel includes beltlab/version.hpp; the targets that include it too (the CLI)
+# link beltlab_fullmodel and so are built after it.
+add_dependencies(beltlab_fullmodel beltlab_version)
 
 if(BELTLAB_FUZZ)
   add_subdirectory(fuzz)

@@ -18,7 +18,9 @@ struct beltlab::io::binary_detail::Raw<beltlab::dem::ContactHistory> : std::true
 namespace beltlab::dem {
 
 namespace {
-constexpr char kMagic[8] = {'B', 'E', 'L', 'T', 'D', 'E', 'M', '1'};
+// Format 2 adds the wall lists' own build positions and rebuild count.
+constexpr char kMagic[8] = {'B', 'E', 'L', 'T', 'D', 'E', 'M', '2'};
+constexpr char kMagicFormat1[8] = {'B', 'E', 'L', 'T', 'D', 'E', 'M', '1'};
 }  // namespace
 
 void DemCheckpoint::save(const DemSystem& s, std::ostream& o) {
@@ -27,6 +29,7 @@ void DemCheckpoint::save(const DemSystem& s, std::ostream& o) {
   put(s.time_);
   put(s.steps_);
   put(s.rebuilds_);
+  put(s.wall_rebuilds_);
   put(s.max_radius_);
   put(static_cast<unsigned char>(s.forces_valid_ ? 1 : 0));
   const ParticleArrays& p = s.p_;
@@ -52,6 +55,7 @@ void DemCheckpoint::save(const DemSystem& s, std::ostream& o) {
   put(s.wall_hist_);
   put(s.wall_touch_);
   put(s.built_position_);
+  put(s.wall_built_position_);
   put(static_cast<uint64_t>(s.walls_.size()));
   for (const auto& w : s.walls_) w->save_state(o);
   if (!o) throw OutputError("DEM checkpoint: write failed");
@@ -60,12 +64,17 @@ void DemCheckpoint::save(const DemSystem& s, std::ostream& o) {
 void DemCheckpoint::load(DemSystem& s, std::istream& i) {
   char magic[8];
   i.read(magic, 8);
+  if (i && std::memcmp(magic, kMagicFormat1, 8) == 0)
+    throw InputError(
+        "DEM checkpoint: written in format 1 by an older beltlab; this build reads format 2 "
+        "(rerun from the start)");
   if (!i || std::memcmp(magic, kMagic, 8) != 0)
     throw InputError("DEM checkpoint: not a beltlab DEM checkpoint (bad magic)");
   io::BinaryReader get(i, "DEM checkpoint");
   s.time_ = get.get<double>();
   s.steps_ = get.get<long long>();
   s.rebuilds_ = get.get<long long>();
+  s.wall_rebuilds_ = get.get<long long>();
   s.max_radius_ = get.get<double>();
   s.forces_valid_ = get.get<unsigned char>() != 0;
   ParticleArrays& p = s.p_;
@@ -99,6 +108,10 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
   get(s.wall_hist_);
   get(s.wall_touch_);
   get(s.built_position_);
+  get(s.wall_built_position_);
+  for (const auto* built : {&s.built_position_, &s.wall_built_position_})
+    if (!built->empty() && built->size() != n)
+      throw InputError("DEM checkpoint: build positions do not match the particles");
   auto check_csr = [&](const std::vector<int>& off, size_t entries, const char* what) {
     if (off.empty()) return;
     if (off.size() != n + 1 || off.front() != 0 || static_cast<size_t>(off.back()) != entries)

@@ -4,11 +4,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 
 #include "fullmodel/core/error.hpp"
 
 namespace beltlab::dem {
+
+namespace {
+std::vector<int> identity_order(int n) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  return order;
+}
+}  // namespace
 
 DemSystem::DemSystem(DemOptions options, MaterialTable materials)
     : opt_(std::move(options)), materials_(std::move(materials)) {
@@ -77,38 +86,25 @@ void DemSystem::wrap(Vec3& x) const {
     }
 }
 
-bool DemSystem::needs_rebuild() const {
-  if (!forces_valid_ || built_position_.size() != p_.size()) return true;
-  const int n = static_cast<int>(p_.size());
+DemSystem::RebuildNeed DemSystem::rebuild_need(const Drift& drift) const {
+  if (!forces_valid_ || built_position_.size() != p_.size() ||
+      wall_built_position_.size() != p_.size())
+    return RebuildNeed::All;
   // Pairs: a pair's distance changes by at most |d_i - d_j| = |(d_i - c) - (d_j - c)| for any
   // common c, so the pair list holds while every displacement stays within half the skin of c.
   // With c = 0 that is the largest displacement; with c the centre of the displacements'
   // bounding box, |d_i - c| is at most half its diagonal, the bound that lets a bulk carried
-  // along by the belt as a whole keep its list. The smaller of the two counts. The walls do not
-  // move with the bulk: there the particle's own displacement plus the wall's counts, against the
-  // skin. (Min and max are exact in any order: the same rebuilds at any thread count.)
-  double dmax2 = 0, lo0 = INFINITY, lo1 = INFINITY, lo2 = INFINITY;
-  double hi0 = -INFINITY, hi1 = -INFINITY, hi2 = -INFINITY;
-#pragma omp parallel for reduction(max                                                \
-                                   : dmax2, hi0, hi1, hi2) reduction(min              \
-                                                                     : lo0, lo1, lo2) \
-    schedule(static) if (n >= opt_.min_parallel_particles)
-  for (int i = 0; i < n; ++i) {
-    const Vec3 d = displacement(p_.position[i], built_position_[i]);
-    dmax2 = std::max(dmax2, d.squaredNorm());
-    lo0 = std::min(lo0, d.x());
-    lo1 = std::min(lo1, d.y());
-    lo2 = std::min(lo2, d.z());
-    hi0 = std::max(hi0, d.x());
-    hi1 = std::max(hi1, d.y());
-    hi2 = std::max(hi2, d.z());
-  }
-  const double dmax = std::sqrt(dmax2);
-  const double spread = n > 0 ? 0.5 * Vec3(hi0 - lo0, hi1 - lo1, hi2 - lo2).norm() : 0.0;
-  if (std::min(dmax, spread) > 0.5 * opt_.skin) return true;
+  // along by the belt as a whole keep its list. The smaller of the two counts.
+  const double spread = p_.size() > 0 ? 0.5 * (drift.pair_hi - drift.pair_lo).norm() : 0.0;
+  if (std::min(std::sqrt(drift.pair_max2), spread) > 0.5 * opt_.skin) return RebuildNeed::All;
+  // The walls do not move with the bulk: a wall candidate list holds the features within the
+  // skin of the particle's surface at the build, so it holds while the particle's own
+  // displacement plus the wall's stays within the skin.
   double wmax = 0;
   for (const auto& w : walls_) wmax = std::max(wmax, w->displacement_since_build());
-  return dmax + wmax > opt_.skin;
+  if (!walls_.empty() && std::sqrt(drift.wall_max2) + wmax > opt_.skin)
+    return RebuildNeed::WallLists;
+  return RebuildNeed::None;
 }
 
 void DemSystem::rebuild() {
@@ -123,55 +119,18 @@ void DemSystem::rebuild() {
           " m) must be at least twice the neighbour cutoff (" + std::to_string(2 * cutoff) + " m)");
 
   // 1. Histories of touching contacts, by the particle's current (old) index.
-  struct Kept {
-    int64_t partner;  // particle id, or wall*2^32 + feature
-    ContactHistory h;
-  };
-  std::vector<int> kept_off(n + 1, 0);
-  std::vector<Kept> kept;
-  std::vector<int> wkept_off(n + 1, 0);
-  std::vector<Kept> wkept;
-  const bool had_lists = pair_offset_.size() == static_cast<size_t>(n) + 1;
-  if (had_lists) {
-    for (int i = 0; i < n; ++i) {
-      for (int k = pair_offset_[i]; k < pair_offset_[i + 1]; ++k)
-        if (pair_touch_[k]) kept.push_back({p_.id[pair_j_[k]], pair_hist_[k]});
-      kept_off[i + 1] = static_cast<int>(kept.size());
-    }
-  }
-  if (wall_offset_.size() == static_cast<size_t>(n) + 1) {
-    for (int i = 0; i < n; ++i) {
-      for (int k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
-        if (wall_touch_[k])
-          wkept.push_back(
-              {(int64_t(wall_id_[k]) << 32) | int64_t(wall_feature_[k]), wall_hist_[k]});
-      wkept_off[i + 1] = static_cast<int>(wkept.size());
-    }
-  }
+  const KeptHistories kept = touching_pair_histories();
+  const KeptHistories wkept = touching_wall_histories();
 
   // 2. Bin; reorder by cell now and then for memory locality.
   grid_.setup(opt_.domain_min, opt_.domain_max, opt_.periodic, cutoff);
   grid_.bin(p_.position);
-  std::vector<int> old_of(n);
-  for (int i = 0; i < n; ++i) old_of[i] = i;
+  std::vector<int> old_of = identity_order(n);
   if (opt_.reorder_every > 0 && rebuilds_ % opt_.reorder_every == 0) {
     old_of = grid_.order();
     p_.permute(old_of);
     grid_.bin(p_.position);
   }
-  if (!had_lists) kept_off.assign(n + 1, 0);
-  if (wkept.empty()) wkept_off.assign(n + 1, 0);
-
-  auto find_kept = [](const std::vector<int>& off, const std::vector<Kept>& v, int old_i,
-                      int64_t partner, ContactHistory& h) {
-    for (int k = off[old_i]; k < off[old_i + 1]; ++k)
-      if (v[k].partner == partner) {
-        h = v[k].h;
-        return true;
-      }
-    return false;
-  };
-
   // 3. Pair half list, built per thread over contiguous particle ranges, then concatenated.
   const int nthreads = n < opt_.min_parallel_particles ? 1 : omp_get_max_threads();
   std::vector<std::vector<int>> tj(nthreads);
@@ -207,17 +166,14 @@ void DemSystem::rebuild() {
       for (size_t k = first; k < J.size(); ++k) {
         ContactHistory h;
         const int j = J[k];
-        bool found = false;
-        if (had_lists) {
-          found = find_kept(kept_off, kept, old_of[i], p_.id[j], h);
-          if (!found && find_kept(kept_off, kept, old_of[j], p_.id[i], h)) {
-            // The pair was stored as (j, i) before a reorder: its history is seen from the
-            // other particle, so the shear displacement (of i relative to j) and the rolling
-            // torque (on i) change sign.
-            found = true;
-            h.shear = -h.shear;
-            h.rolling = -h.rolling;
-          }
+        bool found = kept.find(old_of[i], p_.id[j], h);
+        if (!found && kept.find(old_of[j], p_.id[i], h)) {
+          // The pair was stored as (j, i) before a reorder: its history is seen from the other
+          // particle, so the shear displacement (of i relative to j) and the rolling torque (on
+          // i) change sign.
+          found = true;
+          h.shear = -h.shear;
+          h.rolling = -h.rolling;
         }
         H.push_back(h);
         T.push_back(found ? 1 : 0);
@@ -239,17 +195,70 @@ void DemSystem::rebuild() {
   }
 
   // 4. Wall candidates per particle.
+  build_wall_lists(wkept, old_of);
+  built_position_ = p_.position;
+  ++rebuilds_;
+}
+
+bool DemSystem::KeptHistories::find(int old_i, int64_t with, ContactHistory& h) const {
+  if (offset.empty()) return false;
+  for (int k = offset[old_i]; k < offset[old_i + 1]; ++k)
+    if (partner[k] == with) {
+      h = history[k];
+      return true;
+    }
+  return false;
+}
+
+DemSystem::KeptHistories DemSystem::touching_pair_histories() const {
+  const int n = static_cast<int>(p_.size());
+  KeptHistories kept;
+  if (pair_offset_.size() != static_cast<size_t>(n) + 1) return kept;
+  kept.offset.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int k = pair_offset_[i]; k < pair_offset_[i + 1]; ++k)
+      if (pair_touch_[k]) {
+        kept.partner.push_back(p_.id[pair_j_[k]]);
+        kept.history.push_back(pair_hist_[k]);
+      }
+    kept.offset[i + 1] = static_cast<int>(kept.partner.size());
+  }
+  return kept;
+}
+
+DemSystem::KeptHistories DemSystem::touching_wall_histories() const {
+  const int n = static_cast<int>(p_.size());
+  KeptHistories kept;
+  if (wall_offset_.size() != static_cast<size_t>(n) + 1) return kept;
+  kept.offset.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
+      if (wall_touch_[k]) {
+        kept.partner.push_back((int64_t(wall_id_[k]) << 32) | int64_t(wall_feature_[k]));
+        kept.history.push_back(wall_hist_[k]);
+      }
+    kept.offset[i + 1] = static_cast<int>(kept.partner.size());
+  }
+  return kept;
+}
+
+void DemSystem::build_wall_lists(const KeptHistories& kept, const std::vector<int>& old_of) {
+  const int n = static_cast<int>(p_.size());
+  const int nthreads = n < opt_.min_parallel_particles ? 1 : omp_get_max_threads();
   prepare_wall_queries();
   std::vector<std::vector<int>> wid(nthreads), wfeat(nthreads);
   std::vector<std::vector<ContactHistory>> wh(nthreads);
   std::vector<std::vector<unsigned char>> wt(nthreads);
   std::vector<int> wcount(n, 0);
+  std::vector<int> chunk_begin(nthreads + 1, 0);
 #pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
     const int i0 = static_cast<int>(static_cast<long long>(n) * t / nt);
     const int i1 = static_cast<int>(static_cast<long long>(n) * (t + 1) / nt);
+    chunk_begin[t] = i0;
+    if (t == nt - 1) chunk_begin[nt] = n;
     std::vector<int> feats;
     for (int i = i0; i < i1; ++i) {
       const size_t first = wid[t].size();
@@ -258,8 +267,7 @@ void DemSystem::rebuild() {
         walls_[w]->near_features(p_.position[i], p_.radius[i], opt_.skin, feats);
         for (int f : feats) {
           ContactHistory h;
-          const bool found = !wkept.empty() && find_kept(wkept_off, wkept, old_of[i],
-                                                         (int64_t(w) << 32) | int64_t(f), h);
+          const bool found = kept.find(old_of[i], (int64_t(w) << 32) | int64_t(f), h);
           wid[t].push_back(w);
           wfeat[t].push_back(f);
           wh[t].push_back(h);
@@ -284,10 +292,8 @@ void DemSystem::rebuild() {
     std::copy(wh[t].begin(), wh[t].end(), wall_hist_.begin() + base);
     std::copy(wt[t].begin(), wt[t].end(), wall_touch_.begin() + base);
   }
-
-  built_position_ = p_.position;
+  wall_built_position_ = p_.position;
   for (auto& w : walls_) w->mark_built();
-  ++rebuilds_;
 }
 
 template <class N, class D, class T, class R>
@@ -505,16 +511,46 @@ void DemSystem::step() {
     compute_forces();
     forces_valid_ = true;
   }
-  // Velocity Verlet, first half kick and drift.
-#pragma omp parallel for schedule(static) if (n >= opt_.min_parallel_particles)
+  // Velocity Verlet, first half kick and drift. The drift also gathers the displacements since
+  // the last builds (rebuild_need): a separate pass over the particles cost 4 % of a trough run.
+  // (Min and max are exact in any order: the same rebuilds at any thread count.)
+  const bool lists_sized =
+      built_position_.size() == p_.size() && wall_built_position_.size() == p_.size();
+  double pmax2 = 0, wmax2 = 0, lo0 = INFINITY, lo1 = INFINITY, lo2 = INFINITY;
+  double hi0 = -INFINITY, hi1 = -INFINITY, hi2 = -INFINITY;
+#pragma omp parallel for reduction(max                                                       \
+                                   : pmax2, wmax2, hi0, hi1, hi2) reduction(min              \
+                                                                            : lo0, lo1, lo2) \
+    schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
     p_.velocity[i] += h * (p_.force[i] * p_.inv_mass[i] + g);
     p_.omega[i] += h * p_.torque[i] * p_.inv_inertia[i];
     p_.position[i] += dt * p_.velocity[i];
     if (any_periodic_) wrap(p_.position[i]);
+    if (!lists_sized) continue;
+    const Vec3 d = displacement(p_.position[i], built_position_[i]);
+    pmax2 = std::max(pmax2, d.squaredNorm());
+    lo0 = std::min(lo0, d.x());
+    lo1 = std::min(lo1, d.y());
+    lo2 = std::min(lo2, d.z());
+    hi0 = std::max(hi0, d.x());
+    hi1 = std::max(hi1, d.y());
+    hi2 = std::max(hi2, d.z());
+    wmax2 = std::max(wmax2, displacement(p_.position[i], wall_built_position_[i]).squaredNorm());
   }
   for (auto& w : walls_) w->advance(dt);
-  if (needs_rebuild()) rebuild();
+  const Drift drift{pmax2, Vec3(lo0, lo1, lo2), Vec3(hi0, hi1, hi2), wmax2};
+  switch (rebuild_need(drift)) {
+    case RebuildNeed::All:
+      rebuild();
+      break;
+    case RebuildNeed::WallLists:
+      build_wall_lists(touching_wall_histories(), identity_order(n));
+      ++wall_rebuilds_;
+      break;
+    case RebuildNeed::None:
+      break;
+  }
   compute_forces();
   // Second half kick.
 #pragma omp parallel for schedule(static) if (n >= opt_.min_parallel_particles)
@@ -585,6 +621,7 @@ EnergyReport DemSystem::energy() const {
 NeighbourStats DemSystem::neighbour_stats() const {
   NeighbourStats s;
   s.rebuilds = rebuilds_;
+  s.wall_rebuilds = wall_rebuilds_;
   s.pairs = static_cast<long long>(pair_j_.size());
   for (auto t : pair_touch_) s.contacts += t;
   s.wall_entries = static_cast<long long>(wall_id_.size());
@@ -660,7 +697,7 @@ void DemSystem::check_state() const {
 size_t DemSystem::memory_bytes() const {
   size_t b = 0;
   b += p_.size() * (5 * sizeof(Vec3) + 4 * sizeof(double) + sizeof(int) + sizeof(int64_t));
-  b += built_position_.capacity() * sizeof(Vec3);
+  b += (built_position_.capacity() + wall_built_position_.capacity()) * sizeof(Vec3);
   b += pair_offset_.capacity() * sizeof(int) + pair_j_.capacity() * sizeof(int) +
        pair_hist_.capacity() * sizeof(ContactHistory) + pair_touch_.capacity();
   b += wall_offset_.capacity() * sizeof(int) + wall_id_.capacity() * sizeof(int) +

@@ -2,9 +2,11 @@
 // The DEM engine: particles, walls, neighbour lists and the velocity-Verlet integrator.
 //
 // Neighbour search: linked cells (cell_grid.hpp) + a Verlet half list with a skin, rebuilt when
-// a particle's displacement relative to the others' common motion exceeds half the skin, or a
-// particle's displacement plus a wall's exceeds the skin (needs_rebuild);
-// particles are reordered by cell every `reorder_every` rebuilds for locality.
+// a particle's displacement relative to the others' common motion exceeds half the skin
+// (rebuild_need). The wall candidate lists are rebuilt on their own when a particle's
+// displacement plus a wall's exceeds the skin: a bulk carried past a fixed wall (the bulk on an
+// Eulerian belt mesh) renews its wall candidates every skin / v, but keeps its pair list.
+// Particles are reordered by cell every `reorder_every` pair rebuilds for locality.
 // Contact histories survive rebuilds and reorders (matched by particle id).
 // Threads: OpenMP over particles; each thread sums pair forces into its own buffer (no atomics),
 // reduced once per step.
@@ -55,9 +57,10 @@ struct EnergyReport {
 };
 
 struct NeighbourStats {
-  long long rebuilds = 0;
-  long long pairs = 0;     // entries of the pair list
-  long long contacts = 0;  // pairs touching at the last force evaluation
+  long long rebuilds = 0;       // pair list rebuilds (each renews the wall lists too)
+  long long wall_rebuilds = 0;  // rebuilds of the wall candidate lists alone
+  long long pairs = 0;          // entries of the pair list
+  long long contacts = 0;       // pairs touching at the last force evaluation
   long long wall_entries = 0;
 };
 
@@ -117,8 +120,29 @@ class DemSystem {
   template <class N>
   double elastic_energy_impl() const;
   void compute_forces();
+  /// Rebuilds the pair list and the wall candidate lists.
   void rebuild();
-  bool needs_rebuild() const;
+  /// Contact histories of touching contacts, by particle index (CSR), with their partner:
+  /// the other particle's id, or wall * 2^32 + feature.
+  struct KeptHistories {
+    std::vector<int> offset;  // empty: none kept
+    std::vector<int64_t> partner;
+    std::vector<ContactHistory> history;
+    /// The history kept for particle old_i with this partner, if any.
+    bool find(int old_i, int64_t partner, ContactHistory& h) const;
+  };
+  KeptHistories touching_pair_histories() const;
+  KeptHistories touching_wall_histories() const;
+  /// Rebuilds the wall candidate lists; old_of[i] is particle i's index when `kept` was taken.
+  void build_wall_lists(const KeptHistories& kept, const std::vector<int>& old_of);
+  /// Displacements since the last builds, gathered in the drift (one pass over the particles).
+  struct Drift {
+    double pair_max2 = 0;                                 // largest |x - x_pair_built|^2, m^2
+    Vec3 pair_lo = Vec3::Zero(), pair_hi = Vec3::Zero();  // their bounding box, m
+    double wall_max2 = 0;                                 // largest |x - x_wall_built|^2, m^2
+  };
+  enum class RebuildNeed { None, WallLists, All };
+  RebuildNeed rebuild_need(const Drift& drift) const;
   void check_pairs_defined() const;
   void wrap(Vec3& x) const;
 
@@ -143,8 +167,9 @@ class DemSystem {
   std::vector<int> wall_offset_, wall_id_, wall_feature_;
   std::vector<ContactHistory> wall_hist_;
   std::vector<unsigned char> wall_touch_;
-  std::vector<Vec3> built_position_;
-  long long rebuilds_ = 0;
+  std::vector<Vec3> built_position_;       // at the last pair list build
+  std::vector<Vec3> wall_built_position_;  // at the last wall list build
+  long long rebuilds_ = 0, wall_rebuilds_ = 0;
   double max_radius_ = 0;
   // Per-thread force and torque buffers for threads 1..T-1 (thread 0 writes the particle arrays).
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;

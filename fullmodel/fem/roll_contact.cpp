@@ -45,24 +45,24 @@ void RollContact::build_rows() {
   }
 }
 
-void RollContact::transport_history(double distance) {
+const RollContact::UpwindStencil& RollContact::upwind_stencil(double distance) {
+  for (const auto& s : stencils_)
+    if (s.distance_m == distance) return s;
+  UpwindStencil& s = stencils_[next_stencil_];
+  next_stencil_ = 1 - next_stencil_;
   const auto& qps = model_.quadrature();
-  const size_t nq = qps.size(), nr = rolls_.size();
-  slip_now_.resize(slip_.size());
-  committed_now_.resize(nq);
-  if (distance == 0) {
-    slip_now_ = slip_;
-    committed_now_ = committed_;
-    return;
-  }
+  const size_t nq = qps.size();
   const auto& mesh = model_.mesh();
   const bool periodic = mesh.periodic_x();
   const double L = mesh.length();
+  s.distance_m = distance;
+  s.lo.resize(nq);
+  s.hi.resize(nq);
+  s.w.resize(nq);
   for (size_t k = 0; k < nq; ++k) {
     // The material at X_k now was at X_k - d; X runs at v / |A1|, as in the shell's transport
     // term (docs/fem.md).
     const double d = distance / a1_norm_[k];
-    committed_now_[k] = committed_[k] - d * committed_tangent_[k];
     const auto& row = rows_[row_[k]];
     const long m = static_cast<long>(row.size());
     // X of the j-th point of the row, j taken periodically (an image one period on) or clamped
@@ -77,10 +77,29 @@ void RollContact::transport_history(double distance) {
     while (j > -m && X(j) > t) --j;
     while (j < 2 * m && X(j + 1) < t) ++j;
     const double span = X(j + 1) - X(j);
-    const double w = span > 0 ? std::clamp((t - X(j)) / span, 0.0, 1.0) : 0.0;
-    const int lo = row[wrap(j)], hi = row[wrap(j + 1)];
-    for (size_t r = 0; r < nr; ++r)
-      slip_now_[r * nq + k] = (1 - w) * slip_[r * nq + lo] + w * slip_[r * nq + hi];
+    s.w[k] = span > 0 ? std::clamp((t - X(j)) / span, 0.0, 1.0) : 0.0;
+    s.lo[k] = row[wrap(j)];
+    s.hi[k] = row[wrap(j + 1)];
+  }
+  return s;
+}
+
+void RollContact::transport_history(double distance) {
+  const size_t nq = committed_.size(), nr = rolls_.size();
+  slip_now_.resize(slip_.size());
+  committed_now_.resize(nq);
+  if (distance == 0) {
+    slip_now_ = slip_;
+    committed_now_ = committed_;
+    return;
+  }
+  const UpwindStencil& s = upwind_stencil(distance);
+  for (size_t k = 0; k < nq; ++k)
+    committed_now_[k] = committed_[k] - (distance / a1_norm_[k]) * committed_tangent_[k];
+  for (size_t r = 0; r < nr; ++r) {
+    const double* from = slip_.data() + r * nq;
+    double* to = slip_now_.data() + r * nq;
+    for (size_t k = 0; k < nq; ++k) to[k] = (1 - s.w[k]) * from[s.lo[k]] + s.w[k] * from[s.hi[k]];
   }
 }
 

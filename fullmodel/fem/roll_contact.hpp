@@ -22,6 +22,7 @@
 // stations keep their fraction of the period as the pretension stretches it, and a roll meets
 // the belt point's nearest periodic image (a station at the seam carries both sides of it).
 // The contact force then also acts on P through both maps (docs/fem.md).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -109,6 +110,16 @@ class RollContact : public ForceContribution {
   void transport_history(double distance_m);
   /// The quadrature points' rows along X (equal eta), each sorted by X.
   void build_rows();
+  /// The upwind interpolation of transport_history over one distance: point k reads
+  /// (1 - w[k]) of the slip at point lo[k] and w[k] of that at hi[k]. It depends on the distance
+  /// only (the rows and |A1| are the reference's), and the two distances of a step (to the
+  /// alpha_f point and to the step's end) repeat every step: two are kept.
+  struct UpwindStencil {
+    double distance_m = 0;  // 0: not computed
+    std::vector<int> lo, hi;
+    std::vector<double> w;
+  };
+  const UpwindStencil& upwind_stencil(double distance_m);
   /// Periodic belt: the x offset subtracted from a belt point at x_point to put it in roll r's
   /// frame at period P (roll displacement plus the nearest image), and its derivative in P.
   struct ImageOffset {
@@ -139,6 +150,8 @@ class RollContact : public ForceContribution {
   std::vector<std::vector<int>> rows_;
   std::vector<int> row_, position_in_row_;
   std::vector<double> a1_norm_;
+  std::array<UpwindStencil, 2> stencils_;
+  int next_stencil_ = 0;  // the slot that the next new distance replaces
   // Periodic: each roll's reference position as a fraction of the period, (x - o)/L.
   std::vector<double> period_fraction_;
   double period_origin_ = 0;

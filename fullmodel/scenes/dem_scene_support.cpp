@@ -41,7 +41,7 @@ void declare_dem_keys(io::SceneSchema& s) {
   s.add(string_key("dem.contact.rolling", std::string("epsd2"),
                    dem::model_names(dem::rolling_models()), "rolling slot of the contact law"));
   s.add(int_key("dem.reorder_every", 10, 0, 1000000,
-                "neighbour rebuilds between spatial reorders of the particles (0: never)"));
+                "pair list rebuilds between spatial reorders of the particles (0: never)"));
   s.add(int_key("dem.guard_every", 1000, 1, 1000000000,
                 "steps between state checks (NaN/Inf, overlap blow-up)"));
   s.add(real_key("dem.max_overlap_ratio", "-", 0.2, 0.0, 1.0,
@@ -388,6 +388,7 @@ void DemDriver::finish() {
   rec_.stats.particles = static_cast<long long>(n);
   const auto ns = s_.neighbour_stats();
   rec_.set("neighbour_rebuilds", ns.rebuilds);
+  rec_.set("wall_list_rebuilds", ns.wall_rebuilds);
   rec_.set("lost_particles", s_.particles_outside_domain());
   rec_.set("memory_bytes_per_particle", n ? static_cast<double>(s_.memory_bytes()) / n : 0.0, "B");
   write_vtk_frame();

@@ -16,12 +16,47 @@ namespace {
 
 // Confined: a compressed crystal in a box of planes drifting with it. Gas: the same lattice
 // bursting in a wider box. Drifting gas: the gas without walls, all of it carried at 2 m/s
-// along x (a bulk carried by a belt, as far as the pair list is concerned).
-enum class Scene { Confined, Gas, DriftingGas };
+// along x (a bulk carried by a belt, as far as the pair list is concerned). On a floor: the
+// drifting gas sliding over a fixed floor of 1 mm triangles, touching it (the bulk carried
+// past the fixed mesh of an Eulerian belt), or at rest on it.
+enum class Scene { Confined, Gas, DriftingGas, DriftingGasOnFloor, GasOnFloor };
+
+const char* name(Scene s) {
+  switch (s) {
+    case Scene::Confined:
+      return "confined";
+    case Scene::Gas:
+      return "gas";
+    case Scene::DriftingGas:
+      return "drifting gas";
+    case Scene::DriftingGasOnFloor:
+      return "drifting gas on a floor";
+    case Scene::GasOnFloor:
+      return "gas on a floor";
+  }
+  return "";
+}
+
+// A fixed floor z = z0 over [-10, 60] x [-10, 50] mm of 1 mm right triangles.
+std::unique_ptr<MeshWall> floor_mesh(double z0) {
+  const int nx = 70, ny = 60;
+  std::vector<Vec3> nodes;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) nodes.emplace_back(-0.01 + 1e-3 * i, -0.01 + 1e-3 * j, z0);
+  std::vector<std::array<int, 3>> tris;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
+      tris.push_back({a, b, d});
+      tris.push_back({a, d, c});
+    }
+  return std::make_unique<MeshWall>(std::move(nodes), std::move(tris));
+}
 
 struct State {
   std::map<int64_t, std::array<Vec3, 3>> by_id;  // x, v, omega
   long long rebuilds = 0, contacts = 0;          // contacts: pair contacts summed over the steps
+  long long wall_rebuilds = 0;                   // of the wall lists alone
 };
 
 // 343 grit spheres on a 7^3 lattice, spacing 1.99 r (every neighbour pair touching, so that
@@ -29,6 +64,8 @@ struct State {
 // friction, damping, rolling resistance, in a closed box of planes, with gravity.
 State run(Scene scene, double skin, int reorder_every, int threads, int steps) {
   const bool confined = scene == Scene::Confined;
+  const bool on_floor = scene == Scene::DriftingGasOnFloor || scene == Scene::GasOnFloor;
+  const bool drifting = scene == Scene::DriftingGas || scene == Scene::DriftingGasOnFloor;
   ThreadScope scope(threads);
   const double r = 2e-3;
   MaterialTable t;
@@ -46,7 +83,7 @@ State run(Scene scene, double skin, int reorder_every, int threads, int steps) {
   o.domain_max = Vec3(0.04, 0.04, 0.04);
   o.law.rolling = RollingModel::Epsd2;
   o.min_parallel_particles = 0;  // 343 particles: force the thread team on, it is what is tested
-  if (scene == Scene::DriftingGas) o.gravity = Vec3::Zero();  // no walls to hold it
+  if (scene != Scene::Confined && scene != Scene::Gas) o.gravity = Vec3::Zero();  // no box
   DemSystem sys(o, t);
   // The lattice is confined by six planes that overlap the outer spheres as much as the spheres
   // overlap each other (0.01 r): a compressed crystal whose contacts persist, and jiggle.
@@ -58,18 +95,23 @@ State run(Scene scene, double skin, int reorder_every, int threads, int steps) {
   // boundaries while their contacts persist, and since the rows are jittered in y (+-0.05 r)
   // the cell order of touching neighbours flips now and then, so that a reorder turns a pair
   // (i, j) of the half list into (j, i) with a loaded tangential and rolling spring.
-  const Vec3 drift = confined                      ? Vec3(0, 0.5, 0)
-                     : scene == Scene::DriftingGas ? Vec3(2.0, 0, 0)
-                                                   : Vec3::Zero();
+  const Vec3 drift = confined ? Vec3(0, 0.5, 0) : drifting ? Vec3(2.0, 0, 0) : Vec3::Zero();
   const Vec3 lo = Vec3::Constant(x0 - 0.995 * r - gap),
              hi = Vec3::Constant(x0 + 6 * a + 0.995 * r + gap);
   const Vec3 normals[6] = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
                            Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   for (const Vec3& nrm : normals) {
-    if (scene == Scene::DriftingGas) break;
+    if (scene != Scene::Confined && scene != Scene::Gas) break;
     auto w = std::make_unique<PlaneWall>(nrm.sum() > 0 ? lo : hi, nrm, drift);
     w->set_material(ia);
     sys.add_wall(std::move(w));
+  }
+  if (on_floor) {
+    // Under the lowest layer, overlapping it by 0.005 r: the gas bursts, and its lowest
+    // particles slide on and bounce off the floor's faces, edges and vertices.
+    auto f = floor_mesh(x0 - 0.995 * r);
+    f->set_material(ia);
+    sys.add_wall(std::move(f));
   }
   std::mt19937_64 rng(11);
   const double vscale = confined ? 0.05 : 0.3, wscale = confined ? 20 : 100;
@@ -94,6 +136,7 @@ State run(Scene scene, double skin, int reorder_every, int threads, int steps) {
   for (size_t i = 0; i < p.size(); ++i)
     st.by_id[p.id[i]] = {p.position[i], p.velocity[i], p.omega[i]};
   st.rebuilds = sys.neighbour_stats().rebuilds;
+  st.wall_rebuilds = sys.neighbour_stats().wall_rebuilds;
   return st;
 }
 
@@ -114,17 +157,17 @@ constexpr int kSteps = 400;  // 0.8 ms: several rebuilds at the small skin
 }  // namespace
 
 TEST_CASE("neighbour list: skin and reordering do not change results", "[dem][neighbour]") {
-  const Scene scene = GENERATE(Scene::Confined, Scene::Gas, Scene::DriftingGas);
+  const Scene scene =
+      GENERATE(Scene::Confined, Scene::Gas, Scene::DriftingGas, Scene::DriftingGasOnFloor);
   const State a = run(scene, 1e-5, 0, 1, kSteps);
   const State b = run(scene, 1e-3, 0, 1, kSteps);
   const State c = run(scene, 1e-5, 1, 1, kSteps);
   const State d = run(scene, 1e-5, 10, 1, kSteps);
-  INFO((scene == Scene::Confined ? "confined"
-        : scene == Scene::Gas    ? "gas"
-                                 : "drifting gas")
-       << ": rebuilds skin 1e-5 " << a.rebuilds << ", skin 1e-3 " << b.rebuilds
-       << "; contact-steps " << a.contacts << "; diff skin " << difference(a, b)
-       << ", reorder every rebuild " << difference(a, c) << ", every 10 " << difference(a, d));
+  INFO(name(scene) << ": rebuilds skin 1e-5 " << a.rebuilds << ", skin 1e-3 " << b.rebuilds
+                   << " (wall lists alone " << b.wall_rebuilds << ")"
+                   << "; contact-steps " << a.contacts << "; diff skin " << difference(a, b)
+                   << ", reorder every rebuild " << difference(a, c) << ", every 10 "
+                   << difference(a, d));
   REQUIRE(a.rebuilds >= 3);            // the history really crosses rebuilds (and reorders)
   REQUIRE(a.contacts > 100 * kSteps);  // with many contacts throughout
   // Without reordering the force sums run in the same order whatever the skin (pairs out of
@@ -142,8 +185,7 @@ TEST_CASE("neighbour list: 1 and 2 threads agree to round-off", "[dem][neighbour
   const Scene scene = GENERATE(Scene::Confined, Scene::Gas);
   const State one = run(scene, 1e-5, 10, 1, kSteps);
   const State two = run(scene, 1e-5, 10, 2, kSteps);
-  INFO((scene == Scene::Confined ? "confined" : "gas")
-       << ": 1 vs 2 threads: " << difference(one, two));
+  INFO(name(scene) << ": 1 vs 2 threads: " << difference(one, two));
   // Two threads sum pair forces into two buffers: again round-off only (measured 7.8e-13
   // confined, 4e-15 gas), same 1e-11 as above.
   CHECK(difference(one, two) < 1e-11);
@@ -165,5 +207,25 @@ TEST_CASE("neighbour list: a bulk carried as a whole keeps its pair list", "[dem
   // gas at rest: one more is allowed). Rebuilding on the absolute displacement, the drift
   // alone would add 3 (1.6 mm / 0.5 mm).
   CHECK(carried.rebuilds <= still.rebuilds + 1);
+  CHECK(difference(carried, fine) == 0.0);
+}
+
+TEST_CASE("neighbour list: a bulk carried past a fixed wall renews only its wall lists",
+          "[dem][neighbour]") {
+  // The gas on a fixed floor, at rest and carried at 2 m/s along x, 1.6 mm over the run, with a
+  // 0.4 mm skin. The wall candidates of a carried particle change every skin of travel; its
+  // pairs do not. So the drift adds wall list rebuilds (1.6 / 0.4: about 4) but no pair list
+  // rebuild, and the results are still those of a 1e-5 m skin to the bit.
+  const State still = run(Scene::GasOnFloor, 4e-4, 0, 1, kSteps);
+  const State carried = run(Scene::DriftingGasOnFloor, 4e-4, 0, 1, kSteps);
+  const State fine = run(Scene::DriftingGasOnFloor, 1e-5, 0, 1, kSteps);
+  INFO("pair list rebuilds: at rest " << still.rebuilds << ", carried " << carried.rebuilds
+                                      << "; wall lists alone: at rest " << still.wall_rebuilds
+                                      << ", carried " << carried.wall_rebuilds);
+  // As in the test above, the bounding-box bound of the relative motion allows one more.
+  CHECK(carried.rebuilds <= still.rebuilds + 1);
+  // 1.6 mm of travel over a 0.4 mm skin less the pair rebuilds, which renew the wall lists too.
+  CHECK(carried.wall_rebuilds >= 3);
+  CHECK(carried.wall_rebuilds > still.wall_rebuilds);
   CHECK(difference(carried, fine) == 0.0);
 }
