@@ -210,36 +210,34 @@ bool DemSystem::KeptHistories::find(int old_i, int64_t with, ContactHistory& h) 
   return false;
 }
 
-DemSystem::KeptHistories DemSystem::touching_pair_histories() const {
-  const int n = static_cast<int>(p_.size());
+template <class PartnerOf>
+DemSystem::KeptHistories DemSystem::touching_histories(int n, const std::vector<int>& offset,
+                                                       const std::vector<unsigned char>& touch,
+                                                       const std::vector<ContactHistory>& history,
+                                                       PartnerOf partner_of) {
   KeptHistories kept;
-  if (pair_offset_.size() != static_cast<size_t>(n) + 1) return kept;
+  if (offset.size() != static_cast<size_t>(n) + 1) return kept;
   kept.offset.assign(n + 1, 0);
   for (int i = 0; i < n; ++i) {
-    for (int k = pair_offset_[i]; k < pair_offset_[i + 1]; ++k)
-      if (pair_touch_[k]) {
-        kept.partner.push_back(p_.id[pair_j_[k]]);
-        kept.history.push_back(pair_hist_[k]);
+    for (int k = offset[i]; k < offset[i + 1]; ++k)
+      if (touch[k]) {
+        kept.partner.push_back(partner_of(k));
+        kept.history.push_back(history[k]);
       }
     kept.offset[i + 1] = static_cast<int>(kept.partner.size());
   }
   return kept;
 }
 
+DemSystem::KeptHistories DemSystem::touching_pair_histories() const {
+  return touching_histories(static_cast<int>(p_.size()), pair_offset_, pair_touch_, pair_hist_,
+                            [&](int k) { return p_.id[pair_j_[k]]; });
+}
+
 DemSystem::KeptHistories DemSystem::touching_wall_histories() const {
-  const int n = static_cast<int>(p_.size());
-  KeptHistories kept;
-  if (wall_offset_.size() != static_cast<size_t>(n) + 1) return kept;
-  kept.offset.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) {
-    for (int k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
-      if (wall_touch_[k]) {
-        kept.partner.push_back((int64_t(wall_id_[k]) << 32) | int64_t(wall_feature_[k]));
-        kept.history.push_back(wall_hist_[k]);
-      }
-    kept.offset[i + 1] = static_cast<int>(kept.partner.size());
-  }
-  return kept;
+  return touching_histories(
+      static_cast<int>(p_.size()), wall_offset_, wall_touch_, wall_hist_,
+      [&](int k) { return (int64_t(wall_id_[k]) << 32) | int64_t(wall_feature_[k]); });
 }
 
 void DemSystem::build_wall_lists(const KeptHistories& kept, const std::vector<int>& old_of) {

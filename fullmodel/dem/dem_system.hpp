@@ -131,6 +131,13 @@ class DemSystem {
     /// The history kept for particle old_i with this partner, if any.
     bool find(int old_i, int64_t partner, ContactHistory& h) const;
   };
+  /// The touching entries of a CSR contact list (offset, touch, history), partner_of(k) the
+  /// partner of entry k.
+  template <class PartnerOf>
+  static KeptHistories touching_histories(int n, const std::vector<int>& offset,
+                                          const std::vector<unsigned char>& touch,
+                                          const std::vector<ContactHistory>& history,
+                                          PartnerOf partner_of);
   KeptHistories touching_pair_histories() const;
   KeptHistories touching_wall_histories() const;
   /// Rebuilds the wall candidate lists; old_of[i] is particle i's index when `kept` was taken.
