@@ -315,13 +315,16 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   bool supported = false;
   double support_error = NAN;
   const Vec3 down = g.normalized();
+  auto start_window = [&] {
+    mean.assign(nodes.size(), Vec3::Zero());
+    window_steps = 0;
+  };
   for (int it = 0; it < iterations; ++it) {
     const std::string label = "static coupling " + std::to_string(it + 1);
     Phase forces(label + ": bed forces", window_s * max_windows, [&] { return supported; });
     forces.start = [&](bool resumed) {
       if (resumed) return;
-      mean.assign(nodes.size(), Vec3::Zero());
-      window_steps = 0;
+      start_window();
       windows = 0;
       supported = false;
     };
@@ -337,10 +340,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
       support_error = (total.dot(down) - weight) / weight;
       supported = std::abs(support_error) <= support_tolerance;
       // Another window unless this one held or it was the last: the last is kept either way.
-      if (!supported && windows < max_windows) {
-        mean.assign(nodes.size(), Vec3::Zero());
-        window_steps = 0;
-      }
+      if (!supported && windows < max_windows) start_window();
     };
     forces.end = [&, label](double) {
       if (!supported)
