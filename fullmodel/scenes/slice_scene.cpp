@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "baselines/hettler_flexure.hpp"
 #include "dem_scene_support.hpp"
@@ -12,6 +13,7 @@
 #include "fullmodel/dem/mesh_wall.hpp"
 #include "fullmodel/fem/belt_surface.hpp"
 #include "fullmodel/io/run_reader.hpp"
+#include "profile_peak.hpp"
 #include "trough_bulk.hpp"
 #include "trough_rig.hpp"
 
@@ -62,6 +64,11 @@ void SliceScene::declare_keys(io::SceneSchema& s) const {
 }
 
 namespace {
+
+/// The Fx peak's runner-up lies at least this far from it in t_norm (a quarter span), and a
+/// margin below kPeakMarginWarning raises a warning (the results' section below).
+constexpr double kPeakSeparation = 0.25;
+constexpr double kPeakMarginWarning = 0.25;
 
 /// The belt of a trough or trough_empty run: its stored inputs and the configuration (control
 /// points, then the period) of its stationary deflection.
@@ -380,7 +387,7 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
   auto& series =
       rec.add_series("slice", {"t_norm", "x", "fx", "fx_std", "fz", "fx_walls", "samples"},
                      {"-", "m", "N", "N", "N", "N", "-"});
-  double peak = -INFINITY, peak_t = 0;
+  std::vector<double> bin_t_norm, bin_fx;
   for (size_t k = 0; k < bins.size(); ++k) {
     const Bin& b = bins[k];
     if (b.n == 0) continue;
@@ -389,14 +396,37 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
     const double sd = b.n > 1 ? std::sqrt(std::max(0.0, (b.fx2 - b.n * m * m) / (b.n - 1))) : 0.0;
     series.append(
         {t_norm, x_a + t_norm * lT, m, sd, b.fz / b.n, b.fw / b.n, static_cast<double>(b.n)});
-    if (t_norm >= 0 && m > peak) peak = m, peak_t = t_norm;
+    bin_t_norm.push_back(t_norm);
+    bin_fx.push_back(m);
   }
   if (tally.span.n == 0)
     throw InputError("slice: no step fell in the measured span (dem.dt " + std::to_string(dt) +
                      " s against " + std::to_string(transport_time) + " s of transport)");
   const double fx_mean = tally.span.fx / tally.span.n;
-  rec.set("fx_peak_N", peak, "N");
-  rec.set("fx_peak_t_norm", peak_t, "-");
+  // The peak over the span, and the runner-up a quarter span or more from it
+  // (profile_peak.hpp): seed 001's Fx has one peak at 0.87 ... 0.90 lT and is small before
+  // mid-span, so its runner-up (at 0.62 lT or before) is well below it.
+  const ProfilePeak peak = find_profile_peak(bin_t_norm, bin_fx, 0.0, 1.0, kPeakSeparation);
+  rec.set("fx_peak_N", peak.found ? peak.value : -INFINITY, "N");
+  rec.set("fx_peak_t_norm", peak.found ? peak.position : 0.0, "-");
+  if (peak.second_index >= 0) {
+    rec.set("fx_peak_second_N", peak.second_value, "N");
+    rec.set("fx_peak_second_t_norm", peak.second_position, "-");
+  }
+  rec.set("fx_peak_margin", peak.margin, "-");
+  // Below a margin of 25 % the maxima trade places with the packing: the fidelity benchmark's
+  // slice over an empty belt's shallow sag gave margins 0.22, 0.18 and 0.085 for seeds 1, 2, 3
+  // and its peak at 0.145, 0.175 and 0.605 lT; the test's deflected belt gives 0.82 (bench/
+  // RESULTS.md "the slice's Fx peak").
+  if (peak.found && peak.margin < kPeakMarginWarning) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "fx_peak_t_norm = " << peak.position << " is not a stable output: Fx at t_norm "
+       << peak.second_position << " (" << peak.second_value << " N) is within "
+       << 100 * kPeakMarginWarning << " % of the peak (" << peak.value
+       << " N); the profile has no single peak (fx_peak_margin " << peak.margin << ")";
+    rec.warn(os.str());
+  }
   rec.set("fx_mean_N", fx_mean, "N");
   rec.set("fz_mean_N", tally.span.fz / tally.span.n, "N");
   rec.set("fx_walls_mean_N", tally.span.fw / tally.span.n, "N");

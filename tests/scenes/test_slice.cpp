@@ -160,6 +160,13 @@ TEST_CASE("slice: over the deflected belt Fx is a resistance peaking before the 
   CHECK(r.real("bulk_flexure_resistance_energy_N") > 0.02 * W);
   CHECK(r.real("fx_peak_t_norm") > 0.5);
   CHECK(r.real("fx_peak_t_norm") < 1.0);
+  // One peak, as the seed's (profile_peak.hpp): the largest Fx a quarter span or more away is
+  // well below it, so its position is an output (measured margin 0.82; under 0.25 the run warns:
+  // the empty belt's slices that moved their peak across the span had 0.085-0.22).
+  INFO("Fx peak runner-up " << r.real("fx_peak_second_N") << " N at "
+                            << r.real("fx_peak_second_t_norm") << ", margin "
+                            << r.real("fx_peak_margin"));
+  CHECK(r.real("fx_peak_margin") > 0.25);
   CHECK(r.real("bulk_flexure_resistance_N") ==
         Approx(r.real("fx_mean_N") * r.real("idler_spacing_m") / r.real("slice_width_m")));
   // The momentum of the bulk changes by the impulse of the belt, the walls and gravity:
