@@ -31,9 +31,8 @@ ProfilePeak find_profile_peak(const std::vector<double>& position,
       p.second_position = position[k];
     }
   }
-  if (p.second_index >= 0 && p.value > 0) p.margin = 1 - p.second_value / p.value;
-  // A peak at or below zero has no scale to compare the runner-up with: call it undefined.
-  if (p.second_index >= 0 && !(p.value > 0)) p.margin = 0;
+  // A peak at or below zero has no scale to compare the runner-up with: call it undefined (0).
+  if (p.second_index >= 0) p.margin = p.value > 0 ? 1 - p.second_value / p.value : 0.0;
   return p;
 }
 

@@ -406,9 +406,10 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
   // The peak over the span, and the runner-up a quarter span or more from it
   // (profile_peak.hpp): seed 001's Fx has one peak at 0.87 ... 0.90 lT and is small before
   // mid-span, so its runner-up (at 0.62 lT or before) is well below it.
+  // The span had steps (checked above), so a bin in t_norm 0 ... 1 holds them: a peak exists.
   const ProfilePeak peak = find_profile_peak(bin_t_norm, bin_fx, 0.0, 1.0, kPeakSeparation);
-  rec.set("fx_peak_N", peak.found ? peak.value : -INFINITY, "N");
-  rec.set("fx_peak_t_norm", peak.found ? peak.position : 0.0, "-");
+  rec.set("fx_peak_N", peak.value, "N");
+  rec.set("fx_peak_t_norm", peak.position, "-");
   if (peak.second_index >= 0) {
     rec.set("fx_peak_second_N", peak.second_value, "N");
     rec.set("fx_peak_second_t_norm", peak.second_position, "-");
@@ -418,7 +419,7 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
   // slice over an empty belt's shallow sag gave margins 0.22, 0.18 and 0.085 for seeds 1, 2, 3
   // and its peak at 0.145, 0.175 and 0.605 lT; the test's deflected belt gives 0.82 (bench/
   // RESULTS.md "the slice's Fx peak").
-  if (peak.found && peak.margin < kPeakMarginWarning) {
+  if (peak.margin < kPeakMarginWarning) {
     std::ostringstream os;
     os.precision(3);
     os << "fx_peak_t_norm = " << peak.position << " is not a stable output: Fx at t_norm "
