@@ -89,6 +89,15 @@ BeltBulkCoupling::BeltBulkCoupling(fem::BeltProblem& problem, fem::GeneralizedAl
   dem_dt_ = opt_.fem_dt_s / subcycles_;
 }
 
+void BeltBulkCoupling::set_subcycles(int k) {
+  if (k < 1)
+    throw std::invalid_argument("BeltBulkCoupling::set_subcycles: " + std::to_string(k) +
+                                " sub-cycles, allowed 1 or more");
+  subcycles_ = k;
+  dem_dt_ = opt_.fem_dt_s / k;
+  bulk_.set_dt(dem_dt_);
+}
+
 BeltBulkCoupling::~BeltBulkCoupling() {
   auto& c = prob_.contributions;
   c.erase(std::remove(c.begin(), c.end(), &load_), c.end());

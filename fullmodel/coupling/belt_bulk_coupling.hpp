@@ -130,6 +130,11 @@ class BeltBulkCoupling {
 
   int subcycles() const { return subcycles_; }
   double dem_dt() const { return dem_dt_; }
+  /// From the next step on, k DEM steps per FEM step (dt_D = dt_F / k), the FEM step kept: a
+  /// phase whose fastest impact is slower than the loading's needs fewer (the trough's
+  /// transport, run.transport_impact_speed). The windows stay whole FEM steps, so the force
+  /// and energy balances are unchanged in form. Not saved: a resumed run sets it again.
+  void set_subcycles(int k);
   double time() const { return belt_.time(); }
   /// The balances since start() or the last reset_balance(). The stored energies (belt kinetic
   /// and elastic, bulk kinetic, elastic and potential) are state functions: their changes are

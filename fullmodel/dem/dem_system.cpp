@@ -312,6 +312,7 @@ void DemSystem::compute_forces_impl() {
   const int nmat = materials_.size();
   const PairCoefficients* coeffs = &materials_.pair(0, 0);
   const double dt = opt_.dt;
+  double impact_speed = max_impact_speed_;
 
 #pragma omp parallel num_threads(nthreads)
   {
@@ -333,7 +334,7 @@ void DemSystem::compute_forces_impl() {
     ContactInput in;
     in.dt = dt;
     ContactOutput out;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(max : impact_speed)
     for (int i = 0; i < n; ++i) {
       const Vec3 xi = x[i];
       const double ri = rad[i];
@@ -367,6 +368,7 @@ void DemSystem::compute_forces_impl() {
           in.rolling_inertia = a * b / (a + b);  // I + m r^2 = 7/5 m r^2 for a solid sphere
         }
         in.c = coeffs + mi * nmat + mat[j];
+        if (!pair_touch_[k]) impact_speed = std::max(impact_speed, -in.v_rel.dot(in.n));
         evaluate_contact<N, D, T, R>(in, pair_hist_[k], out);
         pair_touch_[k] = 1;
         F[i] += out.force;
@@ -396,7 +398,7 @@ void DemSystem::compute_forces_impl() {
     std::vector<WallContact> contacts;
     contacts.reserve(16);
     std::vector<unsigned char> now;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(max : impact_speed)
     for (int i = 0; i < n; ++i) {
       const int k_end = wall_offset_[i + 1];
       for (int k = wall_offset_[i]; k < k_end;) {
@@ -413,13 +415,16 @@ void DemSystem::compute_forces_impl() {
         now.assign(group, 0);
         for (auto& c : contacts) {
           const int e = k + c.entry;
-          // A contact that moved onto a neighbouring triangle keeps its history.
+          // A contact that moved onto a neighbouring triangle keeps its history; one that
+          // takes none is an impact.
+          bool impact = !wall_touch_[e];
           if (!wall_touch_[e])
             for (int q = k; q < k + group; ++q)
               if (wall_touch_[q] && q != e) {
                 bool active = false;
                 for (const auto& c2 : contacts) active = active || (k + c2.entry == q);
                 if (!active) {
+                  impact = false;
                   wall_hist_[e] = wall_hist_[q];
                   wall_hist_[q].clear();
                   wall_touch_[q] = 0;
@@ -437,6 +442,7 @@ void DemSystem::compute_forces_impl() {
           in.omega_j = c.wall_omega;
           in.rolling_inertia = 1.4 * mass[i] * rad[i] * rad[i];
           in.c = coeffs + mat[i] * nmat + wall.material();
+          if (impact) impact_speed = std::max(impact_speed, -in.v_rel.dot(in.n));
           evaluate_contact<N, D, T, R>(in, wall_hist_[e], out);
           wall_touch_[e] = 1;
           now[e - k] = 1;
@@ -458,6 +464,7 @@ void DemSystem::compute_forces_impl() {
     }
   }
   for (auto& wl : walls_) wl->end_step();
+  max_impact_speed_ = impact_speed;
 }
 
 // One kernel instantiation per slot combination, chosen once (no per-contact dispatch). Defined

@@ -95,6 +95,12 @@ class DemSystem {
   /// Forces a neighbour rebuild at the next step (after particles were added or moved).
   void invalidate() { forces_valid_ = false; }
 
+  /// Largest normal approach speed -(v_i - v_j) . n at the onset of a contact (an impact),
+  /// over particle pairs and walls, since the last reset_impact_speed(), m/s: the speed the
+  /// Hertz time-step criterion (dem.impact_speed) must cover.
+  double max_impact_speed() const { return max_impact_speed_; }
+  void reset_impact_speed() { max_impact_speed_ = 0; }
+
   EnergyReport energy() const;
   NeighbourStats neighbour_stats() const;
   /// Particles outside the domain on a non-periodic axis.
@@ -177,6 +183,7 @@ class DemSystem {
   std::vector<Vec3> built_position_;       // at the last pair list build
   std::vector<Vec3> wall_built_position_;  // at the last wall list build
   long long rebuilds_ = 0, wall_rebuilds_ = 0;
+  double max_impact_speed_ = 0;
   double max_radius_ = 0;
   // Per-thread force and torque buffers for threads 1..T-1 (thread 0 writes the particle arrays).
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;

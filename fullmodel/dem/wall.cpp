@@ -9,18 +9,17 @@
 namespace beltlab::dem {
 
 void Wall::begin_step(int threads) {
-  thread_force_.assign(threads, Vec3::Zero());
-  thread_moment_.assign(threads, Vec3::Zero());
-  thread_power_.assign(threads, 0.0);
+  thread_sums_.assign(threads, ThreadSums{});
   begin_step_detail(threads);
 }
 
 void Wall::add_reaction(int thread, const WallContact& c, const Vec3& force_on_particle,
                         double normal_stiffness) {
   const Vec3 f = -force_on_particle;
-  thread_force_[thread] += f;
-  thread_moment_[thread] += (c.point - reference()).cross(f);
-  thread_power_[thread] += f.dot(c.wall_velocity);
+  ThreadSums& sums = thread_sums_[thread];
+  sums.force += f;
+  sums.moment += (c.point - reference()).cross(f);
+  sums.power += f.dot(c.wall_velocity);
   add_reaction_detail(thread, c, f, normal_stiffness);
 }
 
@@ -28,10 +27,10 @@ void Wall::end_step() {
   force_.setZero();
   moment_.setZero();
   power_ = 0;
-  for (size_t t = 0; t < thread_force_.size(); ++t) {
-    force_ += thread_force_[t];
-    moment_ += thread_moment_[t];
-    power_ += thread_power_[t];
+  for (const ThreadSums& sums : thread_sums_) {
+    force_ += sums.force;
+    moment_ += sums.moment;
+    power_ += sums.power;
   }
   end_step_detail();
 }

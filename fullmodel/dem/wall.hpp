@@ -78,8 +78,14 @@ class Wall {
  private:
   int material_ = 0;
   std::string name_;
-  std::vector<Vec3> thread_force_, thread_moment_;
-  std::vector<double> thread_power_;
+  // The reaction's sums, one per thread, each on its own cache line: with the threads' sums side
+  // by side in one vector, every wall contact moved the shared line between the cores (2.3 % of
+  // a 2-thread trough profile, in add_reaction).
+  struct alignas(64) ThreadSums {
+    Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
+    double power = 0;
+  };
+  std::vector<ThreadSums> thread_sums_;
   Vec3 force_ = Vec3::Zero(), moment_ = Vec3::Zero();
   double power_ = 0;
 };

@@ -5,14 +5,6 @@
 
 namespace beltlab::fem {
 
-Vec15 apply_kinematic_map(const ShellQuadraturePoint& q, const Eigen::VectorXd& xl) {
-  Vec15 out = Vec15::Zero();
-  const int n = static_cast<int>(q.shape[0].size());
-  for (int d = 0; d < 5; ++d)
-    for (int a = 0; a < n; ++a) out.segment<3>(3 * d) += q.shape[d + 1][a] * xl.segment<3>(3 * a);
-  return out;
-}
-
 Eigen::MatrixXd kinematic_map(const ShellQuadraturePoint& q) {
   const int n = static_cast<int>(q.shape[0].size());
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(15, 3 * n);
@@ -32,6 +24,19 @@ BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed,
     if (qp_[i].element != static_cast<int>(i) / ppe_)
       throw std::logic_error("BeltModel: quadrature point " + std::to_string(i) +
                              " is not in element order");
+  // Every element of a tensor-product B-spline patch has (p+1)^2 control points, as many as
+  // its (p+1)^2 Gauss points: the shape table and the element kernels rely on it.
+  shape_table_.assign(qp_.size() * 6 * ppe_, 0.0);
+  for (size_t i = 0; i < qp_.size(); ++i) {
+    for (int d = 0; d < 6; ++d) {
+      if (static_cast<int>(qp_[i].shape[d].size()) != ppe_)
+        throw std::logic_error("BeltModel: quadrature point " + std::to_string(i) + " has " +
+                               std::to_string(qp_[i].shape[d].size()) +
+                               " shape functions, expected " + std::to_string(ppe_));
+      std::copy(qp_[i].shape[d].begin(), qp_[i].shape[d].end(),
+                shape_table_.begin() + (i * 6 + d) * ppe_);
+    }
+  }
   std::vector<std::vector<int>> cps(mesh_.elements());
   std::vector<std::vector<double>> shifts(mesh_.elements());
   for (int e = 0; e < mesh_.elements(); ++e) {
@@ -77,9 +82,32 @@ Eigen::VectorXd BeltModel::gather(const Eigen::VectorXd& x, int e) const {
   return xl;
 }
 
+namespace {
+/// At most 25 control points per element: the quartic element, the highest mesh.degree.
+constexpr int kMaxElementPoints = 25;
+template <int NCP>
+using ElementPoints = Eigen::Matrix<double, 3, NCP, Eigen::ColMajor, 3,
+                                    NCP == Eigen::Dynamic ? kMaxElementPoints : NCP>;
+template <int NCP>
+using PointShapes =
+    Eigen::Map<const Eigen::Matrix<double, NCP, 6, Eigen::ColMajor,
+                                   NCP == Eigen::Dynamic ? kMaxElementPoints : NCP, 6>>;
+using PointCoordinates = Eigen::Matrix<double, 3, 5>;  // a1, a2, a1,1, a2,2, a1,2 as columns
+}  // namespace
+
 double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorXd* v,
                                   Eigen::VectorXd& f, SparseMatrix* K, double cK, double cC,
                                   Eigen::VectorXd* f_rate) const {
+  // The quadratic element (the default mesh.degree) gets a kernel of fixed sizes: 2.5 times
+  // faster residuals on the trough (bench/RESULTS.md "trough: the belt's element kernel").
+  if (ppe_ == 9) return internal_forces_impl<9>(x, v, f, K, cK, cC, f_rate);
+  return internal_forces_impl<Eigen::Dynamic>(x, v, f, K, cK, cC, f_rate);
+}
+
+template <int NCP>
+double BeltModel::internal_forces_impl(const Eigen::VectorXd& x, const Eigen::VectorXd* v,
+                                       Eigen::VectorXd& f, SparseMatrix* K, double cK, double cC,
+                                       Eigen::VectorXd* f_rate) const {
   f.setZero(dofs());
   if (f_rate) f_rate->setZero(dofs());
   const double tau = material_.kelvin_voigt_time_s;
@@ -89,55 +117,58 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
   const bool gyroscopic = v && speed_ != 0;
   // Per element, summed in element order after the coloured loop (element_colouring.hpp).
   const int ne = mesh_.elements();
+  const int n = ppe_;
   std::vector<double> energy(ne, 0.0), period_force(ne, 0.0), period_period(ne, 0.0);
   std::vector<double> period_force_rate(f_rate ? ne : 0, 0.0);
-  colouring_->for_each_element([&](int e) {
-    const auto& c = mesh_.element_control_points(e);
-    const int n = static_cast<int>(c.size());
-    const Eigen::VectorXd xl = gather(x, e);
-    Eigen::VectorXd vl;
-    if (viscous || gyroscopic)
-      vl = gather(*v, e);  // periodic: v[P] = dP/dt moves the wrapped points
-    Eigen::VectorXd fe = Eigen::VectorXd::Zero(3 * n), fe_rate;
-    if (f_rate) fe_rate = Eigen::VectorXd::Zero(3 * n);
+  // One element's forces (fe, fe_rate: 3 x n) and, with K, its tangent block into K.
+  // fe_rate_out may be null when f_rate is not asked for.
+  const auto element = [&](int e, double* fe_out, double* fe_rate_out) {
+    double unused_rate[3 * kMaxElementPoints];
+    Eigen::Map<ElementPoints<NCP>> fe(fe_out, 3, n),
+        fe_rate(fe_rate_out ? fe_rate_out : unused_rate, 3, n);
+    ElementPoints<NCP> X(3, n), V(3, n);
+    for (int a = 0; a < n; ++a) X.col(a) = mesh_.element_point(x, e, a);
+    if (viscous || gyroscopic)  // periodic: v[P] = dP/dt moves the wrapped points
+      for (int a = 0; a < n; ++a) V.col(a) = mesh_.element_point(*v, e, a);
+    fe.setZero();
+    fe_rate.setZero();
     Eigen::MatrixXd Ke;
     if (K) Ke = Eigen::MatrixXd::Zero(3 * n, 3 * n);
-    Eigen::Matrix<double, 15, Eigen::Dynamic> T(15, 3 * n);
-    Eigen::Matrix<double, 3, Eigen::Dynamic> row(3, 3 * n);
+    Eigen::Matrix<double, 15, Eigen::Dynamic> T;
+    Eigen::Matrix<double, 3, Eigen::Dynamic> row;
+    if (K) T.resize(15, 3 * n), row.resize(3, 3 * n);
     for (int k = 0; k < ppe_; ++k) {
       const auto& qp = qp_[e * ppe_ + k];
+      const PointShapes<NCP> B(point_shapes(e * ppe_ + k), n, 6);
       // q = G x_e and f_e = G^T g, K_e = G^T H G, with G = [dN_k[a] I3] applied block-wise
-      // (G is 5/6 zeros; the dense product would triple the work).
-      const Vec15 q = apply_kinematic_map(qp, xl);
+      // (G is 5/6 zeros): as matrices, q = X B' and f_e = g B'^T, B' the derivative columns.
+      Vec15 q;
+      Eigen::Map<PointCoordinates>(q.data()).noalias() = X.lazyProduct(B.template rightCols<5>());
       Vec15 q_rate;
-      if (viscous) q_rate = apply_kinematic_map(qp, vl);
+      if (viscous)
+        Eigen::Map<PointCoordinates>(q_rate.data()).noalias() =
+            V.lazyProduct(B.template rightCols<5>());
       const ShellPointState s =
           evaluate_shell_point(q, qp.reference, K != nullptr, viscous ? &q_rate : nullptr);
       energy[e] += s.energy * qp.area;
       Vec15 g = s.gradient;
       if (viscous) g += tau * s.material_rate;
-      for (int a = 0; a < n; ++a)
-        for (int d = 0; d < 5; ++d)
-          fe.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g.segment<3>(3 * d);
-      if (f_rate && viscous) {
-        const Vec15 g_rate = tau * s.material_rate;
-        for (int a = 0; a < n; ++a)
-          for (int d = 0; d < 5; ++d)
-            fe_rate.segment<3>(3 * a) += (qp.area * qp.shape[d + 1][a]) * g_rate.segment<3>(3 * d);
-      }
+      fe.noalias() += qp.area * Eigen::Map<const PointCoordinates>(g.data()).lazyProduct(
+                                    B.template rightCols<5>().transpose());
+      if (f_rate && viscous)
+        fe_rate.noalias() +=
+            (qp.area * tau) * Eigen::Map<const PointCoordinates>(s.material_rate.data())
+                                  .lazyProduct(B.template rightCols<5>().transpose());
       if (gyroscopic) {
         // f_a = int N_a 2 rho h v dx'/dX dA with dx'/dX = (sum_b N_b,xi x'_b) / |A1|.
         const double coriolis = qp.area * qp.reference.coriolis;
-        Vec3 dv_dxi = Vec3::Zero();
-        for (int b = 0; b < n; ++b) dv_dxi += qp.shape[1][b] * vl.segment<3>(3 * b);
-        for (int a = 0; a < n; ++a) fe.segment<3>(3 * a) += (coriolis * qp.shape[0][a]) * dv_dxi;
-        if (f_rate)
-          for (int a = 0; a < n; ++a)
-            fe_rate.segment<3>(3 * a) += (coriolis * qp.shape[0][a]) * dv_dxi;
+        const Vec3 dv_dxi = V.lazyProduct(B.col(1));
+        fe.noalias() += coriolis * dv_dxi * B.col(0).transpose();
+        if (f_rate) fe_rate.noalias() += coriolis * dv_dxi * B.col(0).transpose();
         if (K && cC != 0)
           for (int a = 0; a < n; ++a)
             for (int b = 0; b < n; ++b) {
-              const double m = cC * coriolis * qp.shape[0][a] * qp.shape[1][b];
+              const double m = cC * coriolis * B(a, 0) * B(b, 1);
               for (int r = 0; r < 3; ++r) Ke(3 * a + r, 3 * b + r) += m;
             }
       }
@@ -145,29 +176,56 @@ double BeltModel::internal_forces(const Eigen::VectorXd& x, const Eigen::VectorX
         Mat15 H = cK * s.hessian;
         if (cC != 0 && tau > 0) H += (cC * tau) * s.material;
         for (int b = 0; b < n; ++b) {
-          T.middleCols<3>(3 * b) = qp.shape[1][b] * H.middleCols<3>(0);
+          T.middleCols<3>(3 * b) = B(b, 1) * H.middleCols<3>(0);
           for (int d = 1; d < 5; ++d)
-            T.middleCols<3>(3 * b) += qp.shape[d + 1][b] * H.middleCols<3>(3 * d);
+            T.middleCols<3>(3 * b) += B(b, d + 1) * H.middleCols<3>(3 * d);
         }
         for (int a = 0; a < n; ++a) {
-          row.noalias() = qp.shape[1][a] * T.middleRows<3>(0);
-          for (int d = 1; d < 5; ++d) row += qp.shape[d + 1][a] * T.middleRows<3>(3 * d);
+          row.noalias() = B(a, 1) * T.middleRows<3>(0);
+          for (int d = 1; d < 5; ++d) row += B(a, d + 1) * T.middleRows<3>(3 * d);
           Ke.middleRows<3>(3 * a) += qp.area * row;
         }
       }
     }
+    if (K) pattern_->add(*K, e, Ke, 1.0, &period_period[e]);
+  };
+  // Adds element e's forces to f (and f_rate).
+  const auto scatter = [&](int e, const double* fe_in, const double* fe_rate_in) {
+    const auto& c = mesh_.element_control_points(e);
     const auto& shift = mesh_.element_period_shifts(e);
     for (int a = 0; a < n; ++a) {
-      f.segment<3>(3 * c[a]) += fe.segment<3>(3 * a);
+      f.segment<3>(3 * c[a]) += Eigen::Map<const Vec3>(fe_in + 3 * a);
       // The x force on a wrapped point also acts on the period (the force through the seam).
-      if (shift[a] != 0) period_force[e] += shift[a] * fe[3 * a];
+      if (shift[a] != 0) period_force[e] += shift[a] * fe_in[3 * a];
       if (f_rate) {
-        f_rate->segment<3>(3 * c[a]) += fe_rate.segment<3>(3 * a);
-        if (shift[a] != 0) period_force_rate[e] += shift[a] * fe_rate[3 * a];
+        f_rate->segment<3>(3 * c[a]) += Eigen::Map<const Vec3>(fe_rate_in + 3 * a);
+        if (shift[a] != 0) period_force_rate[e] += shift[a] * fe_rate_in[3 * a];
       }
     }
-    if (K) pattern_->add(*K, e, Ke, 1.0, &period_period[e]);
-  });
+  };
+  if (K) {
+    // With the tangent: the coloured loop, each element adding its block into K directly.
+    colouring_->for_each_element([&](int e) {
+      double fe[3 * kMaxElementPoints], fe_rate[3 * kMaxElementPoints];
+      element(e, fe, fe_rate);
+      scatter(e, fe, fe_rate);
+    });
+  } else {
+    // The residual alone (most evaluations of the modified Newton): the elements in one
+    // parallel loop into per-element buffers, then added in element order. One barrier instead
+    // of one per colour; a colour's tens of elements were too little work to share (the second
+    // core gained about 10 %, bench/RESULTS.md "trough: the FEM's parallel loops"). Element
+    // order is fixed, so the bits do not depend on the threads either.
+    std::vector<double> fe_all(static_cast<size_t>(ne) * 3 * n),
+        fe_rate_all(f_rate ? fe_all.size() : 0);
+#pragma omp parallel for schedule(static) if (ne >= ElementColouring::kMinParallelElements)
+    for (int e = 0; e < ne; ++e)
+      element(e, &fe_all[static_cast<size_t>(e) * 3 * n],
+              f_rate ? &fe_rate_all[static_cast<size_t>(e) * 3 * n] : nullptr);
+    for (int e = 0; e < ne; ++e)
+      scatter(e, &fe_all[static_cast<size_t>(e) * 3 * n],
+              f_rate ? &fe_rate_all[static_cast<size_t>(e) * 3 * n] : nullptr);
+  }
   if (mesh_.periodic_x()) {
     f[mesh_.period_dof()] += ordered_sum(period_force);
     if (f_rate) (*f_rate)[mesh_.period_dof()] += ordered_sum(period_force_rate);

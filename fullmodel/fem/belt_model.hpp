@@ -65,13 +65,25 @@ class BeltModel {
   std::vector<ShellPointState> point_states(const Eigen::VectorXd& x) const;
   /// Local control-point coordinates of element e from the global vector.
   Eigen::VectorXd gather(const Eigen::VectorXd& x, int element) const;
+  /// The shape functions of quadrature point k as an n x 6 column-major block (n control
+  /// points of its element; columns N, N_1, N_2, N_11, N_22, N_12), contiguous per point so
+  /// that the element loops read them without pointer chasing.
+  const double* point_shapes(int k) const { return shape_table_.data() + k * 6 * ppe_; }
 
  private:
+  /// internal_forces' element loop for elements of NCP control points (Eigen::Dynamic: any);
+  /// fixed sizes let the 3 x n by n x 5 products unroll (the quadratic element, n = 9).
+  template <int NCP>
+  double internal_forces_impl(const Eigen::VectorXd& x, const Eigen::VectorXd* v,
+                              Eigen::VectorXd& f, SparseMatrix* K, double cK, double cC,
+                              Eigen::VectorXd* f_rate) const;
+
   BeltMesh mesh_;
   BeltMaterial material_;
   double speed_;
   int ppe_;
   std::vector<ShellQuadraturePoint> qp_;
+  std::vector<double> shape_table_;  // point_shapes(k), 6 ppe_ per point
   std::unique_ptr<BlockPattern> pattern_;
   std::unique_ptr<ElementColouring> colouring_;
   SparseMatrix mass_;
@@ -79,7 +91,5 @@ class BeltModel {
 
 /// Kinematic map of one quadrature point: q = G x_local (15 x 3n).
 Eigen::MatrixXd kinematic_map(const ShellQuadraturePoint& q);
-/// q = G x_local without forming G.
-Vec15 apply_kinematic_map(const ShellQuadraturePoint& q, const Eigen::VectorXd& x_local);
 
 }  // namespace beltlab::fem

@@ -28,8 +28,10 @@ struct ShellPointReference {
 struct ShellPointState {
   double energy = 0;
   Vec15 gradient = Vec15::Zero();
-  Mat15 hessian = Mat15::Zero();   // full tangent (material + geometric)
-  Mat15 material = Mat15::Zero();  // material part Je^T Am Je + Jk^T Db Jk (Kelvin-Voigt)
+  // Set only when the tangent is asked for (need_hessian): zeroing two 15 x 15 matrices at
+  // every point of every residual cost as much as the residual's own products.
+  Mat15 hessian;   // full tangent (material + geometric)
+  Mat15 material;  // material part Je^T Am Je + Jk^T Db Jk (Kelvin-Voigt)
   // material * q_rate (the Kelvin-Voigt stress's gradient per tau) where a rate was given:
   // Je^T Am (Je q') + Jk^T Db (Jk q'), the same product without forming the 15 x 15 matrix.
   Vec15 material_rate = Vec15::Zero();

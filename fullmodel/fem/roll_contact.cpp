@@ -157,9 +157,10 @@ std::vector<Vec3> RollContact::interpolate_points(const Eigen::VectorXd& x, int 
   std::vector<Vec3> out(qps.size());
 #pragma omp parallel for schedule(static)
   for (size_t k = 0; k < qps.size(); ++k) {
-    const int e = qps[k].element, n = static_cast<int>(mesh.element_control_points(e).size());
+    const int e = qps[k].element, n = model_.points_per_element();
+    const double* N = model_.point_shapes(static_cast<int>(k)) + derivative * n;
     Vec3 p = Vec3::Zero();
-    for (int a = 0; a < n; ++a) p += qps[k].shape[derivative][a] * mesh.element_point(x, e, a);
+    for (int a = 0; a < n; ++a) p += N[a] * mesh.element_point(x, e, a);
     out[k] = p;
   }
   return out;
@@ -212,9 +213,9 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   const auto& mesh = model_.mesh();
   const bool periodic = mesh.periodic_x();
   const double P = mesh.period(x);
-  // Element by element, the colours in order (element_colouring.hpp), so that the sums do not
-  // depend on the number of threads; what all elements share is summed per element, then in
-  // element order.
+  // Element by element, added in a fixed order (the colours' with the tangent, element order
+  // without), so that the sums do not depend on the number of threads; what all elements share
+  // is summed per element, then in element order.
   const int ne = mesh.elements(), ppe = model_.points_per_element();
   std::vector<double> scale(ne, 0.0), period_force(ne, 0.0), period_period(ne, 0.0);
   std::vector<char> slipping(ne, 0);
@@ -222,9 +223,11 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   // are all beyond it: a station's rolls touch a few of the belt's elements.
   std::vector<BoundingSphere> sphere;
   for (size_t r = 0; r < rolls_.size(); ++r) sphere.push_back(bounding_sphere(static_cast<int>(r)));
-  model_.colouring().for_each_element([&](int e) {
-    const auto& c = mesh.element_control_points(e);
-    const int n = static_cast<int>(c.size());
+  // Element e's contact forces into fe (3 n, zeroed by the caller) and, with Kp, its tangent
+  // blocks into *Kp; returns whether any of its points touches a roll.
+  const int n = ppe;
+  const auto element = [&](int e, double* fe, SparseMatrix* Kp) {
+    bool touching = false;
     Vec3 centre = Vec3::Zero();
     for (int k = e * ppe; k < (e + 1) * ppe; ++k) centre += pos[k];
     centre /= ppe;
@@ -244,10 +247,11 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
         const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
         const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);
         if (!pf.active) continue;
+        touching = true;
         scale[e] += pf.F.norm();
         if (pf.slip) slipping[e] = 1;
         const auto& q = qps[k];
-        for (int a = 0; a < n; ++a) f.segment<3>(3 * c[a]) -= q.shape[0][a] * pf.F;
+        for (int a = 0; a < n; ++a) Eigen::Map<Vec3>(fe + 3 * a) -= q.shape[0][a] * pf.F;
         // Periodic: the point's x in the roll frame is sum N_a (x_a + s_a P) - offset(P), so
         // its x force acts on P with sum N_a s_a - d offset/dP, and each local point's
         // coefficient for the tangent is s_a - d offset/dP (sum N_a = 1).
@@ -261,18 +265,40 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
           }
           period_force[e] -= (dxdP + rel.d_dP) * pf.F.x();
         }
-        if (!K) continue;
+        if (!Kp) continue;
         Eigen::MatrixXd Ke(3 * n, 3 * n);
         for (int a = 0; a < n; ++a)
           for (int b = 0; b < n; ++b)
             Ke.block<3, 3>(3 * a, 3 * b) = -q.shape[0][a] * q.shape[0][b] * pf.dF;
         if (periodic)
-          model_.pattern().add(*K, e, Ke, tangent_scale, shifts, &period_period[e]);
+          model_.pattern().add(*Kp, e, Ke, tangent_scale, shifts, &period_period[e]);
         else
-          model_.pattern().add(*K, e, Ke, tangent_scale);
+          model_.pattern().add(*Kp, e, Ke, tangent_scale);
       }
     }
-  });
+    return touching;
+  };
+  const auto scatter = [&](int e, const double* fe) {
+    const auto& c = mesh.element_control_points(e);
+    for (int a = 0; a < n; ++a) f.segment<3>(3 * c[a]) += Eigen::Map<const Vec3>(fe + 3 * a);
+  };
+  if (K) {
+    model_.colouring().for_each_element([&](int e) {
+      std::vector<double> fe(3 * n, 0.0);
+      if (element(e, fe.data(), K)) scatter(e, fe.data());
+    });
+  } else {
+    // The residual alone: the elements in one parallel loop into per-element buffers, then
+    // added in element order (as BeltModel::internal_forces): a station's rolls touch a few
+    // elements, so the coloured loop's barriers cost more than the work they shared.
+    std::vector<double> fe_all(static_cast<size_t>(ne) * 3 * n, 0.0);
+    std::vector<char> touching(ne, 0);
+#pragma omp parallel for schedule(static) if (ne >= ElementColouring::kMinParallelElements)
+    for (int e = 0; e < ne; ++e)
+      touching[e] = element(e, &fe_all[static_cast<size_t>(e) * 3 * n], nullptr);
+    for (int e = 0; e < ne; ++e)
+      if (touching[e]) scatter(e, &fe_all[static_cast<size_t>(e) * 3 * n]);
+  }
   if (periodic) {
     f[mesh.period_dof()] += ordered_sum(period_force);
     if (K) model_.pattern().add_period_period(*K, ordered_sum(period_period));

@@ -14,6 +14,39 @@
 
 namespace beltlab::fullmodel::scenes {
 
+namespace {
+/// Records each phase's fastest impact (m/s) and the DEM steps that resolve a Hertz contact at
+/// that speed (the stiffest pair's contact time over the phase's step); warns where the
+/// transport's impacts outran run.transport_impact_speed, or where a phase resolved its fastest
+/// impact with fewer than 1 / dem::kMaxHertzFraction steps (the DEM's stop limit for a given
+/// step).
+void record_phase_impacts(const dem::DemSystem& bulk, double rayleigh_fraction,
+                          const std::vector<double>& impact_speed_m_s,
+                          const std::vector<double>& dem_dt_s, double transport_impact_speed_m_s,
+                          io::RunRecord& rec) {
+  const char* names[2] = {"loading", "transport"};
+  for (int ph = 0; ph < 2; ++ph) {
+    const double v = impact_speed_m_s[ph];
+    rec.set(std::string("dem_max_impact_speed_") + names[ph] + "_m_s", v, "m/s");
+    if (!(v > 0)) continue;
+    const double t_contact = dem::time_step_report(bulk, 0.0, v, rayleigh_fraction).hertz_s;
+    const double steps = t_contact / dem_dt_s[ph];
+    rec.set(std::string("dem_steps_per_fastest_impact_") + names[ph], steps, "-");
+    if (steps < 1.0 / dem::kMaxHertzFraction)
+      rec.warn(std::string("the ") + names[ph] + "'s fastest impact, " + std::to_string(v) +
+               " m/s, lasted " + std::to_string(steps) + " DEM steps (at least " +
+               std::to_string(1.0 / dem::kMaxHertzFraction) +
+               " resolve it): lower dem.rayleigh_fraction or raise " +
+               (ph == 0 ? "dem.impact_speed" : "run.transport_impact_speed"));
+  }
+  if (transport_impact_speed_m_s > 0 && impact_speed_m_s[1] > transport_impact_speed_m_s)
+    rec.warn(
+        "the transport's fastest impact, " + std::to_string(impact_speed_m_s[1]) +
+        " m/s, exceeds run.transport_impact_speed = " + std::to_string(transport_impact_speed_m_s) +
+        " m/s, for which its DEM step was chosen: raise run.transport_impact_speed");
+}
+}  // namespace
+
 std::string TroughScene::summary() const {
   return "Hettler's troughed rig with bulk (seed 001 fig. 2 a-f): belt formed and pretensioned, "
          "loaded with DEM particles settled on the coupled belt, then run at belt speed; per-roll "
@@ -41,6 +74,11 @@ void TroughScene::declare_keys(io::SceneSchema& s) const {
                      "t = 3.5 ... 13.5 s)",
                      false));
   s.add(io::int_key("run.series_every", 5, 1, 1000000, "FEM steps between time-series rows"));
+  s.add(io::real_key("run.transport_impact_speed", "m/s", 0.0, 0.0, 1e3,
+                     "largest impact speed of the transport (f): its DEM step is chosen for it "
+                     "(min(dem.rayleigh_fraction dt_R, t_contact/20), a whole number of steps "
+                     "per FEM step) and the run warns if a faster impact occurs; 0: the "
+                     "loading's DEM step throughout. Needs dem.dt = 0"));
 }
 
 void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
@@ -52,6 +90,13 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   if (run_keys.real("measure_time") > run_keys.real("transport_time"))
     throw InputError("run.measure_time = " + std::to_string(run_keys.real("measure_time")) +
                      " s: the window lies in the transport, allowed at most run.transport_time");
+  const double transport_impact_speed = run_keys.real("transport_impact_speed");
+  if (transport_impact_speed > 0 && root.sub("dem").real("dt") > 0)
+    throw InputError("run.transport_impact_speed = " + std::to_string(transport_impact_speed) +
+                     " m/s chooses the transport's DEM step, which dem.dt = " +
+                     std::to_string(root.sub("dem").real("dt")) +
+                     " s fixes: set one of them to 0 (allowed with a transport impact speed: "
+                     "dem.dt = 0)");
   auto rig = build_trough_rig(root);
   const fem::BeltModel& model = *rig->model;
   const double B = rig->width_m, lT = rig->idler_spacing_m, v = root.sub("belt").real("speed");
@@ -113,6 +158,21 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   const fem::GeneralizedAlpha& belt = cb.belt();
   coupling::BeltBulkCoupling& coupled = cb.coupling();
 
+  // The transport's DEM step (run.transport_impact_speed): the bed moves with the belt, so its
+  // fastest impacts are far slower than the loading's fall, and the Hertz contact time grows
+  // as v^-1/5 (Johnson 1985, eq. 11.24). The FEM step stays; the sub-cycles are recounted.
+  const int loading_subcycles = coupled.subcycles();
+  int transport_subcycles = loading_subcycles;
+  if (transport_impact_speed > 0) {
+    const auto step = dem::time_step_report(bulk, 0.0, transport_impact_speed,
+                                            root.sub("dem").real("rayleigh_fraction"));
+    transport_subcycles = std::max(1, static_cast<int>(std::ceil(co.fem_dt_s / step.dt_s - 1e-9)));
+  }
+  rec.set("transport_subcycles", static_cast<long long>(transport_subcycles));
+  rec.set("transport_dem_dt_s", co.fem_dt_s / transport_subcycles, "s");
+  // The fastest impact of each phase (DemSystem::max_impact_speed), m/s: loading, transport.
+  std::vector<double> impact_speed(2, 0.0);
+
   const double t_settle = run_keys.real("settle_time"),
                t_transport = run_keys.real("transport_time");
   const double t_measure = run_keys.real("measure_time");
@@ -147,6 +207,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   checkpoints.bind("x_window", x_window);
   checkpoints.bind("n_window", n_window);
   checkpoints.bind("newton_total", newton_total);
+  checkpoints.bind("impact_speed", impact_speed);
 
   // After every coupled step k (counted from the start of the coupling): window statistics,
   // series, VTK frames and progress.
@@ -154,6 +215,9 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   const auto each_step = [&] {
     park_fallen_particles(bulk.particles(), z_fallen);
     const long long k = cb.steps() - 1;
+    double& phase_impact = impact_speed[k < n_settle ? 0 : 1];
+    phase_impact = std::max(phase_impact, bulk.max_impact_speed());
+    bulk.reset_impact_speed();
     const int newton_iterations = cb.last_step().newton_iterations;
     newton_total += newton_iterations;
     const Eigen::VectorXd& x = belt.position();
@@ -201,9 +265,11 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     dynamic_cast<dem::MeshWall&>(bulk.wall(wi)).set_surface_velocity(Vec3(v, 0, 0));
     if (!resumed)
       for (auto& pv : bulk.particles().velocity) pv.x() += v;
+    coupled.set_subcycles(transport_subcycles);
   };
   phases[2].start = [&](bool resumed) {
     if (!resumed && n_measure > 0) coupled.reset_balance();
+    coupled.set_subcycles(transport_subcycles);  // a run resumed in the window skips phase f
   };
   cb.run_phases(phases, vtk_frames);
   rig->x = belt.position();
@@ -255,6 +321,9 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
       ++fallen;
   }
   rec.set("particles_fallen_off", fallen);
+  record_phase_impacts(bulk, root.sub("dem").real("rayleigh_fraction"), impact_speed,
+                       {co.fem_dt_s / loading_subcycles, co.fem_dt_s / transport_subcycles},
+                       transport_impact_speed, rec);
   const double bed_weight_N = on_belt_mass * g.norm();
   rec.set("bulk_weight_on_belt_N", bed_weight_N, "N");
   // Krause-Hettler at the bed's own load too: the bed on the belt weighs less than the DIN

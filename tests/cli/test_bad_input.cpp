@@ -109,3 +109,15 @@ TEST_CASE("fit-repose refuses a LIGGGHTS dump without an ATOMS header (fuzz regr
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Catch::Contains("without an 'ITEM: ATOMS' header"));
 }
+
+TEST_CASE("a transport impact speed with a fixed DEM step is refused before the rig, naming both",
+          "[cli][bad_input]") {
+  // run.transport_impact_speed chooses the transport's DEM step, dem.dt fixes it: one of them.
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = run("run " + scenes +
+                     "trough.toml --set run.transport_impact_speed=0.4 --set dem.dt=5e-5 --quiet");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.output, Catch::Contains("run.transport_impact_speed") && Catch::Contains("dem.dt"));
+  // Refused before the belt is formed (seconds), not after.
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10));
+}

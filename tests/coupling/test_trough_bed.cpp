@@ -71,12 +71,39 @@ TEST_CASE("coupling: a settled bed on the trough loads the rolls with belt and b
 TEST_CASE("coupling: force and energy balances of a short loaded trough run at 1 m/s",
           "[coupling][trough]") {
   // Loading for 0.25 s (the bed need not be at rest: the balances hold in any state), then the
-  // belt runs at 1 m/s for 0.1 s, all of it the window.
+  // belt runs at 1 m/s for 0.1 s, all of it the window, with the transport's own DEM step
+  // (run.transport_impact_speed, as the shipped scene): the balances must close across the
+  // change of sub-cycles.
+  const double v_impact = 0.2;  // m/s
   auto s = small_trough({{"belt.speed", "1"},
                          {"run.settle_time", "0.25"},
                          {"run.transport_time", "0.1"},
-                         {"run.measure_time", "0.1"}});
+                         {"run.measure_time", "0.1"},
+                         {"run.transport_impact_speed", std::to_string(v_impact)}});
   const io::RunRecord r = fullmodel::run_scene(s, {.threads = 2});
+  {
+    // The transport's step against Hertz theory (Johnson 1985, eq. 11.24): the fewest whole
+    // sub-cycles of the FEM step with dt_D <= min(0.2 dt_R, t_c(v) / 20), t_c of the stiffest
+    // pair, grit on grit (40 mm spheres; grit on belt lasts longer, softer E* / m* ratio).
+    const auto root = r.config->root();
+    const double E = root.sub("materials").sub("grit").real("youngs_modulus"),
+                 nu = root.sub("materials").sub("grit").real("poisson_ratio");
+    const double radius = 0.02, rho = r.real("particle_density_kg_m3");
+    const double m_eff = 0.5 * rho * 4.0 / 3.0 * M_PI * std::pow(radius, 3), r_eff = 0.5 * radius;
+    const double E_eff = E / (2 * (1 - nu * nu));
+    const double t_c = 2.868 * std::pow(m_eff * m_eff / (r_eff * E_eff * E_eff * v_impact), 0.2);
+    const double limit = std::min(0.2 * r.real("dt_rayleigh_s"), t_c / 20);
+    const double k = r.real("transport_subcycles"), fem_dt = r.real("fem_dt_s");
+    INFO("sub-cycles: loading " << r.real("subcycles") << ", transport " << k << "; limit " << limit
+                                << " s, t_c " << t_c << " s");
+    CHECK(k < r.real("subcycles"));  // 0.2 m/s against the loading's 1 m/s: a longer step
+    // 1e-9: the step's round-off against the limit; k - 1 sub-cycles would exceed it.
+    CHECK(fem_dt / k <= limit * (1 + 1e-9));
+    CHECK(fem_dt / (k - 1) > limit);
+    CHECK(r.real("transport_dem_dt_s") == Approx(fem_dt / k).epsilon(1e-12));
+    CHECK(r.real("dem_max_impact_speed_loading_m_s") > 0);
+    CHECK(r.real("dem_max_impact_speed_transport_m_s") > 0);
+  }
   INFO("energy error " << r.real("energy_balance_error") << ", transfer error "
                        << r.real("energy_transfer_error") << ", impulse error "
                        << r.real("impulse_balance_error"));

@@ -72,6 +72,9 @@ TEST_CASE("Hertz impact sphere-sphere: overlap, force, duration", "[dem][hertz]"
   CHECK(rel_err(r.max_overlap, th.delta_max) < kTol);
   CHECK(rel_err(r.max_force, th.force_max) < kTol);
   CHECK(rel_err(r.duration, th.duration) < kTol);
+  // The impact speed the DEM records at the contact's onset: without gravity the spheres
+  // approach at exactly v until they touch (1e-12: the round-off of splitting v by the masses).
+  CHECK(sys.max_impact_speed() == Approx(v).epsilon(1e-12));
 }
 
 TEST_CASE("Hertz impact sphere-plane: overlap, force, duration", "[dem][hertz]") {
@@ -117,4 +120,9 @@ TEST_CASE("Hertz impact sphere-plane: overlap, force, duration", "[dem][hertz]")
   // e = 1: the rebound speed equals the impact speed (Verlet is symplectic; 1e-4 is ~10x the
   // O((dt/t_c)^2) energy error of one contact sampled at 500 steps).
   CHECK(std::abs(vz / v - 1.0) < 1e-4);
+  // The recorded impact speed is the approach speed at the onset, v exactly (no gravity, no
+  // force before the contact); the rebound is no new impact.
+  CHECK(sys.max_impact_speed() == Approx(v).epsilon(1e-12));
+  sys.reset_impact_speed();
+  CHECK(sys.max_impact_speed() == 0.0);
 }

@@ -89,8 +89,12 @@ const std::vector<io::Override> kTinyTrough = {
     {"mesh.element_length", "0.05"}, {"mesh.element_width", "0.1"}, {"solver.load_steps", "4"}};
 // The pipe tiny: one panel, 2 increments per ramp (stages 2, 8, 1, 2 increments).
 const std::vector<io::Override> kTinyPipe = {{"pipe.panels", "1"}, {"mesh.element_width", "0.035"}};
-const std::vector<io::Override> kTinySpan = {
-    {"span.spans", "2"}, {"mesh.element_width", "0.2"}, {"solver.load_steps", "3"}};
+// Without the scene's Newton increment limit: its first loading increment fails and is halved,
+// the ramp state the restart must carry.
+const std::vector<io::Override> kTinySpan = {{"span.spans", "2"},
+                                             {"mesh.element_width", "0.2"},
+                                             {"solver.load_steps", "3"},
+                                             {"solver.max_increment", "0"}};
 
 }  // namespace
 
