@@ -26,6 +26,10 @@ BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed,
                              " is not in element order");
   // Every element of a tensor-product B-spline patch has (p+1)^2 control points, as many as
   // its (p+1)^2 Gauss points: the shape table and the element kernels rely on it.
+  if (ppe_ > kMaxElementPoints)
+    throw std::logic_error("BeltModel: degree " + std::to_string(mesh_.degree()) + " gives " +
+                           std::to_string(ppe_) + " control points per element, at most " +
+                           std::to_string(kMaxElementPoints) + " (degree 4) are supported");
   shape_table_.assign(qp_.size() * 6 * ppe_, 0.0);
   for (size_t i = 0; i < qp_.size(); ++i) {
     for (int d = 0; d < 6; ++d) {
@@ -83,8 +87,7 @@ Eigen::VectorXd BeltModel::gather(const Eigen::VectorXd& x, int e) const {
 }
 
 namespace {
-/// At most 25 control points per element: the quartic element, the highest mesh.degree.
-constexpr int kMaxElementPoints = 25;
+constexpr int kMaxElementPoints = BeltModel::kMaxElementPoints;
 template <int NCP>
 using ElementPoints = Eigen::Matrix<double, 3, NCP, Eigen::ColMajor, 3,
                                     NCP == Eigen::Dynamic ? kMaxElementPoints : NCP>;

@@ -13,6 +13,9 @@ namespace beltlab::fem {
 
 class BeltModel {
  public:
+  /// Control points (and quadrature points) of an element at most: (p+1)^2 at the highest
+  /// mesh.degree, 4 (the element loops' stack buffers are this large).
+  static constexpr int kMaxElementPoints = 25;
   /// belt_speed: axial speed v of the Eulerian (stationary-shape) view; adds the transport
   /// term -rho h v^2 to the x membrane force (effective tension T - m' v^2, docs/fem.md).
   /// coupled_cps: pairs of control points of different elements whose blocks the tangent's

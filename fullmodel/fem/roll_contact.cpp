@@ -208,7 +208,6 @@ RollContact::PointForce RollContact::point_force(int r, int k, const Vec3& x,
 
 void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix* K,
                       bool& symmetric, double tangent_scale) const {
-  const auto pos = point_positions(x);
   const auto& qps = model_.quadrature();
   const auto& mesh = model_.mesh();
   const bool periodic = mesh.periodic_x();
@@ -228,12 +227,17 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   const int n = ppe;
   const auto element = [&](int e, double* fe, SparseMatrix* Kp) {
     bool touching = false;
+    // The element's bounding sphere from its control points: a B-spline element lies in their
+    // convex hull (non-negative shape functions summing to 1), so the sphere holds every point
+    // of it, and the points' positions are needed only where a roll is within reach.
+    Vec3 cp[BeltModel::kMaxElementPoints];
     Vec3 centre = Vec3::Zero();
-    for (int k = e * ppe; k < (e + 1) * ppe; ++k) centre += pos[k];
-    centre /= ppe;
+    for (int a = 0; a < n; ++a) centre += (cp[a] = mesh.element_point(x, e, a));
+    centre /= n;
     double radius = 0;
-    for (int k = e * ppe; k < (e + 1) * ppe; ++k)
-      radius = std::max(radius, (pos[k] - centre).norm());
+    for (int a = 0; a < n; ++a) radius = std::max(radius, (cp[a] - centre).norm());
+    Vec3 pos_e[BeltModel::kMaxElementPoints];
+    bool have_points = false;
     for (size_t r = 0; r < rolls_.size(); ++r) {
       // The element's centre in the roll's frame. A point of it taken at another periodic image
       // than the centre lies about half a period from the roll, beyond its bound if P/2 exceeds
@@ -243,8 +247,18 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
       const double reach = sphere[r].radius_m + radius;
       const bool images_apart = !periodic || 0.5 * P > sphere[r].radius_m + 2 * radius;
       if (images_apart && (at - sphere[r].centre).squaredNorm() > reach * reach) continue;
+      if (!have_points) {
+        // As interpolate_points, to the bit.
+        for (int k = 0; k < ppe; ++k) {
+          const double* N = model_.point_shapes(e * ppe + k);
+          Vec3 p = Vec3::Zero();
+          for (int a = 0; a < n; ++a) p += N[a] * cp[a];
+          pos_e[k] = p;
+        }
+        have_points = true;
+      }
       for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
-        const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
+        const Relative rel = relative(static_cast<int>(r), k, pos_e[k - e * ppe], P);
         const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);
         if (!pf.active) continue;
         touching = true;

@@ -39,11 +39,17 @@ void record_phase_impacts(const dem::DemSystem& bulk, double rayleigh_fraction,
                " resolve it): lower dem.rayleigh_fraction or raise " +
                (ph == 0 ? "dem.impact_speed" : "run.transport_impact_speed"));
   }
-  if (transport_impact_speed_m_s > 0 && impact_speed_m_s[1] > transport_impact_speed_m_s)
+  if (transport_impact_speed_m_s > 0 && impact_speed_m_s[1] > transport_impact_speed_m_s) {
+    const double t_contact =
+        dem::time_step_report(bulk, 0.0, impact_speed_m_s[1], rayleigh_fraction).hertz_s;
     rec.warn(
         "the transport's fastest impact, " + std::to_string(impact_speed_m_s[1]) +
         " m/s, exceeds run.transport_impact_speed = " + std::to_string(transport_impact_speed_m_s) +
-        " m/s, for which its DEM step was chosen: raise run.transport_impact_speed");
+        " m/s, for which its DEM step was chosen: it lasted " +
+        std::to_string(t_contact / dem_dt_s[1]) +
+        " DEM steps (safe: " + std::to_string(1.0 / dem::kSafeHertzFraction) +
+        "); raise run.transport_impact_speed for the safe step");
+  }
 }
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "fullmodel/fullmodel.hpp"
@@ -103,6 +104,12 @@ TEST_CASE("coupling: force and energy balances of a short loaded trough run at 1
     CHECK(r.real("transport_dem_dt_s") == Approx(fem_dt / k).epsilon(1e-12));
     CHECK(r.real("dem_max_impact_speed_loading_m_s") > 0);
     CHECK(r.real("dem_max_impact_speed_transport_m_s") > 0);
+    // The run warns exactly when the transport's fastest impact outran the declared speed.
+    bool warned = false;
+    for (const auto& w : r.warnings)
+      warned = warned || w.find("exceeds run.transport_impact_speed") != std::string::npos;
+    INFO("fastest transport impact " << r.real("dem_max_impact_speed_transport_m_s") << " m/s");
+    CHECK(warned == (r.real("dem_max_impact_speed_transport_m_s") > v_impact));
   }
   INFO("energy error " << r.real("energy_balance_error") << ", transfer error "
                        << r.real("energy_transfer_error") << ", impulse error "
