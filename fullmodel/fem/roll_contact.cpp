@@ -151,17 +151,28 @@ std::vector<Vec3> RollContact::point_tangents(const Eigen::VectorXd& x) const {
   return interpolate_points(x, 1);
 }
 
+namespace {
+/// sum_a N[a] cp[a]: a point (or derivative) of an element from its n control points. The one
+/// formula of interpolate_points and of the roll contact's near elements, so both give the
+/// same bits.
+Vec3 combine(const double* N, const Vec3* cp, int n) {
+  Vec3 p = Vec3::Zero();
+  for (int a = 0; a < n; ++a) p += N[a] * cp[a];
+  return p;
+}
+}  // namespace
+
 std::vector<Vec3> RollContact::interpolate_points(const Eigen::VectorXd& x, int derivative) const {
   const auto& qps = model_.quadrature();
   const auto& mesh = model_.mesh();
+  const int n = model_.points_per_element();
   std::vector<Vec3> out(qps.size());
 #pragma omp parallel for schedule(static)
   for (size_t k = 0; k < qps.size(); ++k) {
-    const int e = qps[k].element, n = model_.points_per_element();
-    const double* N = model_.point_shapes(static_cast<int>(k)) + derivative * n;
-    Vec3 p = Vec3::Zero();
-    for (int a = 0; a < n; ++a) p += N[a] * mesh.element_point(x, e, a);
-    out[k] = p;
+    const int e = qps[k].element;
+    Vec3 cp[BeltModel::kMaxElementPoints];
+    for (int a = 0; a < n; ++a) cp[a] = mesh.element_point(x, e, a);
+    out[k] = combine(model_.point_shapes(static_cast<int>(k)) + derivative * n, cp, n);
   }
   return out;
 }
@@ -248,13 +259,7 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
       const bool images_apart = !periodic || 0.5 * P > sphere[r].radius_m + 2 * radius;
       if (images_apart && (at - sphere[r].centre).squaredNorm() > reach * reach) continue;
       if (!have_points) {
-        // As interpolate_points, to the bit.
-        for (int k = 0; k < ppe; ++k) {
-          const double* N = model_.point_shapes(e * ppe + k);
-          Vec3 p = Vec3::Zero();
-          for (int a = 0; a < n; ++a) p += N[a] * cp[a];
-          pos_e[k] = p;
-        }
+        for (int k = 0; k < ppe; ++k) pos_e[k] = combine(model_.point_shapes(e * ppe + k), cp, n);
         have_points = true;
       }
       for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
@@ -298,8 +303,8 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   };
   if (K) {
     model_.colouring().for_each_element([&](int e) {
-      std::vector<double> fe(3 * n, 0.0);
-      if (element(e, fe.data(), K)) scatter(e, fe.data());
+      double fe[3 * BeltModel::kMaxElementPoints] = {};
+      if (element(e, fe, K)) scatter(e, fe);
     });
   } else {
     // The residual alone: the elements in one parallel loop into per-element buffers, then

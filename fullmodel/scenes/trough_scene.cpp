@@ -25,12 +25,13 @@ void record_phase_impacts(const dem::DemSystem& bulk, double rayleigh_fraction,
                           const std::vector<double>& dem_dt_s, double transport_impact_speed_m_s,
                           io::RunRecord& rec) {
   const char* names[2] = {"loading", "transport"};
+  double steps_per_impact[2] = {0, 0};
   for (int ph = 0; ph < 2; ++ph) {
     const double v = impact_speed_m_s[ph];
     rec.set(std::string("dem_max_impact_speed_") + names[ph] + "_m_s", v, "m/s");
     if (!(v > 0)) continue;
     const double t_contact = dem::time_step_report(bulk, 0.0, v, rayleigh_fraction).hertz_s;
-    const double steps = t_contact / dem_dt_s[ph];
+    const double steps = steps_per_impact[ph] = t_contact / dem_dt_s[ph];
     rec.set(std::string("dem_steps_per_fastest_impact_") + names[ph], steps, "-");
     if (steps < 1.0 / dem::kMaxHertzFraction)
       rec.warn(std::string("the ") + names[ph] + "'s fastest impact, " + std::to_string(v) +
@@ -39,17 +40,14 @@ void record_phase_impacts(const dem::DemSystem& bulk, double rayleigh_fraction,
                " resolve it): lower dem.rayleigh_fraction or raise " +
                (ph == 0 ? "dem.impact_speed" : "run.transport_impact_speed"));
   }
-  if (transport_impact_speed_m_s > 0 && impact_speed_m_s[1] > transport_impact_speed_m_s) {
-    const double t_contact =
-        dem::time_step_report(bulk, 0.0, impact_speed_m_s[1], rayleigh_fraction).hertz_s;
+  if (transport_impact_speed_m_s > 0 && impact_speed_m_s[1] > transport_impact_speed_m_s)
     rec.warn(
         "the transport's fastest impact, " + std::to_string(impact_speed_m_s[1]) +
         " m/s, exceeds run.transport_impact_speed = " + std::to_string(transport_impact_speed_m_s) +
         " m/s, for which its DEM step was chosen: it lasted " +
-        std::to_string(t_contact / dem_dt_s[1]) +
+        std::to_string(steps_per_impact[1]) +
         " DEM steps (safe: " + std::to_string(1.0 / dem::kSafeHertzFraction) +
         "); raise run.transport_impact_speed for the safe step");
-  }
 }
 }  // namespace
 
@@ -170,9 +168,12 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   const int loading_subcycles = coupled.subcycles();
   int transport_subcycles = loading_subcycles;
   if (transport_impact_speed > 0) {
-    const auto step = dem::time_step_report(bulk, 0.0, transport_impact_speed,
-                                            root.sub("dem").real("rayleigh_fraction"));
-    transport_subcycles = std::max(1, static_cast<int>(std::ceil(co.fem_dt_s / step.dt_s - 1e-9)));
+    // The coupling's own count (CouplingOptions::subcycles) for the transport's largest step.
+    coupling::CouplingOptions transport = co;
+    transport.max_dem_dt_s = dem::time_step_report(bulk, 0.0, transport_impact_speed,
+                                                   root.sub("dem").real("rayleigh_fraction"))
+                                 .dt_s;
+    transport_subcycles = transport.subcycles();
   }
   rec.set("transport_subcycles", static_cast<long long>(transport_subcycles));
   rec.set("transport_dem_dt_s", co.fem_dt_s / transport_subcycles, "s");
