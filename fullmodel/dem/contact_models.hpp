@@ -232,7 +232,7 @@ BELTLAB_HOT void evaluate_contact(const ContactInput& in, ContactHistory& h, Con
   if constexpr (Tangential::kFriction) {
     // slip velocity of the contact point: v_i - v_j - (r_i w_i + r_j w_j) x n
     const Vec3 vt = in.v_rel - vn * in.n - (in.r_i * in.omega_i + in.r_j * in.omega_j).cross(in.n);
-    const double gt = 2.0 * Normal::kDashpotFactor * beta * std::sqrt(s.St * in.m_eff);
+    const double gt = gn * in.c->tangential_dashpot_ratio;  // = 2 f beta sqrt(St m*)
     const Vec3 ft = Tangential::force(in, s, fn, gt, vt, h.shear);
     out.tangential_force = ft;
     out.force += ft;

@@ -77,6 +77,7 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
   s.wall_rebuilds_ = get.get<long long>();
   s.max_radius_ = get.get<double>();
   s.forces_valid_ = get.get<unsigned char>() != 0;
+  s.ranges_threads_ = 0;  // the force loops' ranges follow from the lists read below
   ParticleArrays& p = s.p_;
   get(p.position);
   get(p.velocity);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fullmodel/core/error.hpp"
+#include "thread_ranges.hpp"
 
 namespace beltlab::dem {
 
@@ -198,6 +199,7 @@ void DemSystem::rebuild() {
   build_wall_lists(wkept, old_of);
   built_position_ = p_.position;
   ++rebuilds_;
+  ranges_threads_ = 0;
 }
 
 bool DemSystem::KeptHistories::find(int old_i, int64_t with, ContactHistory& h) const {
@@ -292,6 +294,15 @@ void DemSystem::build_wall_lists(const KeptHistories& kept, const std::vector<in
   }
   wall_built_position_ = p_.position;
   for (auto& w : walls_) w->mark_built();
+  ranges_threads_ = 0;
+}
+
+void DemSystem::update_thread_ranges(int nthreads) {
+  if (ranges_threads_ == nthreads) return;
+  const int n = static_cast<int>(p_.size());
+  pair_range_ = balanced_ranges(pair_offset_, kPairEntryWork, n, nthreads);
+  wall_range_ = balanced_ranges(wall_offset_, kWallEntryWork, n, nthreads);
+  ranges_threads_ = nthreads;
 }
 
 template <class N, class D, class T, class R>
@@ -302,6 +313,7 @@ void DemSystem::compute_forces_impl() {
     thread_force_.assign(std::max(0, nthreads - 1), {});
     thread_torque_.assign(std::max(0, nthreads - 1), {});
   }
+  update_thread_ranges(nthreads);
   for (auto& w : walls_) w->begin_step(nthreads);
   const Vec3* __restrict x = p_.position.data();
   const Vec3* __restrict v = p_.velocity.data();
@@ -312,8 +324,13 @@ void DemSystem::compute_forces_impl() {
   const int nmat = materials_.size();
   const PairCoefficients* coeffs = &materials_.pair(0, 0);
   const double dt = opt_.dt;
-  double impact_speed = max_impact_speed_;
+  std::vector<double> thread_impact(nthreads, max_impact_speed_);
 
+  // Each thread sums its pair and wall contacts into its own buffer (thread 0: the particle
+  // arrays), over its own particle ranges, without a barrier between the two loops; one
+  // barrier, then the buffers are added. The ranges balance each loop's work (balanced_ranges):
+  // the particles are in cell order, lowest layer first, so an equal split by particles gave
+  // thread 0 every belt contact (its partner waited 30 % of its time in a 2-thread trough).
 #pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
@@ -330,12 +347,11 @@ void DemSystem::compute_forces_impl() {
     }
     std::fill(F, F + n, Vec3::Zero());
     std::fill(M, M + n, Vec3::Zero());
-#pragma omp barrier
+    double impact_speed = thread_impact[t];
     ContactInput in;
     in.dt = dt;
     ContactOutput out;
-#pragma omp for schedule(static) reduction(max : impact_speed)
-    for (int i = 0; i < n; ++i) {
+    for (int i = pair_range_[t]; i < pair_range_[t + 1]; ++i) {
       const Vec3 xi = x[i];
       const double ri = rad[i];
       const int mi = mat[i];
@@ -354,7 +370,7 @@ void DemSystem::compute_forces_impl() {
           continue;
         }
         const double dist = std::sqrt(r2);
-        in.n = d / dist;
+        in.n = d * (1.0 / dist);
         in.overlap = rs - dist;
         in.r_i = ri;
         in.r_j = rad[j];
@@ -381,25 +397,11 @@ void DemSystem::compute_forces_impl() {
         }
       }
     }
-    // implicit barrier: all pair forces are in the thread buffers
-    if (nthreads > 1) {
-#pragma omp for schedule(static)
-      for (int i = 0; i < n; ++i) {
-        Vec3 f = p_.force[i], m = p_.torque[i];
-        for (int q = 0; q < nthreads - 1; ++q) {
-          f += thread_force_[q][i];
-          m += thread_torque_[q][i];
-        }
-        p_.force[i] = f;
-        p_.torque[i] = m;
-      }
-    }
-    // Walls: each particle only touches its own force, so no buffers are needed.
+    // Walls: particle i's wall contacts go to this thread's buffer too, after its pairs.
     std::vector<WallContact> contacts;
     contacts.reserve(16);
     std::vector<unsigned char> now;
-#pragma omp for schedule(static) reduction(max : impact_speed)
-    for (int i = 0; i < n; ++i) {
+    for (int i = wall_range_[t]; i < wall_range_[t + 1]; ++i) {
       const int k_end = wall_offset_[i + 1];
       for (int k = wall_offset_[i]; k < k_end;) {
         const int wi = wall_id_[k];
@@ -446,8 +448,8 @@ void DemSystem::compute_forces_impl() {
           evaluate_contact<N, D, T, R>(in, wall_hist_[e], out);
           wall_touch_[e] = 1;
           now[e - k] = 1;
-          p_.force[i] += out.force;
-          p_.torque[i] += out.torque_i;
+          F[i] += out.force;
+          M[i] += out.torque_i;
           wall.add_reaction(t, c, out.force, out.normal_stiffness);
           if (observer_) {
 #pragma omp critical(beltlab_observer)
@@ -462,9 +464,23 @@ void DemSystem::compute_forces_impl() {
         k = g;
       }
     }
+    thread_impact[t] = impact_speed;
+    if (nthreads > 1) {
+#pragma omp barrier
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) {
+        Vec3 f = p_.force[i], m = p_.torque[i];
+        for (int q = 0; q < nthreads - 1; ++q) {
+          f += thread_force_[q][i];
+          m += thread_torque_[q][i];
+        }
+        p_.force[i] = f;
+        p_.torque[i] = m;
+      }
+    }
   }
   for (auto& wl : walls_) wl->end_step();
-  max_impact_speed_ = impact_speed;
+  max_impact_speed_ = *std::max_element(thread_impact.begin(), thread_impact.end());
 }
 
 // One kernel instantiation per slot combination, chosen once (no per-contact dispatch). Defined
@@ -610,10 +626,16 @@ double DemSystem::elastic_energy_impl() const {
   return e;
 }
 
+double DemSystem::kinetic_energy() const {
+  double e = 0;
+  for (size_t i = 0; i < p_.size(); ++i) e += 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm();
+  return e;
+}
+
 EnergyReport DemSystem::energy() const {
   EnergyReport r;
+  r.kinetic = kinetic_energy();
   for (size_t i = 0; i < p_.size(); ++i) {
-    r.kinetic += 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm();
     r.rotational += 0.5 * p_.inertia(i) * p_.omega[i].squaredNorm();
     r.potential -= p_.mass[i] * opt_.gravity.dot(p_.position[i]);
   }

@@ -102,6 +102,9 @@ class DemSystem {
   void reset_impact_speed() { max_impact_speed_ = 0; }
 
   EnergyReport energy() const;
+  /// The particles' translational kinetic energy, sum 1/2 m v^2, J: energy().kinetic without
+  /// the contacts' elastic energy (a pass over every contact).
+  double kinetic_energy() const;
   NeighbourStats neighbour_stats() const;
   /// Particles outside the domain on a non-periodic axis.
   long long particles_outside_domain() const;
@@ -126,6 +129,8 @@ class DemSystem {
   template <class N>
   double elastic_energy_impl() const;
   void compute_forces();
+  /// Sets pair_range_ and wall_range_ for nthreads, unless they are set for the current lists.
+  void update_thread_ranges(int nthreads);
   /// Rebuilds the pair list and the wall candidate lists.
   void rebuild();
   /// Contact histories of touching contacts, by particle index (CSR), with their partner:
@@ -185,6 +190,16 @@ class DemSystem {
   long long rebuilds_ = 0, wall_rebuilds_ = 0;
   double max_impact_speed_ = 0;
   double max_radius_ = 0;
+  // The force loops' particle ranges per thread (thread_ranges.hpp), for ranges_threads_ threads;
+  // 0 after a rebuild of either list. A pair list entry costs a distance test, a contact
+  // evaluation for the touching ones (most of a bed's entries); a wall candidate costs a
+  // closest point on a triangle, and a contact for few of them. The work per entry, against a
+  // particle's own loop overhead of 1, is a round estimate: the measured balance is in
+  // bench/RESULTS.md "trough: the DEM force loops' balance".
+  static constexpr int kPairEntryWork = 4;
+  static constexpr int kWallEntryWork = 4;
+  std::vector<int> pair_range_, wall_range_;
+  int ranges_threads_ = 0;
   // Per-thread force and torque buffers for threads 1..T-1 (thread 0 writes the particle arrays).
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
 };

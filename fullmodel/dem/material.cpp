@@ -64,6 +64,9 @@ void MaterialTable::finalise(NormalModel normal_model) {
       c.beta_restitution = damping_for_restitution(normal_model, p.restitution);
       c.kn_linear = p.normal_stiffness_N_m;
       c.kt_linear = p.normal_stiffness_N_m * p.tangential_stiffness_ratio;
+      c.tangential_dashpot_ratio = normal_model == NormalModel::Hertz
+                                       ? std::sqrt(4.0 * c.G_eff / c.E_eff)
+                                       : std::sqrt(p.tangential_stiffness_ratio);
     }
 }
 

@@ -38,6 +38,10 @@ struct PairCoefficients {
   // normal law with the force clipped at zero (see restitution_damping.hpp).
   double beta_restitution = 0;
   double kn_linear = 0, kt_linear = 0;  // hooke stiffnesses
+  // sqrt(St / Sn), the tangential dashpot over the normal one (gt = gn sqrt(St/Sn), DESIGN.md
+  // section 3): a constant of the pair for either normal law, sqrt(4 G*/E*) for Hertz (St = 8 G*
+  // a, Sn = 2 E* a) and sqrt(kt/kn) for Hooke, so that a contact takes one square root less.
+  double tangential_dashpot_ratio = 0;
 };
 
 class MaterialTable {

@@ -94,12 +94,17 @@ void RollContact::transport_history(double distance) {
     return;
   }
   const UpwindStencil& s = upwind_stencil(distance);
-  for (size_t k = 0; k < nq; ++k)
-    committed_now_[k] = committed_[k] - (distance / a1_norm_[k]) * committed_tangent_[k];
-  for (size_t r = 0; r < nr; ++r) {
-    const double* from = slip_.data() + r * nq;
-    double* to = slip_now_.data() + r * nq;
-    for (size_t k = 0; k < nq; ++k) to[k] = (1 - s.w[k]) * from[s.lo[k]] + s.w[k] * from[s.hi[k]];
+  // Each entry is written once from the committed state: in parallel, the same bits.
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) nowait
+    for (size_t k = 0; k < nq; ++k)
+      committed_now_[k] = committed_[k] - (distance / a1_norm_[k]) * committed_tangent_[k];
+#pragma omp for schedule(static)
+    for (size_t rk = 0; rk < nr * nq; ++rk) {
+      const size_t base = rk - rk % nq, k = rk % nq;
+      slip_now_[rk] = (1 - s.w[k]) * slip_[base + s.lo[k]] + s.w[k] * slip_[base + s.hi[k]];
+    }
   }
 }
 
@@ -333,23 +338,28 @@ void RollContact::commit(const Eigen::VectorXd& x) {
   // The history carried over the whole step; the evaluations below read it, the loop writes
   // the new one into slip_.
   transport_history(commit_transport_m_);
-  if (p_.friction > 0)
-    for (size_t r = 0; r < rolls_.size(); ++r)
-      for (size_t k = 0; k < nq; ++k) {
-        const Relative rel = relative(static_cast<int>(r), static_cast<int>(k), pos[k], P);
-        const PointForce pf =
-            point_force(static_cast<int>(r), static_cast<int>(k), rel.x, rel.committed);
-        double& s = slip_[r * nq + k];
-        if (!pf.active)
-          s = 0;
-        else if (!pf.slip)
-          s = pf.u_t;
-        else {
-          const double cap =
-              p_.friction * pf.F.dot(rolls_[r].distance(rel.x).n) / model_.quadrature()[k].area;
-          s = (pf.u_t > 0 ? 1.0 : -1.0) * cap / p_.tangential_penalty_Pa_m;
-        }
+  // Every (roll, point) pair writes its own slip: in parallel, the same bits at any thread
+  // count.
+  if (p_.friction > 0) {
+    const long long pairs = static_cast<long long>(rolls_.size()) * static_cast<long long>(nq);
+#pragma omp parallel for schedule(static)
+    for (long long rk = 0; rk < pairs; ++rk) {
+      const size_t r = static_cast<size_t>(rk) / nq, k = static_cast<size_t>(rk) % nq;
+      const Relative rel = relative(static_cast<int>(r), static_cast<int>(k), pos[k], P);
+      const PointForce pf =
+          point_force(static_cast<int>(r), static_cast<int>(k), rel.x, rel.committed);
+      double& s = slip_[r * nq + k];
+      if (!pf.active)
+        s = 0;
+      else if (!pf.slip)
+        s = pf.u_t;
+      else {
+        const double cap =
+            p_.friction * pf.F.dot(rolls_[r].distance(rel.x).n) / model_.quadrature()[k].area;
+        s = (pf.u_t > 0 ? 1.0 : -1.0) * cap / p_.tangential_penalty_Pa_m;
       }
+    }
+  }
   committed_ = pos;
   committed_tangent_ = point_tangents(x);
   committed_period_ = P;
@@ -377,6 +387,9 @@ std::vector<RollForces> RollContact::roll_forces(const Eigen::VectorXd& x) const
   const auto pos = point_positions(x);
   const double P = model_.mesh().period(x);
   std::vector<RollForces> out(rolls_.size());
+  // One roll per iteration, its points summed in order: the same bits at any thread count.
+  // (Serial, this was the main thread's alone at each measured FEM step.)
+#pragma omp parallel for schedule(static)
   for (size_t r = 0; r < rolls_.size(); ++r) {
     const auto& roll = rolls_[r];
     Vec3 inner = Vec3::Zero(), outer = Vec3::Zero();

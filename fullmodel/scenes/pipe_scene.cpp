@@ -174,7 +174,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   const double rest_speed = run_keys.real("rest_speed");
   const auto rms_speed = [&] {
     const double m = bulk.particles().total_mass();
-    return m > 0 ? std::sqrt(2 * bulk.energy().kinetic / m) : 0.0;
+    return m > 0 ? std::sqrt(2 * bulk.kinetic_energy() / m) : 0.0;
   };
   const auto solid_volume = [&] {
     double solid = 0;
@@ -481,7 +481,7 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
       if ((k + 1) % series_every == 0) {
         std::vector<double> row = {belt.time()};
         for (int r = 0; r < 6; ++r) row.push_back(f[6 * mid + r].normal_N);
-        row.insert(row.end(), {-total.z(), coupled.bulk_force().z(), bulk.energy().kinetic,
+        row.insert(row.end(), {-total.z(), coupled.bulk_force().z(), bulk.kinetic_energy(),
                                static_cast<double>(step.newton_iterations)});
         series.append(row);
       }

@@ -250,7 +250,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
       if ((k + 1) % series_every == 0)
         series.append({belt.time(), k < n_settle ? 0.0 : 1.0, coupled.bulk_force().x(),
                        coupled.bulk_force().z(), coupled.drive_power(), f[3 * mid + 1].normal_N,
-                       side, -total.z(), s.sag_max_m, bulk.energy().kinetic,
+                       side, -total.z(), s.sag_max_m, bulk.kinetic_energy(),
                        static_cast<double>(newton_iterations)});
     }
     if ((k + 1) % vtk_every == 0) vtk_frames.write_vtk_frame();
