@@ -191,13 +191,15 @@ class DemSystem {
   double max_impact_speed_ = 0;
   double max_radius_ = 0;
   // The force loops' particle ranges per thread (thread_ranges.hpp), for ranges_threads_ threads;
-  // 0 after a rebuild of either list. A pair list entry costs a distance test, a contact
-  // evaluation for the touching ones (most of a bed's entries); a wall candidate costs a
-  // closest point on a triangle, and a contact for few of them. The work per entry, against a
-  // particle's own loop overhead of 1, is a round estimate: the measured balance is in
-  // bench/RESULTS.md "trough: the DEM force loops' balance".
+  // 0 after a rebuild of either list. The work per entry against a particle's own loop overhead
+  // of 1: a pair list entry costs a distance test and, for the touching ones (most of a bed's
+  // entries), a contact evaluation; a wall candidate costs a closest point on a triangle and
+  // its grouping, a particle without candidates almost nothing. Measured on the trough's
+  // transport (2 threads, perf): with a wall weight of 4, 16, 32 and 48 the worker waited for
+  // 8.4, 7.3, 7.1 and 6.5 % of the samples, and at 48 the two threads' force loops took 26.4 and
+  // 26.5 % (bench/RESULTS.md "trough: the DEM force loops' balance").
   static constexpr int kPairEntryWork = 4;
-  static constexpr int kWallEntryWork = 4;
+  static constexpr int kWallEntryWork = 48;
   std::vector<int> pair_range_, wall_range_;
   int ranges_threads_ = 0;
   // Per-thread force and torque buffers for threads 1..T-1 (thread 0 writes the particle arrays).
