@@ -199,7 +199,6 @@ void DemSystem::rebuild() {
   build_wall_lists(wkept, old_of);
   built_position_ = p_.position;
   ++rebuilds_;
-  ranges_threads_ = 0;
 }
 
 bool DemSystem::KeptHistories::find(int old_i, int64_t with, ContactHistory& h) const {
@@ -294,7 +293,7 @@ void DemSystem::build_wall_lists(const KeptHistories& kept, const std::vector<in
   }
   wall_built_position_ = p_.position;
   for (auto& w : walls_) w->mark_built();
-  ranges_threads_ = 0;
+  ranges_threads_ = 0;  // both lists' ranges: a pair list rebuild ends here too
 }
 
 void DemSystem::update_thread_ranges(int nthreads) {

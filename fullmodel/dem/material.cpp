@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "contact_law.hpp"
+#include "contact_models.hpp"
 #include "fullmodel/core/error.hpp"
 #include "restitution_damping.hpp"
 
@@ -64,9 +65,11 @@ void MaterialTable::finalise(NormalModel normal_model) {
       c.beta_restitution = damping_for_restitution(normal_model, p.restitution);
       c.kn_linear = p.normal_stiffness_N_m;
       c.kt_linear = p.normal_stiffness_N_m * p.tangential_stiffness_ratio;
-      c.tangential_dashpot_ratio = normal_model == NormalModel::Hertz
-                                       ? std::sqrt(4.0 * c.G_eff / c.E_eff)
-                                       : std::sqrt(p.tangential_stiffness_ratio);
+      // From the normal slot's own stiffnesses, at any overlap: St/Sn does not depend on it.
+      const NormalStiffness st = normal_model == NormalModel::Hertz
+                                     ? HertzNormal::stiffness(c, 1.0, 1.0)
+                                     : HookeNormal::stiffness(c, 1.0, 1.0);
+      c.tangential_dashpot_ratio = st.Sn > 0 ? std::sqrt(st.St / st.Sn) : 0.0;
     }
 }
 

@@ -41,6 +41,7 @@ struct PairCoefficients {
   // sqrt(St / Sn), the tangential dashpot over the normal one (gt = gn sqrt(St/Sn), DESIGN.md
   // section 3): a constant of the pair for either normal law, sqrt(4 G*/E*) for Hertz (St = 8 G*
   // a, Sn = 2 E* a) and sqrt(kt/kn) for Hooke, so that a contact takes one square root less.
+  // Set by finalise from the normal slot's stiffness (contact_models.hpp); 0 where Sn is 0.
   double tangential_dashpot_ratio = 0;
 };
 
