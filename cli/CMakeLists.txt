@@ -1,7 +1,8 @@
 add_executable(beltlab main.cpp estimate_command.cpp study_command.cpp check_command.cpp
-  train_command.cpp rom_commands.cpp)
+  train_command.cpp rom_commands.cpp report_command.cpp)
 target_link_libraries(beltlab PRIVATE beltlab_fullmodel beltlab_calibration beltlab_baselines
   beltlab_batch beltlab_studies beltlab_stability beltlab_conveyor beltlab_rom CLI11::CLI11)
 target_compile_definitions(beltlab PRIVATE BELTLAB_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
-  BELTLAB_PLOT_STUDY_SCRIPT="${CMAKE_SOURCE_DIR}/scripts/plot_study.py")
+  BELTLAB_PLOT_STUDY_SCRIPT="${CMAKE_SOURCE_DIR}/scripts/plot_study.py"
+  BELTLAB_PLOT_ROM_SCRIPT="${CMAKE_SOURCE_DIR}/scripts/plot_rom_report.py")
 set_target_properties(beltlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -11,6 +11,7 @@
 #include "calibration/calibrate.hpp"
 #include "cli/check_command.hpp"
 #include "cli/estimate_command.hpp"
+#include "cli/report_command.hpp"
 #include "cli/rom_commands.hpp"
 #include "cli/study_command.hpp"
 #include "cli/train_command.hpp"
@@ -85,6 +86,10 @@ int main(int argc, char** argv) {
   beltlab::cli::add_fit_command(app, fit_args);
   beltlab::cli::PredictArgs predict_args;
   beltlab::cli::add_predict_command(app, predict_args);
+
+  // beltlab report KIND (cli/report_command.hpp)
+  beltlab::cli::ReportArgs report_args;
+  beltlab::cli::add_report_command(app, report_args);
 
   // beltlab keys
   auto* keys = app.add_subcommand("keys", "print the scene key reference (Markdown)");
@@ -193,6 +198,8 @@ int main(int argc, char** argv) {
       if (!session.is_root()) return session.serve();
       return beltlab::cli::run_train(train_args);
     }
+    if (*report_args.command)
+      return beltlab::cli::run_report(report_args, command_line(argc, argv));
     if (*fit_args.command) return beltlab::cli::run_fit(fit_args, command_line(argc, argv));
     if (*predict_args.command)
       return beltlab::cli::run_predict(predict_args, command_line(argc, argv));

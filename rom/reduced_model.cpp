@@ -177,8 +177,7 @@ ReducedModel::Batch ReducedModel::predict_batch(const Eigen::MatrixXd& x) const 
   return out;
 }
 
-ReducedModel ReducedModel::fit(const TrainingRuns& runs, const ReducedModelOptions& options) {
-  if (std::string why; !options.IsValid(&why)) throw InputError("fit options: " + why);
+ReducedModel ReducedModel::frame_of(const TrainingRuns& runs) {
   ReducedModel m;
   m.plan_name_ = runs.plan_name;
   m.plan_fingerprint_ = runs.plan_fingerprint;
@@ -190,6 +189,12 @@ ReducedModel ReducedModel::fit(const TrainingRuns& runs, const ReducedModelOptio
   m.log_ = runs.variable_log;
   m.design_keys_ = runs.design_keys;
   m.design_values_ = runs.design_values;
+  return m;
+}
+
+ReducedModel ReducedModel::fit(const TrainingRuns& runs, const ReducedModelOptions& options) {
+  if (std::string why; !options.IsValid(&why)) throw InputError("fit options: " + why);
+  ReducedModel m = frame_of(runs);
   const size_t d = m.variables_.size();
 
   // The runs a fit may use: finished, balanced (unless asked otherwise).

@@ -111,12 +111,17 @@ class ReducedModel {
   /// The output's index (InputError naming the outputs there are).
   size_t output_index(const std::string& name) const;
 
+  /// A design point's unit-cube coordinates (log where the plan samples in log).
+  Eigen::VectorXd unit_point(const std::vector<double>& x) const;
+  /// A model over the variables, ranges and base design of `runs` with no outputs yet: the frame
+  /// that unit_point and design_at need (rom_reports.cpp fits co-kriging models in it).
+  static ReducedModel frame_of(const TrainingRuns& runs);
+
   void write(const std::filesystem::path& file) const;
   /// InputError naming the file for a file that is not a beltlab-rom-1 model, or a damaged one.
   static ReducedModel read(const std::filesystem::path& file);
 
  private:
-  Eigen::VectorXd unit_point(const std::vector<double>& x) const;
   std::string plan_name_, plan_fingerprint_, plan_text_;
   std::vector<std::string> variables_, units_;
   std::vector<double> min_, max_;

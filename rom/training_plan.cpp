@@ -72,9 +72,16 @@ bool TrainingPlan::IsValid(std::string* why) const {
   };
   if (name.empty()) return fail("plan: a name is required");
   if (variables.empty()) return fail("[variables]: at least one design variable is required");
-  if (runs < 2) return fail("runs = " + std::to_string(runs) + ": allowed at least 2");
-  if (heldout_runs < 0)
-    return fail("heldout_runs = " + std::to_string(heldout_runs) + ": allowed >= 0");
+  if (runs < 0 || heldout_runs < 0)
+    return fail("runs = " + std::to_string(runs) + ", heldout_runs = " +
+                std::to_string(heldout_runs) + ": allowed >= 0");
+  // A plan of held-out runs only (a reference at a finer fidelity, say) is allowed; a plan
+  // without any run, or with one training run (no model fits one run), is not.
+  if (runs + heldout_runs == 0)
+    return fail("runs = 0 and heldout_runs = 0: a plan without runs (allowed: runs >= 2, or "
+                "runs = 0 with heldout_runs >= 1)");
+  if (runs == 1)
+    return fail("runs = 1: allowed 0 (held-out runs only) or at least 2");
   if (threads < 1) return fail("threads = " + std::to_string(threads) + ": allowed >= 1");
   for (size_t i = 0; i < variables.size(); ++i) {
     const PlanVariable& v = variables[i];

@@ -14,71 +14,13 @@
 #include "rom/reduced_model.hpp"
 #include "rom/training_runs.hpp"
 #include "sampling/sobol.hpp"
+#include "tests/rom/synthetic_runs.hpp"
 
 using namespace beltlab;
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
-namespace {
-
-/// The truth of every modelled output at unit-cube point u: its baseline times a smooth factor
-/// (a power-law-like trend and a bump), so that the model has something to learn beyond the
-/// baseline.
-double truth_factor(size_t output, double u0, double u1) {
-  return std::exp(0.15 * (u0 - 0.5) - 0.1 * u1 + 0.05 * std::sin(3.0 * u0 + output) * u1);
-}
-
-/// A training file over (trough.pretension, trough.idler_spacing): n training runs and m
-/// held-out ones at Sobol' points, each output = baseline x truth_factor x (1 + noise e), e
-/// normal with relative standard error `rel_se`, the error stored with the run.
-rom::TrainingRuns synthetic_runs(int n, int m, double rel_se, std::uint64_t seed) {
-  rom::TrainingRuns t;
-  t.plan_name = "synthetic";
-  t.plan_fingerprint = "0";
-  t.plan_text = "plan = \"synthetic\"";
-  t.variables = {"trough.pretension", "trough.idler_spacing"};
-  t.variable_units = {"N", "m"};
-  t.variable_min = {5000, 0.8};
-  t.variable_max = {30000, 2.0};
-  t.variable_log = {0, 0};
-  for (const auto& k : conveyor::design_keys()) {
-    t.design_keys.push_back(k.spec.path);
-    conveyor::ConveyorDesign d;
-    d.operation.belt_speed_m_s = 2.0;
-    t.design_values.push_back(conveyor::design_value(d, k.spec.path));
-  }
-  for (const auto& o : rom::modelled_outputs()) {
-    t.outputs.push_back(o.name);
-    t.output_units.push_back(o.unit);
-  }
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  sampling::SobolOptions so;
-  so.seed = seed;
-  const Eigen::MatrixXd pts = sampling::sobol_points(n + m, 2, so);
-  for (int i = 0; i < n + m; ++i) {
-    rom::TrainingRun r;
-    r.index = i;
-    r.kind = i < n ? "train" : "heldout";
-    r.x = {5000 + 25000 * pts(i, 0), 0.8 + 1.2 * pts(i, 1)};
-    conveyor::ConveyorDesign d;
-    d.operation.belt_speed_m_s = 2.0;
-    d.operation.pretension_N = r.x[0];
-    d.station.idler_spacing_m = r.x[1];
-    const std::vector<double> b = rom::baseline_values(d);
-    for (size_t j = 0; j < rom::modelled_outputs().size(); ++j) {
-      const double mean = b[static_cast<int>(rom::modelled_outputs()[j].baseline)] *
-                          truth_factor(j, pts(i, 0), pts(i, 1));
-      r.value.push_back(mean * (1 + rel_se * noise(rng)));
-      r.std_error.push_back(rel_se * mean);
-    }
-    r.balanced = true;
-    t.runs.push_back(r);
-  }
-  return t;
-}
-
-}  // namespace
+using beltlab_test::synthetic_runs;
 
 TEST_CASE("the reduced model recovers a known correction of the baselines to the noise", "[rom]") {
   const double rel_se = 0.01;  // 1 % window noise on every output

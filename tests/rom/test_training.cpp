@@ -66,7 +66,9 @@ TEST_CASE("a training plan is checked key by key", "[rom]") {
   CHECK_THAT(refusal(dir, "runs = 3", "runs = 3\nbudget = 4"), Contains("unknown key 'budget'"));
   CHECK_THAT(refusal(dir, "min = 8000.0", "min = 13000.0"),
              Contains("reversed or empty range") && Contains("trough.pretension"));
-  CHECK_THAT(refusal(dir, "runs = 3", "runs = 0"), Contains("runs = 0") && Contains("at least 2"));
+  CHECK_THAT(refusal(dir, "runs = 3", "runs = 1"), Contains("runs = 1") && Contains("at least 2"));
+  CHECK_THAT(refusal(dir, "runs = 3\nheldout_runs = 1", "runs = 0\nheldout_runs = 0"),
+             Contains("a plan without runs"));
   CHECK_THAT(refusal(dir, "[variables.\"belt.speed\"]", "[variables.\"belt.rated_tension\"]"),
              Contains("design-only key"));
   CHECK_THAT(refusal(dir, "[variables.\"belt.speed\"]", "[variables.\"station.idler_spacing\"]"),
