@@ -69,6 +69,17 @@ void GeneralizedAlpha::restore(const Eigen::VectorXd& x, const Eigen::VectorXd& 
   t_ = t;
 }
 
+std::string GeneralizedAlpha::reuse_key(double dt) const {
+  // The iteration matrix of a step depends on the problem, dt and the method's parameters
+  // (the (1 - am) / (beta dt^2) M term dominates it): steps that agree in these may share a
+  // factorisation (modified Newton, NewtonOptions::reuse_factorisation).
+  std::ostringstream key;
+  key.precision(17);
+  key << "generalised-alpha " << static_cast<const void*>(&prob_) << " dt " << dt << " rho "
+      << am_ << " " << af_;
+  return key.str();
+}
+
 NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lambda) {
   const Eigen::VectorXd x0 = x_, v0 = v_, a0 = a_;
   const double b = beta_, g = gamma_, am = am_, af = af_;
@@ -79,16 +90,7 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
   NewtonSystem sys;
   sys.pattern = prob_.model().pattern().zero_matrix();
   sys.fixed = prob_.fixed;
-  {
-    // The iteration matrix of a step depends on the problem, dt and the method's parameters
-    // (the (1 - am) / (beta dt^2) M term dominates it): steps that agree in these may share a
-    // factorisation (modified Newton, NewtonOptions::reuse_factorisation).
-    std::ostringstream key;
-    key.precision(17);
-    key << "generalised-alpha " << static_cast<const void*>(&prob_) << " dt " << dt << " rho "
-        << am_ << " " << af_;
-    sys.reuse_key = key.str();
-  }
+  sys.reuse_key = reuse_key(dt);
   const SparseMatrix& M = prob_.model().mass();
   // The measured contributions' force at the last evaluation, and the x1 it was made at.
   Eigen::VectorXd measured_f, measured_at;

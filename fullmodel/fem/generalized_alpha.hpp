@@ -5,6 +5,7 @@
 // Equilibrium at the intermediate point: M a(n+1-am) + f_int(x(n+1-af), v(n+1-af))
 // + contributions(x(n+1-af)) = f_ext, solved for x(n+1) by Newton; Kelvin-Voigt and mass-
 // proportional damping enter through f_int (BeltModel::internal_forces).
+#include <string>
 #include <vector>
 
 #include "belt_problem.hpp"
@@ -23,6 +24,10 @@ class GeneralizedAlpha {
                double t);
   /// One step of dt with the dead load times `load_factor` (plus the base load).
   NewtonReport step(NewtonSolver& newton, double dt, double load_factor = 1.0);
+  /// The NewtonSystem::reuse_key of this integrator's steps of dt: steps with the same key may
+  /// share a modified Newton factorisation. It names this problem in this process (its
+  /// address), so a restart file does not store it: a resumed run asks for its own.
+  std::string reuse_key(double dt) const;
 
   const Eigen::VectorXd& position() const { return x_; }
   const Eigen::VectorXd& velocity() const { return v_; }

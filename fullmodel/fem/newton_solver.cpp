@@ -96,12 +96,28 @@ std::string NewtonSolver::failure_diagnosis(const std::string& what, const std::
   return m.str();
 }
 
+const HeldFactorisation* NewtonSolver::held_factorisation() const {
+  return linear_.has_factorisation() && !held_.key.empty() ? &held_ : nullptr;
+}
+
+bool NewtonSolver::restore_held_factorisation(HeldFactorisation held) {
+  drop_held();
+  if (held.key.empty() || !linear_.factorise(held.matrix, held.symmetric)) return false;
+  held_ = std::move(held);
+  return true;
+}
+
+void NewtonSolver::drop_held() {
+  linear_.forget_factorisation();
+  held_ = {};
+}
+
 NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
                                  const std::string& label) {
   std::string why;
   if (!opt_.IsValid(&why)) throw InputError(why);
   if (opt_.reuse_factorisation) return solve_modified(sys, x, label);
-  held_key_.clear();  // the factorisations below are not kept for reuse
+  drop_held();  // the factorisations below are not kept for reuse
   NewtonReport rep;
   const auto& fixed = sys.fixed;
   SparseMatrix K = sys.pattern;
@@ -221,12 +237,9 @@ NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::Vector
   // The held factorisation serves this solve if it was made for the same equations (key, size)
   // and has not reached its solve limit.
   const bool reusable = linear_.has_factorisation() && !sys.reuse_key.empty() &&
-                        held_key_ == sys.reuse_key && held_size_ == x.size() &&
-                        (opt_.reuse_max_solves == 0 || held_solves_ < opt_.reuse_max_solves);
-  if (!reusable) {
-    linear_.forget_factorisation();
-    held_key_.clear();
-  }
+                        held_.key == sys.reuse_key && held_.size == x.size() &&
+                        (opt_.reuse_max_solves == 0 || held_.solves < opt_.reuse_max_solves);
+  if (!reusable) drop_held();
   double scale = 0;
   // tangent_at_x: K holds the tangent at x (it was evaluated there).
   bool tangent_at_x = !reusable;
@@ -237,11 +250,10 @@ NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::Vector
   auto fail = [&](const std::string& why) {
     const std::string m = failure_diagnosis("Newton solve (modified, reused factorisation)", label,
                                             why, rep, scale, x, r);
-    linear_.forget_factorisation();
-    held_key_.clear();
+    drop_held();
     throw NewtonFailure(m, rep);
   };
-  if (reusable) ++held_solves_;
+  if (reusable) ++held_.solves;
   for (;;) {
     rep.residuals.push_back(rn);
     const double tol = std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance);
@@ -256,21 +268,23 @@ NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::Vector
       BlockPattern::fix_dofs(K, fixed);
       shift_tangent(K, fixed, opt_.tangent_shift, rn, r0);
       const auto t0 = std::chrono::steady_clock::now();
-      bool ok;
-      if (!symmetric && opt_.symmetric_iteration_matrix) {
+      const bool symmetric_part = !symmetric && opt_.symmetric_iteration_matrix;
+      if (symmetric_part) {
         Ks = SparseMatrix(K.transpose());
         Ks += K;
         Ks *= 0.5;
-        ok = linear_.factorise(Ks, true);
-      } else {
-        ok = linear_.factorise(K, symmetric);
       }
+      const SparseMatrix& M = symmetric_part ? Ks : K;
+      const bool ok = linear_.factorise(M, symmetric || symmetric_part);
       rep.solve_s += seconds_since(t0);
       if (!ok) fail("singular tangent (structure not restrained?)");
       ++rep.factorisations;
-      held_key_ = sys.reuse_key;
-      held_size_ = x.size();
-      held_solves_ = 1;
+      // Its source is kept (a copy, cheap against the factorisation) for a restart file.
+      held_.matrix = M;
+      held_.symmetric = symmetric || symmetric_part;
+      held_.key = sys.reuse_key;
+      held_.size = x.size();
+      held_.solves = 1;
       fresh = true;
       refactorise = false;
     }

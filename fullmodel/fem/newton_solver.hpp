@@ -76,6 +76,21 @@ struct NewtonReport {
   int tangent_evaluations = 0;
 };
 
+/// What the modified Newton's held factorisation was made from: the matrix given to the linear
+/// solver (the tangent, or its symmetric part, with the fixed dofs and the shift applied), how it
+/// was given (symmetric: CHOLMOD first), the equations it serves (NewtonSystem::reuse_key, size)
+/// and the solves that used it. The sparse solvers' symbolic analyses depend on the pattern only
+/// (CHOLMOD's ordering; UMFPACK uses the values for statistics only, umfpack_symbolic.h), so
+/// factorising the same matrix again gives the same factor bit for bit: a restart file that
+/// holds it lets a resumed run iterate as the unbroken run did (docs/restart.md).
+struct HeldFactorisation {
+  SparseMatrix matrix;
+  bool symmetric = true;
+  std::string key;
+  Eigen::Index size = 0;
+  int solves = 0;
+};
+
 /// Newton non-convergence: the message holds the step label, residual history and where the
 /// state was saved.
 class NewtonFailure : public InstabilityError {
@@ -96,6 +111,12 @@ class NewtonSolver {
   SparseDirectSolver& linear_solver() { return linear_; }
   NewtonOptions& options() { return opt_; }
   long long total_iterations() const { return total_iterations_; }
+  /// Modified Newton: the source of the factorisation held for the next solves; nullptr when
+  /// none is held (full Newton, a failed solve, nothing factorised yet).
+  const HeldFactorisation* held_factorisation() const;
+  /// Factorises `held.matrix` again and holds it for the solves of `held.key`, as the solve
+  /// that made it left it; false (nothing held) if the factorisation fails.
+  bool restore_held_factorisation(HeldFactorisation held);
 
  private:
   NewtonReport solve_modified(const NewtonSystem& system, Eigen::VectorXd& x,
@@ -111,10 +132,10 @@ class NewtonSolver {
   NewtonOptions opt_;
   SparseDirectSolver linear_;
   long long total_iterations_ = 0;
-  // Modified Newton: what the held factorisation belongs to.
-  std::string held_key_;
-  Eigen::Index held_size_ = 0;
-  int held_solves_ = 0;  // solves that used it
+  /// Forgets the held factorisation (linear solver and source).
+  void drop_held();
+  // Modified Newton: what the held factorisation belongs to (held_.key empty: none held).
+  HeldFactorisation held_;
 };
 
 }  // namespace beltlab::fem

@@ -198,15 +198,53 @@ void CoupledBelt::advance(const Phase& ph, int index, long long first, double ph
 }
 
 namespace {
-constexpr char kCoupledMagic[8] = {'B', 'E', 'L', 'T', 'C', 'P', 'L', '3'};
-}  // namespace
+// BELTCPL3 (before the held factorisation was saved) is refused by name in load().
+constexpr char kCoupledMagic[8] = {'B', 'E', 'L', 'T', 'C', 'P', 'L', '4'};
 
-CoupledBelt::SolverCounts CoupledBelt::counts() const {
-  const auto& t = newton_.linear_solver().timings();
-  return {newton_.total_iterations() + earlier_.newton_iterations,
-          t.cholmod_factorisations + earlier_.cholmod_factorisations,
-          t.umfpack_factorisations + earlier_.umfpack_factorisations};
+// The held factorisation if it serves the coupled steps (key: the integrator's steps of
+// fem_dt, whose key names the problem by its address; the resumed run's own key replaces it).
+void save_held_factorisation(io::BinaryWriter& w, const fem::HeldFactorisation* held,
+                             const std::string& step_key) {
+  const bool saved = held && held->key == step_key;
+  w(static_cast<char>(saved));
+  if (!saved) return;
+  const fem::SparseMatrix& m = held->matrix;
+  w(static_cast<int64_t>(held->size));
+  w(held->solves);
+  w(static_cast<char>(held->symmetric));
+  w(static_cast<int64_t>(m.rows()));
+  w(static_cast<int64_t>(m.cols()));
+  w(std::vector<int>(m.outerIndexPtr(), m.outerIndexPtr() + m.outerSize() + 1));
+  w(std::vector<int>(m.innerIndexPtr(), m.innerIndexPtr() + m.nonZeros()));
+  w(std::vector<double>(m.valuePtr(), m.valuePtr() + m.nonZeros()));
 }
+
+// Factorises the saved matrix again into `newton` (nothing held if the file held none).
+void load_held_factorisation(io::BinaryReader& r, fem::NewtonSolver& newton,
+                             const std::string& step_key, Eigen::Index belt_dofs) {
+  if (!r.get<char>()) return;
+  fem::HeldFactorisation h;
+  h.key = step_key;
+  h.size = static_cast<Eigen::Index>(r.get<int64_t>());
+  h.solves = r.get<int>();
+  h.symmetric = r.get<char>() != 0;
+  const auto rows = r.get<int64_t>(), cols = r.get<int64_t>();
+  const auto outer = r.get<std::vector<int>>(), inner = r.get<std::vector<int>>();
+  const auto values = r.get<std::vector<double>>();
+  // The structure checked before Eigen reads it: a damaged file must not index out of range.
+  bool ok = rows == belt_dofs && cols == belt_dofs && h.size == belt_dofs &&
+            outer.size() == static_cast<size_t>(cols) + 1 && outer.front() == 0 &&
+            outer.back() == static_cast<int>(inner.size()) && inner.size() == values.size();
+  for (size_t c = 0; ok && c + 1 < outer.size(); ++c) ok = outer[c] <= outer[c + 1];
+  for (size_t k = 0; ok && k < inner.size(); ++k) ok = inner[k] >= 0 && inner[k] < rows;
+  if (!ok) r.fail("the held factorisation's matrix does not fit the belt's " +
+                  std::to_string(belt_dofs) + " dofs");
+  h.matrix = Eigen::Map<const fem::SparseMatrix>(rows, cols, static_cast<int>(values.size()),
+                                                 outer.data(), inner.data(), values.data());
+  if (!newton.restore_held_factorisation(std::move(h)))
+    r.fail("the held factorisation's matrix does not factorise again");
+}
+}  // namespace
 
 void CoupledBelt::save(std::ostream& o) const {
   o.write(kCoupledMagic, 8);
@@ -218,7 +256,8 @@ void CoupledBelt::save(std::ostream& o) const {
   w(belt_->time());
   RollFrictionHistory{contact_}.fields(w);
   coupling_->save_state(w);
-  w(counts());
+  save_held_factorisation(w, newton_.held_factorisation(), belt_->reuse_key(options_.fem_dt_s));
+  CarriedSolverCounts{newton_, earlier_}.fields(w);
   dem::DemCheckpoint::save(bulk_, o);
   if (!o) throw OutputError("coupled belt checkpoint: write failed");
 }
@@ -226,6 +265,12 @@ void CoupledBelt::save(std::ostream& o) const {
 void CoupledBelt::load(std::istream& i) {
   char magic[8];
   i.read(magic, 8);
+  if (i && std::memcmp(magic, kCoupledMagic, 7) == 0 && magic[7] != kCoupledMagic[7])
+    throw InputError(
+        "restart file: its coupled belt state has layout " + std::string(magic, 8) +
+        ", this beltlab reads " + std::string(kCoupledMagic, 8) +
+        " (the modified Newton's held factorisation is saved since then); an older beltlab "
+        "wrote it: resume it with that version or run the scene again");
   if (!i || std::memcmp(magic, kCoupledMagic, 8) != 0)
     throw InputError("restart file: its solver state is not a coupled belt's (bad magic)");
   io::BinaryReader r(i, "restart file: coupled belt state");
@@ -241,25 +286,21 @@ void CoupledBelt::load(std::istream& i) {
   belt_->restore(x, v, a, t);
   RollFrictionHistory{contact_}.fields(r);
   coupling_->load_state(r);
+  load_held_factorisation(r, newton_, belt_->reuse_key(options_.fem_dt_s), n);
   // What the restart file counted minus what this process counted before its first coupled
-  // step (the forming steps, repeated identically): the counts of the earlier parts.
-  const SolverCounts saved = r.get<SolverCounts>(), now = counts();
-  earlier_ = {saved.newton_iterations - now.newton_iterations,
-              saved.cholmod_factorisations - now.cholmod_factorisations,
-              saved.umfpack_factorisations - now.umfpack_factorisations};
+  // step (the forming steps, repeated identically, and the held matrix's factorisation just
+  // done): the counts of the earlier parts.
+  CarriedSolverCounts carried{newton_, {}};
+  carried.fields(r);
+  earlier_ = carried.earlier;
   dem::DemCheckpoint::load(bulk_, i);
 }
 
 void CoupledBelt::record_run_end(io::RunRecord& rec, const fem::BeltModel& model,
                                  const Eigen::VectorXd& x,
                                  std::chrono::steady_clock::time_point start) const {
-  record_coupled_run_end(rec, model, x, newton_, start, bulk_);
-  if (!ctx_.checkpoints().resuming()) return;
-  const SolverCounts c = counts();
-  rec.set("newton_iterations", c.newton_iterations);
-  rec.set("cholmod_factorisations", c.cholmod_factorisations);
-  rec.set("umfpack_factorisations", c.umfpack_factorisations);
-  rec.set("wall_time_s", rec.real("wall_time_s") + ctx_.checkpoints().earlier_wall_time_s(), "s");
+  record_coupled_run_end(rec, model, x, newton_, start, bulk_, earlier_,
+                         ctx_.checkpoints().earlier_wall_time_s());
 }
 
 void RunningStats::add(double x) {

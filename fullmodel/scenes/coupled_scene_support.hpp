@@ -87,12 +87,12 @@ class CoupledBelt {
   void run_phases(const std::vector<Phase>& phases, const DemDriver& guard);
 
   /// The checkpoint: step count; the belt's x, v, a, t; the rolls' committed friction history;
-  /// the coupling's state (BeltBulkCoupling::save_state); the solver counters; the bulk
-  /// (dem::DemCheckpoint). The modified-Newton factorisation is not in it: a resumed run
-  /// refactorises at its first step (docs/restart.md).
+  /// the coupling's state (BeltBulkCoupling::save_state); the source of the modified Newton's
+  /// held factorisation (fem::HeldFactorisation), which a resumed run factorises again so that
+  /// its iterates are the unbroken run's; the solver counters; the bulk (dem::DemCheckpoint).
   void save(std::ostream& out) const;
   /// Loads a checkpoint into a CoupledBelt built from the same scene; InputError if it does not
-  /// fit.
+  /// fit, or if an older beltlab wrote it (its layout lacked the held factorisation).
   void load(std::istream& in);
 
   /// record_coupled_run_end, with the Newton iteration and factorisation counts and the wall time
@@ -103,10 +103,6 @@ class CoupledBelt {
  private:
   void advance(const Phase& phase, int index, long long first, double phase_start_s,
                const DemDriver& guard);
-  struct SolverCounts {
-    long long newton_iterations = 0, cholmod_factorisations = 0, umfpack_factorisations = 0;
-  };
-  SolverCounts counts() const;
 
   fem::RollContact& contact_;
   fem::NewtonSolver& newton_;
@@ -120,8 +116,9 @@ class CoupledBelt {
   coupling::CouplingStepReport last_;
   long long steps_ = 0;
   // Resumed: the solver counts of the earlier parts (what the restart file says minus what this
-  // process counted before its first step, the forming steps it repeated).
-  SolverCounts earlier_;
+  // process counted before its first step: the forming steps it repeated and the factorisation
+  // of the restored held matrix).
+  BeltSolverCounts earlier_;
 };
 
 /// Mean and sample standard deviation, one pass (Welford, Technometrics 4, 1962).
