@@ -38,6 +38,8 @@ void run_batch(const std::vector<Job>& jobs, const OnOutcome& on_outcome,
     o.index = i;
     try {
       o.record = run_job(jobs[i]);
+    } catch (const RunStopped&) {
+      throw;  // a stop request ends the batch; the stopped job is no outcome
     } catch (...) {
       o.error = std::current_exception();
     }

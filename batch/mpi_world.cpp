@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/stop_request.hpp"
 #include "wire.hpp"
 
 namespace beltlab::batch::mpi {
@@ -40,6 +41,16 @@ std::string receive(const MPI_Status& status) {
   MPI_Recv(bytes.data(), n, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
            MPI_STATUS_IGNORE);
   return bytes;
+}
+
+bool is_stop(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const RunStopped&) {
+    return true;
+  } catch (...) {
+    return false;
+  }
 }
 
 void nap(const BatchOptions& options) {
@@ -138,6 +149,12 @@ void dispatch(const std::vector<Job>& jobs, const OnOutcome& on_outcome,
   std::exception_ptr failure;  // from on_outcome or sending: start nothing more, then rethrow
   auto pass_on = [&](Outcome&& o) {
     if (failure) return;
+    if (o.error && is_stop(o.error)) {
+      // A job stopped by a stop request (mpirun passes SIGTERM on to every rank): no outcome;
+      // nothing more is started, the running jobs stop at their next safe point.
+      failure = o.error;
+      return;
+    }
     try {
       on_outcome(std::move(o));
     } catch (...) {
@@ -164,6 +181,9 @@ void dispatch(const std::vector<Job>& jobs, const OnOutcome& on_outcome,
   for (int r = 1; r < size; ++r) hand_out(r);
   start_local();
   while (remote_running > 0 || local.busy()) {
+    if (!failure && stop_requested())
+      failure = std::make_exception_ptr(RunStopped(
+          std::string("batch stopped by ") + stop_signal_name() + " before its end", false));
     bool progressed = false;
     if (local.busy() && local.finished()) {
       // Through the same HDF5 image as a remote record, so that a record does not depend on

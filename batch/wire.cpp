@@ -31,6 +31,7 @@ enum class Kind : char {
   kInput = 'I',
   kInstability = 'U',
   kOutput = 'O',
+  kStopped = 'S',  // a stop request (SIGTERM) reached the job: never kept as a failed run
   kOther = 'E'
 };
 
@@ -46,6 +47,9 @@ Kind classify(const std::exception_ptr& error, std::string& message) {
   } catch (const OutputError& e) {
     message = e.what();
     return Kind::kOutput;
+  } catch (const RunStopped& e) {
+    message = e.what();
+    return Kind::kStopped;
   } catch (const std::exception& e) {
     message = e.what();
   } catch (...) {
@@ -62,6 +66,8 @@ std::exception_ptr rebuild(Kind kind, const std::string& message) {
       return std::make_exception_ptr(InstabilityError(message));
     case Kind::kOutput:
       return std::make_exception_ptr(OutputError(message));
+    case Kind::kStopped:
+      return std::make_exception_ptr(RunStopped(message, false));
     default:
       return std::make_exception_ptr(std::runtime_error(message));
   }

@@ -12,8 +12,10 @@
 #include "batch/batch.hpp"
 #include "design.hpp"
 #include "core/error.hpp"
+#include "core/stop_request.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_files.hpp"
+#include "fullmodel/io/output_lock.hpp"
 #include "surrogate.hpp"
 #include "weighted_fit.hpp"
 
@@ -431,6 +433,8 @@ void Simulator::run_all(const std::vector<RunRequest>& runs, const RunDone& done
     std::exception_ptr error;
     try {
       r = run(runs[i].target, runs[i].params, runs[i].seed);
+    } catch (const RunStopped&) {
+      throw;  // a stop request is no failed run: nothing of it is stored
     } catch (...) {
       error = std::current_exception();
     }
@@ -1123,6 +1127,11 @@ int run_calibrate_command(const CalibrateCommand& cmd) {
   fs::path runs = cmd.runs;
   if (runs.empty()) runs = cmd.json.parent_path() / (cmd.json.stem().string() + "_runs.h5");
   fs::path runs_dir = runs.parent_path() / (runs.stem().string());
+  // Every output checked before the first DEM run (the runs file is reused: it may exist), and
+  // one calibration per report and runs file at a time: two would rewrite each other's runs.
+  io::check_output_path(runs, true, "--runs");
+  io::check_output_folder(runs_dir, "--runs (its folder of run files)");
+  const io::OutputLock json_lock(cmd.json, "--json"), runs_lock(runs, "--runs");
   if (fs::exists(runs) && !cmd.fresh && !cmd.quiet)
     std::cerr << "beltlab calibrate: resuming from the runs stored in " << runs.string() << "\n";
   std::vector<std::string> names;
@@ -1132,7 +1141,16 @@ int run_calibrate_command(const CalibrateCommand& cmd) {
   CalibrationOptions opt;
   opt.quiet = cmd.quiet;
   if (!cmd.quiet) opt.log = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
-  toml::table rep = calibrate(cfg, sim, store, opt);
+  toml::table rep;
+  try {
+    rep = calibrate(cfg, sim, store, opt);
+  } catch (const RunStopped&) {
+    throw RunStopped("calibration stopped by " + std::string(stop_signal_name()) + ": the " +
+                         std::to_string(store.runs().size()) + " DEM runs done are stored in " +
+                         runs.string() +
+                         " (the runs under way are not); the same command continues from them",
+                     true);
+  }
   toml::table inputs;
   inputs.insert("config_file", cmd.config.string());
   inputs.insert("config", cfg.raw);

@@ -1,4 +1,5 @@
-add_executable(beltlab main.cpp estimate_command.cpp study_command.cpp check_command.cpp)
+add_executable(beltlab main.cpp estimate_command.cpp study_command.cpp check_command.cpp
+  flag_checks.cpp run_outputs.cpp)
 target_link_libraries(beltlab PRIVATE beltlab_fullmodel beltlab_calibration beltlab_baselines
   beltlab_batch beltlab_studies beltlab_stability CLI11::CLI11)
 target_compile_definitions(beltlab PRIVATE BELTLAB_DATA_DIR="${CMAKE_SOURCE_DIR}/data"

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "beltlab/version.hpp"
+#include "cli/flag_checks.hpp"
 #include "core/error.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "stability/stability.hpp"
@@ -26,7 +27,8 @@ void add_check_command(CLI::App& app, CheckArgs& a) {
   s->add_flag("--quick", a.quick, "only the quick subset (the cases tests/stability runs)");
   s->add_option("--case", a.cases, "run only this case (repeatable)");
   s->add_option("--json", a.json, "JSON report file");
-  s->add_option("--threads", a.threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
+  s->add_option("--threads", a.threads, "OpenMP threads per run")
+      ->check(whole_number(1, kMaxThreads));
   s->add_option("--scenes", a.scenes_dir, "folder of the scene files (default data/scenes)");
   s->add_option("--state-dir", a.state_dir,
                 "folder for the states saved by stopping cases (default stability_state)");

@@ -11,8 +11,11 @@
 #include "calibration/calibrate.hpp"
 #include "cli/check_command.hpp"
 #include "cli/estimate_command.hpp"
+#include "cli/flag_checks.hpp"
+#include "cli/run_outputs.hpp"
 #include "cli/study_command.hpp"
 #include "core/error.hpp"
+#include "core/stop_request.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "fullmodel/scenes/repose_fit.hpp"
@@ -61,15 +64,18 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_file, "HDF5 results file");
   run->add_option("--json", json_file, "JSON summary file");
   run->add_option("--vtk", vtk_dir, "folder for ParaView output (.vtp frames + .pvd)");
+  using beltlab::cli::whole_number;
+  constexpr long long kMaxSteps = beltlab::cli::kMaxSeed;
   run->add_option("--vtk-every", opt.vtk_every, "steps between VTK frames (default: the scene's)")
-      ->check(CLI::PositiveNumber);
-  run->add_option("--threads", opt.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
-  run->add_option("--seed", opt.seed, "random seed");
+      ->check(whole_number(1, kMaxSteps));
+  run->add_option("--threads", opt.threads, "OpenMP threads")
+      ->check(whole_number(1, beltlab::cli::kMaxThreads));
+  run->add_option("--seed", opt.seed, "random seed")->check(whole_number(0, beltlab::cli::kMaxSeed));
   run->add_flag("--overwrite", overwrite, "replace existing output files");
   run->add_flag("--quiet", quiet, "no progress line");
   run->add_option("--checkpoint-every", opt.checkpoint_every,
                   "solver steps between restart files (docs/restart.md)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1, kMaxSteps));
   run->add_option("--checkpoint", opt.checkpoint_file,
                   "restart file, replaced atomically at every checkpoint");
   run->add_option("--resume", resume_file,
@@ -112,10 +118,12 @@ int main(int argc, char** argv) {
   calib->add_option("--runs", calib_cmd.runs,
                     "HDF5 file of all DEM runs (default: <json stem>_runs.h5); reused on restart");
   calib->add_option("--threads", calib_cmd.threads, "OpenMP threads per DEM run")
-      ->check(CLI::Range(1, 1024));
-  auto* calib_seed_opt = calib->add_option("--seed", calib_seed, "random seed (design and DEM)");
+      ->check(whole_number(1, beltlab::cli::kMaxThreads));
+  auto* calib_seed_opt = calib->add_option("--seed", calib_seed, "random seed (design and DEM)")
+                             ->check(whole_number(0, beltlab::cli::kMaxSeed));
   auto* calib_budget_opt =
-      calib->add_option("--budget", calib_budget, "DEM run budget (overrides the config's)");
+      calib->add_option("--budget", calib_budget, "DEM run budget (overrides the config's)")
+          ->check(whole_number(1, 1000000));
   calib->add_flag("--overwrite", calib_cmd.overwrite, "replace an existing JSON report");
   calib->add_flag("--fresh", calib_cmd.fresh, "ignore runs stored in the runs file");
   calib->add_flag("--quiet", calib_cmd.quiet, "no progress lines");
@@ -135,8 +143,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // A bad flag is bad input, as a bad scene key: exit code 2 (--help, --version: 0).
+    return app.exit(e) == 0 ? 0 : 2;
   }
+  // SIGTERM, SIGINT: stop at the next safe step (a restart file first where there is one).
+  beltlab::install_stop_handlers();
 
   try {
     if (*keys) {
@@ -214,20 +225,18 @@ int main(int argc, char** argv) {
                               {"overwrite", overwrite ? "1" : "0"},
                               {"command_line", run_command}};
     }
-    // Refuse to overwrite before spending any time on the run.
-    if (!out_file.empty()) beltlab::io::check_output_path(out_file, overwrite, "--out");
-    if (!json_file.empty()) beltlab::io::check_output_path(json_file, overwrite, "--json");
+    // Refuse to overwrite, unwritable folders and outputs in use before spending any time on
+    // the run.
+    const beltlab::cli::RunOutputs outputs(
+        {out_file, json_file, opt.checkpoint_every > 0 ? opt.checkpoint_file : "", vtk_dir,
+         overwrite});
     opt.quiet = quiet;
     opt.overwrite = overwrite;
     opt.vtk_dir = vtk_dir;
     const auto record = beltlab::fullmodel::run_scene(scene, opt);
-    beltlab::io::RunMeta meta{run_command, beltlab::io::utc_now_iso8601()};
-    if (!out_file.empty()) beltlab::io::write_hdf5(record, meta, out_file);
-    if (!json_file.empty())
-      beltlab::io::write_text_atomically(
-          json_file, beltlab::io::to_json(beltlab::io::summary_table(record, meta)));
+    const int written = outputs.write(record, {run_command, beltlab::io::utc_now_iso8601()});
     if (!quiet) print_summary(record);
-    return 0;
+    return written;
   } catch (const beltlab::InputError& e) {
     std::cerr << "beltlab: input error: " << e.what() << "\n";
     return 2;
@@ -237,6 +246,10 @@ int main(int argc, char** argv) {
   } catch (const beltlab::InstabilityError& e) {
     std::cerr << "beltlab: run unstable: " << e.what() << "\n";
     return 4;
+  } catch (const beltlab::RunStopped& e) {
+    // 6: continue it (run --resume, or the same calibrate / study command); 7: nothing kept.
+    std::cerr << "beltlab: " << e.what() << "\n";
+    return e.resumable() ? 6 : 7;
   } catch (const std::exception& e) {
     // A defect of beltlab itself (a broken invariant), not of the input: say so instead of
     // std::terminate's abort.

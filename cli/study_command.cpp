@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "cli/flag_checks.hpp"
 #include "core/error.hpp"
 #include "studies/study_file.hpp"
 #include "studies/study_runner.hpp"
@@ -23,8 +24,9 @@ void add_study_command(CLI::App& app, StudyArgs& a) {
   a.command->add_flag("--quick", a.quick,
                       "coarse variant (larger particles, shorter phases, fewer angles)");
   a.command->add_option("--threads", a.threads, "OpenMP threads per run")
-      ->check(CLI::Range(1, 1024));
-  a.command->add_option("--seed", a.seed, "base random seed of the points");
+      ->check(whole_number(1, kMaxThreads));
+  a.command->add_option("--seed", a.seed, "base random seed of the points")
+      ->check(whole_number(0, kMaxSeed));
   a.command->add_option("--data", a.data_dir,
                         "folder with scenes/ (default: the source tree's data/)");
   a.command->add_flag("--overwrite", a.overwrite, "replace existing study files and points");

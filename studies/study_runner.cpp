@@ -10,8 +10,11 @@
 
 #include "batch/batch.hpp"
 #include "core/error.hpp"
+#include "core/stop_request.hpp"
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/hdf5_datasets.hpp"
 #include "fullmodel/io/output_files.hpp"
+#include "fullmodel/io/output_lock.hpp"
 #include "fullmodel/io/run_reader.hpp"
 
 namespace beltlab::studies {
@@ -73,30 +76,29 @@ void write_string_dataset(hid_t file, const char* name, const std::string& text)
   H5Tclose(type);
 }
 
-/// study.h5: /points/<label>/ from each stored point file, /table_json the study table.
+/// study.h5: /points/<label>/ from each stored point file, /table_json the study table. Built in
+/// memory and written atomically (io::write_hdf5's reasons: a full disk leaves no half-written
+/// file, and libhdf5 no file it cannot close).
 void write_study_hdf5(const fs::path& file,
                       const std::vector<std::pair<std::string, fs::path>>& pts,
                       const std::string& table_json) {
-  const fs::path tmp = file.string() + ".tmp";
-  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw OutputError("cannot create " + tmp.string());
-  const hid_t g = H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  try {
-    for (const auto& [label, path] : pts) {
-      const hid_t pg = H5Gcreate2(g, label.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-      copy_root_into(path, pg);
-      H5Gclose(pg);
+  const std::string image = io::hdf5_image("study.h5", [&](H5::H5File& h5) {
+    const hid_t f = h5.getId();
+    const hid_t g = H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    try {
+      for (const auto& [label, path] : pts) {
+        const hid_t pg = H5Gcreate2(g, label.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        copy_root_into(path, pg);
+        H5Gclose(pg);
+      }
+      write_string_dataset(f, "table_json", table_json);
+    } catch (...) {
+      H5Gclose(g);
+      throw;
     }
-    write_string_dataset(f, "table_json", table_json);
-  } catch (...) {
     H5Gclose(g);
-    H5Fclose(f);
-    fs::remove(tmp);
-    throw;
-  }
-  H5Gclose(g);
-  H5Fclose(f);
-  fs::rename(tmp, file);
+  });
+  io::write_text_atomically(file, image);
 }
 
 }  // namespace
@@ -131,7 +133,14 @@ StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& op
   StudySummary sum;
   sum.json_file = opt.out_dir / "study.json";
   sum.hdf5_file = opt.out_dir / "study.h5";
-  fs::create_directories(opt.out_dir / "points");
+  io::check_output_folder(opt.out_dir, "--out");
+  std::error_code made;
+  fs::create_directories(opt.out_dir / "points", made);
+  if (made)
+    throw OutputError("--out '" + opt.out_dir.string() + "': cannot create its folder points/ (" +
+                      made.message() + ")");
+  // One study per folder at a time: two would write the same points and tables.
+  const io::OutputLock lock(opt.out_dir, "study folder (--out)");
   io::check_output_path(sum.json_file, opt.overwrite, "study.json");
   io::check_output_path(sum.hdf5_file, opt.overwrite, "study.h5");
 
@@ -205,6 +214,7 @@ StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& op
     stage_point[st].push_back(job_point[j]);
   }
   size_t done = 0;
+  try {
   for (int st = 0; st < 2; ++st) {
     const std::vector<size_t>& point_of = stage_point[st];
     batch::run_batch(stage_jobs[st], [&](batch::Outcome&& o) {
@@ -230,6 +240,16 @@ StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& op
         std::fprintf(stderr, "[%zu/%zu] %s: %.1f s (rank %d)\n", done, total, pr.label.c_str(),
                      pr.wall_time_s, pr.rank);
     });
+  }
+  } catch (const RunStopped&) {
+    // Every point file is written whole (atomically) as its run ends: those are kept and the
+    // same command reuses them; the runs under way are dropped.
+    const auto stored = static_cast<size_t>(std::count(have.begin(), have.end(), 1));
+    throw RunStopped("study " + study.name + " stopped by " + stop_signal_name() + ": " +
+                         std::to_string(stored) + " of " + std::to_string(n) +
+                         " points are stored in " + (opt.out_dir / "points").string() +
+                         " (the points under way are not); the same command continues from them",
+                     true);
   }
 
   // The table.

@@ -4,8 +4,10 @@
 
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include "dem_system.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "fullmodel/io/binary_io.hpp"
 #include "mesh_wall.hpp"
@@ -139,16 +141,9 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
 }
 
 void DemCheckpoint::save_file(const DemSystem& s, const std::filesystem::path& file) {
-  const auto tmp = file.parent_path() / ("." + file.filename().string() + ".tmp-" +
-                                         std::to_string(static_cast<long>(getpid())));
-  {
-    std::ofstream o(tmp, std::ios::binary);
-    if (!o) throw OutputError("cannot write checkpoint '" + tmp.string() + "'");
-    save(s, o);
-    o.flush();
-    if (!o) throw OutputError("writing checkpoint '" + tmp.string() + "' failed");
-  }
-  std::filesystem::rename(tmp, file);
+  std::ostringstream o;
+  save(s, o);
+  write_file_atomically(file, o.str());
 }
 
 void DemCheckpoint::load_file(DemSystem& s, const std::filesystem::path& file) {

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/atomic_file.hpp"
+
 namespace beltlab::fem {
 
 namespace {
@@ -37,14 +39,21 @@ double free_norm(const Eigen::VectorXd& r, const std::vector<char>& fixed) {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-void save_failure_state(const std::string& path, const std::string& label, const Eigen::VectorXd& x,
-                        const Eigen::VectorXd& r) {
-  std::ofstream f(path);
+// Returns the note for the diagnosis: where the state went, or why it could not be saved.
+std::string save_failure_state(const std::string& path, const std::string& label,
+                               const Eigen::VectorXd& x, const Eigen::VectorXd& r) {
+  std::ostringstream f;
   f << "# beltlab FEM state at Newton failure, step '" << label << "'\n"
     << "# dof,x_m,residual_N\n";
   f.precision(17);
   for (Eigen::Index i = 0; i < x.size(); ++i)
     f << i << "," << x[i] << "," << (i < r.size() ? r[i] : NAN) << "\n";
+  try {
+    write_file_atomically(path, f.str());
+  } catch (const OutputError& e) {
+    return "; the state could not be saved: " + std::string(e.what());
+  }
+  return "; state saved to " + path;
 }
 }  // namespace
 
@@ -89,10 +98,8 @@ std::string NewtonSolver::failure_diagnosis(const std::string& what, const std::
     << " iterations; residual history |r| (N):";
   for (double v : rep.residuals) m << " " << v;
   m << "; tolerance " << std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance) << " N";
-  if (!opt_.failure_state_path.empty()) {
-    save_failure_state(opt_.failure_state_path, label, x, r);
-    m << "; state saved to " << opt_.failure_state_path;
-  }
+  if (!opt_.failure_state_path.empty())
+    m << save_failure_state(opt_.failure_state_path, label, x, r);
   return m.str();
 }
 

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "beltlab/version.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "hdf5_datasets.hpp"
 
@@ -27,26 +28,21 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
-static fs::path temp_name(const fs::path& file) {
-  return file.parent_path() /
-         ("." + file.filename().string() + ".tmp-" + std::to_string(static_cast<long>(getpid())));
-}
-
-void check_output_path(const fs::path& file, bool overwrite, const std::string& what) {
-  if (fs::exists(file) && !overwrite)
-    throw OutputError(what + " '" + file.string() +
-                      "' exists; refusing to overwrite it (pass --overwrite to replace it)");
-  fs::path dir = file.parent_path();
-  if (dir.empty()) dir = ".";
-  if (!fs::exists(dir))
+namespace {
+// Throws unless a file can be created in `dir` (for `file`, named as `what`).
+void check_folder_writable(const fs::path& dir, const fs::path& file, const std::string& what) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec))
     throw OutputError(what + " '" + file.string() + "': folder '" + dir.string() +
                       "' does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw OutputError(what + " '" + file.string() + "': '" + dir.string() + "' is not a folder");
   if (access(dir.c_str(), W_OK) != 0)
     throw OutputError(what + " '" + file.string() + "': folder '" + dir.string() +
                       "' is not writable");
   // Try it as well: access() says yes to root everywhere, also where creating a file fails
-  // (/proc), and the run would only find out when it writes its results.
-  const fs::path probe = temp_name(file).string() + ".probe";
+  // (/proc, a read-only mount), and the run would only find out when it writes its results.
+  const fs::path probe = atomic_temp_name(dir / ".beltlab-probe").string() + ".probe";
   const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
   if (fd < 0)
     throw OutputError(what + " '" + file.string() + "': cannot create a file in folder '" +
@@ -54,17 +50,28 @@ void check_output_path(const fs::path& file, bool overwrite, const std::string& 
   ::close(fd);
   ::unlink(probe.c_str());
 }
+}  // namespace
+
+void check_output_path(const fs::path& file, bool overwrite, const std::string& what) {
+  if (fs::exists(file) && !overwrite)
+    throw OutputError(what + " '" + file.string() +
+                      "' exists; refusing to overwrite it (pass --overwrite to replace it)");
+  fs::path dir = file.parent_path();
+  if (dir.empty()) dir = ".";
+  check_folder_writable(dir, file, what);
+}
+
+void check_output_folder(const fs::path& dir, const std::string& what) {
+  // The folder itself if it exists (files go into it), else the nearest folder above it that
+  // exists (the missing ones are created in it).
+  fs::path d = fs::absolute(dir).lexically_normal();
+  std::error_code ec;
+  while (!fs::exists(d, ec) && d.has_parent_path() && d.parent_path() != d) d = d.parent_path();
+  check_folder_writable(d, dir, what);
+}
 
 void write_text_atomically(const fs::path& file, const std::string& text) {
-  const fs::path tmp = temp_name(file);
-  {
-    std::ofstream os(tmp, std::ios::binary);
-    if (!os) throw OutputError("cannot write '" + tmp.string() + "'");
-    os << text;
-    os.flush();
-    if (!os) throw OutputError("write failed for '" + tmp.string() + "'");
-  }
-  fs::rename(tmp, file);
+  write_file_atomically(file, text);
 }
 
 namespace {
@@ -220,18 +227,10 @@ void write_run(H5File& f, const RunRecord& record, const RunMeta& meta) {
 }  // namespace
 
 void write_hdf5(const RunRecord& record, const RunMeta& meta, const fs::path& file) {
-  const fs::path tmp = temp_name(file);
-  try {
-    H5::Exception::dontPrint();
-    H5File f(tmp.string(), H5F_ACC_TRUNC);
-    write_run(f, record, meta);
-    f.close();
-  } catch (const H5::Exception& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw OutputError("writing HDF5 '" + file.string() + "' failed: " + e.getDetailMsg());
-  }
-  fs::rename(tmp, file);
+  // Built in memory, then written as any other file: on a full or failing disk libhdf5 never
+  // holds a half-written file open (it cannot close one whose flush failed, and crashes at exit
+  // closing it again), and the temporary file is removed (core/atomic_file.hpp).
+  write_file_atomically(file, hdf5_image(record, meta));
 }
 
 std::string hdf5_image(const RunRecord& record, const RunMeta& meta) {

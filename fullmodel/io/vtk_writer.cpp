@@ -40,8 +40,8 @@ void VtkSeriesWriter::write(const std::string& stream, double time_s, const Poly
   auto& frames = frames_[stream];
   char name[64];
   std::snprintf(name, sizeof name, "%s_%06zu.vtp", stream.c_str(), frames.size());
-  std::ofstream os(dir_ / name);
-  if (!os) throw OutputError("cannot write VTK frame " + (dir_ / name).string());
+  // Built in memory and written atomically: a full disk leaves no truncated frame.
+  std::ostringstream os;
   os << std::setprecision(9);
   const size_t np = d.points.size();
   const size_t nverts = d.points_as_vertices ? np : 0;
@@ -88,6 +88,7 @@ void VtkSeriesWriter::write(const std::string& stream, double time_s, const Poly
           for (const auto& poly : d.polygons) os << (off += poly.size()) << ' ';
         });
   os << "</Piece>\n</PolyData>\n</VTKFile>\n";
+  write_text_atomically(dir_ / name, os.str());
   frames.emplace_back(time_s, name);
   write_pvd(stream);
 }

@@ -1,5 +1,6 @@
 #include "checkpointer.hpp"
 
+#include <cstdio>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -42,7 +43,17 @@ void Checkpointer::bind(const std::string& name, Eigen::VectorXd& v) {
 
 void Checkpointer::write(const io::PhaseCursor& cursor, const io::RunRecord& record,
                          const std::mt19937_64& rng, std::string solver_state, long long step_count,
-                         double time_s) const {
+                         double time_s) {
+  const bool stopping = stop_requested();
+  if (every_ <= 0) {
+    // Due only for the stop: nothing to write.
+    if (stopping)
+      throw RunStopped(stop_message(step_count, time_s) +
+                           "; the run has no restart file (no --checkpoint): nothing is written, "
+                           "run it again to redo it",
+                       false);
+    return;
+  }
   io::RestartFile r;
   r.scene_name = record.scene;
   if (record.config) {
@@ -70,7 +81,56 @@ void Checkpointer::write(const io::PhaseCursor& cursor, const io::RunRecord& rec
   r.record.warnings = record.warnings;
   r.record.series = record.series;
   r.solver_state = std::move(solver_state);
-  io::write_restart_file(r, file_);
+  std::string failure;
+  try {
+    io::write_restart_file(r, file_);
+  } catch (const OutputError& e) {
+    failure = e.what();
+  }
+  if (failure.empty()) {
+    written_step_ = step_count;
+  } else {
+    // A long run is worth more than one restart file: the last good one stays, and the next
+    // due step tries again.
+    ++failed_writes_;
+    std::fprintf(stderr, "beltlab: warning: restart file not written at solver step %lld: %s; %s\n",
+                 step_count, failure.c_str(), earlier_file_note().c_str());
+  }
+  if (!stopping) return;
+  if (failure.empty())
+    throw RunStopped(stop_message(step_count, time_s) + ": restart file '" + file_ +
+                         "' written; continue the run with: beltlab run --resume " + file_,
+                     true);
+  throw RunStopped(stop_message(step_count, time_s) + ": its restart file could not be written (" +
+                       failure + "); " + earlier_file_note(),
+                   has_earlier_file());
+}
+
+void Checkpointer::stop_point(long long step_count, double time_s) const {
+  if (!stop_requested()) return;
+  std::string m = stop_message(step_count, time_s) +
+                  ", before the steps that write restart files: nothing is written";
+  if (every_ > 0) m += "; " + earlier_file_note();
+  throw RunStopped(m, every_ > 0 && has_earlier_file());
+}
+
+std::string Checkpointer::stop_message(long long step_count, double time_s) const {
+  std::ostringstream m;
+  m << "stopped by " << stop_signal_name() << " at solver step " << step_count << " (t = " << time_s
+    << " s)";
+  return m.str();
+}
+
+bool Checkpointer::has_earlier_file() const { return written_step_ >= 0 || resume_ != nullptr; }
+
+std::string Checkpointer::earlier_file_note() const {
+  if (written_step_ >= 0)
+    return "'" + file_ + "' still holds solver step " + std::to_string(written_step_) +
+           " (continue from there with: beltlab run --resume " + file_ + ")";
+  if (resume_)
+    return "the restart file this run was resumed from (solver step " +
+           std::to_string(resume_->step_count) + ") is unchanged: resume it again";
+  return "no restart file of this run exists yet";
 }
 
 void Checkpointer::restore(io::RunRecord& record, std::mt19937_64& rng) const {

@@ -4,6 +4,11 @@
 // solver state and the record back from it. Scenes bind the variables that carry state from one
 // step to the next (a servo's set point, samples collected for an average): their values go into
 // every restart file and are put back when the scene binds them in a resumed run.
+//
+// It is also where a run stops on request (SIGTERM, SIGINT: core/stop_request.hpp): the steps
+// after which a restart file can be written are the run's safe points, so a stop request makes
+// due() true, write() writes the file (with --checkpoint) and throws RunStopped. Steps where no
+// file can be written (the building before the phases) call stop_point().
 #include <chrono>
 #include <cstring>
 #include <functional>
@@ -15,6 +20,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/stop_request.hpp"
 #include "core/vec3.hpp"
 #include "fullmodel/io/binary_io.hpp"
 #include "fullmodel/io/restart_file.hpp"
@@ -85,12 +91,23 @@ class Checkpointer {
         });
   }
 
-  /// True after the steps at which a restart file is due (every checkpoint_every solver steps).
-  bool due(long long step_count) const { return every_ > 0 && step_count % every_ == 0; }
+  /// True after the steps at which a restart file is due (every checkpoint_every solver steps),
+  /// and after every step once a stop was asked for (stop_requested()).
+  bool due(long long step_count) const {
+    return (every_ > 0 && step_count % every_ == 0) || stop_requested();
+  }
   /// Writes the restart file: the record so far (results, units, warnings, series), the cursor,
-  /// the bound variables, the RNG and the solver's checkpoint bytes.
+  /// the bound variables, the RNG and the solver's checkpoint bytes. A file that cannot be
+  /// written (a full disk) is a warning on standard error: the previous file is kept and the run
+  /// goes on. After a stop request, throws RunStopped (resumable if a restart file of the run
+  /// exists: this one, or the previous one if this one failed) once the file is written.
   void write(const io::PhaseCursor& cursor, const io::RunRecord& record, const std::mt19937_64& rng,
-             std::string solver_state, long long step_count, double time_s) const;
+             std::string solver_state, long long step_count, double time_s);
+  /// At a step after which no restart file can be written (the building before the phases,
+  /// phases that write none): throws RunStopped if a stop was asked for.
+  void stop_point(long long step_count, double time_s) const;
+  /// Restart files this run could not write (a full disk, a quota): warned about, not fatal.
+  int failed_writes() const { return failed_writes_; }
 
   // Resuming: what the restart file says.
   const io::PhaseCursor& resume_cursor() const { return resume_->cursor; }
@@ -104,6 +121,11 @@ class Checkpointer {
  private:
   void add_binding(const std::string& name, std::function<std::string()> save,
                    const std::function<bool(const std::string&)>& load);
+  std::string stop_message(long long step_count, double time_s) const;
+  /// A restart file of this run exists (written here, or the one it was resumed from).
+  bool has_earlier_file() const;
+  /// Where the run can be continued from without a new file, for the messages.
+  std::string earlier_file_note() const;
   struct Binding {
     std::string name;
     std::function<std::string()> save;
@@ -114,6 +136,8 @@ class Checkpointer {
   std::shared_ptr<const io::RestartFile> resume_;
   std::vector<Binding> bindings_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  long long written_step_ = -1;  // the step of the last restart file this process wrote
+  int failed_writes_ = 0;
 };
 
 /// A solver's part in a phase sequence with restart files (DemDriver, CoupledBelt).

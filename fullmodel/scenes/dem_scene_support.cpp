@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "fullmodel/dem/dem_checkpoint.hpp"
 #include "fullmodel/fem/newton_solver.hpp"
@@ -192,8 +193,7 @@ std::string save_dem_state(const dem::DemSystem& system, const std::string& path
                            const std::string& why) {
   if (path.empty()) return "; no state saved (dem.failure_state is empty)";
   const std::filesystem::path file = std::filesystem::absolute(path);
-  std::ofstream f(file);
-  if (!f) return "; the state could not be saved to " + file.string() + " (not writable)";
+  std::ostringstream f;
   const auto& p = system.particles();
   f << "# beltlab DEM state at step " << system.step_count() << ", t = " << system.time()
     << " s: " << why.substr(0, why.find('.')) << "\n"
@@ -205,8 +205,11 @@ std::string save_dem_state(const dem::DemSystem& system, const std::string& path
       f << "," << v->x() << "," << v->y() << "," << v->z();
     f << "," << p.radius[i] << "," << p.material[i] << "\n";
   }
-  f.close();
-  if (!f) return "; the state could not be saved to " + file.string() + " (write failed)";
+  try {
+    write_file_atomically(file, f.str());
+  } catch (const OutputError& e) {
+    return "; the state could not be saved: " + std::string(e.what());
+  }
   return "; DEM state (" + std::to_string(p.size()) + " particles) saved to " + file.string();
 }
 
@@ -328,7 +331,10 @@ double DemDriver::advance_unguarded(const Phase& ph, int phase_index, long long 
       if (ph.stop && ph.stop()) break;
     }
     // After the whole step (and the scene's per-step action): the state the next step reads.
-    if (phase_index >= 0 && checkpoints.due(n)) {
+    // Steps of a phase without restart files are safe points for a stop all the same.
+    if (phase_index < 0) {
+      checkpoints.stop_point(n, s_.time());
+    } else if (checkpoints.due(n)) {
       std::ostringstream state;
       dem::DemCheckpoint::save(s_, state);
       checkpoints.write({phase_index, k + 1, phase_start_s}, rec_, ctx_.rng(), state.str(), n,

@@ -96,7 +96,10 @@ void StaticStages::advance(int i, long long done) {
 void StaticStages::increment_done(int stage) {
   ++increments_;
   ++done_in_stage_;
-  if (!record_) return;
+  if (!record_) {
+    ctx_.checkpoints().stop_point(increments_, 0.0);
+    return;
+  }
   // After the increment's commit and the scene's action on it: the state the next one reads.
   auto& checkpoints = ctx_.checkpoints();
   if (checkpoints.due(increments_))
