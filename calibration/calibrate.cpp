@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "batch/batch.hpp"
-#include "design.hpp"
 #include "core/error.hpp"
 #include "core/stop_request.hpp"
+#include "design.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "fullmodel/io/output_lock.hpp"

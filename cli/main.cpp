@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
       ->check(whole_number(1, kMaxSteps));
   run->add_option("--threads", opt.threads, "OpenMP threads")
       ->check(whole_number(1, beltlab::cli::kMaxThreads));
-  run->add_option("--seed", opt.seed, "random seed")->check(whole_number(0, beltlab::cli::kMaxSeed));
+  run->add_option("--seed", opt.seed, "random seed")
+      ->check(whole_number(0, beltlab::cli::kMaxSeed));
   run->add_flag("--overwrite", overwrite, "replace existing output files");
   run->add_flag("--quiet", quiet, "no progress line");
   run->add_option("--checkpoint-every", opt.checkpoint_every,
@@ -227,9 +228,9 @@ int main(int argc, char** argv) {
     }
     // Refuse to overwrite, unwritable folders and outputs in use before spending any time on
     // the run.
-    const beltlab::cli::RunOutputs outputs(
-        {out_file, json_file, opt.checkpoint_every > 0 ? opt.checkpoint_file : "", vtk_dir,
-         overwrite});
+    const beltlab::cli::RunOutputs outputs({out_file, json_file,
+                                            opt.checkpoint_every > 0 ? opt.checkpoint_file : "",
+                                            vtk_dir, overwrite});
     opt.quiet = quiet;
     opt.overwrite = overwrite;
     opt.vtk_dir = vtk_dir;

@@ -13,7 +13,8 @@ RunOutputs::RunOutputs(RunOutputPaths paths) : paths_(std::move(paths)) {
   if (!paths_.out.empty()) io::check_output_path(paths_.out, paths_.overwrite, "--out");
   if (!paths_.json.empty()) io::check_output_path(paths_.json, paths_.overwrite, "--json");
   if (!paths_.vtk_dir.empty()) io::check_output_folder(paths_.vtk_dir, "--vtk");
-  for (const auto& [path, what] : {std::pair{paths_.out, "--out"}, {paths_.json, "--json"},
+  for (const auto& [path, what] : {std::pair{paths_.out, "--out"},
+                                   {paths_.json, "--json"},
                                    {paths_.checkpoint, "--checkpoint"}})
     if (!path.empty()) locks_.emplace_back(path, what);
 }
@@ -40,8 +41,8 @@ int RunOutputs::write(const io::RunRecord& record, const io::RunMeta& meta) cons
   for (const auto& w : written) std::cerr << "  written: " << w << "\n";
   if (written.empty()) std::cerr << "  written: none\n";
   if (!paths_.checkpoint.empty() && fs::exists(paths_.checkpoint))
-    std::cerr << "  the restart file '" << paths_.checkpoint
-              << "' is kept: `beltlab run --resume " << paths_.checkpoint
+    std::cerr << "  the restart file '" << paths_.checkpoint << "' is kept: `beltlab run --resume "
+              << paths_.checkpoint
               << " --out FILE --json FILE` repeats the steps since it and writes them elsewhere\n";
   return 3;
 }

@@ -22,9 +22,10 @@ void write_file_atomically(const fs::path& file, const std::string& bytes) {
   const fs::path tmp = atomic_temp_name(file);
   const auto failed = [&](const std::string& step, int err) {
     ::unlink(tmp.c_str());
-    throw OutputError("writing '" + file.string() + "' failed (" + step + ": " +
-                      std::strerror(err) + "); nothing of it is written (an earlier file of that name is left as it was) and no "
-                      "temporary file remains");
+    throw OutputError(
+        "writing '" + file.string() + "' failed (" + step + ": " + std::strerror(err) +
+        "); nothing of it is written (an earlier file of that name is left as it was) and no "
+        "temporary file remains");
   };
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) {

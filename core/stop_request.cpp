@@ -9,7 +9,9 @@ namespace {
 // (volatile sig_atomic_t is what C and POSIX guarantee a handler may write).
 volatile std::sig_atomic_t g_stop_signal = 0;
 
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
 }  // namespace
 
 void install_stop_handlers() {
@@ -22,9 +24,13 @@ void install_stop_handlers() {
   sigaction(SIGINT, &sa, nullptr);
 }
 
-bool stop_requested() { return g_stop_signal != 0; }
+bool stop_requested() {
+  return g_stop_signal != 0;
+}
 
-int stop_signal() { return g_stop_signal; }
+int stop_signal() {
+  return g_stop_signal;
+}
 
 const char* stop_signal_name() {
   switch (g_stop_signal) {
@@ -37,8 +43,12 @@ const char* stop_signal_name() {
   }
 }
 
-void request_stop(int signal) { g_stop_signal = signal; }
+void request_stop(int signal) {
+  g_stop_signal = signal;
+}
 
-void clear_stop_request() { g_stop_signal = 0; }
+void clear_stop_request() {
+  g_stop_signal = 0;
+}
 
 }  // namespace beltlab

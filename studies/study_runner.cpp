@@ -215,32 +215,32 @@ StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& op
   }
   size_t done = 0;
   try {
-  for (int st = 0; st < 2; ++st) {
-    const std::vector<size_t>& point_of = stage_point[st];
-    batch::run_batch(stage_jobs[st], [&](batch::Outcome&& o) {
-      const size_t i = point_of[o.index];
-      PointReport& pr = sum.points[i];
-      pr.rank = o.rank;
-      ++done;
-      if (o.error) {
-        pr.error = error_text(o.error);
+    for (int st = 0; st < 2; ++st) {
+      const std::vector<size_t>& point_of = stage_point[st];
+      batch::run_batch(stage_jobs[st], [&](batch::Outcome&& o) {
+        const size_t i = point_of[o.index];
+        PointReport& pr = sum.points[i];
+        pr.rank = o.rank;
+        ++done;
+        if (o.error) {
+          pr.error = error_text(o.error);
+          if (!opt.quiet)
+            std::fprintf(stderr, "[%zu/%zu] %s failed: %s\n", done, total, pr.label.c_str(),
+                         pr.error.c_str());
+          return;
+        }
+        pr.wall_time_s = o.record.stats.wall_time_s;
+        io::write_hdf5(o.record, {opt.command_line, io::utc_now_iso8601()}, files[i]);
+        // The table is made from the record as its file holds it (integers and booleans as
+        // reals, run_reader.hpp), which is what a record from another MPI rank and a reused point
+        // are: so the table is the same whichever rank ran a point and whether it was stored.
+        records[i] = io::read_hdf5(files[i]);
+        have[i] = 1;
         if (!opt.quiet)
-          std::fprintf(stderr, "[%zu/%zu] %s failed: %s\n", done, total, pr.label.c_str(),
-                       pr.error.c_str());
-        return;
-      }
-      pr.wall_time_s = o.record.stats.wall_time_s;
-      io::write_hdf5(o.record, {opt.command_line, io::utc_now_iso8601()}, files[i]);
-      // The table is made from the record as its file holds it (integers and booleans as
-      // reals, run_reader.hpp), which is what a record from another MPI rank and a reused point
-      // are: so the table is the same whichever rank ran a point and whether it was stored.
-      records[i] = io::read_hdf5(files[i]);
-      have[i] = 1;
-      if (!opt.quiet)
-        std::fprintf(stderr, "[%zu/%zu] %s: %.1f s (rank %d)\n", done, total, pr.label.c_str(),
-                     pr.wall_time_s, pr.rank);
-    });
-  }
+          std::fprintf(stderr, "[%zu/%zu] %s: %.1f s (rank %d)\n", done, total, pr.label.c_str(),
+                       pr.wall_time_s, pr.rank);
+      });
+    }
   } catch (const RunStopped&) {
     // Every point file is written whole (atomically) as its run ends: those are kept and the
     // same command reuses them; the runs under way are dropped.

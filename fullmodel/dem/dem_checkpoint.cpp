@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "dem_system.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "dem_system.hpp"
 #include "fullmodel/io/binary_io.hpp"
 #include "mesh_wall.hpp"
 

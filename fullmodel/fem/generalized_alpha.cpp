@@ -75,8 +75,8 @@ std::string GeneralizedAlpha::reuse_key(double dt) const {
   // factorisation (modified Newton, NewtonOptions::reuse_factorisation).
   std::ostringstream key;
   key.precision(17);
-  key << "generalised-alpha " << static_cast<const void*>(&prob_) << " dt " << dt << " rho "
-      << am_ << " " << af_;
+  key << "generalised-alpha " << static_cast<const void*>(&prob_) << " dt " << dt << " rho " << am_
+      << " " << af_;
   return key.str();
 }
 

@@ -65,19 +65,19 @@ OutputLock::OutputLock(const fs::path& output, const std::string& what)
       std::string holder = read_all(fd);
       ::close(fd);
       if (err != EWOULDBLOCK)
-        throw OutputError(named + ": cannot lock '" + file_.string() + "' (" +
-                          std::strerror(err) + ")");
+        throw OutputError(named + ": cannot lock '" + file_.string() + "' (" + std::strerror(err) +
+                          ")");
       while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-      throw OutputError(named + " is in use by another process (" +
-                        (holder.empty() ? std::string("its lock file '") + file_.string() + "'"
-                                        : holder) +
-                        "); wait for it to end or choose another output (lock file '" +
-                        file_.string() + "')");
+      throw OutputError(
+          named + " is in use by another process (" +
+          (holder.empty() ? std::string("its lock file '") + file_.string() + "'" : holder) +
+          "); wait for it to end or choose another output (lock file '" + file_.string() + "')");
     }
     // A holder that released the lock between our open and our flock has removed the file we
     // opened, and a third process may have created and locked a new one: hold only the file
     // that is at the path.
-    struct stat mine {}, there {};
+    struct stat mine {
+    }, there{};
     if (::fstat(fd, &mine) == 0 && ::stat(file_.c_str(), &there) == 0 &&
         mine.st_ino == there.st_ino && mine.st_dev == there.st_dev) {
       fd_ = fd;

@@ -121,7 +121,9 @@ std::string Checkpointer::stop_message(long long step_count, double time_s) cons
   return m.str();
 }
 
-bool Checkpointer::has_earlier_file() const { return written_step_ >= 0 || resume_ != nullptr; }
+bool Checkpointer::has_earlier_file() const {
+  return written_step_ >= 0 || resume_ != nullptr;
+}
 
 std::string Checkpointer::earlier_file_note() const {
   if (written_step_ >= 0)

@@ -4,9 +4,9 @@
 #include <cstring>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "dem_scene_support.hpp"
 #include "fem_scene_support.hpp"
-#include "core/error.hpp"
 #include "fullmodel/dem/dem_checkpoint.hpp"
 #include "fullmodel/io/binary_io.hpp"
 #include "scene.hpp"
@@ -237,8 +237,9 @@ void load_held_factorisation(io::BinaryReader& r, fem::NewtonSolver& newton,
             outer.back() == static_cast<int>(inner.size()) && inner.size() == values.size();
   for (size_t c = 0; ok && c + 1 < outer.size(); ++c) ok = outer[c] <= outer[c + 1];
   for (size_t k = 0; ok && k < inner.size(); ++k) ok = inner[k] >= 0 && inner[k] < rows;
-  if (!ok) r.fail("the held factorisation's matrix does not fit the belt's " +
-                  std::to_string(belt_dofs) + " dofs");
+  if (!ok)
+    r.fail("the held factorisation's matrix does not fit the belt's " + std::to_string(belt_dofs) +
+           " dofs");
   h.matrix = Eigen::Map<const fem::SparseMatrix>(rows, cols, static_cast<int>(values.size()),
                                                  outer.data(), inner.data(), values.data());
   if (!newton.restore_held_factorisation(std::move(h)))

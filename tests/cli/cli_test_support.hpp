@@ -1,14 +1,22 @@
 #pragma once
-// What the tests that run the beltlab binary share: running it with its output captured, the
-// shipped scene files, scratch folders.
+// What the tests that run the beltlab binary share: running it with its output captured or in
+// the background (to signal it), the shipped scene files, scratch folders.
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
 
 namespace beltlab_test {
 
@@ -24,14 +32,64 @@ struct CliResult {
   std::string output;  // standard output and error
 };
 
-/// Runs `beltlab ARGS` and waits for it. The output goes through a log file named after this
-/// process, so that tests running in parallel under ctest never share one.
-inline CliResult run_beltlab(const std::string& args) {
+/// Runs `PREFIX beltlab ARGS` and waits for it; prefix: a command that runs beltlab (e.g.
+/// setpriv as another user), or empty. The output goes through a log file named after this
+/// process, so that tests running in parallel under ctest never share one; it is written by this
+/// process's shell and removed after.
+inline CliResult run_beltlab_as(const std::string& prefix, const std::string& args) {
   const auto log = std::filesystem::temp_directory_path() /
                    ("beltlab_cli_test_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(BELTLAB_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd =
+      prefix + " " + std::string(BELTLAB_BINARY) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
-  return {WEXITSTATUS(status), text_of(log)};
+  CliResult r{WEXITSTATUS(status), text_of(log)};
+  std::filesystem::remove(log);
+  return r;
+}
+
+/// Runs `beltlab ARGS` and waits for it (run_beltlab_as without a prefix).
+inline CliResult run_beltlab(const std::string& args) {
+  return run_beltlab_as("", args);
+}
+
+/// Starts `beltlab ARGS` without a shell (ARGS split at spaces, no quoting needed for values like
+/// [0.04]), its output into `log` (standard output and error), and returns its process id; -1
+/// if it could not be started.
+inline pid_t start_beltlab(const std::string& args, const std::filesystem::path& log) {
+  std::vector<std::string> words{BELTLAB_BINARY};
+  std::istringstream ws(args);
+  for (std::string w; ws >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&io, 1, 2);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, BELTLAB_BINARY, &io, nullptr, argv.data(), environ) != 0) pid = -1;
+  posix_spawn_file_actions_destroy(&io);
+  return pid;
+}
+
+/// Waits for a process started by start_beltlab: its exit code, or 128 + the signal that ended
+/// it (as a shell reports it).
+inline int wait_exit_code(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// Waits up to `timeout_s` for `done()`; true if it became true.
+template <class Done>
+bool wait_for(const Done& done, double timeout_s = 120) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!done()) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s)
+      return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
 }
 
 /// data/scenes/ of the source tree, with the trailing slash.
@@ -44,5 +102,28 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   std::filesystem::create_directories(d);
   return d;
 }
+
+/// An empty folder of this name (made unique by the process id) in the temporary directory,
+/// removed with everything in it when the object goes out of scope: a test leaves no file.
+struct ScratchDir {
+  std::filesystem::path path;
+  explicit ScratchDir(const std::string& name)
+      : path(fresh_dir(name + "_" + std::to_string(::getpid()))) {}
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  std::filesystem::path operator/(const std::string& name) const { return path / name; }
+  /// The names of the files in the folder (temporary files included), sorted.
+  std::vector<std::string> files() const {
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator(path))
+      out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
 
 }  // namespace beltlab_test

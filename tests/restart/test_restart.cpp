@@ -1,127 +1,44 @@
 // Restart files (docs/restart.md): a run killed by SIGKILL and resumed gives, bit for bit, the
 // results of an unbroken run with the same thread count; what cannot be combined says so.
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
-#include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <thread>
 
-#include "../cli/cli_test_support.hpp"
 #include "core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
-
-extern char** environ;
+#include "restart_test_support.hpp"
 
 namespace fs = std::filesystem;
 using namespace beltlab;
 
 namespace {
 
-using beltlab_test::fresh_dir;
+using beltlab_test::check_killed_and_resumed;
+using beltlab_test::same_hdf5;
 using beltlab_test::scenes;
+using beltlab_test::ScratchDir;
+using beltlab_test::shell;
 using beltlab_test::text_of;
 
-int shell(const std::string& args, const fs::path& log) {
-  const auto r = beltlab_test::run_beltlab(args);
-  std::ofstream(log) << r.output;
-  return r.code;
-}
-
-// Every dataset under /results, /time_series and /fields equal to the last bit (bytes), except
-// wall-clock figures and the memory statistic (vector capacities depend on the history of
-// allocations); prints the first difference.
-const char* kCompareH5 = R"(
-import h5py, sys
-a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
-clock = ('wall_time', 'cpu_time', 'insertion_time', 'steps_per_s', 'steps_per_cpu_s',
-         'memory_bytes', 'factorise_time', 'analyse_time', 'time_share')
-def walk(g, path, out):
-    for k in g:
-        p = path + '/' + k
-        if isinstance(g[k], h5py.Group): walk(g[k], p, out)
-        elif not any(c in k for c in clock): out[p] = g[k][()]
-def raw(v):  # strings are object arrays: compare their values, not their pointers
-    if getattr(v, 'dtype', None) is not None and v.dtype.kind == 'O': return repr(v.tolist()).encode()
-    return v.tobytes() if hasattr(v, 'tobytes') else repr(v).encode()
-for top in ('results', 'time_series', 'fields'):
-    da, db = {}, {}
-    walk(a[top], top, da); walk(b[top], top, db)
-    if sorted(da) != sorted(db): sys.exit('datasets differ: %s' % sorted(set(da) ^ set(db)))
-    for k in da:
-        if raw(da[k]) != raw(db[k]): sys.exit('differs: ' + k)
-if a['stats'].attrs['steps'] != b['stats'].attrs['steps']: sys.exit('steps differ')
-print('identical:', len(a['fields/final/particles/position']), 'particles')
-)";
-
-bool same_hdf5(const fs::path& a, const fs::path& b, const fs::path& dir) {
-  std::ofstream(dir / "compare.py") << kCompareH5;
-  const std::string cmd =
-      "/usr/bin/python3 " + (dir / "compare.py").string() + " " + a.string() + " " + b.string();
-  return std::system(cmd.c_str()) == 0;
-}
-
-// Starts `beltlab ARGS` without a shell (ARGS split at spaces, no quoting needed for values like
-// [0.04]) and returns its process id.
-pid_t start_beltlab(const std::string& args) {
-  std::vector<std::string> words{BELTLAB_BINARY};
-  std::istringstream ws(args);
-  for (std::string w; ws >> w;) words.push_back(w);
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, BELTLAB_BINARY, nullptr, nullptr, argv.data(), environ) == 0);
-  return pid;
-}
-
-// Runs `beltlab ARGS` (as start_beltlab) and kills it by SIGKILL as soon as the restart file
-// `restart` exists.
-void kill_at_first_restart_file(const std::string& args, const fs::path& restart) {
-  const pid_t pid = start_beltlab(args);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(restart) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  REQUIRE(kill(pid, SIGKILL) == 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  REQUIRE(WIFSIGNALED(status));
+int check_pipe_killed_and_resumed(const std::vector<io::Override>& overrides, long long every,
+                                  const std::string& dir_name) {
+  return check_killed_and_resumed("pipe.toml", overrides, 1, every, dir_name);
 }
 }  // namespace
 
 TEST_CASE("a run killed by SIGKILL and resumed gives the unbroken run's results bitwise",
           "[restart][cli]") {
-  const fs::path dir = fresh_dir("beltlab_restart_kill");
   // A small heap: fill 0.04 s, lift 0.5 s at 0.1 m/s, heap up to 0.2 s; about 4 s per run.
-  const std::string run =
-      "run " + scenes +
-      "repose.toml --set repose.particles=300 --set repose.cylinder_radius=0.012 "
-      "--set repose.cylinder_height=0.05 --set repose.settle_time=0.04 "
-      "--set repose.lift_speed=0.1 --set repose.heap_settle_time=0.2 "
-      "--set output.series_every=50 --threads 2 --seed 7 --quiet";
-  const fs::path full = dir / "full.h5", resumed = dir / "resumed.h5", ckpt = dir / "run.restart";
-  REQUIRE(shell(run + " --out " + full.string(), dir / "full.log") == 0);
-
-  // The same run with restart files, killed as soon as the first one exists.
-  kill_at_first_restart_file(run + " --out " + resumed.string() + " --checkpoint-every 2000 " +
-                                 "--checkpoint " + ckpt.string(),
-                             ckpt);
-  REQUIRE(!fs::exists(resumed));  // killed mid-run: no results yet
-  const auto restart = fullmodel::load_restart(ckpt);
-  INFO("killed at step " << restart.options.resume->step_count << ", phase "
-                         << restart.options.resume->cursor.phase);
-  CHECK(restart.options.resume->cursor.phase >= 1);  // past the fill: a phase was skipped
-
-  // Resumed from the file alone: scene, seed, threads and --out come from it.
-  REQUIRE(shell("run --resume " + ckpt.string() + " --quiet", dir / "resume.log") == 0);
-  REQUIRE(fs::exists(resumed));
-  CHECK(same_hdf5(full, resumed, dir));
+  // Killed as soon as its first restart file (step 2000) exists: past the fill, a phase skipped.
+  CHECK(check_killed_and_resumed("repose.toml",
+                                 {{"repose.particles", "300"},
+                                  {"repose.cylinder_radius", "0.012"},
+                                  {"repose.cylinder_height", "0.05"},
+                                  {"repose.settle_time", "0.04"},
+                                  {"repose.lift_speed", "0.1"},
+                                  {"repose.heap_settle_time", "0.2"},
+                                  {"output.series_every", "50"}},
+                                 2, 2000, "beltlab_restart_kill") >= 1);
 }
 
 namespace {
@@ -132,7 +49,8 @@ int check_resume_from_last_checkpoint(const std::string& file,
                                       const std::vector<io::Override>& overrides, long long every,
                                       const std::string& dir_name, int threads = 2,
                                       const std::vector<std::string>& clock_keys = {}) {
-  const fs::path dir = fresh_dir(dir_name);
+  const ScratchDir scratch(dir_name);
+  const fs::path& dir = scratch.path;
   auto scene = fullmodel::load_scene(scenes + file, overrides);
   fullmodel::RunOptions opt{.threads = threads, .seed = 3};
   opt.checkpoint_every = every;
@@ -196,7 +114,8 @@ TEST_CASE("VTK output with restart files (--vtk, --checkpoint-every) is refused 
           "[restart][cli]") {
   // Every scene resumes; what stays refused is the VTK output, whose .pvd frame lists are not in
   // the restart file.
-  const fs::path dir = fresh_dir("beltlab_restart_refuse");
+  const ScratchDir scratch("beltlab_restart_refuse");
+  const fs::path& dir = scratch.path;
   CHECK(shell("run " + scenes + "packing.toml --quiet --checkpoint-every 10 --checkpoint " +
                   (dir / "x.restart").string() + " --vtk " + (dir / "vtk").string(),
               dir / "log") == 2);
@@ -220,7 +139,8 @@ fs::path tiny_packing_restart(const fs::path& file) {
 }  // namespace
 
 TEST_CASE("a truncated or foreign restart file is refused with the reason", "[restart]") {
-  const fs::path dir = fresh_dir("beltlab_restart_bad");
+  const ScratchDir scratch("beltlab_restart_bad");
+  const fs::path& dir = scratch.path;
   const std::string bytes = text_of(tiny_packing_restart(dir / "r.restart"));
   std::ofstream(dir / "cut.restart", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   CHECK_THROWS_WITH(fullmodel::load_restart(dir / "cut.restart"),
@@ -247,36 +167,13 @@ std::vector<io::Override> tiny_trough(std::vector<io::Override> extra) {
   o.insert(o.end(), extra.begin(), extra.end());
   return o;
 }
-// Full Newton in the coupled steps: the modified Newton's held factorisation is not in the
-// restart file (a resumed run refactorises, docs/restart.md), so only full Newton resumes bitwise.
+// Full Newton in the coupled steps (the default is the modified Newton, whose held factorisation
+// the restart file carries: both resume bitwise, docs/restart.md).
 const std::vector<io::Override> kFullNewton = {{"coupling.reuse_factorisation", "false"},
                                                {"coupling.symmetric_iteration_matrix", "false"}};
 const std::vector<std::string> kTroughClock = {"wall_time_s",    "factorise_time_s",
                                                "analyse_time_s", "time_share_fem",
                                                "time_share_dem", "time_share_transfer"};
-}  // namespace
-
-namespace {
-// An unbroken run (one thread, seed 3) writing a restart file every `every` solver steps, and the
-// run resumed from its last one, for the tests that compare them within a tolerance.
-struct ResumedPair {
-  io::RunRecord full, again;
-  std::string checkpoint;  // the restart file
-};
-ResumedPair run_and_resume_last_checkpoint(const std::string& scene_file,
-                                           const std::vector<io::Override>& overrides,
-                                           long long every, const std::string& dir_name) {
-  const fs::path dir = fresh_dir(dir_name);
-  auto scene = fullmodel::load_scene(scenes + scene_file, overrides);
-  fullmodel::RunOptions opt{.threads = 1, .seed = 3};
-  opt.checkpoint_every = every;
-  opt.checkpoint_file = (dir / "run.restart").string();
-  ResumedPair p{fullmodel::run_scene(scene, opt), {}, opt.checkpoint_file};
-  auto r = fullmodel::load_restart(opt.checkpoint_file);
-  p.again = fullmodel::run_scene(r.scene, r.options);
-  REQUIRE(p.again.stats.steps == p.full.stats.steps);
-  return p;
-}
 }  // namespace
 
 TEST_CASE("trough resumes bitwise in its transport and in its window (full Newton)",
@@ -290,38 +187,70 @@ TEST_CASE("trough resumes bitwise in its transport and in its window (full Newto
                                           "beltlab_restart_trough_window", 1, kTroughClock) == 2);
 }
 
-TEST_CASE("trough with modified Newton resumes within the Newton tolerance", "[restart][trough]") {
-  // The default coupled solver reuses factorisations over steps; a resumed run starts with a
-  // new one, so its iterates differ from the unbroken run's within the Newton tolerance (1e-9 of
-  // the force scale) and the bulk carries the difference on. Measured here: 4e-9 relative in the
-  // load ratio, 6e-9 in the roll reaction sum (one Newton iteration fewer, one CHOLMOD
-  // factorisation more); 1e-5 leaves room for the bulk's growth of it, deterministic here.
-  // The coupled steps run at a Newton tolerance of 1e-9 here: at the default 1e-6 the two runs
-  // part by 4e-5 to 8e-5 in these figures (the bulk grows the difference), which tells less.
-  const auto [full, again, checkpoint] = run_and_resume_last_checkpoint(
-      "trough.toml", tiny_trough({{"coupling.newton_tolerance", "1e-9"}}), 30,
-      "beltlab_restart_trough_modified");
-  for (const char* k : {"load_ratio", "roll_reaction_sum_N", "sag_max_m", "bulk_weight_on_belt_N"})
-    CHECK_THAT(again.real(k), Catch::WithinRel(full.real(k), 1e-5));
+TEST_CASE(
+    "trough with the default modified Newton resumes bitwise in its transport and in its window "
+    "at two threads",
+    "[restart][trough]") {
+  // The held factorisation is in the restart file (its matrix, factorised again on resuming),
+  // so the resumed run's Newton iterates, factorisation counts and everything the bulk does
+  // with them are the unbroken run's. Two threads: the belt's assembly and the DEM's force loops
+  // give the same bits at any thread count, so the run is deterministic there too.
+  CHECK(check_resume_from_last_checkpoint("trough.toml", tiny_trough({}), 45,
+                                          "beltlab_restart_trough_modified_transport", 2,
+                                          kTroughClock) == 1);
+  CHECK(check_resume_from_last_checkpoint("trough.toml", tiny_trough({}), 30,
+                                          "beltlab_restart_trough_modified_window", 2,
+                                          kTroughClock) == 2);
+}
 
-  // A file from another version: a missing variable is named; a cut solver state is refused.
-  const fs::path dir = fs::path(checkpoint).parent_path();
-  io::RestartFile bad = io::read_restart_file(checkpoint);
+TEST_CASE("a trough restart file of another layout is refused with what does not fit",
+          "[restart][trough]") {
+  const ScratchDir dir("beltlab_restart_trough_layout");
+  auto scene = fullmodel::load_scene(scenes + "trough.toml", tiny_trough({}));
+  fullmodel::RunOptions opt{.threads = 1, .seed = 3};
+  opt.checkpoint_every = 30;
+  opt.checkpoint_file = (dir / "run.restart").string();
+  fullmodel::run_scene(scene, opt);
+  const auto refused = [&](const io::RestartFile& file) {
+    io::write_restart_file(file, dir / "bad.restart");
+    auto r = fullmodel::load_restart(dir / "bad.restart");
+    return [r] { fullmodel::run_scene(r.scene, r.options); };
+  };
+  // A missing variable is named.
+  io::RestartFile bad = io::read_restart_file(opt.checkpoint_file);
   bad.variables.erase("x_window");
-  io::write_restart_file(bad, dir / "old.restart");
-  auto old = fullmodel::load_restart(dir / "old.restart");
-  CHECK_THROWS_WITH(fullmodel::run_scene(old.scene, old.options),
+  CHECK_THROWS_WITH(refused(bad)(),
                     Catch::Contains("variable 'x_window' of scene 'trough' is missing"));
-  bad = io::read_restart_file(checkpoint);
+  // A cut solver state.
+  bad = io::read_restart_file(opt.checkpoint_file);
   bad.solver_state.resize(100);  // inside the belt state
-  io::write_restart_file(bad, dir / "cut.restart");
-  auto cut = fullmodel::load_restart(dir / "cut.restart");
-  CHECK_THROWS_WITH(fullmodel::run_scene(cut.scene, cut.options),
-                    Catch::Contains("coupled belt state: file is truncated"));
+  CHECK_THROWS_WITH(refused(bad)(), Catch::Contains("coupled belt state: file is truncated"));
+  // The coupled belt's layout before the held factorisation was saved (BELTCPL3).
+  bad = io::read_restart_file(opt.checkpoint_file);
+  REQUIRE(bad.solver_state.substr(0, 8) == "BELTCPL4");
+  bad.solver_state[7] = '3';
+  CHECK_THROWS_WITH(refused(bad)(), Catch::Contains("coupled belt state has layout BELTCPL3") &&
+                                        Catch::Contains("reads BELTCPL4"));
+}
+
+TEST_CASE(
+    "a trough with the default solver killed by SIGKILL in its transport and in its window and "
+    "resumed gives the unbroken run's HDF5 file bitwise",
+    "[restart][trough][cli]") {
+  // The tiny trough with a longer transport (loading: coupled steps 1-40, transport 41-140,
+  // window 141-240), two threads and the default coupled solver (modified Newton); a restart
+  // file every 10 steps, the run killed once the file is past step 60 (transport) or 160
+  // (window): every result, series and field compared byte for byte.
+  const auto o = tiny_trough({{"run.transport_time", "0.1"}, {"run.measure_time", "0.05"}});
+  CHECK(check_killed_and_resumed("trough.toml", o, 2, 10, "beltlab_restart_kill_trough_transport",
+                                 1, 60) == 1);
+  CHECK(check_killed_and_resumed("trough.toml", o, 2, 10, "beltlab_restart_kill_trough_window", 2,
+                                 160) == 2);
 }
 
 TEST_CASE("a restart file of another scene is refused, naming both", "[restart][trough]") {
-  const fs::path dir = fresh_dir("beltlab_restart_foreign_scene");
+  const ScratchDir scratch("beltlab_restart_foreign_scene");
+  const fs::path& dir = scratch.path;
   const auto resume =
       fullmodel::load_restart(tiny_packing_restart(dir / "packing.restart")).options;
   auto trough = fullmodel::load_scene(scenes + "trough.toml", tiny_trough({}));
@@ -340,7 +269,8 @@ TEST_CASE("impact resumes bitwise inside a contact (contact recorder restored)",
 
 TEST_CASE("slice resumes bitwise in its transport (bins and balances restored)",
           "[restart][slice]") {
-  const fs::path dir = fresh_dir("beltlab_restart_slice_belt");
+  const ScratchDir scratch("beltlab_restart_slice_belt");
+  const fs::path& dir = scratch.path;
   // The belt: trough_empty at 50 mm elements and 4 m/s, a few seconds (as tests/scenes/test_slice).
   REQUIRE(shell("run " + scenes +
                     "trough_empty.toml --set mesh.element_length=0.05 "
@@ -389,30 +319,6 @@ TEST_CASE("pipe resumes bitwise in its coupling and in its window (full Newton)"
                                           "beltlab_restart_pipe_window", 1, kTroughClock) == 1);
 }
 
-namespace {
-// The pipe with `overrides`, one thread: an unbroken run, then the same with a restart file every
-// `every` solver steps, killed by SIGKILL at the first; resumed from it, the HDF5 files compared.
-// Returns the phase of the file.
-int check_pipe_killed_and_resumed(const std::vector<io::Override>& overrides, long long every,
-                                  const std::string& dir_name) {
-  const fs::path dir = fresh_dir(dir_name);
-  std::string run = "run " + scenes + "pipe.toml --threads 1 --quiet";
-  for (const auto& o : overrides) run += " --set " + o.key + "=" + o.value;
-  const fs::path full = dir / "full.h5", resumed = dir / "resumed.h5", ckpt = dir / "run.restart";
-  int status = 0;
-  waitpid(start_beltlab(run + " --out " + full.string()), &status, 0);
-  REQUIRE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
-  kill_at_first_restart_file(run + " --out " + resumed.string() + " --checkpoint-every " +
-                                 std::to_string(every) + " --checkpoint " + ckpt.string(),
-                             ckpt);
-  REQUIRE(!fs::exists(resumed));
-  const int phase = fullmodel::load_restart(ckpt).options.resume->cursor.phase;
-  REQUIRE(shell("run --resume " + ckpt.string() + " --quiet", dir / "resume.log") == 0);
-  CHECK(same_hdf5(full, resumed, dir));
-  return phase;
-}
-}  // namespace
-
 TEST_CASE(
     "a pipe run killed by SIGKILL in its coupled steps and resumed gives the unbroken run's "
     "HDF5 file bitwise",
@@ -421,22 +327,12 @@ TEST_CASE(
   CHECK(check_pipe_killed_and_resumed(tiny_pipe(), 25, "beltlab_restart_kill_pipe") == 0);
 }
 
-TEST_CASE("pipe with modified Newton resumes within the Newton tolerance", "[restart][pipe]") {
-  // As the trough's: the resumed run refactorises at its first coupled step (the held
-  // factorisation is not in the restart file), its iterates differ from the unbroken run's
-  // within the Newton tolerance (1e-9 of the force scale) and the bulk carries the difference
-  // on. Measured here, resumed in the window at step 35 of 40: 4e-10 relative in the vertical
-  // roll reaction sum, 1.4e-10 in the middle panel's sum, 1.7e-9 in the dissipated energy;
-  // 1e-5 leaves room for the bulk's growth of it, as the trough's test. The lateral sum is
-  // near zero: compared against the vertical one.
-  const auto [full, again, checkpoint] = run_and_resume_last_checkpoint(
-      "pipe.toml", tiny_pipe(false), 35, "beltlab_restart_pipe_modified");
-  for (const char* k :
-       {"roll_reaction_sum_z_N", "middle_panel_normal_sum_N", "energy_dissipated_J"})
-    CHECK_THAT(again.real(k), Catch::WithinRel(full.real(k), 1e-5));
-  CHECK_THAT(again.real("roll_reaction_sum_y_N"),
-             Catch::WithinAbs(full.real("roll_reaction_sum_y_N"),
-                              1e-5 * full.real("roll_reaction_sum_z_N")));
+TEST_CASE("pipe with the default modified Newton resumes bitwise in its window at two threads",
+          "[restart][pipe]") {
+  // As the trough's: the held factorisation is in the restart file. Resumed in the window at
+  // step 35 of 40.
+  CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_pipe(false), 35,
+                                          "beltlab_restart_pipe_modified", 2, kTroughClock) == 1);
 }
 
 namespace {
