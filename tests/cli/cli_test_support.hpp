@@ -2,6 +2,7 @@
 // What the tests that run the beltlab binary share: running it with its output captured or in
 // the background (to signal it), the shipped scene files, scratch folders.
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -94,6 +95,33 @@ bool wait_for(const Done& done, double timeout_s = 120) {
 
 /// data/scenes/ of the source tree, with the trailing slash.
 inline const std::string scenes = std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/";
+
+/// Writes a study file (docs/studies.md) of `points` small packings (300 beads settling
+/// `settle_time_s`, about that long each on one thread), swept over the bead friction.
+inline void write_small_packing_study(const std::filesystem::path& file, const std::string& name,
+                                      double settle_time_s, int points) {
+  std::ofstream f(file);
+  f << "name = \"" << name << "\"\nscene = \"packing\"\noutputs = [\"packing_fraction\"]\n"
+    << "[fixed]\n\"packing.box_size\" = [0.04, 0.04, 0.1]\n\"packing.fill_top\" = 0.08\n"
+    << "\"packing.particles\" = 300\n\"packing.settle_time\" = " << settle_time_s << "\n"
+    << "\"packing.measure_time\" = 0.0\n[[sweep]]\nkey = \"pairs.0.friction\"\nname = \"mu\"\n"
+    << "values = [";
+  for (int i = 0; i < points; ++i) f << (i ? ", " : "") << 0.2 + 0.1 * i;
+  f << "]\n";
+}
+
+/// Starts `beltlab ARGS` (output into `log`), waits until `ready()`, sends `signal` and returns
+/// the exit code (128 + signal if the signal ended it; -1 if `ready()` never came).
+template <class Ready>
+int signal_when(const std::string& args, const std::filesystem::path& log, const Ready& ready,
+                int signal) {
+  const pid_t pid = start_beltlab(args, log);
+  if (pid <= 0) return -1;
+  const bool came = wait_for(ready);
+  ::kill(pid, signal);
+  const int code = wait_exit_code(pid);
+  return came ? code : -1;
+}
 
 /// An empty folder of this name in the temporary directory.
 inline std::filesystem::path fresh_dir(const std::string& name) {

@@ -28,35 +28,47 @@ struct SmallDiskRun {
   std::string files;   // `ls -A` of the small file system after the run
 };
 
-// Mounts a tmpfs of `kib` KiB on `mount_point` (an empty folder), runs `beltlab ARGS` there, lists
-// the file system and copies `keep` (a file on it, if it exists) to `keep_to`, all inside one
-// private mount namespace. Returns false (and a reason) where no namespace can be made.
-bool run_on_small_disk(const fs::path& mount_point, int kib, const std::string& args,
-                       const fs::path& logs, SmallDiskRun& r, std::string& why,
-                       const fs::path& keep = {}, const fs::path& keep_to = {}) {
-  const fs::path script = logs / "small_disk.sh", out = logs / "small_disk.out",
-                 listing = logs / "small_disk.ls", code = logs / "small_disk.code";
-  std::ofstream(script) << "mount -t tmpfs -o size=" << kib << "k beltlab_test " << mount_point
-                        << " || exit 90\n"
-                        << BELTLAB_BINARY << " " << args << " > " << out << " 2>&1\n"
-                        << "echo $? > " << code << "\n"
-                        << "ls -A " << mount_point << " > " << listing << "\n"
-                        << (keep.empty() ? std::string()
-                                         : "[ -f " + keep.string() + " ] && cp " + keep.string() +
-                                               " " + keep_to.string() + "\n")
-                        << "exit 0\n";
-  const std::string cmd =
-      "unshare --mount --propagation private sh " + script.string() + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  if (WEXITSTATUS(status) != 0) {
-    why = "no private mount namespace with a tmpfs here (unshare --mount needs root)";
-    return false;
+// A small file system for one test: a tmpfs mounted on `mount_point` (an empty folder in `dir`)
+// inside a private mount namespace for each run, the logs and scripts in `logs`.
+struct SmallDisk {
+  ScratchDir dir, logs;
+  fs::path mount_point;
+  explicit SmallDisk(const std::string& name)
+      : dir(name), logs(name + "_logs"), mount_point(dir / "disk") {
+    fs::create_directories(mount_point);
   }
-  r.code = std::stoi(text_of(code));
-  r.output = text_of(out);
-  r.files = text_of(listing);
-  return true;
-}
+  // False where no private mount namespace with a tmpfs can be made (not root).
+  bool available() const {
+    const std::string probe =
+        "unshare --mount --propagation private sh -c 'mount -t tmpfs -o "
+        "size=4k beltlab_test " +
+        mount_point.string() + "' > /dev/null 2>&1";
+    return std::system(probe.c_str()) == 0;
+  }
+  // Mounts a tmpfs of `kib` KiB, runs `beltlab ARGS`, lists the file system and copies `keep` (a
+  // file on it, if it exists) to `keep_to`, all in one private mount namespace.
+  SmallDiskRun run(int kib, const std::string& args, const fs::path& keep = {},
+                   const fs::path& keep_to = {}) const {
+    const fs::path script = logs / "small_disk.sh", out = logs / "small_disk.out",
+                   listing = logs / "small_disk.ls", code = logs / "small_disk.code";
+    std::ofstream(script) << "mount -t tmpfs -o size=" << kib << "k beltlab_test " << mount_point
+                          << " || exit 90\n"
+                          << BELTLAB_BINARY << " " << args << " > " << out << " 2>&1\n"
+                          << "echo $? > " << code << "\n"
+                          << "ls -A " << mount_point << " > " << listing << "\n"
+                          << (keep.empty() ? std::string()
+                                           : "[ -f " + keep.string() + " ] && cp " + keep.string() +
+                                                 " " + keep_to.string() + "\n")
+                          << "exit 0\n";
+    const std::string cmd =
+        "unshare --mount --propagation private sh " + script.string() + " > /dev/null 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    return {std::stoi(text_of(code)), text_of(out), text_of(listing)};
+  }
+};
+
+const char* const kNoNamespace =
+    "skipped: no private mount namespace with a tmpfs here (unshare --mount needs root)";
 
 }  // namespace
 
@@ -64,31 +76,31 @@ TEST_CASE(
     "results on a full file system: no crash, the JSON summary kept, the HDF5 file named as not "
     "written, no temporary file",
     "[io][cli]") {
-  const ScratchDir dir("beltlab_full_disk_results"), logs("beltlab_full_disk_results_logs");
-  const fs::path disk = dir / "disk";
-  fs::create_directories(disk);
+  const SmallDisk disk("beltlab_full_disk_results");
+  if (!disk.available()) {
+    WARN(kNoNamespace);
+    return;
+  }
+  const fs::path& mounted = disk.mount_point;
   // 2000 beads, a few steps: the JSON summary is 7 kB, the HDF5 file about 0.2 MB.
   const std::string run = "run " + scenes +
                           "packing.toml --set packing.particles=2000 "
                           "--set packing.settle_time=0.0002 --set packing.measure_time=0 "
                           "--threads 2 --quiet --out " +
-                          (disk / "run.h5").string() + " --json " + (disk / "run.json").string();
-  SmallDiskRun r;
-  std::string why;
-  if (!run_on_small_disk(disk, 64, run, logs.path, r, why)) {
-    WARN("skipped: " << why);
-    return;
-  }
+                          (mounted / "run.h5").string() + " --json " +
+                          (mounted / "run.json").string();
+  SmallDiskRun r = disk.run(64, run);
   INFO(r.output);
   CHECK(r.code == 3);  // an output error, not a crash (139 before)
-  CHECK_THAT(r.output, Catch::Contains("not all its results were written") &&
-                           Catch::Contains("not written: --out '" + (disk / "run.h5").string()) &&
-                           Catch::Contains("No space left on device") &&
-                           Catch::Contains("written: --json '" + (disk / "run.json").string()));
+  CHECK_THAT(r.output,
+             Catch::Contains("not all its results were written") &&
+                 Catch::Contains("not written: --out '" + (mounted / "run.h5").string()) &&
+                 Catch::Contains("No space left on device") &&
+                 Catch::Contains("written: --json '" + (mounted / "run.json").string()));
   CHECK(r.files == "run.json\n");  // the summary kept; no HDF5 file, no temporary file
 
   // A file system too small for the summary too (one 4 KiB page): nothing written, nothing left.
-  if (!run_on_small_disk(disk, 4, run, logs.path, r, why)) return;
+  r = disk.run(4, run);
   INFO(r.output);
   CHECK(r.code == 3);
   CHECK_THAT(r.output, Catch::Contains("not written: --json") &&
@@ -101,33 +113,28 @@ TEST_CASE(
     "a restart file that does not fit on the disk is a warning: the previous one is kept, the run "
     "goes on and resumes from it bitwise",
     "[io][restart][cli]") {
-  const ScratchDir dir("beltlab_full_disk_restart"), logs("beltlab_full_disk_restart_logs");
-  const fs::path disk = dir / "disk";
-  fs::create_directories(disk);
-  // The small heap of the [restart] kill test, a restart file every 2000 steps. Its files grow
+  const SmallDisk disk("beltlab_full_disk_restart");
+  if (!disk.available()) {
+    WARN(kNoNamespace);
+    return;
+  }
+  const ScratchDir& dir = disk.dir;
+  const ScratchDir& logs = disk.logs;
+  // The small heap (kSmallHeapRun), a restart file every 2000 steps. Its files grow
   // with the time series, so a disk of 1.5 times the last one holds the first files but not
   // two of the later ones side by side: from one step on, every file fails.
-  const std::string heap = "run " + scenes +
-                           "repose.toml --set repose.particles=300 "
-                           "--set repose.cylinder_radius=0.012 --set repose.cylinder_height=0.05 "
-                           "--set repose.settle_time=0.04 --set repose.lift_speed=0.1 "
-                           "--set repose.heap_settle_time=0.2 --threads 2 --quiet";
+  const std::string& heap = beltlab_test::kSmallHeapRun;
   REQUIRE(beltlab_test::shell(heap + " --out " + (dir / "full.h5").string() +
                                   " --checkpoint-every 2000 --checkpoint " +
                                   (dir / "sizing.restart").string(),
                               logs / "full.log") == 0);
   const auto last_size = fs::file_size(dir / "sizing.restart");
   const int kib = static_cast<int>(1.5 * static_cast<double>(last_size) / 1024);
-  const fs::path ckpt = disk / "run.restart", kept = dir / "kept.restart";
-  SmallDiskRun r;
-  std::string why;
-  if (!run_on_small_disk(disk, kib,
-                         heap + " --out " + (dir / "ran_on.h5").string() +
-                             " --checkpoint-every 2000 --checkpoint " + ckpt.string(),
-                         logs.path, r, why, ckpt, kept)) {
-    WARN("skipped: " << why);
-    return;
-  }
+  const fs::path ckpt = disk.mount_point / "run.restart", kept = dir / "kept.restart";
+  const SmallDiskRun r = disk.run(kib,
+                                  heap + " --out " + (dir / "ran_on.h5").string() +
+                                      " --checkpoint-every 2000 --checkpoint " + ckpt.string(),
+                                  ckpt, kept);
   INFO(r.output);
   CHECK(r.code == 0);  // the run went on to its end and wrote its results
   CHECK(fs::exists(dir / "ran_on.h5"));

@@ -49,22 +49,26 @@ TEST_CASE("an output lock refuses a second holder, naming the first, and goes wi
 
 namespace {
 
-// Starts `first` (a beltlab command line, output in `first_log`), waits for its lock file, runs
-// `second` and returns its exit code and output; then stops the first with SIGTERM and returns
-// its exit code in first_code.
-beltlab_test::CliResult second_while_first_runs(const std::string& first, const std::string& second,
-                                                const fs::path& lock_file,
-                                                const fs::path& first_log, int& first_code,
-                                                pid_t& first_pid) {
-  first_pid = beltlab_test::start_beltlab(first, first_log);
-  REQUIRE(first_pid > 0);
+// Starts `first` (a beltlab command line), waits for `lock_file`, runs `second` and checks that
+// it is refused (exit 3) with "OUTPUT is in use by another process" naming the first's pid; then
+// stops the first with SIGTERM and returns its exit code.
+int second_refused_while_first_runs(const std::string& first, const std::string& second,
+                                    const fs::path& lock_file, const std::string& output,
+                                    const fs::path& logs) {
+  const pid_t pid = beltlab_test::start_beltlab(first, logs / "first.log");
+  REQUIRE(pid > 0);
   const bool locked = beltlab_test::wait_for([&] { return fs::exists(lock_file); });
   const auto r = beltlab_test::run_beltlab(second);
-  kill(first_pid, SIGTERM);
-  first_code = beltlab_test::wait_exit_code(first_pid);
-  INFO(text_of(first_log));
+  kill(pid, SIGTERM);
+  const int first_code = beltlab_test::wait_exit_code(pid);
+  INFO(text_of(logs / "first.log"));
   REQUIRE(locked);
-  return r;
+  INFO(r.output);
+  CHECK(r.code == 3);
+  CHECK_THAT(r.output, Catch::Contains(output + " is in use by another process") &&
+                           Catch::Contains("pid " + std::to_string(pid) + ": "));
+  CHECK(!fs::exists(lock_file));  // released by the stopped first
+  return first_code;
 }
 
 }  // namespace
@@ -74,56 +78,27 @@ TEST_CASE("two calibrations on one runs file: the second is refused, naming the 
   const ScratchDir dir("beltlab_lock_calibrate"), logs("beltlab_lock_calibrate_logs");
   const std::string config = std::string(BELTLAB_SOURCE_DIR) + "/tests/batch/mpi_calibration.toml";
   const std::string runs = (dir / "runs.h5").string();
-  int first_code = 0;
-  pid_t first = 0;
-  const auto second =
-      second_while_first_runs("calibrate " + config + " --json " + (dir / "a.json").string() +
-                                  " --runs " + runs + " --quiet",
-                              "calibrate " + config + " --json " + (dir / "b.json").string() +
-                                  " --runs " + runs + " --quiet",
-                              dir / ".runs.h5.lock", logs / "first.log", first_code, first);
-  INFO(second.output);
-  CHECK(second.code == 3);
-  CHECK_THAT(second.output, Catch::Contains("--runs '" + runs + "' is in use by another process") &&
-                                Catch::Contains("pid " + std::to_string(first) + ": "));
-  CHECK(first_code == 6);  // stopped, its runs kept
+  const auto calibrate = [&](const char* json) {
+    return "calibrate " + config + " --json " + (dir / json).string() + " --runs " + runs +
+           " --quiet";
+  };
+  // 6: the first stopped, its runs kept.
+  CHECK(second_refused_while_first_runs(calibrate("a.json"), calibrate("b.json"),
+                                        dir / ".runs.h5.lock", "--runs '" + runs + "'",
+                                        logs.path) == 6);
   CHECK(!fs::exists(dir / "b.json"));
-  CHECK(!fs::exists(dir / ".runs.h5.lock"));
   CHECK(!fs::exists(dir / ".a.json.lock"));
 }
 
 TEST_CASE("two studies into one folder: the second is refused, naming the first", "[io][cli]") {
   const ScratchDir dir("beltlab_lock_study"), logs("beltlab_lock_study_logs");
-  // Two packings of 300 beads settling 1 s: the first study is still running when the second
-  // starts.
-  std::ofstream(dir / "packings.toml") << R"(
-name = "lock_packing"
-scene = "packing"
-outputs = ["packing_fraction"]
-[fixed]
-"packing.box_size" = [0.04, 0.04, 0.1]
-"packing.fill_top" = 0.08
-"packing.particles" = 300
-"packing.settle_time" = 1.0
-"packing.measure_time" = 0.0
-[[sweep]]
-key = "pairs.0.friction"
-name = "mu"
-values = [0.3, 0.5]
-)";
+  // Two packings settling 1 s each: the first study is still running when the second starts.
+  beltlab_test::write_small_packing_study(dir / "packings.toml", "lock_packing", 1.0, 2);
   const std::string study = "study " + (dir / "packings.toml").string() + " --out " +
                             (dir / "out").string() + " --threads 1 --no-plots --quiet";
-  int first_code = 0;
-  pid_t first = 0;
-  const auto second = second_while_first_runs(study, study, dir / ".out.lock", logs / "first.log",
-                                              first_code, first);
-  INFO(second.output);
-  CHECK(second.code == 3);
-  CHECK_THAT(second.output, Catch::Contains("study folder (--out) '" + (dir / "out").string() +
-                                            "' is in use by another process") &&
-                                Catch::Contains("pid " + std::to_string(first) + ": "));
-  CHECK(first_code == 6);
-  CHECK(!fs::exists(dir / ".out.lock"));
+  CHECK(second_refused_while_first_runs(study, study, dir / ".out.lock",
+                                        "study folder (--out) '" + (dir / "out").string() + "'",
+                                        logs.path) == 6);
 }
 
 TEST_CASE("two runs with one --out: the second is refused before it runs", "[io][cli]") {
@@ -131,15 +106,9 @@ TEST_CASE("two runs with one --out: the second is refused before it runs", "[io]
   // The default heap (3000 beads): still running when the second starts.
   const std::string run =
       "run " + scenes + "repose.toml --threads 1 --quiet --out " + (dir / "heap.h5").string();
-  int first_code = 0;
-  pid_t first = 0;
-  const auto second = second_while_first_runs(run, run, dir / ".heap.h5.lock", logs / "first.log",
-                                              first_code, first);
-  INFO(second.output);
-  CHECK(second.code == 3);
-  CHECK_THAT(second.output, Catch::Contains("--out '" + (dir / "heap.h5").string() +
-                                            "' is in use by another process") &&
-                                Catch::Contains("pid " + std::to_string(first) + ": "));
-  CHECK(first_code == 7);  // stopped without a restart file: nothing written
+  // 7: the first stopped without a restart file, nothing written.
+  CHECK(second_refused_while_first_runs(run, run, dir / ".heap.h5.lock",
+                                        "--out '" + (dir / "heap.h5").string() + "'",
+                                        logs.path) == 7);
   CHECK(dir.files().empty());
 }
