@@ -92,7 +92,6 @@ void Checkpointer::write(const io::PhaseCursor& cursor, const io::RunRecord& rec
   } else {
     // A long run is worth more than one restart file: the last good one stays, and the next
     // due step tries again.
-    ++failed_writes_;
     std::fprintf(stderr, "beltlab: warning: restart file not written at solver step %lld: %s; %s\n",
                  step_count, failure.c_str(), earlier_file_note().c_str());
   }

@@ -106,8 +106,6 @@ class Checkpointer {
   /// At a step after which no restart file can be written (the building before the phases,
   /// phases that write none): throws RunStopped if a stop was asked for.
   void stop_point(long long step_count, double time_s) const;
-  /// Restart files this run could not write (a full disk, a quota): warned about, not fatal.
-  int failed_writes() const { return failed_writes_; }
 
   // Resuming: what the restart file says.
   const io::PhaseCursor& resume_cursor() const { return resume_->cursor; }
@@ -137,7 +135,6 @@ class Checkpointer {
   std::vector<Binding> bindings_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   long long written_step_ = -1;  // the step of the last restart file this process wrote
-  int failed_writes_ = 0;
 };
 
 /// A solver's part in a phase sequence with restart files (DemDriver, CoupledBelt).

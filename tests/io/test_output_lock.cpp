@@ -103,12 +103,12 @@ TEST_CASE("two studies into one folder: the second is refused, naming the first"
 
 TEST_CASE("two runs with one --out: the second is refused before it runs", "[io][cli]") {
   const ScratchDir dir("beltlab_lock_run"), logs("beltlab_lock_run_logs");
-  // The default heap (3000 beads): still running when the second starts.
+  // The default packing (5000 beads, minutes): still running when the second starts.
   const std::string run =
-      "run " + scenes + "repose.toml --threads 1 --quiet --out " + (dir / "heap.h5").string();
+      "run " + scenes + "packing.toml --threads 1 --quiet --out " + (dir / "bed.h5").string();
   // 7: the first stopped without a restart file, nothing written.
-  CHECK(second_refused_while_first_runs(run, run, dir / ".heap.h5.lock",
-                                        "--out '" + (dir / "heap.h5").string() + "'",
+  CHECK(second_refused_while_first_runs(run, run, dir / ".bed.h5.lock",
+                                        "--out '" + (dir / "bed.h5").string() + "'",
                                         logs.path) == 7);
   CHECK(dir.files().empty());
 }

@@ -70,11 +70,11 @@ TEST_CASE(
 TEST_CASE("SIGINT stops a run without --checkpoint cleanly: exit 7, no file written or left",
           "[restart][cli]") {
   const ScratchDir out("beltlab_stop_int"), logs("beltlab_stop_int_logs");
-  // The default heap (3000 beads, tens of seconds): still running when the signal comes, which
-  // is once the lock files of --out and --json show that it is past its start (the handlers are
+  // The default packing (5000 beads, minutes): still running when the signal comes, which is
+  // once the lock files of --out and --json show that it is past its start (the handlers are
   // in).
   const int code = beltlab_test::signal_when(
-      "run " + scenes + "repose.toml --threads 2 --quiet --out " + (out / "run.h5").string() +
+      "run " + scenes + "packing.toml --threads 2 --quiet --out " + (out / "run.h5").string() +
           " --json " + (out / "run.json").string(),
       logs / "run.log", [&] { return out.files().size() == 2; }, SIGINT);
   INFO(text_of(logs / "run.log"));
