@@ -2,79 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <istream>
 #include <numeric>
-#include <ostream>
 
-#include "dem_scene_support.hpp"
+#include "batch_means.hpp"
 #include "core/error.hpp"
+#include "dem_scene_support.hpp"
 #include "fullmodel/dem/insertion.hpp"
+#include "rigid_particle_layer.hpp"
+#include "shear_plate.hpp"
 
 namespace beltlab::fullmodel::scenes {
-
-namespace {
-
-/// A horizontal plate z = height, facing up (+z) or down (-z), with a tangential surface velocity
-/// (a moving belt surface: the geometry does not move) and a normal velocity that does move it.
-class ShearPlate : public dem::Wall {
- public:
-  ShearPlate(double height, bool faces_up) : h_(height), built_h_(height), up_(faces_up) {}
-  std::string kind() const override { return "plane"; }
-  void near_features(const Vec3& c, double r, double range, std::vector<int>& out) const override {
-    if (distance(c) < r + range) out.push_back(0);
-  }
-  void contacts(const Vec3& c, double r, const int*, int n,
-                std::vector<dem::WallContact>& out) const override {
-    if (n == 0) return;
-    const double d = distance(c);
-    if (d >= r) return;
-    dem::WallContact k;
-    k.entry = 0;
-    k.normal = normal();
-    k.overlap = r - d;
-    k.point = Vec3(c.x(), c.y(), h_);
-    k.wall_velocity = Vec3(surface_velocity_.x(), surface_velocity_.y(), normal_speed_);
-    k.wall_omega = Vec3::Zero();
-    out.push_back(k);
-  }
-  void advance(double dt) override { h_ += normal_speed_ * dt; }
-  double displacement_since_build() const override { return std::abs(h_ - built_h_); }
-  void mark_built() override { built_h_ = h_; }
-  void append_geometry(io::PolyData& out, double extent) const override {
-    const int base = static_cast<int>(out.points.size());
-    for (int s : {-1, 1})
-      for (int t : {-1, 1}) out.points.push_back(Vec3(s * extent, s * t * extent, h_));
-    out.polygons.push_back({base, base + 1, base + 3, base + 2});
-  }
-  Vec3 reference() const override { return Vec3(0, 0, h_); }
-
-  double height() const { return h_; }
-  void set_height(double h) { h_ = h; }
-  void set_surface_velocity(const Vec3& v) { surface_velocity_ = v; }
-  void set_normal_speed(double v) { normal_speed_ = v; }
-
- protected:
-  // Checkpoint state (dem_checkpoint.hpp): height, speeds and the height at the last build.
-  void save_detail(std::ostream& o) const override {
-    for (double v : {h_, built_h_, normal_speed_}) o.write(reinterpret_cast<const char*>(&v), 8);
-    o.write(reinterpret_cast<const char*>(surface_velocity_.data()), 24);
-  }
-  void load_detail(std::istream& i) override {
-    for (double* v : {&h_, &built_h_, &normal_speed_}) i.read(reinterpret_cast<char*>(v), 8);
-    i.read(reinterpret_cast<char*>(surface_velocity_.data()), 24);
-    if (!i) throw InputError("DEM checkpoint: file is truncated (shear plate)");
-  }
-
- private:
-  Vec3 normal() const { return up_ ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ()); }
-  double distance(const Vec3& c) const { return up_ ? c.z() - h_ : h_ - c.z(); }
-  double h_, built_h_;
-  bool up_;
-  Vec3 surface_velocity_ = Vec3::Zero();
-  double normal_speed_ = 0;
-};
-
-}  // namespace
 
 std::string WallFrictionScene::summary() const {
   return "Wall friction test (after Jenike): a layer of bulk, periodic in x and y, on a plate of "
@@ -205,16 +142,14 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
 
   // State carried from step to step, bound so that a restart file holds it: the lid (which
   // particles, where they were when chosen, its servo) and the samples of the measuring window.
-  std::vector<int> lid;
-  std::vector<Vec3> lid_x0;
-  std::vector<char> is_lid;
+  RigidParticleLayer lid;
   double lid_bottom = 0, lid_z = 0, lid_v = 0, lid_force = 0, t_measure = 0, bulk_vx = 0;
   std::vector<double> fx, fz, lid_fz;
   long long bulk_n = 0, k_step = 0;
   auto& cp = ctx.checkpoints();
-  cp.bind("lid", lid);
-  cp.bind("lid_x0", lid_x0);
-  cp.bind("is_lid", is_lid);
+  cp.bind("lid", lid.members);
+  cp.bind("lid_x0", lid.reference);
+  cp.bind("is_lid", lid.is_member);
   cp.bind("lid_bottom", lid_bottom);
   cp.bind("lid_z", lid_z);
   cp.bind("lid_v", lid_v);
@@ -246,32 +181,15 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
     double top = 0;
     for (size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z() + p.radius[i]);
     lid_bottom = top - wf.real("lid_thickness") * psd.max_diameter();
-    is_lid.assign(p.size(), 0);
-    for (size_t i = 0; i < p.size(); ++i)
-      if (p.position[i].z() > lid_bottom) {
-        lid.push_back(static_cast<int>(i));
-        lid_x0.push_back(p.position[i]);
-        is_lid[i] = 1;
-        p.inv_mass[i] = 0;  // kinematic: contact forces do not move it (the servo does)
-        p.inv_inertia[i] = 0;
-      }
-    if (lid.size() * 2 > p.size())
+    lid.capture(p, [&](size_t i) { return p.position[i].z() > lid_bottom; });
+    if (lid.members.size() * 2 > p.size())
       throw InputError(wf.path_of("particles") + ": too few particles: the lid would take " +
-                       std::to_string(lid.size()) + " of " + std::to_string(p.size()));
+                       std::to_string(lid.members.size()) + " of " + std::to_string(p.size()));
   };
-  // After every step: the lid moves rigidly; the bulk's force on it (its particles' contact
-  // forces; those between lid particles cancel) drives the servo.
+  // After every step: the lid moves rigidly; the bulk's force on it drives the servo.
   auto drive_lid = [&] {
     lid_z += lid_v * dt;
-    Vec3 f = Vec3::Zero();
-    for (size_t k = 0; k < lid.size(); ++k) {
-      const int i = lid[k];
-      p.position[i] = lid_x0[k] + Vec3(0, 0, lid_z);
-      p.velocity[i] = Vec3(0, 0, lid_v);
-      p.omega[i].setZero();
-      f += p.force[i];
-    }
-    lid_force = f.z();
+    lid_force = lid.move(sys, Vec3(0, 0, lid_z), Vec3(0, 0, lid_v)).z();
     // Gravity on the lid is carried by the servo, so the bulk sees only the applied stress.
     const double err = std::clamp((target - lid_force) / target, -1.0, 1.0);
     lid_v = -servo_speed * err;
@@ -301,7 +219,7 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
       double vx = 0;
       long long m = 0;
       for (size_t i = 0; i < p.size(); ++i)
-        if (!is_lid[i]) vx += p.velocity[i].x(), ++m;
+        if (!lid.is_member[i]) vx += p.velocity[i].x(), ++m;
       bulk_vx += vx / std::max(1LL, m);
       ++bulk_n;
     }
@@ -322,24 +240,19 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
     throw InstabilityError("wall_friction: no normal force on the plate in the window");
   const double angle = std::atan2(Fs, Fn) * 180 / M_PI;
   // Batch means: the samples are correlated; the angle of each batch is close to independent.
+  const std::vector<double> bx = batch_means(fx, static_cast<int>(batches)),
+                            bz = batch_means(fz, static_cast<int>(batches));
   std::vector<double> ba;
-  const size_t per = n / batches;
-  for (long long b = 0; b < batches; ++b) {
-    const size_t a = b * per, e = (b + 1) * per;
-    ba.push_back(std::atan2(mean(fx, a, e), mean(fz, a, e)) * 180 / M_PI);
-  }
-  const double bm = mean(ba, 0, ba.size());
-  double var = 0;
-  for (double a : ba) var += (a - bm) * (a - bm);
-  var /= (ba.size() - 1);
+  for (long long b = 0; b < batches; ++b) ba.push_back(std::atan2(bx[b], bz[b]) * 180 / M_PI);
+  const MeanWithError batch_angle = mean_with_error(ba);
   const double slip = bulk_vx / std::max(1LL, bulk_n) / wf.real("shear_speed");
   rec.set("wall_friction_angle_deg", angle, "deg");
-  rec.set("wall_friction_angle_std_error_deg", std::sqrt(var / ba.size()), "deg");
+  rec.set("wall_friction_angle_std_error_deg", batch_angle.std_error, "deg");
   rec.set("wall_friction_coefficient", Fs / Fn, "-");
   rec.set("shear_force_N", Fs, "N");
   rec.set("normal_force_N", Fn, "N");
   rec.set("lid_force_N", mean(lid_fz, 0, n), "N");
-  rec.set("lid_particles", static_cast<long long>(lid.size()));
+  rec.set("lid_particles", static_cast<long long>(lid.members.size()));
   rec.set("normal_stress_Pa", Fn / area, "Pa");
   rec.set("bulk_velocity_ratio", slip, "-");
   rec.set("measure_samples", static_cast<long long>(n));
