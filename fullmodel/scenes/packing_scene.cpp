@@ -5,8 +5,8 @@
 #include <cmath>
 #include <ctime>
 
-#include "dem_scene_support.hpp"
 #include "core/error.hpp"
+#include "dem_scene_support.hpp"
 #include "fullmodel/dem/insertion.hpp"
 
 namespace beltlab::fullmodel::scenes {
@@ -43,7 +43,13 @@ void PackingScene::declare_keys(io::SceneSchema& s) const {
                           "mass fraction of each size class (sum 1)"));
   s.add(io::string_key("packing.material", std::nullopt, {}, "particle material"));
   s.add(io::string_key("packing.wall_material", std::nullopt, {}, "material of floor and walls"));
-  s.add(io::real_key("packing.settle_time", "s", 0.5, 0.0, INFINITY, "simulated settling time"));
+  s.add(io::real_key("packing.settle_time", "s", 0.5, 0.0, INFINITY,
+                     "simulated settling time (the longest, with packing.rest_speed)"));
+  s.add(io::real_key("packing.rest_speed", "m/s", 0.0, 0.0, INFINITY,
+                     "the settling ends early once no particle moves faster; 0: it runs its "
+                     "settle_time"));
+  s.add(io::real_key("packing.settle_min_time", "s", 0.05, 0.0, INFINITY,
+                     "the rest test starts after this time (the poured grains start at rest)"));
   s.add(io::real_key("packing.measure_time", "s", 0.1, 0.0, INFINITY,
                      "simulated time of the settled bed over which throughput is measured"));
   s.add(io::real_key("packing.target_bulk_density", "kg/m3", 0.0, 0.0, 1e5,
@@ -138,7 +144,15 @@ void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRe
               static_cast<double>(sys.particles().size()) * measured_steps / cpu, "1/s");
     }
   };
-  driver.run_phases({Phase{"settle", settle}, measuring});
+  const double rest = pk.real("rest_speed");
+  Phase settling{"settle", settle, [&] {
+                   if (!(rest > 0) || sys.time() <= pk.real("settle_min_time")) return false;
+                   double vmax = 0;
+                   for (const auto& v : sys.particles().velocity) vmax = std::max(vmax, v.norm());
+                   return vmax < rest;
+                 }};
+  settling.end = [&](double elapsed) { rec.set("settle_time_s", elapsed, "s"); };
+  driver.run_phases({settling, measuring});
 
   // Bed: height from the mean top of the highest 2 % of particles; packing fraction below it.
   const auto& p = sys.particles();

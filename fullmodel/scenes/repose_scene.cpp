@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "dem_scene_support.hpp"
 #include "core/error.hpp"
+#include "dem_scene_support.hpp"
 #include "fullmodel/dem/insertion.hpp"
 #include "repose_fit.hpp"
 
@@ -31,13 +31,27 @@ void ReposeScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::string_key("repose.material", std::nullopt, {}, "particle material"));
   s.add(io::string_key("repose.floor_material", std::nullopt, {}, "material of the floor"));
   s.add(io::string_key("repose.cylinder_material", std::nullopt, {}, "material of the tube"));
+  s.add(io::real_key("repose.fill_solid_fraction", "-", 0.2, 0.0, 0.38,
+                     "solid fraction of the insertion column in the tube (random sequential "
+                     "addition jams near 0.38); sets its height, from which the grains fall",
+                     false));
   s.add(io::real_key("repose.settle_time", "s", 0.4, 0.0, INFINITY,
-                     "longest settling in the tube (ends early below repose.rest_speed)"));
+                     "longest settling in the tube (ends early below repose.fill_rest_speed)"));
+  s.add(io::real_key("repose.fill_rest_speed", "m/s", 0.01, 0.0, INFINITY,
+                     "the fill is at rest when no particle moves faster", false));
+  s.add(io::real_key("repose.fill_min_time", "s", 0.05, 0.0, INFINITY,
+                     "the fill's rest test starts after this time (the inserted grains start at "
+                     "rest)"));
   s.add(io::real_key("repose.lift_speed", "m/s", 0.05, 0.0, INFINITY, "tube lifting speed", false));
+  s.add(io::string_key("repose.lift", std::string("cleared"), {"cleared", "full"},
+                       "cleared: the lift stops once the tube's bottom is a largest diameter above "
+                       "every grain under it; full: the tube is lifted by its own height"));
   s.add(io::real_key("repose.heap_settle_time", "s", 1.0, 0.0, INFINITY,
                      "longest settling of the heap after the lift (ends early below rest_speed)"));
   s.add(io::real_key("repose.rest_speed", "m/s", 0.01, 0.0, INFINITY,
-                     "the bulk is at rest when no particle moves faster", false));
+                     "the heap is at rest when no particle moves faster", false));
+  s.add(io::real_key("repose.heap_min_time", "s", 0.1, 0.0, INFINITY,
+                     "the heap's rest test starts after this time"));
   s.add(io::int_key("repose.fit_sectors", 8, 3, 360, "azimuthal sectors of the fit"));
   s.add(io::real_key("repose.fit_lower", "-", 0.2, 0.0, 1.0,
                      "lower end of the fitted flank (fraction of heap height)"));
@@ -57,10 +71,24 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   if (!(rp.real("fit_lower") < rp.real("fit_upper")))
     throw InputError(rp.path_of("fit_lower") + " must be below repose.fit_upper");
 
+  // The insertion column in the tube, as tall as its solid fraction asks; the grains fall into
+  // the tube as the column settles.
+  dem::InsertionRegion region;
+  region.shape = dem::InsertionRegion::Shape::Cylinder;
+  region.radius = Rc - 0.5 * psd.min_diameter() * 0.1;
+  region.lo = Vec3(0, 0, 0.0);
+  const auto diam = psd.diameters_for_count(rp.integer("particles"));
+  double solid = 0;
+  for (double d : diam) solid += M_PI / 6 * d * d * d;
+  const double column =
+      solid / (rp.real("fill_solid_fraction") * M_PI * region.radius * region.radius);
+  region.hi = Vec3(0, 0, std::max(psd.max_diameter(), column));
+
   dem::DemOptions opt = read_dem_options(root);
   const double half = std::max(8 * Rc, 0.1);
   opt.domain_min = Vec3(-half, -half, -0.01);
-  opt.domain_max = Vec3(half, half, 2 * Hc + 0.02);
+  // Up to the lifted tube's top and above the insertion column.
+  opt.domain_max = Vec3(half, half, std::max(2 * Hc, region.hi.z() + psd.max_diameter()) + 0.02);
   opt.skin = skin_from(root, psd.min_diameter());
   dem::MaterialTable mt = read_materials(root);
   const int pm = material_id(mt, rp, "material"), fm = material_id(mt, rp, "floor_material"),
@@ -77,22 +105,13 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   const int tube_id = sys.add_wall(std::move(tube));
   auto& cylinder = static_cast<dem::CylinderWall&>(sys.wall(tube_id));
 
-  dem::InsertionRegion region;
-  region.shape = dem::InsertionRegion::Shape::Cylinder;
-  region.radius = Rc - 0.5 * psd.min_diameter() * 0.1;
-  region.lo = Vec3(0, 0, 0.0);
-  // Loose random packing reaches a solid fraction of 0.2 easily: make the region tall
-  // enough for that; the column falls into the tube as it settles.
-  const auto diam = psd.diameters_for_count(rp.integer("particles"));
-  double solid = 0;
-  for (double d : diam) solid += M_PI / 6 * d * d * d;
-  region.hi = Vec3(0, 0, std::max(Hc, solid / (0.2 * M_PI * region.radius * region.radius)));
   const auto packed = dem::pack_spheres(region, diam, ctx.rng(), 500);
   if (packed.failed > 0)
     throw InputError(
         "repose: only " + std::to_string(packed.positions.size()) + " of " +
         std::to_string(packed.requested) +
-        " particles fit into the tube region; lower repose.particles or enlarge the tube");
+        " particles fit into the tube's insertion column; lower repose.fill_solid_fraction "
+        "(a taller column) or repose.particles, or enlarge the tube");
   const double density = mt.material(pm).density_kg_m3;
   for (size_t i = 0; i < packed.positions.size(); ++i)
     sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density,
@@ -102,14 +121,16 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   const double lift_time = Hc / rp.real("lift_speed");
   const double settle = rp.real("settle_time"), heap_settle = rp.real("heap_settle_time");
   DemDriver driver(sys, ctx, rec, root, settle + lift_time + heap_settle);
-  const double rest = rp.real("rest_speed");
-  auto at_rest = [&] {
+  auto at_rest = [&](double rest_speed) {
     double vmax = 0;
     for (const auto& v : sys.particles().velocity) vmax = std::max(vmax, v.norm());
-    return vmax < rest;
+    return vmax < rest_speed;
   };
-  // The tube holds particles above its top while they fall in; it is as tall as needed.
-  Phase fill{"fill", settle, [&] { return sys.time() > 0.05 && at_rest(); }};
+  // The tube holds particles above its top while they fall in; it is as tall as needed. The
+  // grains are inserted at rest: the rest test waits for them to start falling.
+  Phase fill{"fill", settle, [&] {
+               return sys.time() > rp.real("fill_min_time") && at_rest(rp.real("fill_rest_speed"));
+             }};
   fill.end = [&](double elapsed) {
     double top = 0;
     for (size_t i = 0; i < sys.particles().size(); ++i)
@@ -120,14 +141,42 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     rec.set("fill_settle_time_s", elapsed, "s");
     rec.set("fill_height_m", top, "m");
   };
-  Phase lift{"lift", lift_time};
+  // The lift: once the tube's bottom has cleared the heap (a largest diameter above every grain
+  // it could touch, those within a largest diameter of its radius), the rest of the lift moves
+  // the tube through empty space: the heap settles as it would under the full lift, without the
+  // steps (85 % of a calibration heap's run was the lift).
+  const bool full_lift = rp.string("lift") == "full";
+  const double dmax = psd.max_diameter();
+  auto tube_cleared = [&] {
+    const auto& p = sys.particles();
+    const double bottom = cylinder.base().z();
+    for (size_t i = 0; i < p.size(); ++i)
+      if (std::hypot(p.position[i].x(), p.position[i].y()) < Rc + dmax &&
+          p.position[i].z() + p.radius[i] + dmax > bottom)
+        return false;
+    return true;
+  };
+  Phase lift{"lift", lift_time, [&] { return !full_lift && tube_cleared(); }};
   lift.start = [&](bool) { cylinder.set_velocity(Vec3(0, 0, rp.real("lift_speed"))); };
-  lift.end = [&](double) { cylinder.set_velocity(Vec3::Zero()); };
-  Phase heap{"heap", heap_settle, at_rest};
+  lift.end = [&](double elapsed) {
+    cylinder.set_velocity(Vec3::Zero());
+    rec.set("lift_time_s", elapsed, "s");
+    rec.set("lift_height_m", cylinder.base().z(), "m");
+  };
+  double heap_t0 = 0;
+  ctx.checkpoints().bind("heap_t0", heap_t0);
+  Phase heap{"heap", heap_settle, [&] {
+               return sys.time() - heap_t0 > rp.real("heap_min_time") &&
+                      at_rest(rp.real("rest_speed"));
+             }};
+  heap.start = [&](bool resumed) {
+    if (!resumed) heap_t0 = sys.time();
+  };
   heap.end = [&](double elapsed) { rec.set("heap_settle_time_s", elapsed, "s"); };
   driver.run_phases({fill, lift, heap});
-  rec.set("heap_at_rest", static_cast<long long>(at_rest() ? 1 : 0));
-  if (!at_rest())
+  const bool heap_at_rest = at_rest(rp.real("rest_speed"));
+  rec.set("heap_at_rest", static_cast<long long>(heap_at_rest ? 1 : 0));
+  if (!heap_at_rest)
     rec.warn("the heap was still moving (faster than repose.rest_speed) when the run ended");
 
   ReposeFitOptions fo;

@@ -6,6 +6,7 @@
 #include "pipe_empty_scene.hpp"
 #include "pipe_scene.hpp"
 #include "repose_scene.hpp"
+#include "shear_cell_scene.hpp"
 #include "slice_scene.hpp"
 #include "trough_empty_scene.hpp"
 #include "trough_scene.hpp"
@@ -20,6 +21,7 @@ std::vector<std::unique_ptr<Scene>> builtin_scenes() {
   s.push_back(std::make_unique<PackingScene>());
   s.push_back(std::make_unique<ReposeScene>());
   s.push_back(std::make_unique<WallFrictionScene>());
+  s.push_back(std::make_unique<ShearCellScene>());
   // Belt (FEM) scenes
   s.push_back(std::make_unique<BeltSpanScene>());
   s.push_back(std::make_unique<TroughEmptyScene>());

@@ -9,6 +9,7 @@
 #include "dem_scene_support.hpp"
 #include "core/error.hpp"
 #include "fullmodel/coupling/belt_bulk_coupling.hpp"
+#include "surcharge_angle.hpp"
 #include "trough_bulk.hpp"
 #include "trough_rig.hpp"
 
@@ -68,6 +69,7 @@ void TroughScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::real_key("bulk.wall_friction_angle", "deg", 27.0, 0.0, 89.0,
                      "wall friction angle against the belt, for the Krause-Hettler baseline only"));
   declare_coupling_keys(s);
+  declare_surcharge_fit_keys(s);
   s.describe_section("run", "phases of the coupled run (seed 001 fig. 2 e-f)");
   s.add(io::real_key("run.settle_time", "s", 0.6, 0.0, 1e4,
                      "loading (e): the inserted bulk falls and settles on the belt at rest"));
@@ -219,6 +221,8 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   // After every coupled step k (counted from the start of the coupling): window statistics,
   // series, VTK frames and progress.
   const double z_fallen = zmin - kFallenBelowBelt_m;
+  SurchargeAngleWindow surcharge(root, 0.0, period, bulk.particles().radius, 0.5 * B + 0.1,
+                                 z_fallen, checkpoints);
   const auto each_step = [&] {
     park_fallen_particles(bulk.particles(), z_fallen);
     const long long k = cb.steps() - 1;
@@ -232,6 +236,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     if (measuring) {
       x_window += x;
       ++n_window;
+      surcharge.step(bulk.particles().position, bulk.particles().radius);
     }
     if (measuring || (k + 1) % series_every == 0) {
       const auto f = rig->contact->roll_forces(x);
@@ -360,6 +365,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     rec.warn("belt.speed = 0: no flexure resistance (it is a force against the belt's motion)");
   }
   rec.set("bulk_force_x_mean_N", bulk_fx.mean, "N");
+  surcharge.record(rec);
   record_coupling_balances(coupled, co.fem_dt_s, newton_total, rec);
   record_period(rec, model, rig->x);
   if (n_window > 0) {

@@ -49,6 +49,14 @@ void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::real_key("wall_friction.settle_time", "s", 0.5, 0.0, inf,
                      "longest settling of the poured layer before the lid is placed (ends "
                      "early when no particle moves faster than wall_friction.rest_speed)"));
+  s.add(io::real_key("wall_friction.settle_min_time", "s", 0.05, 0.0, inf,
+                     "the settling's rest test starts after this time (the poured grains start "
+                     "at rest)"));
+  s.add(io::real_list_key("wall_friction.fill_solid_fractions", "-",
+                          std::vector<double>{0.3, 0.2, 0.15, 0.1}, 0.0, 0.38,
+                          "solid fractions of the pour's insertion box, tried in turn until "
+                          "random sequential addition places every grain (a looser pour falls "
+                          "further and hits harder)"));
   s.add(io::real_key("wall_friction.rest_speed", "m/s", 0.02, 0.0, inf,
                      "the poured layer is at rest when no particle moves faster", false));
   s.add(io::real_key("wall_friction.load_time", "s", 0.1, 0.0, inf,
@@ -83,15 +91,22 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   const auto diam = psd.diameters_for_count(wf.integer("particles"));
   double solid = 0;
   for (double d : diam) solid += M_PI / 6 * d * d * d;
-  // Poured at a solid fraction of 0.3 (a looser pour falls further and hits harder), or looser
-  // where random sequential addition cannot reach it in a narrow cell; settles to about 0.6.
-  // The insertion box keeps half a diameter from the periodic faces (the packer does not see
+  // Poured from the densest insertion that random sequential addition fills (a looser pour
+  // falls further and hits harder; a narrow cell takes less); settles to about 0.6. The
+  // insertion box keeps half a diameter from the periodic faces (the packer does not see
   // periodic images).
+  const std::vector<double> fill_fractions = wf.real_list("fill_solid_fractions");
+  if (fill_fractions.empty())
+    throw InputError(wf.path_of("fill_solid_fractions") + ": give at least one solid fraction");
+  for (double f : fill_fractions)
+    if (!(f > 0))
+      throw InputError(wf.path_of("fill_solid_fractions") + ": " + std::to_string(f) +
+                       "; each must lie in (0, 0.38]");
   const double inner = L - psd.max_diameter();
   auto fill_height = [&](double fraction) {
     return std::max(2 * psd.max_diameter(), solid / (fraction * inner * inner));
   };
-  const double loosest = 0.1;
+  const double loosest = *std::min_element(fill_fractions.begin(), fill_fractions.end());
   const double fill_h_max = fill_height(loosest);
   dem::DemOptions opt = read_dem_options(root);
   opt.domain_min = Vec3(-0.5 * L, -0.5 * L, -0.01);
@@ -116,14 +131,19 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   dem::InsertionRegion region;
   region.lo = Vec3(-0.5 * inner, -0.5 * inner, 0.0);
   dem::PackResult packed;
-  for (double fraction : {0.3, 0.2, 0.15, loosest}) {
+  for (double fraction : fill_fractions) {
     region.hi = Vec3(0.5 * inner, 0.5 * inner, fill_height(fraction));
     packed = dem::pack_spheres(region, diam, ctx.rng(), 500);
-    if (packed.failed == 0) break;
+    if (packed.failed == 0) {
+      rec.set("fill_solid_fraction", fraction, "-");
+      break;
+    }
   }
   if (packed.failed > 0)
-    throw InputError("wall_friction: only " + std::to_string(packed.positions.size()) + " of " +
-                     std::to_string(packed.requested) + " particles could be inserted");
+    throw InputError(wf.path_of("fill_solid_fractions") + ": only " +
+                     std::to_string(packed.positions.size()) + " of " +
+                     std::to_string(packed.requested) +
+                     " particles could be inserted at the loosest; add a looser one");
   const double density = mt.material(pm).density_kg_m3;
   for (size_t i = 0; i < packed.positions.size(); ++i)
     sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density,
@@ -169,7 +189,7 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   Phase settling{"settle", settle, [&] {
                    double vmax = 0;
                    for (const auto& v : p.velocity) vmax = std::max(vmax, v.norm());
-                   return sys.time() > 0.05 && vmax < rest;
+                   return sys.time() > wf.real("settle_min_time") && vmax < rest;
                  }};
   settling.end = [&](double elapsed) { rec.set("settle_time_s", elapsed, "s"); };
 

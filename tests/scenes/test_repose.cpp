@@ -66,3 +66,34 @@ TEST_CASE("angle of repose grows with sliding and with rolling friction", "[repo
   CHECK(a_r0 < a_mid);
   CHECK(a_mid < a_r3);
 }
+
+TEST_CASE("the lift that stops once the tube has cleared the heap gives the full lift's heap",
+          "[repose][dem]") {
+  // The test's small heap (1500 beads of 4 mm from a 40 mm tube lifted at 0.1 m/s), once with
+  // the lift stopped when the tube's bottom is a diameter above every grain under it, once
+  // lifted by the tube's whole height. The runs are the same up to the stop (the same seed and
+  // threads; past it the tube touches nothing), so the angles differ only by what the heap did
+  // in the full lift's remaining 0.64 s beyond what the rest test let it do: measured 0.001 deg
+  // against a fit error of 1.2 deg. Within the fit's standard error is the requirement.
+  auto run = [](const char* lift) {
+    auto scene = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
+                                       {{"repose.particles", "1500"},
+                                        {"repose.cylinder_radius", "0.02"},
+                                        {"repose.lift_speed", "0.1"},
+                                        {"repose.heap_settle_time", "0.5"},
+                                        {"repose.lift", lift}});
+    return fullmodel::run_scene(scene, {.threads = 2, .seed = 7});
+  };
+  const io::RunRecord cleared = run("cleared"), full = run("full");
+  INFO("cleared: " << cleared.real("angle_of_repose_deg") << " +- "
+                   << cleared.real("angle_of_repose_std_error_deg") << " deg after a lift of "
+                   << cleared.real("lift_time_s")
+                   << " s; full: " << full.real("angle_of_repose_deg") << " +- "
+                   << full.real("angle_of_repose_std_error_deg") << " deg");
+  CHECK(std::abs(cleared.real("angle_of_repose_deg") - full.real("angle_of_repose_deg")) <=
+        full.real("angle_of_repose_std_error_deg"));
+  // The stop came before the full lift's end (1 s), with the tube's bottom above the heap.
+  CHECK(cleared.real("lift_time_s") < 0.9 * full.real("lift_time_s"));
+  CHECK(cleared.real("lift_height_m") > cleared.real("heap_height_m"));
+  CHECK(cleared.stats.steps < full.stats.steps);
+}
