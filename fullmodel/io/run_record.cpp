@@ -47,6 +47,14 @@ void RunRecord::set(const std::string& key, long long value) {
 void RunRecord::set(const std::string& key, const std::string& value) {
   results.insert_or_assign(key, value);
 }
+void RunRecord::set_list(const std::string& key, const std::vector<double>& values,
+                         const std::string& unit) {
+  toml::array a;
+  for (double v : values) a.push_back(v);
+  results.insert_or_assign(key, std::move(a));
+  result_units[key] = unit;
+}
+
 void RunRecord::set_node(const std::string& key, toml::node&& value,
                          const std::map<std::string, std::string>& units) {
   if (auto* t = value.as_table())

@@ -76,6 +76,8 @@ struct RunRecord {
   /// Sets a structured result (a table or array), units given per dotted sub-key.
   void set_node(const std::string& key, toml::node&& value,
                 const std::map<std::string, std::string>& units = {});
+  /// Sets a list of reals (one unit for every value).
+  void set_list(const std::string& key, const std::vector<double>& values, const std::string& unit);
   double real(const std::string& key) const;  // a numeric result, for tests and callers
   TimeSeries& add_series(std::string name, std::vector<std::string> columns,
                          std::vector<std::string> units);

@@ -97,6 +97,20 @@ void declare_wall_keys(io::SceneSchema& s) {
   s.add(string_key("walls.cylinders[].material", std::nullopt, {}, "material name"));
 }
 
+void declare_periodic_cell_keys(io::SceneSchema& s, const std::string& section, double cell_size,
+                                long long particles, long long min_particles,
+                                const std::string& particles_doc) {
+  const double inf = INFINITY;
+  s.add(real_key(section + ".cell_size", "m", cell_size, 0.0, inf,
+                 "side of the periodic cell in x and y (at least 4 largest diameters)", false));
+  s.add(int_key(section + ".particles", particles, min_particles, 100000000, particles_doc));
+  s.add(io::real_list_key(section + ".diameters", "m", std::vector<double>{0.004}, 0.0, inf,
+                          "size classes (diameters)"));
+  s.add(io::real_list_key(section + ".mass_fractions", "-", std::vector<double>{1.0}, 0.0, 1.0,
+                          "mass fraction of each size class (sum 1)"));
+  s.add(string_key(section + ".material", std::nullopt, {}, "particle material"));
+}
+
 dem::MaterialTable read_materials(const io::SceneConfig::View& root) {
   dem::MaterialTable t;
   for (const auto& name : root.names("materials")) {

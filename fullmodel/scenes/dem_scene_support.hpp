@@ -20,6 +20,13 @@ void declare_dem_keys(io::SceneSchema& schema);
 /// Declares walls.planes[] and walls.cylinders[] (explicit walls of verification scenes).
 void declare_wall_keys(io::SceneSchema& schema);
 
+/// Declares the particles of a cell periodic in x and y (the shear tests): SECTION.cell_size
+/// (its side, m), SECTION.particles (at least min_particles), SECTION.diameters,
+/// SECTION.mass_fractions and SECTION.material.
+void declare_periodic_cell_keys(io::SceneSchema& schema, const std::string& section,
+                                double cell_size_m, long long particles, long long min_particles,
+                                const std::string& particles_doc);
+
 dem::MaterialTable read_materials(const io::SceneConfig::View& root);
 /// The id of the material named by `view.key`; InputError naming the key if there is none.
 int material_id(const dem::MaterialTable& table, const io::SceneConfig::View& view,

@@ -197,10 +197,7 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   rec.set("heap_height_m", fit.heap_height_m, "m");
   rec.set("heap_radius_m", fit.heap_radius_m, "m");
   rec.set("fit_sectors_used", static_cast<long long>(fit.sectors_used));
-  toml::array sectors;
-  for (double a : fit.sector_angles_deg) sectors.push_back(a);
-  rec.set_node("sector_angles_deg", std::move(sectors), {});
-  rec.result_units["sector_angles_deg"] = "deg";
+  rec.set_list("sector_angles_deg", fit.sector_angles_deg, "deg");
   auto& profile = rec.add_series("heap_profile", {"radius", "surface_height"}, {"m", "m"});
   for (size_t k = 0; k < fit.profile_r_m.size(); ++k)
     profile.append({fit.profile_r_m[k], fit.profile_h_m[k]});

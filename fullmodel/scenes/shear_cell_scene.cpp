@@ -93,16 +93,8 @@ void ShearCellScene::declare_keys(io::SceneSchema& s) const {
   declare_dem_keys(s);
   const double inf = INFINITY;
   s.describe_section("shear_cell", "the shear cell (ring shear / Jenike test analogue)");
-  s.add(io::real_key("shear_cell.cell_size", "m", 0.024, 0.0, inf,
-                     "side of the periodic cell in x and y (at least 4 largest diameters)", false));
-  s.add(io::int_key("shear_cell.particles", 500, 20, 100000000,
-                    "number of particles, the base and lid layers included"));
-  s.add(io::real_list_key("shear_cell.diameters", "m", std::vector<double>{0.004}, 0.0, inf,
-                          "size classes (diameters)"));
-  s.add(io::real_list_key("shear_cell.mass_fractions", "-", std::vector<double>{1.0}, 0.0, 1.0,
-                          "mass fraction of each size class (sum 1)"));
-  s.add(io::string_key("shear_cell.material", std::nullopt, {},
-                       "particle material (also of the flat plates behind the base and lid)"));
+  declare_periodic_cell_keys(s, "shear_cell", 0.024, 500, 20,
+                             "number of particles, the base and lid layers included");
   s.add(io::real_key("shear_cell.fill_solid_fraction", "-", 0.2, 0.0, 0.38,
                      "solid fraction of the insertion box (random sequential addition jams near "
                      "0.38); sets the height from which the lid compresses the layer",

@@ -71,8 +71,10 @@ SurchargeFit SurchargeProfile::fit() const {
         sy += y, sh += h, syy += y * y, syh += y * h, ++n;
       }
       if (n < 3) continue;
-      const double slope = (n * syh - sy * sh) / (n * syy - sy * sy);
-      f.flank_angles_deg.push_back(std::atan(std::abs(slope)) * 180.0 / M_PI);
+      // Signed: positive where the surface falls from the centre line outwards (a roof),
+      // negative where it rises (a valley between ridges: no roof to speak of).
+      const double rise = (n * syh - sy * sh) / (n * syy - sy * sy);
+      f.flank_angles_deg.push_back(-std::atan(rise) * 180.0 / M_PI);
     }
   f.flanks_used = static_cast<int>(f.flank_angles_deg.size());
   if (f.flanks_used < 2)
@@ -160,13 +162,15 @@ void SurchargeAngleWindow::record(io::RunRecord& rec) const {
     rec.warn(std::string("no surcharge angle: ") + e.what());
     return;
   }
+  if (f.angle_deg <= 0)
+    rec.warn("the bed's surface rises from the centre line outwards (mean flank angle " +
+             std::to_string(f.angle_deg) +
+             " deg): it has no roof, and its surcharge angle is the shape its loading gave it, "
+             "not a slope its flow set");
   rec.set("surcharge_angle_deg", f.angle_deg, "deg");
   rec.set("surcharge_angle_std_error_deg", f.angle_std_error_deg, "deg");
   rec.set("surcharge_flanks", static_cast<long long>(f.flanks_used));
-  toml::array flanks;
-  for (double a : f.flank_angles_deg) flanks.push_back(a);
-  rec.set_node("surcharge_flank_angles_deg", std::move(flanks), {});
-  rec.result_units["surcharge_flank_angles_deg"] = "deg";
+  rec.set_list("surcharge_flank_angles_deg", f.flank_angles_deg, "deg");
   auto& profile = rec.add_series("surcharge_profile", {"y", "surface_height"}, {"m", "m"});
   for (size_t k = 0; k < f.profile_y_m.size(); ++k)
     profile.append({f.profile_y_m[k], f.profile_h_m[k]});

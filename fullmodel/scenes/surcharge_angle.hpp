@@ -11,7 +11,8 @@
 // slice is a flank: from the centre line out to its outermost occupied bin (the flank's width
 // W); a straight line is fitted by least squares to the bins whose |y| lies between `inner` and
 // `outer` of W, skipping the rounded crest and the toe on the side belt, and the flank's angle
-// is atan of its slope's magnitude. The surcharge angle is the mean over the flanks, its
+// is the atan of its fall outwards (negative where the surface rises outwards: a valley between
+// two ridges, no roof). The surcharge angle is the mean over the flanks, its
 // standard error their scatter over sqrt(flanks): the slices sample the bed at every phase of
 // its passage between two idler stations.
 #include <string>

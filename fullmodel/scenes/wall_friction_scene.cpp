@@ -27,14 +27,7 @@ void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
   declare_dem_keys(s);
   const double inf = INFINITY;
   s.describe_section("wall_friction", "the wall friction (plate shear) test");
-  s.add(io::real_key("wall_friction.cell_size", "m", 0.032, 0.0, inf,
-                     "side of the periodic cell in x and y", false));
-  s.add(io::int_key("wall_friction.particles", 400, 10, 100000000, "number of particles"));
-  s.add(io::real_list_key("wall_friction.diameters", "m", std::vector<double>{0.004}, 0.0, inf,
-                          "size classes (diameters)"));
-  s.add(io::real_list_key("wall_friction.mass_fractions", "-", std::vector<double>{1.0}, 0.0, 1.0,
-                          "mass fraction of each size class (sum 1)"));
-  s.add(io::string_key("wall_friction.material", std::nullopt, {}, "particle material"));
+  declare_periodic_cell_keys(s, "wall_friction", 0.032, 400, 10, "number of particles");
   s.add(io::string_key("wall_friction.plate_material", std::nullopt, {},
                        "material of the plate (the belt cover)"));
   s.add(io::real_key("wall_friction.lid_thickness", "-", 1.5, 0.0, 100.0,
@@ -60,7 +53,13 @@ void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::real_key("wall_friction.rest_speed", "m/s", 0.02, 0.0, inf,
                      "the poured layer is at rest when no particle moves faster", false));
   s.add(io::real_key("wall_friction.load_time", "s", 0.1, 0.0, inf,
-                     "loading by the lid before shearing"));
+                     "longest loading by the lid before shearing (ends early once the lid's force "
+                     "is within wall_friction.load_tolerance of its target and no grain moves "
+                     "faster than rest_speed)"));
+  s.add(io::real_key("wall_friction.load_tolerance", "-", 0.02, 0.0, 1.0,
+                     "relative error of the lid's force that ends the loading", false));
+  s.add(io::real_key("wall_friction.load_min_time", "s", 0.02, 0.0, inf,
+                     "the loading's test starts after this time"));
   s.add(io::real_key("wall_friction.shear_speed", "m/s", 0.05, 0.0, 100.0,
                      "sliding speed of the plate surface (x)", false));
   s.add(
@@ -214,10 +213,20 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
     const double err = std::clamp((target - lid_force) / target, -1.0, 1.0);
     lid_v = -servo_speed * err;
   };
-  Phase loading{"load", load};
+  // The loading is done once the servo holds the stress and the layer has stopped compacting.
+  double load_t0 = 0;
+  cp.bind("load_t0", load_t0);
+  Phase loading{"load", load, [&] {
+                  double vmax = 0;
+                  for (size_t i = 0; i < p.size(); ++i)
+                    if (!lid.is_member[i]) vmax = std::max(vmax, p.velocity[i].norm());
+                  return sys.time() - load_t0 > wf.real("load_min_time") && vmax < rest &&
+                         std::abs(lid_force / target - 1) < wf.real("load_tolerance");
+                }};
   loading.start = [&](bool resumed) {
-    if (!resumed) choose_lid();
+    if (!resumed) choose_lid(), load_t0 = sys.time();
   };
+  loading.end = [&](double elapsed) { rec.set("load_time_s", elapsed, "s"); };
   loading.each_step = drive_lid;
 
   // Shear: the plate's surface moves in x; forces sampled every step over the window.

@@ -182,6 +182,26 @@ TEST_CASE("wall_friction resumes inside its shear phase bitwise (lid and servo r
                                     3000, "beltlab_restart_wall_friction");
 }
 
+TEST_CASE("shear_cell resumes bitwise (layers, dead-load lid, load ramp and samples restored)",
+          "[restart][shear_cell]") {
+  // A small cell of 4 mm grains through every kind of phase: compression, pre-shears, unloads
+  // and shears to failure; the last restart file lies in one of the later phases.
+  check_resume_from_last_checkpoint("shear_cell.toml",
+                                    {{"shear_cell.particles", "300"},
+                                     {"shear_cell.diameters", "[0.004]"},
+                                     {"shear_cell.mass_fractions", "[1.0]"},
+                                     {"shear_cell.cell_size", "0.02"},
+                                     {"shear_cell.fill_solid_fraction", "0.2"},
+                                     {"shear_cell.shear_normal_stresses", "[400.0, 800.0]"},
+                                     {"shear_cell.inertial_number", "0.02"},
+                                     {"shear_cell.preshear_strain", "0.05"},
+                                     {"shear_cell.repeat_preshear_strain", "0.03"},
+                                     {"shear_cell.shear_strain", "0.03"},
+                                     {"shear_cell.unload_time", "0.01"},
+                                     {"shear_cell.batches", "2"}},
+                                    2000, "beltlab_restart_shear_cell");
+}
+
 TEST_CASE("packing resumes bitwise", "[restart]") {
   check_resume_from_last_checkpoint("packing.toml",
                                     {{"packing.particles", "300"},

@@ -14,6 +14,7 @@ namespace {
 // trough (the side belts rise at 36 deg beyond a = 0.16 m), out to where the roof meets the
 // side belt (the loaded edge; beyond it the belt is bare): spheres of 16-24 mm at random (x, y),
 // each with its top on the surface, 5 per bin of 0.02 m and 0.1 m of slice on average.
+// beta < 0: a valley, the surface rising outwards.
 void roof_bed(double beta_deg, std::vector<Vec3>& x, std::vector<double>& r) {
   const double h0 = 0.12, a = 0.16;
   const double tb = std::tan(beta_deg * M_PI / 180), tl = std::tan(36 * M_PI / 180);
@@ -41,8 +42,9 @@ fullmodel::SurchargeProfileOptions options() {
 }
 }  // namespace
 
-TEST_CASE("the surcharge fit recovers the roof angle of a synthetic bed", "[surcharge]") {
-  const double beta = GENERATE(15.0, 25.0);
+TEST_CASE("the surcharge fit recovers the roof angle of a synthetic bed, and a valley's sign",
+          "[surcharge]") {
+  const double beta = GENERATE(15.0, 25.0, -5.0);
   std::vector<Vec3> x;
   std::vector<double> r;
   roof_bed(beta, x, r);
@@ -63,11 +65,14 @@ TEST_CASE("the surcharge fit recovers the roof angle of a synthetic bed", "[surc
   CHECK(f.flanks_used == 20);
   CHECK(f.angle_deg == Approx(beta).margin(0.5));
   CHECK(f.angle_std_error_deg < 0.25);
-  // The mean profile peaks on the centre line.
-  double hmax = 0, ymax = 1;
+  // The mean profile of a roof peaks on the centre line, a valley's at its edges.
+  double hmax = 0, ymax = 0;
   for (size_t k = 0; k < f.profile_y_m.size(); ++k)
     if (f.profile_h_m[k] > hmax) hmax = f.profile_h_m[k], ymax = f.profile_y_m[k];
-  CHECK(std::abs(ymax) <= 0.02);
+  if (beta > 0)
+    CHECK(std::abs(ymax) <= 0.02);
+  else
+    CHECK(std::abs(ymax) >= 0.28);
 }
 
 TEST_CASE("the surcharge fit refuses what it cannot fit", "[surcharge]") {
