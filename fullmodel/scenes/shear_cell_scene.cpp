@@ -167,8 +167,7 @@ void ShearCellScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
       throw InputError(sc.path_of("shear_normal_stresses") + ": " + std::to_string(s) +
                        " Pa; each must lie in (0, shear_cell.preshear_normal_stress = " +
                        std::to_string(sigma_pre) +
-                       ") Pa (a shear to failure follows a pre-shear "
-                       "at a higher normal stress)");
+                       ") Pa (a shear to failure follows a pre-shear at a higher normal stress)");
   for (size_t a = 0; a < sigma_shear.size(); ++a)
     for (size_t b = a + 1; b < sigma_shear.size(); ++b)
       if (sigma_shear[a] == sigma_shear[b])
@@ -300,8 +299,8 @@ void ShearCellScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
   // the bulk dilates and compacts against it. Its weight is not part of the load (the load
   // frame carries it). A kinematic servo instead, its speed proportional to the force error,
   // slammed the lid into the layer: its response outran the bulk's elastic wave (a round trip
-  // of the 0.13 m layer of grit takes about 13 ms), and a 20 mm grain under the lid reached an
-  // overlap of 0.23 R*. Before the layers are made the plate alone is the lid, of the mass the
+  // of the 0.13 m layer of grit takes about 13 ms), and grains under the lid reached overlaps of
+  // 0.23 R*. Before the layers are made the plate alone is the lid, of the mass the
   // lid's grains will have (wall_layer of grains at a solid fraction of 0.6).
   const double lid_mass_estimate = 0.6 * rho_p * area * wall_layer;
   double lid_mass = lid_mass_estimate;
@@ -382,8 +381,7 @@ void ShearCellScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
     if (elapsed >= t_compress - dt)
       rec.warn("the compression ran its full shear_cell.compress_time (" +
                std::to_string(t_compress) +
-               " s) without the layer coming to rest at the "
-               "pre-shear stress");
+               " s) without the layer coming to rest at the pre-shear stress");
   };
 
   // The walls: the grains within wall_layer of the floor and of the plate, from now on rigid.
@@ -396,11 +394,10 @@ void ShearCellScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
     const double gap = lid_bottom - base_top;
     if (base.members.empty() || lid.members.empty() || gap < 3 * dmax)
       throw InputError(sc.path_of("particles") +
-                       ": the sheared layer between the base and the "
-                       "lid is " +
+                       ": the sheared layer between the base and the lid is " +
                        std::to_string(gap / dmax) +
-                       " largest diameters high (at "
-                       "least 3); raise it, or lower shear_cell.cell_size or wall_layer");
+                       " largest diameters high (at least 3); raise it, "
+                       "or lower shear_cell.cell_size or shear_cell.wall_layer");
     lid_speed = shear_rate * gap;
     lid_mass = 0;
     for (int i : lid.members) lid_mass += p.mass[i];
