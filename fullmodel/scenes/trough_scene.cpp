@@ -10,6 +10,7 @@
 #include "coupled_scene_support.hpp"
 #include "dem_scene_support.hpp"
 #include "fullmodel/coupling/belt_bulk_coupling.hpp"
+#include "surcharge_angle.hpp"
 #include "trough_bulk.hpp"
 #include "trough_rig.hpp"
 #include "trough_window.hpp"
@@ -109,6 +110,7 @@ void TroughScene::declare_keys(io::SceneSchema& s) const {
   conveyor::add_design_key(s, "bulk.internal_friction_angle");
   conveyor::add_design_key(s, "bulk.wall_friction_angle");
   declare_coupling_keys(s);
+  declare_surcharge_fit_keys(s);
   s.describe_section("run", "phases of the coupled run (seed 001 fig. 2 e-f)");
   s.add(io::real_key("run.settle_time", "s", 0.6, 0.0, 1e4,
                      "loading (e): the inserted bulk falls and settles on the belt at rest"));
@@ -294,6 +296,8 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   // After every coupled step k (counted from the start of the coupling): window statistics,
   // series, VTK frames and progress.
   const double z_fallen = zmin - kFallenBelowBelt_m;
+  SurchargeAngleWindow surcharge(root, 0.0, period, bulk.particles().radius, 0.5 * B + 0.1,
+                                 z_fallen, checkpoints);
   const auto each_step = [&] {
     park_fallen_particles(bulk.particles(), z_fallen);
     const long long k = cb.steps() - 1;
@@ -307,6 +311,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     if (measuring) {
       x_window += x;
       ++n_window;
+      surcharge.step(bulk.particles().position, bulk.particles().radius);
     }
     if (measuring || (k + 1) % series_every == 0) {
       const auto f = rig->contact->roll_forces(x);
@@ -445,6 +450,7 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
                " of its value, above run.flexure_std_error_target = " +
                std::to_string(100 * flexure_error_target) + " %");
   }
+  surcharge.record(rec);
   record_coupling_balances(coupled, co.fem_dt_s, newton_total, rec);
   // The balances against their tolerances: a run whose bed is not carried by the rolls (still
   // settling, particles lost) or whose energy does not balance is flagged, so that training

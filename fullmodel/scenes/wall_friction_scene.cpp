@@ -2,79 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <istream>
 #include <numeric>
-#include <ostream>
 
+#include "batch_means.hpp"
 #include "core/error.hpp"
 #include "dem_scene_support.hpp"
 #include "fullmodel/dem/insertion.hpp"
+#include "rigid_particle_layer.hpp"
+#include "shear_plate.hpp"
 
 namespace beltlab::fullmodel::scenes {
-
-namespace {
-
-/// A horizontal plate z = height, facing up (+z) or down (-z), with a tangential surface velocity
-/// (a moving belt surface: the geometry does not move) and a normal velocity that does move it.
-class ShearPlate : public dem::Wall {
- public:
-  ShearPlate(double height, bool faces_up) : h_(height), built_h_(height), up_(faces_up) {}
-  std::string kind() const override { return "plane"; }
-  void near_features(const Vec3& c, double r, double range, std::vector<int>& out) const override {
-    if (distance(c) < r + range) out.push_back(0);
-  }
-  void contacts(const Vec3& c, double r, const int*, int n,
-                std::vector<dem::WallContact>& out) const override {
-    if (n == 0) return;
-    const double d = distance(c);
-    if (d >= r) return;
-    dem::WallContact k;
-    k.entry = 0;
-    k.normal = normal();
-    k.overlap = r - d;
-    k.point = Vec3(c.x(), c.y(), h_);
-    k.wall_velocity = Vec3(surface_velocity_.x(), surface_velocity_.y(), normal_speed_);
-    k.wall_omega = Vec3::Zero();
-    out.push_back(k);
-  }
-  void advance(double dt) override { h_ += normal_speed_ * dt; }
-  double displacement_since_build() const override { return std::abs(h_ - built_h_); }
-  void mark_built() override { built_h_ = h_; }
-  void append_geometry(io::PolyData& out, double extent) const override {
-    const int base = static_cast<int>(out.points.size());
-    for (int s : {-1, 1})
-      for (int t : {-1, 1}) out.points.push_back(Vec3(s * extent, s * t * extent, h_));
-    out.polygons.push_back({base, base + 1, base + 3, base + 2});
-  }
-  Vec3 reference() const override { return Vec3(0, 0, h_); }
-
-  double height() const { return h_; }
-  void set_height(double h) { h_ = h; }
-  void set_surface_velocity(const Vec3& v) { surface_velocity_ = v; }
-  void set_normal_speed(double v) { normal_speed_ = v; }
-
- protected:
-  // Checkpoint state (dem_checkpoint.hpp): height, speeds and the height at the last build.
-  void save_detail(std::ostream& o) const override {
-    for (double v : {h_, built_h_, normal_speed_}) o.write(reinterpret_cast<const char*>(&v), 8);
-    o.write(reinterpret_cast<const char*>(surface_velocity_.data()), 24);
-  }
-  void load_detail(std::istream& i) override {
-    for (double* v : {&h_, &built_h_, &normal_speed_}) i.read(reinterpret_cast<char*>(v), 8);
-    i.read(reinterpret_cast<char*>(surface_velocity_.data()), 24);
-    if (!i) throw InputError("DEM checkpoint: file is truncated (shear plate)");
-  }
-
- private:
-  Vec3 normal() const { return up_ ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ()); }
-  double distance(const Vec3& c) const { return up_ ? c.z() - h_ : h_ - c.z(); }
-  double h_, built_h_;
-  bool up_;
-  Vec3 surface_velocity_ = Vec3::Zero();
-  double normal_speed_ = 0;
-};
-
-}  // namespace
 
 std::string WallFrictionScene::summary() const {
   return "Wall friction test (after Jenike): a layer of bulk, periodic in x and y, on a plate of "
@@ -100,14 +37,7 @@ void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
   declare_dem_keys(s);
   const double inf = INFINITY;
   s.describe_section("wall_friction", "the wall friction (plate shear) test");
-  s.add(io::real_key("wall_friction.cell_size", "m", 0.032, 0.0, inf,
-                     "side of the periodic cell in x and y", false));
-  s.add(io::int_key("wall_friction.particles", 400, 10, 100000000, "number of particles"));
-  s.add(io::real_list_key("wall_friction.diameters", "m", std::vector<double>{0.004}, 0.0, inf,
-                          "size classes (diameters)"));
-  s.add(io::real_list_key("wall_friction.mass_fractions", "-", std::vector<double>{1.0}, 0.0, 1.0,
-                          "mass fraction of each size class (sum 1)"));
-  s.add(io::string_key("wall_friction.material", std::nullopt, {}, "particle material"));
+  declare_periodic_cell_keys(s, "wall_friction", 0.032, 400, 10, "number of particles");
   s.add(io::string_key("wall_friction.plate_material", std::nullopt, {},
                        "material of the plate (the belt cover)"));
   s.add(io::real_key("wall_friction.lid_thickness", "-", 1.5, 0.0, 100.0,
@@ -122,10 +52,24 @@ void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::real_key("wall_friction.settle_time", "s", 0.5, 0.0, inf,
                      "longest settling of the poured layer before the lid is placed (ends "
                      "early when no particle moves faster than wall_friction.rest_speed)"));
+  s.add(io::real_key("wall_friction.settle_min_time", "s", 0.05, 0.0, inf,
+                     "the settling's rest test starts after this time (the poured grains start "
+                     "at rest)"));
+  s.add(io::real_list_key("wall_friction.fill_solid_fractions", "-",
+                          std::vector<double>{0.3, 0.2, 0.15, 0.1}, 0.0, 0.38,
+                          "solid fractions of the pour's insertion box, tried in turn until "
+                          "random sequential addition places every grain (a looser pour falls "
+                          "further and hits harder)"));
   s.add(io::real_key("wall_friction.rest_speed", "m/s", 0.02, 0.0, inf,
                      "the poured layer is at rest when no particle moves faster", false));
   s.add(io::real_key("wall_friction.load_time", "s", 0.1, 0.0, inf,
-                     "loading by the lid before shearing"));
+                     "longest loading by the lid before shearing (ends early once the lid's force "
+                     "is within wall_friction.load_tolerance of its target and no grain moves "
+                     "faster than rest_speed)"));
+  s.add(io::real_key("wall_friction.load_tolerance", "-", 0.02, 0.0, 1.0,
+                     "relative error of the lid's force that ends the loading", false));
+  s.add(io::real_key("wall_friction.load_min_time", "s", 0.02, 0.0, inf,
+                     "the loading's test starts after this time"));
   s.add(io::real_key("wall_friction.shear_speed", "m/s", 0.05, 0.0, 100.0,
                      "sliding speed of the plate surface (x)", false));
   s.add(
@@ -156,15 +100,22 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   const auto diam = psd.diameters_for_count(wf.integer("particles"));
   double solid = 0;
   for (double d : diam) solid += M_PI / 6 * d * d * d;
-  // Poured at a solid fraction of 0.3 (a looser pour falls further and hits harder), or looser
-  // where random sequential addition cannot reach it in a narrow cell; settles to about 0.6.
-  // The insertion box keeps half a diameter from the periodic faces (the packer does not see
+  // Poured from the densest insertion that random sequential addition fills (a looser pour
+  // falls further and hits harder; a narrow cell takes less); settles to about 0.6. The
+  // insertion box keeps half a diameter from the periodic faces (the packer does not see
   // periodic images).
+  const std::vector<double> fill_fractions = wf.real_list("fill_solid_fractions");
+  if (fill_fractions.empty())
+    throw InputError(wf.path_of("fill_solid_fractions") + ": give at least one solid fraction");
+  for (double f : fill_fractions)
+    if (!(f > 0))
+      throw InputError(wf.path_of("fill_solid_fractions") + ": " + std::to_string(f) +
+                       "; each must lie in (0, 0.38]");
   const double inner = L - psd.max_diameter();
   auto fill_height = [&](double fraction) {
     return std::max(2 * psd.max_diameter(), solid / (fraction * inner * inner));
   };
-  const double loosest = 0.1;
+  const double loosest = *std::min_element(fill_fractions.begin(), fill_fractions.end());
   const double fill_h_max = fill_height(loosest);
   dem::DemOptions opt = read_dem_options(root);
   opt.domain_min = Vec3(-0.5 * L, -0.5 * L, -0.01);
@@ -189,14 +140,19 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   dem::InsertionRegion region;
   region.lo = Vec3(-0.5 * inner, -0.5 * inner, 0.0);
   dem::PackResult packed;
-  for (double fraction : {0.3, 0.2, 0.15, loosest}) {
+  for (double fraction : fill_fractions) {
     region.hi = Vec3(0.5 * inner, 0.5 * inner, fill_height(fraction));
     packed = dem::pack_spheres(region, diam, ctx.rng(), 500);
-    if (packed.failed == 0) break;
+    if (packed.failed == 0) {
+      rec.set("fill_solid_fraction", fraction, "-");
+      break;
+    }
   }
   if (packed.failed > 0)
-    throw InputError("wall_friction: only " + std::to_string(packed.positions.size()) + " of " +
-                     std::to_string(packed.requested) + " particles could be inserted");
+    throw InputError(wf.path_of("fill_solid_fractions") + ": only " +
+                     std::to_string(packed.positions.size()) + " of " +
+                     std::to_string(packed.requested) +
+                     " particles could be inserted at the loosest; add a looser one");
   const double density = mt.material(pm).density_kg_m3;
   for (size_t i = 0; i < packed.positions.size(); ++i)
     sys.particles().add(packed.positions[i], Vec3::Zero(), Vec3::Zero(), packed.radii[i], density,
@@ -215,16 +171,14 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
 
   // State carried from step to step, bound so that a restart file holds it: the lid (which
   // particles, where they were when chosen, its servo) and the samples of the measuring window.
-  std::vector<int> lid;
-  std::vector<Vec3> lid_x0;
-  std::vector<char> is_lid;
+  RigidParticleLayer lid;
   double lid_bottom = 0, lid_z = 0, lid_v = 0, lid_force = 0, t_measure = 0, bulk_vx = 0;
   std::vector<double> fx, fz, lid_fz;
   long long bulk_n = 0, k_step = 0;
   auto& cp = ctx.checkpoints();
-  cp.bind("lid", lid);
-  cp.bind("lid_x0", lid_x0);
-  cp.bind("is_lid", is_lid);
+  cp.bind("lid", lid.members);
+  cp.bind("lid_x0", lid.reference);
+  cp.bind("is_lid", lid.is_member);
   cp.bind("lid_bottom", lid_bottom);
   cp.bind("lid_z", lid_z);
   cp.bind("lid_v", lid_v);
@@ -244,7 +198,7 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
   Phase settling{"settle", settle, [&] {
                    double vmax = 0;
                    for (const auto& v : p.velocity) vmax = std::max(vmax, v.norm());
-                   return sys.time() > 0.05 && vmax < rest;
+                   return sys.time() > wf.real("settle_min_time") && vmax < rest;
                  }};
   settling.end = [&](double elapsed) { rec.set("settle_time_s", elapsed, "s"); };
 
@@ -256,40 +210,33 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
     double top = 0;
     for (size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z() + p.radius[i]);
     lid_bottom = top - wf.real("lid_thickness") * psd.max_diameter();
-    is_lid.assign(p.size(), 0);
-    for (size_t i = 0; i < p.size(); ++i)
-      if (p.position[i].z() > lid_bottom) {
-        lid.push_back(static_cast<int>(i));
-        lid_x0.push_back(p.position[i]);
-        is_lid[i] = 1;
-        p.inv_mass[i] = 0;  // kinematic: contact forces do not move it (the servo does)
-        p.inv_inertia[i] = 0;
-      }
-    if (lid.size() * 2 > p.size())
+    lid.capture(p, [&](size_t i) { return p.position[i].z() > lid_bottom; });
+    if (lid.members.size() * 2 > p.size())
       throw InputError(wf.path_of("particles") + ": too few particles: the lid would take " +
-                       std::to_string(lid.size()) + " of " + std::to_string(p.size()));
+                       std::to_string(lid.members.size()) + " of " + std::to_string(p.size()));
   };
-  // After every step: the lid moves rigidly; the bulk's force on it (its particles' contact
-  // forces; those between lid particles cancel) drives the servo.
+  // After every step: the lid moves rigidly; the bulk's force on it drives the servo.
   auto drive_lid = [&] {
     lid_z += lid_v * dt;
-    Vec3 f = Vec3::Zero();
-    for (size_t k = 0; k < lid.size(); ++k) {
-      const int i = lid[k];
-      p.position[i] = lid_x0[k] + Vec3(0, 0, lid_z);
-      p.velocity[i] = Vec3(0, 0, lid_v);
-      p.omega[i].setZero();
-      f += p.force[i];
-    }
-    lid_force = f.z();
+    lid_force = lid.move(sys, Vec3(0, 0, lid_z), Vec3(0, 0, lid_v)).z();
     // Gravity on the lid is carried by the servo, so the bulk sees only the applied stress.
     const double err = std::clamp((target - lid_force) / target, -1.0, 1.0);
     lid_v = -servo_speed * err;
   };
-  Phase loading{"load", load};
+  // The loading is done once the servo holds the stress and the layer has stopped compacting.
+  double load_t0 = 0;
+  cp.bind("load_t0", load_t0);
+  Phase loading{"load", load, [&] {
+                  double vmax = 0;
+                  for (size_t i = 0; i < p.size(); ++i)
+                    if (!lid.is_member[i]) vmax = std::max(vmax, p.velocity[i].norm());
+                  return sys.time() - load_t0 > wf.real("load_min_time") && vmax < rest &&
+                         std::abs(lid_force / target - 1) < wf.real("load_tolerance");
+                }};
   loading.start = [&](bool resumed) {
-    if (!resumed) choose_lid();
+    if (!resumed) choose_lid(), load_t0 = sys.time();
   };
+  loading.end = [&](double elapsed) { rec.set("load_time_s", elapsed, "s"); };
   loading.each_step = drive_lid;
 
   // Shear: the plate's surface moves in x; forces sampled every step over the window.
@@ -311,7 +258,7 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
       double vx = 0;
       long long m = 0;
       for (size_t i = 0; i < p.size(); ++i)
-        if (!is_lid[i]) vx += p.velocity[i].x(), ++m;
+        if (!lid.is_member[i]) vx += p.velocity[i].x(), ++m;
       bulk_vx += vx / std::max(1LL, m);
       ++bulk_n;
     }
@@ -332,24 +279,19 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
     throw InstabilityError("wall_friction: no normal force on the plate in the window");
   const double angle = std::atan2(Fs, Fn) * 180 / M_PI;
   // Batch means: the samples are correlated; the angle of each batch is close to independent.
+  const std::vector<double> bx = batch_means(fx, static_cast<int>(batches)),
+                            bz = batch_means(fz, static_cast<int>(batches));
   std::vector<double> ba;
-  const size_t per = n / batches;
-  for (long long b = 0; b < batches; ++b) {
-    const size_t a = b * per, e = (b + 1) * per;
-    ba.push_back(std::atan2(mean(fx, a, e), mean(fz, a, e)) * 180 / M_PI);
-  }
-  const double bm = mean(ba, 0, ba.size());
-  double var = 0;
-  for (double a : ba) var += (a - bm) * (a - bm);
-  var /= (ba.size() - 1);
+  for (long long b = 0; b < batches; ++b) ba.push_back(std::atan2(bx[b], bz[b]) * 180 / M_PI);
+  const MeanWithError batch_angle = mean_with_error(ba);
   const double slip = bulk_vx / std::max(1LL, bulk_n) / wf.real("shear_speed");
   rec.set("wall_friction_angle_deg", angle, "deg");
-  rec.set("wall_friction_angle_std_error_deg", std::sqrt(var / ba.size()), "deg");
+  rec.set("wall_friction_angle_std_error_deg", batch_angle.std_error, "deg");
   rec.set("wall_friction_coefficient", Fs / Fn, "-");
   rec.set("shear_force_N", Fs, "N");
   rec.set("normal_force_N", Fn, "N");
   rec.set("lid_force_N", mean(lid_fz, 0, n), "N");
-  rec.set("lid_particles", static_cast<long long>(lid.size()));
+  rec.set("lid_particles", static_cast<long long>(lid.members.size()));
   rec.set("normal_stress_Pa", Fn / area, "Pa");
   rec.set("bulk_velocity_ratio", slip, "-");
   rec.set("measure_samples", static_cast<long long>(n));
