@@ -10,6 +10,7 @@
 #include "beltlab/version.hpp"
 #include "calibration/calibrate.hpp"
 #include "cli/check_command.hpp"
+#include "cli/design_command.hpp"
 #include "cli/estimate_command.hpp"
 #include "cli/rom_commands.hpp"
 #include "cli/study_command.hpp"
@@ -135,6 +136,10 @@ int main(int argc, char** argv) {
   beltlab::cli::EstimateArgs estimate_args;
   beltlab::cli::add_estimate_command(app, estimate_args);
 
+  // beltlab design DESIGN.toml (cli/design_command.hpp)
+  beltlab::cli::DesignArgs design_args;
+  beltlab::cli::add_design_command(app, design_args);
+
   // beltlab study NAME (cli/study_command.hpp)
   beltlab::cli::StudyArgs study_args;
   beltlab::cli::add_study_command(app, study_args);
@@ -196,6 +201,8 @@ int main(int argc, char** argv) {
     if (*fit_args.command) return beltlab::cli::run_fit(fit_args, command_line(argc, argv));
     if (*predict_args.command)
       return beltlab::cli::run_predict(predict_args, command_line(argc, argv));
+    if (*design_args.command)
+      return beltlab::cli::run_design(design_args, command_line(argc, argv));
     if (*estimate_args.command)
       return beltlab::cli::run_estimate(estimate_args, command_line(argc, argv));
     if (*check_args.command) return beltlab::cli::run_check(check_args, command_line(argc, argv));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -81,6 +82,65 @@ struct StressShape {
   }
 };
 
+// The root of f in [lo, hi] (f(lo) and f(hi) of opposite signs, given as flo, fhi) by Brent's
+// method (Brent, Algorithms for Minimization without Derivatives, 1973, ch. 4: bisection,
+// secant and inverse quadratic interpolation), to |x - root| <= 2 eps |x| + tol/2: the bracket
+// of a bisection in a few evaluations instead of some fifty.
+template <class F>
+double brent_root(const F& f, double lo, double hi, double flo, double fhi, double tol) {
+  double a = lo, b = hi, fa = flo, fb = fhi, c = a, fc = fa, d = b - a, e = d;
+  for (int it = 0; it < 200; ++it) {
+    if ((fb > 0) == (fc > 0)) {
+      c = a;
+      fc = fa;
+      d = e = b - a;
+    }
+    if (std::abs(fc) < std::abs(fb)) {
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    const double t = 2 * std::numeric_limits<double>::epsilon() * std::abs(b) + 0.5 * tol;
+    const double m = 0.5 * (c - b);
+    if (std::abs(m) <= t || fb == 0) return b;
+    if (std::abs(e) >= t && std::abs(fa) > std::abs(fb)) {
+      double p, q, r;
+      const double s = fb / fa;
+      if (a == c) {
+        p = 2 * m * s;
+        q = 1 - s;
+      } else {
+        q = fa / fc;
+        r = fb / fc;
+        p = s * (2 * m * q * (q - r) - (b - a) * (r - 1));
+        q = (q - 1) * (r - 1) * (s - 1);
+      }
+      if (p > 0)
+        q = -q;
+      else
+        p = -p;
+      if (2 * p < std::min(3 * m * q - std::abs(t * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = m;
+        e = m;
+      }
+    } else {
+      d = m;
+      e = m;
+    }
+    a = b;
+    fa = fb;
+    b += std::abs(d) > t ? d : (m > 0 ? t : -t);
+    fb = f(b);
+  }
+  return b;
+}
+
 // The exit point s_b in (1, 2]: the first zero of S after the roll's lowest point (s = 1). S > 0
 // at s = 1 (every arm has been loaded monotonically up to there); an elastic cover leaves at 2.
 double exit_point(const StressShape& S) {
@@ -91,11 +151,7 @@ double exit_point(const StressShape& S) {
     const double fhi = S(hi);
     if (fhi <= 0) {
       if (k == kScan && fhi >= -1e-14 * std::abs(flo)) return 2.0;  // elastic: S(2) = 0
-      for (int it = 0; it < 80; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (S(mid) > 0 ? lo : hi) = mid;
-      }
-      return 0.5 * (lo + hi);
+      return brent_root(S, lo, hi, flo, fhi, 0.0);
     }
     lo = hi;
     flo = fhi;
@@ -213,16 +269,15 @@ IndentationResult indentation_rolling_resistance(const IndentationInput& in,
   // the viscoelastic a lies between them (widened by 2 against the cut-off of the exit).
   double lo = 0.5 * std::cbrt(1.5 * load_per_width * R * h / glassy);
   double hi = 2.0 * std::cbrt(1.5 * load_per_width * R * h / rubber.relaxed_modulus_Pa);
-  for (int k = 0; k < 60 && load_mismatch(lo) > 0; ++k) lo *= 0.5;
-  for (int k = 0; k < 60 && load_mismatch(hi) < 0; ++k) hi *= 2;
-  if (load_mismatch(lo) > 0 || load_mismatch(hi) < 0)
+  double flo = load_mismatch(lo), fhi = load_mismatch(hi);
+  for (int k = 0; k < 60 && flo > 0; ++k) flo = load_mismatch(lo *= 0.5);
+  for (int k = 0; k < 60 && fhi < 0; ++k) fhi = load_mismatch(hi *= 2);
+  if (flo > 0 || fhi < 0)
     throw InstabilityError("indentation_rolling_resistance: no contact length carries the load " +
                            std::to_string(load_per_width) + " N/m");
-  for (int it = 0; it < 200 && (hi - lo) > 1e-15 * hi; ++it) {
-    const double mid = std::sqrt(lo * hi);
-    (load_mismatch(mid) < 0 ? lo : hi) = mid;
-  }
-  const double a = std::sqrt(lo * hi);
+  // In log a the mismatch is close to linear (W' ~ a^3 at a fixed Deborah number).
+  const auto log_mismatch = [&](double t) { return load_mismatch(std::exp(t)); };
+  const double a = std::exp(brent_root(log_mismatch, std::log(lo), std::log(hi), flo, fhi, 0.0));
   load_mismatch(a);
 
   IndentationResult r;

@@ -77,6 +77,8 @@ class ReducedModel {
   const std::vector<OutputModel>& outputs() const { return outputs_; }
   const std::string& plan_name() const { return plan_name_; }
   const std::string& plan_fingerprint() const { return plan_fingerprint_; }
+  /// The training plan's text (read_training_plan_text makes the plan of it again).
+  const std::string& plan_text() const { return plan_text_; }
   /// The base design's values of the variables (the training plan's template).
   std::vector<double> base_point() const;
   /// The design the training plan varied (its template's), with x's variables set.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -150,10 +151,14 @@ std::vector<std::vector<double>> TrainingPlan::heldout_points() const {
                           : std::vector<std::vector<double>>{};
 }
 
-TrainingPlan read_training_plan(const fs::path& file) {
+namespace {
+
+/// The plan of table t (read from `file`); its template is template_file where given, else the
+/// plan's own template key (relative to the plan's folder).
+TrainingPlan parse_training_plan(toml::table t, const fs::path& file,
+                                 const std::optional<fs::path>& template_file) {
   TrainingPlan p;
   p.source = file;
-  toml::table t = io::read_toml_file(file);
   {
     std::ostringstream os;
     os << toml::toml_formatter{t};
@@ -196,7 +201,9 @@ TrainingPlan read_training_plan(const fs::path& file) {
   p.name = string_of("plan", true);
   p.title = string_of("title", false);
   const std::string templ = string_of("template", true);
-  p.template_file = fs::path(templ).is_absolute() ? fs::path(templ) : file.parent_path() / templ;
+  p.template_file = template_file                   ? *template_file
+                    : fs::path(templ).is_absolute() ? fs::path(templ)
+                                                    : file.parent_path() / templ;
   const std::string sampling = t.get("sampling") ? string_of("sampling", false) : "sobol";
   if (sampling == "sobol")
     p.sampling = Sampling::kSobol;
@@ -276,6 +283,23 @@ TrainingPlan read_training_plan(const fs::path& file) {
   }
   if (std::string why; !p.IsValid(&why)) throw InputError(why);
   return p;
+}
+
+}  // namespace
+
+TrainingPlan read_training_plan(const fs::path& file) {
+  return parse_training_plan(io::read_toml_file(file), file, std::nullopt);
+}
+
+TrainingPlan read_training_plan_text(const std::string& text, const std::string& what,
+                                     const fs::path& template_file) {
+  toml::table t;
+  try {
+    t = toml::parse(text, what);
+  } catch (const toml::parse_error& e) {
+    throw InputError(what + ": the plan does not parse: " + std::string(e.description()));
+  }
+  return parse_training_plan(std::move(t), what, template_file);
 }
 
 }  // namespace beltlab::rom

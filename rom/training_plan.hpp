@@ -67,5 +67,11 @@ struct TrainingPlan {
 
 /// Reads and validates a plan file; InputError naming the file and the key.
 TrainingPlan read_training_plan(const std::filesystem::path& file);
+/// The plan of a stored plan text (TrainingRuns::plan_text, ReducedModel::plan_text) with its
+/// template read from template_file instead of the plan's own (relative) template key; `what`
+/// names it in messages. Its fingerprint() equals the stored one exactly when template_file holds
+/// the template the plan was made with (the designer's full-model check relies on this).
+TrainingPlan read_training_plan_text(const std::string& text, const std::string& what,
+                                     const std::filesystem::path& template_file);
 
 }  // namespace beltlab::rom
