@@ -166,10 +166,17 @@ ModelOutputs ReducedConveyorModel::predict(const conveyor::ConveyorDesign& desig
 std::vector<std::string> ReducedConveyorModel::outside_validity(
     const conveyor::ConveyorDesign& design, const std::vector<std::string>& free_keys) const {
   std::vector<double> x = model_->point_of(rom_view(design));
-  // A free variable is put inside its range, so that only the others are reported.
-  for (std::size_t i = 0; i < x.size(); ++i)
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    // A free variable is put inside its range, so that only the others are reported.
     for (const auto& k : free_keys)
       if (k == model_->variables()[i]) x[i] = model_->range_min(i);
+    // Within 1e-6 of the range's width beyond a bound counts as on it: the catalogues give six
+    // significant figures (EP 1000/5 on the ROM's 10 mm: Ex = 7.69231e8 x 1.3 = 1.0000003e9 Pa
+    // against the range's 1e9).
+    const double lo = model_->range_min(i), hi = model_->range_max(i), w = 1e-6 * (hi - lo);
+    if (x[i] < lo && x[i] >= lo - w) x[i] = lo;
+    if (x[i] > hi && x[i] <= hi + w) x[i] = hi;
+  }
   return model_->outside_training_range(x);
 }
 
