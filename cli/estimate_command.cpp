@@ -10,8 +10,10 @@
 #include "beltlab/version.hpp"
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "designer/conveyor_model.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "fullmodel/io/scene_config.hpp"
+#include "rom/reduced_model.hpp"
 
 namespace beltlab::cli {
 
@@ -171,6 +173,77 @@ void print_report(const Rig& rig, const KrauseHettlerLoads& k, double belt_n_per
               din_bulk_share_of_flexure());
 }
 
+// The reduced model at the rig's design point beside each output's baseline (the analytic
+// estimate it corrects), and where the design lies against the training: the variables' ranges,
+// and the trough-scene inputs the training did not vary but in which the rig differs from its
+// base design (an extrapolation).
+toml::table rom_estimate(const std::string& file, const conveyor::ConveyorDesign& design) {
+  const rom::ReducedModel m = rom::ReducedModel::read(file);
+  const std::vector<double> x = m.point_of(design);
+  const std::vector<rom::OutputPrediction> p = m.predict_design(design);
+  const std::vector<std::string> outside = m.outside_training_range(x);
+  const std::vector<std::string> extrapolated =
+      designer::differing_scene_keys(design, m.design_at(x), {});
+  std::printf("reduced model %s (plan %s) at the rig's design point:\n", file.c_str(),
+              m.plan_name().c_str());
+  std::printf("  %-28s %12s %12s %27s %10s\n", "output", "analytic", "ROM", "ROM 95 % interval",
+              "ROM/analytic");
+  toml::table outputs;
+  const double lT = design.station.idler_spacing_m;
+  for (size_t j = 0; j < p.size(); ++j) {
+    const auto& o = m.outputs()[j].output;
+    std::printf("  %-28s %12.5g %12.5g  [%11.5g, %11.5g] %10.3f %s\n", o.name.c_str(),
+                p[j].baseline, p[j].value, p[j].lower_95, p[j].upper_95, p[j].value / p[j].baseline,
+                o.unit.c_str());
+    outputs.insert(o.name, toml::table{{"analytic", p[j].baseline},
+                                       {"analytic_baseline", rom::baseline_name(o.baseline)},
+                                       {"value", p[j].value},
+                                       {"lower_95", p[j].lower_95},
+                                       {"upper_95", p[j].upper_95},
+                                       {"unit", o.unit}});
+    if (o.name == "sag_max_m")
+      outputs.insert("sag_ratio", toml::table{{"analytic", p[j].baseline / lT},
+                                              {"value", p[j].value / lT},
+                                              {"lower_95", p[j].lower_95 / lT},
+                                              {"upper_95", p[j].upper_95 / lT},
+                                              {"unit", "-"}});
+  }
+  if (outside.empty()) {
+    std::printf("  the design lies within the training ranges of the %zu variables (", x.size());
+    for (size_t i = 0; i < x.size(); ++i)
+      std::printf("%s%s %g in [%g, %g]", i ? ", " : "", m.variables()[i].c_str(), x[i],
+                  m.range_min(i), m.range_max(i));
+    std::printf(")\n");
+  } else {
+    std::printf("  the design lies OUTSIDE the training ranges:");
+    for (const auto& w : outside) std::printf(" %s;", w.c_str());
+    std::printf("\n");
+  }
+  if (!extrapolated.empty()) {
+    std::printf(
+        "  it differs from the training's base design in inputs the training did not vary "
+        "(an extrapolation):");
+    for (const auto& e : extrapolated) std::printf(" %s;", e.c_str());
+    std::printf("\n");
+  }
+  toml::array out_a, extra_a;
+  for (const auto& w : outside) out_a.push_back(w);
+  for (const auto& e : extrapolated) extra_a.push_back(e);
+  toml::table xs;
+  for (size_t i = 0; i < x.size(); ++i)
+    xs.insert(m.variables()[i], toml::table{{"value", x[i]},
+                                            {"min", m.range_min(i)},
+                                            {"max", m.range_max(i)},
+                                            {"unit", m.variable_units()[i]}});
+  return toml::table{{"file", file},
+                     {"plan", m.plan_name()},
+                     {"x", std::move(xs)},
+                     {"outputs", std::move(outputs)},
+                     {"inside_training_range", outside.empty()},
+                     {"outside_training_range", std::move(out_a)},
+                     {"extrapolated_inputs", std::move(extra_a)}};
+}
+
 // baselines/ names its parameters (free_belt_edge_m, ...); this adds the file they came from.
 template <class F>
 auto naming_file(const io::SceneConfig& cfg, F&& f) {
@@ -193,6 +266,9 @@ void add_estimate_command(CLI::App& app, EstimateArgs& args) {
       ->required();
   args.command->add_option("--set", args.sets, "override a rig key: --set bulk.density=1600");
   args.command->add_option("--json", args.json, "JSON report file");
+  args.command->add_option("--rom", args.rom,
+                           "reduced model (beltlab fit --out): its prediction and interval beside "
+                           "the baselines at the design point");
   args.command->add_flag("--overwrite", args.overwrite, "replace an existing JSON report");
 }
 
@@ -229,6 +305,7 @@ int run_estimate(const EstimateArgs& args, const std::string& command_line) {
     points.push_back(std::move(p));
   }
   print_report(rig, k, belt_n_per_m, points);
+  const toml::table rom = args.rom.empty() ? toml::table{} : rom_estimate(args.rom, rig.design);
 
   if (!args.json.empty()) {
     toml::table input_units;
@@ -245,6 +322,7 @@ int run_estimate(const EstimateArgs& args, const std::string& command_line) {
                        {"operating_points", points_array(points, rig.speeds_m_s)},
                        {"inputs", cfg.table()},
                        {"input_units", std::move(input_units)}};
+    if (!args.rom.empty()) report.insert("rom", rom);
     io::write_text_atomically(args.json, io::to_json(report));
   }
   return 0;
