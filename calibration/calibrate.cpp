@@ -12,11 +12,10 @@
 #include "batch/batch.hpp"
 #include "core/error.hpp"
 #include "core/stop_request.hpp"
-#include "design.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_files.hpp"
-#include "sampling/latin_hypercube.hpp"
 #include "fullmodel/io/output_lock.hpp"
+#include "sampling/latin_hypercube.hpp"
 #include "surrogate.hpp"
 #include "weighted_fit.hpp"
 

@@ -28,7 +28,7 @@ constexpr OutputSource kSources[kConveyorOutputs] = {
     {"sag_max_m", "m", rom::Baseline::kDinSag},
     {"middle_normal_N", "N", rom::Baseline::kKrauseHettlerMiddle},
     {"side_normal_N", "N", rom::Baseline::kKrauseHettlerSide},
-    {"bulk_flexure_resistance_N", "N", rom::Baseline::kHettlerBulkFlexure},
+    {"bulk_flexure_resistance_energy_N", "N", rom::Baseline::kHettlerBulkFlexure},
     {"belt_flexure_resistance_N", "N", rom::Baseline::kHettlerBeltFlexure},
 };
 

@@ -24,7 +24,8 @@ enum ConveyorOutput : std::size_t {
   kSagMax = 0,      // sag_max_m: the belt's largest sag between two stations, m
   kMiddleRollLoad,  // middle_normal_N: the centre roll's normal force, N
   kSideRollLoad,    // side_normal_N: one side roll's normal force, N
-  kBulkFlexure,     // bulk_flexure_resistance_N: per idler spacing, N
+  kBulkFlexure,     // bulk_flexure_resistance_energy_N (the dissipated power over v): per idler
+                    // spacing, N
   kBeltFlexure,     // belt_flexure_resistance_N: per idler spacing, N
   kConveyorOutputs
 };

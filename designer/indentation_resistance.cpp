@@ -237,12 +237,15 @@ IndentationResult indentation_rolling_resistance(const IndentationInput& in,
                                                  const CoverRubber& rubber) {
   require_in_range("roll_diameter_m", in.roll_diameter_m, 0.0, 2.0, "m", true);
   require_in_range("belt_speed_m_s", in.belt_speed_m_s, 0.0, 20.0, "m/s", true);
-  require_in_range("normal_load_N", in.normal_load_N, 0.0, 1e6, "N", true);
+  require_in_range("normal_load_N", in.normal_load_N, 0.0, 1e6, "N");
   require_in_range("load_width_m", in.load_width_m, 0.0, 5.0, "m", true);
   require_in_range("cover_thickness_m", in.cover_thickness_m, 0.0, 0.05, "m", true);
   rubber.validate();
   const double temperature = in.temperature_K.value_or(rubber.reference_temperature_K);
   require_in_range("temperature_K", temperature, 150.0, 500.0, "K");
+  // A roll the belt does not press on (a side roll the belt has lifted off, a full-model run
+  // whose bed has not reached the station) has no contact and no indentation loss.
+  if (in.normal_load_N == 0) return IndentationResult{};
   const double a_T = rubber.shift_factor(temperature);
 
   const double R = in.roll_diameter_m / 2, h = in.cover_thickness_m, v = in.belt_speed_m_s;

@@ -89,6 +89,23 @@ std::string ShearCellScene::summary() const {
          "with batch-means standard errors.";
 }
 
+void ShearCellScene::declare_results(io::ResultSchema& r) const {
+  r.add_with_error("steady_shear_stress_Pa", "Pa", "shear stress of steady flow at the pre-shear");
+  r.add_with_error("steady_normal_stress_Pa", "Pa", "normal stress at the pre-shear");
+  r.add_with_error("steady_friction_coefficient", "-",
+                   "tau / sigma of steady flow: the bulk's internal friction at the pre-shear");
+  r.add_with_error("bulk_density_kg_m3", "kg/m3", "bulk density of the sheared layer");
+  r.add_with_error("solid_fraction", "-", "solid fraction of the sheared layer");
+  r.add("inertial_number", "-", "I = shear rate x mean diameter / sqrt(sigma / rho_p)");
+  // The yield locus needs two shears to failure or more (shear_cell.shear_normal_stresses).
+  r.add_with_error("linearized_angle_of_internal_friction_deg", "deg",
+                   "slope of the linearised yield locus (Schulze)", true);
+  r.add_with_error("effective_angle_of_internal_friction_deg", "deg",
+                   "the Mohr circle of steady flow through the origin (Jenike, Schulze)", true);
+  r.add_with_error("major_principal_stress_Pa", "Pa", "sigma_1 of steady flow", true);
+  r.add_with_error("unconfined_yield_strength_Pa", "Pa", "sigma_c of the yield locus", true);
+}
+
 void ShearCellScene::declare_keys(io::SceneSchema& s) const {
   declare_dem_keys(s);
   const double inf = INFINITY;

@@ -17,6 +17,7 @@ class ShearCellScene : public Scene {
   std::string name() const override { return "shear_cell"; }
   std::string summary() const override;
   void declare_keys(io::SceneSchema& schema) const override;
+  void declare_results(io::ResultSchema& results) const override;
   bool resumable() const override { return true; }
   void run(const io::SceneConfig& config, RunContext& context,
            io::RunRecord& record) const override;

@@ -94,6 +94,11 @@ void TroughScene::declare_results(io::ResultSchema& r) const {
   r.add("measure_time_reached_s", "s",
         "the window's length (longer than run.measure_time in "
         "the automatic mode)");
+  r.add_with_error(
+      "surcharge_angle_deg", "deg",
+      "the bed's surcharge angle over the window, fitted flank by flank (none when the "
+      "profile gives no flank)",
+      true);
   r.add("window_met_error_target", "-",
         "automatic window: 1 when the flexure resistance's standard error met its target", true);
   r.add("flexure_relative_std_error", "-",

@@ -41,7 +41,7 @@ inline double synthetic_factor(std::size_t output, const conveyor::ConveyorDesig
   if (name == "sag_max_m") return 0.6 * std::pow(F / 5000, 0.688) * std::pow(lT, -0.5);
   if (name == "middle_normal_N") return 1.07 - 0.02 * (lT - 1);
   if (name == "side_normal_N") return 0.95 + 0.01 * F / 1e4;
-  if (name == "bulk_flexure_resistance_N") return 0.8 * std::pow(F / 1e4, 0.1);
+  if (name == "bulk_flexure_resistance_energy_N") return 0.8 * std::pow(F / 1e4, 0.1);
   if (name == "belt_flexure_resistance_N") return 0.7;
   return 1.0 + 0.02 * (lT - 1);
 }
