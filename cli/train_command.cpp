@@ -3,6 +3,8 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/stop_request.hpp"
+#include "fullmodel/io/output_lock.hpp"
 #include "rom/trainer.hpp"
 #include "rom/training_plan.hpp"
 
@@ -32,6 +34,9 @@ void add_train_command(CLI::App& app, TrainArgs& args) {
                    "the adaptive runs start from the first K training runs of the plan (default: "
                    "all)")
       ->check(CLI::Range(0, 100000));
+  args.command->add_option("--reuse", args.reuse,
+                           "another training file of the same template and fidelity: its runs at "
+                           "this plan's points (and seeds) are taken, not run again");
   args.command->add_flag("--overwrite", args.overwrite,
                          "start the training file anew (default: resume it)");
   args.command->add_flag("--quiet", args.quiet, "no progress lines");
@@ -60,12 +65,25 @@ int run_train(const TrainArgs& args) {
   rom::TrainOptions o;
   o.out = args.out;
   o.overwrite = args.overwrite;
+  o.reuse = args.reuse;
   o.threads = args.threads;
   o.adaptive = args.adaptive;
   o.adaptive_base = args.adaptive_base;
   if (!args.quiet)
     o.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-  const rom::TrainSummary s = rom::train(plan, o);
+  // One training per runs file at a time: two would rewrite each other's runs.
+  const io::OutputLock lock(args.out, "--out");
+  rom::TrainSummary s;
+  try {
+    s = rom::train(plan, o);
+  } catch (const RunStopped&) {
+    // The runs file holds every run that finished (it is rewritten after each); the stopped
+    // run is not stored, and the same command continues with it.
+    throw RunStopped("training stopped by " + std::string(stop_signal_name()) +
+                         ": the runs that finished are stored in " + args.out +
+                         " (the run under way is not); the same command continues from them",
+                     true);
+  }
   std::printf(
       "train %s: %d runs in %s (%d stored before, %d run now; in all %d failed, %d with balances "
       "off); "

@@ -9,6 +9,7 @@ namespace beltlab::cli {
 
 struct TrainArgs {
   std::string plan, out;
+  std::string reuse;  // another training file whose runs at this plan's points are taken
   int threads = 0;
   int adaptive = 0, adaptive_base = 0;
   bool overwrite = false, quiet = false;

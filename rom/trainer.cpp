@@ -1,5 +1,6 @@
 #include "trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -137,6 +138,42 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
 
   TrainSummary sum;
   sum.planned = static_cast<int>(points.size());
+  if (!options.reuse.empty()) {
+    const TrainingRuns other = read_training_runs(options.reuse);
+    const std::string what = "--reuse '" + options.reuse.string() + "'";
+    const TrainingPlan made_by = read_training_plan_text(other.plan_text, what, plan.template_file);
+    const auto same_scene = [](const toml::table& a, const toml::table& b) {
+      std::ostringstream x, y;
+      x << toml::toml_formatter{a};
+      y << toml::toml_formatter{b};
+      return x.str() == y.str();
+    };
+    std::vector<std::string> other_keys;
+    for (const auto& v : made_by.variables) other_keys.push_back(v.key);
+    if (made_by.fingerprint() != other.plan_fingerprint)
+      throw InputError(what + ": its plan's template " + plan.template_file.string() +
+                       " was edited since its runs were made");
+    if (!same_scene(made_by.scene, plan.scene) || other_keys != keys ||
+        made_by.threads != eo.threads || other.outputs != file.outputs)
+      throw InputError(what + " holds runs of plan '" + other.plan_name +
+                       "', whose runs are not this plan's: another template or fidelity, other "
+                       "variables, threads or results");
+    for (const auto& p : points) {
+      if (file.find(p.index)) continue;
+      const unsigned long long seed = batch::job_seed(plan.seed, static_cast<size_t>(p.index));
+      for (const TrainingRun& r : other.runs) {
+        if (r.x != p.x || r.seed != seed) continue;
+        TrainingRun copy = r;
+        copy.index = p.index;
+        copy.kind = p.kind;
+        file.runs.push_back(std::move(copy));
+        ++sum.reused_from_other;
+        break;
+      }
+    }
+    std::sort(file.runs.begin(), file.runs.end(),
+              [](const TrainingRun& a, const TrainingRun& b) { return a.index < b.index; });
+  }
   std::vector<evaluation::Request> requests;
   std::vector<const Point*> requested;
   for (const auto& p : points) {
@@ -152,9 +189,13 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
   }
   log("train " + plan.name + ": " + std::to_string(points.size()) + " runs (" +
       std::to_string(plan.runs) + " training, " + std::to_string(plan.heldout_runs) +
-      " held out), " + std::to_string(sum.reused) + " in " + options.out.string() + ", " +
-      std::to_string(requests.size()) + " to run");
-  if (sum.reused == 0 || options.overwrite) write_training_runs(file, options.out);
+      " held out), " + std::to_string(sum.reused) + " in " + options.out.string() +
+      (sum.reused_from_other > 0 ? " (" + std::to_string(sum.reused_from_other) + " of them from " +
+                                       options.reuse.string() + ")"
+                                 : std::string()) +
+      ", " + std::to_string(requests.size()) + " to run");
+  if (sum.reused == 0 || options.overwrite || sum.reused_from_other > 0)
+    write_training_runs(file, options.out);
 
   // One finished run into the file (rewritten atomically), and its progress line.
   size_t done = 0, to_do = requests.size() + static_cast<size_t>(std::max(0, options.adaptive));

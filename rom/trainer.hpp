@@ -22,7 +22,12 @@ struct TrainOptions {
   int adaptive = 0;
   /// The adaptive runs' starting design: the first this many training runs of the plan (0: all).
   int adaptive_base = 0;
-  int adaptive_candidates = 2048;               // scrambled Sobol' candidates per choice
+  int adaptive_candidates = 2048;  // scrambled Sobol' candidates per choice
+  /// Another training file whose runs are taken where they are this plan's runs: the same
+  /// template with the same fidelity, variables and threads, the same design point (to the bit)
+  /// and seed. A plan grown or shrunk (more or fewer Sobol' points, whose sequence is the same)
+  /// so reuses every run it shares with the file. Empty: none.
+  std::filesystem::path reuse;
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
   bool IsValid(std::string* why) const;
 };
@@ -34,6 +39,7 @@ struct TrainSummary {
   };
   Termination termination = Termination::kAllRunsDone;
   int planned = 0, reused = 0, ran = 0;
+  int reused_from_other = 0;       // of `reused`: taken from TrainOptions::reuse
   int failed = 0, unbalanced = 0;  // of every run in the file
   double run_wall_time_s = 0;      // sum of the runs' own wall times (this invocation's)
   double wall_time_s = 0;          // of the command

@@ -120,11 +120,66 @@ TEST_CASE("a killed training resumes to the runs file of an unbroken one", "[rom
       CHECK(((std::isnan(x) && std::isnan(y)) || x == y));
     }
   }
+  // Stopped by SIGTERM (a scheduler's notice) once its file holds a first run: exit 6, every
+  // stored run whole; a second training on the same file meanwhile is refused (the lock); the
+  // same command then completes it to the unbroken runs.
+  const fs::path stopped = dir / "stopped.h5";
+  const std::string stop_args = "train " + plan.string() + " --out " + stopped.string();
+  bool second_refused = false;
+  const int stop_code = beltlab_test::signal_when(
+      stop_args, dir / "stopped.log",
+      [&] {
+        if (!fs::exists(stopped) || rom::read_training_runs(stopped).runs.empty()) return false;
+        const auto second = run_beltlab(stop_args + " --quiet");
+        second_refused =
+            second.code == 3 && second.output.find(".stopped.h5.lock") != std::string::npos;
+        return true;
+      },
+      SIGTERM);
+  CHECK(stop_code == 6);
+  CHECK(second_refused);
+  CHECK_THAT(beltlab_test::text_of(dir / "stopped.log"), Contains("training stopped by SIGTERM"));
+  REQUIRE(run_beltlab(stop_args + " --quiet").code == 0);
+  const rom::TrainingRuns c = rom::read_training_runs(stopped);
+  REQUIRE(c.runs.size() == a.runs.size());
+  for (size_t i = 0; i < a.runs.size(); ++i)
+    for (size_t j = 0; j < a.outputs.size(); ++j) {
+      const double x = a.runs[i].value[j], y = c.runs[i].value[j];
+      CHECK(((std::isnan(x) && std::isnan(y)) || x == y));
+    }
   // Another plan on the same file is refused, naming both.
   const fs::path other = plan_with(dir, "seed = 7", "seed = 8");
   const auto refused =
       run_beltlab("train " + other.string() + " --out " + killed.string() + " --quiet");
   CHECK(refused.code == 2);
   CHECK_THAT(refused.output, Contains("holds the runs of plan 'tiny'") && Contains("--overwrite"));
+  // A smaller plan (2 training runs, whose Sobol' points are the first 2 of the 3) reuses them
+  // from the unbroken file, to the bit; its held-out run is another point, so it runs.
+  const fs::path smaller = plan_with(dir, "runs = 3", "runs = 2");
+  const fs::path reused = dir / "reused.h5";
+  const auto r = run_beltlab("train " + smaller.string() + " --out " + reused.string() +
+                             " --reuse " + (dir / "full.h5").string());
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.output, Contains("(2 of them from"));
+  const rom::TrainingRuns d = rom::read_training_runs(reused);
+  REQUIRE(d.runs.size() == 3);
+  for (size_t i = 0; i < 2; ++i) {
+    CHECK(d.runs[i].x == a.runs[i].x);
+    for (size_t j = 0; j < a.outputs.size(); ++j) {
+      const double x = a.runs[i].value[j], y = d.runs[i].value[j];
+      CHECK(((std::isnan(x) && std::isnan(y)) || x == y));
+    }
+    CHECK(d.runs[i].kind == "train");
+  }
+  CHECK(d.runs[2].kind == "heldout");
+  CHECK(d.runs[2].x != a.runs[2].x);
+  // Runs of other threads (another fidelity of the same scene) are refused, naming the file.
+  const fs::path threads = plan_with(dir, "threads = 1", "threads = 2");
+  const auto refused_reuse =
+      run_beltlab("train " + threads.string() + " --out " + (dir / "t.h5").string() + " --reuse " +
+                  (dir / "full.h5").string() + " --quiet");
+  CHECK(refused_reuse.code == 2);
+  CHECK_THAT(refused_reuse.output, Contains("--reuse") && Contains("are not this plan's"));
   fs::remove_all(dir);
 }
