@@ -97,7 +97,7 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
   const auto log = [&](const std::string& line) {
     if (options.log) options.log(line);
   };
-  const std::vector<std::string> outputs = training_outputs();
+  std::vector<std::string> outputs = training_outputs();
   TrainingRuns file = new_runs_file(plan, outputs);
   if (fs::exists(options.out) && !options.overwrite) {
     TrainingRuns stored = read_training_runs(options.out);
@@ -108,10 +108,21 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
                        file.plan_fingerprint +
                        "): another plan, or its template was edited; give another --out, or "
                        "--overwrite to start it anew");
-    if (stored.outputs != file.outputs)
-      throw InputError("--out '" + options.out.string() +
-                       "' was made by a beltlab whose trough scene declared other results; give "
-                       "another --out, or --overwrite to start it anew");
+    // A file of an older beltlab whose trough declared fewer results resumes with its own
+    // outputs (the newer results are not stored); one whose outputs the trough no longer
+    // declares, or declares in another unit, cannot.
+    const io::ResultSchema& declared = fullmodel::scene_results("trough");
+    for (size_t j = 0; j < stored.outputs.size(); ++j) {
+      const io::ResultSpec* spec = declared.find(stored.outputs[j]);
+      if (!spec || spec->unit != stored.output_units[j])
+        throw InputError(
+            "--out '" + options.out.string() + "' holds the output '" + stored.outputs[j] +
+            "', which this beltlab's trough scene does not declare in " + stored.output_units[j] +
+            "; give another --out, or --overwrite to start it anew");
+    }
+    outputs = stored.outputs;
+    file.outputs = stored.outputs;
+    file.output_units = stored.output_units;
     file.runs = std::move(stored.runs);
   }
 
@@ -154,10 +165,19 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
       throw InputError(what + ": its plan's template " + plan.template_file.string() +
                        " was edited since its runs were made");
     if (!same_scene(made_by.scene, plan.scene) || other_keys != keys ||
-        made_by.threads != eo.threads || other.outputs != file.outputs)
+        made_by.threads != eo.threads)
       throw InputError(what + " holds runs of plan '" + other.plan_name +
                        "', whose runs are not this plan's: another template or fidelity, other "
-                       "variables, threads or results");
+                       "variables or threads");
+    // Its outputs by name: every output of this file must be among them.
+    std::vector<size_t> column(file.outputs.size());
+    for (size_t j = 0; j < file.outputs.size(); ++j) {
+      const auto at = std::find(other.outputs.begin(), other.outputs.end(), file.outputs[j]);
+      if (at == other.outputs.end())
+        throw InputError(what + " holds no output '" + file.outputs[j] +
+                         "' (made by another beltlab): its runs cannot be taken");
+      column[j] = static_cast<size_t>(at - other.outputs.begin());
+    }
     for (const auto& p : points) {
       if (file.find(p.index)) continue;
       const unsigned long long seed = batch::job_seed(plan.seed, static_cast<size_t>(p.index));
@@ -166,6 +186,12 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
         TrainingRun copy = r;
         copy.index = p.index;
         copy.kind = p.kind;
+        for (size_t j = 0; j < column.size(); ++j) {
+          copy.value[j] = r.value[column[j]];
+          copy.std_error[j] = r.std_error[column[j]];
+        }
+        copy.value.resize(column.size());
+        copy.std_error.resize(column.size());
         file.runs.push_back(std::move(copy));
         ++sum.reused_from_other;
         break;

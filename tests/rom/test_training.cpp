@@ -174,6 +174,27 @@ TEST_CASE("a killed training resumes to the runs file of an unbroken one", "[rom
   }
   CHECK(d.runs[2].kind == "heldout");
   CHECK(d.runs[2].x != a.runs[2].x);
+  // A file of an older beltlab whose trough declared fewer results resumes with its outputs; one
+  // holding an output the trough does not declare is refused, naming it.
+  rom::TrainingRuns older = a;
+  older.outputs.pop_back();
+  older.output_units.pop_back();
+  for (auto& run : older.runs) {
+    run.value.pop_back();
+    run.std_error.pop_back();
+  }
+  const fs::path plan3 = plan_with(dir, "", "");
+  rom::write_training_runs(older, dir / "older.h5");
+  const auto resumed_older =
+      run_beltlab("train " + plan3.string() + " --out " + (dir / "older.h5").string() + " --quiet");
+  CHECK(resumed_older.code == 0);
+  CHECK(rom::read_training_runs(dir / "older.h5").outputs == older.outputs);
+  older.outputs.back() = "no_such_result_N";
+  rom::write_training_runs(older, dir / "foreign.h5");
+  const auto foreign = run_beltlab("train " + plan3.string() + " --out " +
+                                   (dir / "foreign.h5").string() + " --quiet");
+  CHECK(foreign.code == 2);
+  CHECK_THAT(foreign.output, Contains("no_such_result_N"));
   // Runs of other threads (another fidelity of the same scene) are refused, naming the file.
   const fs::path threads = plan_with(dir, "threads = 1", "threads = 2");
   const auto refused_reuse =
