@@ -37,6 +37,9 @@ void add_train_command(CLI::App& app, TrainArgs& args) {
   args.command->add_option("--reuse", args.reuse,
                            "another training file of the same template and fidelity: its runs at "
                            "this plan's points (and seeds) are taken, not run again");
+  args.command->add_flag("--retry-failed", args.retry_failed,
+                         "run again the runs stored as failed (unstable), e.g. after a fix of the "
+                         "full model");
   args.command->add_flag("--overwrite", args.overwrite,
                          "start the training file anew (default: resume it)");
   args.command->add_flag("--quiet", args.quiet, "no progress lines");
@@ -66,6 +69,7 @@ int run_train(const TrainArgs& args) {
   o.out = args.out;
   o.overwrite = args.overwrite;
   o.reuse = args.reuse;
+  o.retry_failed = args.retry_failed;
   o.threads = args.threads;
   o.adaptive = args.adaptive;
   o.adaptive_base = args.adaptive_base;

@@ -13,7 +13,8 @@ struct TrainArgs {
   int threads = 0;
   int adaptive = 0, adaptive_base = 0;
   bool overwrite = false, quiet = false;
-  bool list = false;  // print the plan's design points and stop
+  bool retry_failed = false;  // run the stored failed runs again
+  bool list = false;          // print the plan's design points and stop
   CLI::App* command = nullptr;
 };
 

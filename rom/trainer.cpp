@@ -124,6 +124,8 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
     file.outputs = stored.outputs;
     file.output_units = stored.output_units;
     file.runs = std::move(stored.runs);
+    if (options.retry_failed)
+      std::erase_if(file.runs, [](const TrainingRun& r) { return r.failed; });
   }
 
   // The plan's points: the training set, then the held-out set; each run's seed depends on its
@@ -182,7 +184,7 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
       if (file.find(p.index)) continue;
       const unsigned long long seed = batch::job_seed(plan.seed, static_cast<size_t>(p.index));
       for (const TrainingRun& r : other.runs) {
-        if (r.x != p.x || r.seed != seed) continue;
+        if (r.x != p.x || r.seed != seed || (r.failed && options.retry_failed)) continue;
         TrainingRun copy = r;
         copy.index = p.index;
         copy.kind = p.kind;

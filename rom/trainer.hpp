@@ -28,6 +28,9 @@ struct TrainOptions {
   /// and seed. A plan grown or shrunk (more or fewer Sobol' points, whose sequence is the same)
   /// so reuses every run it shares with the file. Empty: none.
   std::filesystem::path reuse;
+  /// Run again the runs stored as failed (in the file and in `reuse`), e.g. after a fix of the
+  /// full model: a run that stopped unstable is otherwise kept as it is.
+  bool retry_failed = false;
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
   bool IsValid(std::string* why) const;
 };

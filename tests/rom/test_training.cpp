@@ -195,6 +195,28 @@ TEST_CASE("a killed training resumes to the runs file of an unbroken one", "[rom
                                    (dir / "foreign.h5").string() + " --quiet");
   CHECK(foreign.code == 2);
   CHECK_THAT(foreign.output, Contains("no_such_result_N"));
+  // A run stored as failed is kept on resume, and run again with --retry-failed (after a fix of
+  // the full model): then it is the unbroken run, to the bit.
+  rom::TrainingRuns with_failed = a;
+  with_failed.runs[1].failed = true;
+  with_failed.runs[1].error = "a stand-in failure";
+  with_failed.runs[1].value.assign(a.outputs.size(), NAN);
+  rom::write_training_runs(with_failed, dir / "failed.h5");
+  // Exit 5: the file holds a failed run.
+  REQUIRE(
+      run_beltlab("train " + plan3.string() + " --out " + (dir / "failed.h5").string() + " --quiet")
+          .code == 5);
+  CHECK(rom::read_training_runs(dir / "failed.h5").runs[1].failed);
+  REQUIRE(run_beltlab("train " + plan3.string() + " --out " + (dir / "failed.h5").string() +
+                      " --retry-failed --quiet")
+              .code == 0);
+  const rom::TrainingRuns retried = rom::read_training_runs(dir / "failed.h5");
+  REQUIRE(retried.runs.size() == a.runs.size());
+  CHECK_FALSE(retried.runs[1].failed);
+  for (size_t j = 0; j < a.outputs.size(); ++j) {
+    const double x = a.runs[1].value[j], y = retried.runs[1].value[j];
+    CHECK(((std::isnan(x) && std::isnan(y)) || x == y));
+  }
   // Runs of other threads (another fidelity of the same scene) are refused, naming the file.
   const fs::path threads = plan_with(dir, "threads = 1", "threads = 2");
   const auto refused_reuse =
