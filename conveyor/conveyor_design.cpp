@@ -4,18 +4,12 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "design_keys.hpp"
 
 namespace beltlab::conveyor {
 
 namespace {
-
-std::string text(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 /// A baselines/ message names its own parameters (free_belt_edge_m); the design's user knows the
 /// design keys (bulk.free_edge): both are named.
@@ -54,41 +48,42 @@ bool ConveyorDesign::IsValid(std::string* why) const {
     const bool above = s.min_inclusive ? v >= s.min : v > s.min;
     const bool below = s.max_inclusive ? v <= s.max : v < s.max;
     if (!std::isfinite(v) || !above || !below)
-      return fail(why, s.path + " = " + text(v) + " " + s.unit + ": allowed " + s.range_text());
+      return fail(why,
+                  s.path + " = " + number_text(v) + " " + s.unit + ": allowed " + s.range_text());
   }
   if (!(operation.gravity_m_s2 > 0) || !std::isfinite(operation.gravity_m_s2))
-    return fail(why, "gravity = " + text(operation.gravity_m_s2) + " m/s2: allowed > 0");
+    return fail(why, "gravity = " + number_text(operation.gravity_m_s2) + " m/s2: allowed > 0");
   // The belt must lie on all three rolls (trough_rig.cpp makes the same checks for the FEM).
   const double reach = 3 * station.roll_length_m + 2 * station.roll_gap_m;
   if (belt.width_m > reach)
-    return fail(why, "belt.width = " + text(belt.width_m) +
+    return fail(why, "belt.width = " + number_text(belt.width_m) +
                          " m is wider than the station's "
                          "three rolls (" +
-                         text(reach) +
+                         number_text(reach) +
                          " m); allowed at most 3 trough.roll.length + 2 trough.roll_gap");
   if (0.5 * belt.width_m <= 0.5 * station.roll_length_m + station.roll_gap_m)
-    return fail(why, "belt.width = " + text(belt.width_m) +
+    return fail(why, "belt.width = " + number_text(belt.width_m) +
                          " m: the belt does not reach the side rolls; allowed belt.width > "
                          "trough.roll.length + 2 trough.roll_gap");
   if (belt.vxy * belt.vxy >= belt.Ex_Pa / belt.Ey_Pa)
-    return fail(why, "belt.vxy = " + text(belt.vxy) +
+    return fail(why, "belt.vxy = " + number_text(belt.vxy) +
                          ": an orthotropic membrane needs vxy^2 < belt.Ex / belt.Ey = " +
-                         text(belt.Ex_Pa / belt.Ey_Pa));
+                         number_text(belt.Ex_Pa / belt.Ey_Pa));
   if (bulk.wall_friction_angle_deg > bulk.internal_friction_angle_deg)
-    return fail(why, "bulk.wall_friction_angle = " + text(bulk.wall_friction_angle_deg) +
+    return fail(why, "bulk.wall_friction_angle = " + number_text(bulk.wall_friction_angle_deg) +
                          " deg: allowed at most bulk.internal_friction_angle = " +
-                         text(bulk.internal_friction_angle_deg) + " deg");
+                         number_text(bulk.internal_friction_angle_deg) + " deg");
   if (belt.bottom_cover_m + belt.top_cover_m >= belt.thickness_m)
     return fail(why, "belt.top_cover + belt.bottom_cover = " +
-                         text(belt.top_cover_m + belt.bottom_cover_m) +
-                         " m: allowed below belt.thickness = " + text(belt.thickness_m) +
+                         number_text(belt.top_cover_m + belt.bottom_cover_m) +
+                         " m: allowed below belt.thickness = " + number_text(belt.thickness_m) +
                          " m (the carcass lies between them)");
   // The Eulerian belt is tensioned by T - m'_B v^2 (docs/fem.md); it must stay taut.
   const double centrifugal =
       belt.mass_per_length_kg_m() * operation.belt_speed_m_s * operation.belt_speed_m_s;
   if (!(operation.pretension_N > centrifugal))
-    return fail(why, "trough.pretension = " + text(operation.pretension_N) +
-                         " N is not above m'_B v^2 = " + text(centrifugal) +
+    return fail(why, "trough.pretension = " + number_text(operation.pretension_N) +
+                         " N is not above m'_B v^2 = " + number_text(centrifugal) +
                          " N; allowed T > m'_B v^2 at belt.speed");
   try {
     baselines::trough_cross_section(trough_geometry());

@@ -5,18 +5,12 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "rom/output_baselines.hpp"
 
 namespace beltlab::designer {
 
 namespace {
-
-std::string text(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 // The ROM output and the baseline behind each designer output.
 struct OutputSource {
@@ -67,11 +61,12 @@ std::vector<std::string> differing_scene_keys(const conveyor::ConveyorDesign& de
     const double a = conveyor::design_value(design, k.spec.path);
     const double b = conveyor::design_value(reference, k.spec.path);
     if (differs(a, b))
-      out.push_back(k.spec.path + " = " + text(a) + " " + k.spec.unit + " (" + text(b) + ")");
+      out.push_back(k.spec.path + " = " + number_text(a) + " " + k.spec.unit + " (" +
+                    number_text(b) + ")");
   }
   if (differs(design.operation.gravity_m_s2, reference.operation.gravity_m_s2))
-    out.push_back("gravity = " + text(design.operation.gravity_m_s2) + " m/s2 (" +
-                  text(reference.operation.gravity_m_s2) + ")");
+    out.push_back("gravity = " + number_text(design.operation.gravity_m_s2) + " m/s2 (" +
+                  number_text(reference.operation.gravity_m_s2) + ")");
   return out;
 }
 
@@ -96,7 +91,7 @@ std::vector<std::string> BaselineConveyorModel::outside_validity(
     if (k == "trough.idler_spacing" || k == "trough.pretension") return {};
   const auto sag = conveyor::din_sag(design.to_baseline_inputs());
   if (sag.valid) return {};
-  return {"DIN 22101 sag ratio " + text(sag.sag_ratio) +
+  return {"DIN 22101 sag ratio " + number_text(sag.sag_ratio) +
           " above 0.02, where the parabola and Hettler's eq. (3) hold (seed 001)"};
 }
 

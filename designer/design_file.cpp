@@ -5,6 +5,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "rom/training_plan.hpp"
 
 namespace beltlab::designer {
@@ -12,13 +13,6 @@ namespace beltlab::designer {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string text(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 io::KeySpec optional(io::KeySpec k) {
   k.required = false;
@@ -206,7 +200,8 @@ DesignFile read_design_file(const fs::path& file, const std::vector<io::Override
           if (std::abs(e.width_m - s.base.belt.width_m) <= 5e-4) names.push_back(e.name);
         if (names.empty())
           throw InputError("belt_choice.catalogue " + f.belt_catalogue.string() +
-                           " has no belt of belt.width = " + text(s.base.belt.width_m) + " m");
+                           " has no belt of belt.width = " + number_text(s.base.belt.width_m) +
+                           " m");
       }
       for (const auto& n : names)
         f.belts.push_back(belt_option_of(find_belt(catalogue, n, s.base.belt.width_m),
@@ -302,9 +297,10 @@ DesignFile read_design_file(const fs::path& file, const std::vector<io::Override
     k.quick_transport_time_s = q.real("transport_time");
     k.quick_measure_time_s = q.real("measure_time");
     if (k.quick_measure_time_s > k.quick_transport_time_s)
-      throw InputError("check.quick.measure_time = " + text(k.quick_measure_time_s) +
+      throw InputError("check.quick.measure_time = " + number_text(k.quick_measure_time_s) +
                        " s: allowed at most check.quick.transport_time = " +
-                       text(k.quick_transport_time_s) + " s (the window is part of the transport)");
+                       number_text(k.quick_transport_time_s) +
+                       " s (the window is part of the transport)");
     return std::move(f);
   });
 }
@@ -333,10 +329,10 @@ void check_against_rom(const DesignFile& f, const ReducedConveyorModel& rom) {
     const double lo = m.range_min(static_cast<std::size_t>(i)),
                  hi = m.range_max(static_cast<std::size_t>(i));
     if (v.lower < lo || v.upper > hi)
-      throw InputError(where + "variables." + v.name + ": [" + text(v.lower) + ", " +
-                       text(v.upper) + "] " + v.unit +
-                       " leaves the reduced model's training range [" + text(lo) + ", " + text(hi) +
-                       "] " + v.unit);
+      throw InputError(where + "variables." + v.name + ": [" + number_text(v.lower) + ", " +
+                       number_text(v.upper) + "] " + v.unit +
+                       " leaves the reduced model's training range [" + number_text(lo) + ", " +
+                       number_text(hi) + "] " + v.unit);
   }
   // Held ROM variables of the file's own design (a catalogue belt's are checked per belt).
   const std::vector<std::string> free = free_keys(f.settings);
@@ -351,9 +347,10 @@ void check_against_rom(const DesignFile& f, const ReducedConveyorModel& rom) {
     if (skip) continue;
     const double v = conveyor::design_value(f.settings.base, m.variables()[i]);
     if (v < m.range_min(i) || v > m.range_max(i))
-      throw InputError(where + m.variables()[i] + " = " + text(v) + " " + m.variable_units()[i] +
+      throw InputError(where + m.variables()[i] + " = " + number_text(v) + " " +
+                       m.variable_units()[i] +
                        " (held) is outside the reduced model's training range [" +
-                       text(m.range_min(i)) + ", " + text(m.range_max(i)) + "]");
+                       number_text(m.range_min(i)) + ", " + number_text(m.range_max(i)) + "]");
   }
   // Every other trough-scene input: the ROM's base design.
   for (const auto& k : m.variables()) ignore.push_back(k);

@@ -8,17 +8,11 @@
 #include "baselines/input_checks.hpp"
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace beltlab::designer {
 
 namespace {
-
-std::string text(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 // The belt's contact length on the middle roll and on a side roll: the middle roll is covered
 // over its length (the belt reaches the side rolls, ConveyorDesign::IsValid), a side roll from
@@ -63,8 +57,8 @@ const std::vector<VariableName>& design_variable_names() {
 
 BeltOption belt_option_of(const BeltEntry& e, double design_width_m, double kelvin_voigt_time_s) {
   if (std::abs(e.width_m - design_width_m) > 5e-4)
-    throw InputError("belt '" + e.name + "' is " + text(e.width_m) +
-                     " m wide; the design's belt.width is " + text(design_width_m) + " m");
+    throw InputError("belt '" + e.name + "' is " + number_text(e.width_m) +
+                     " m wide; the design's belt.width is " + number_text(design_width_m) + " m");
   BeltOption o;
   o.name = e.name;
   o.from_catalogue = true;
@@ -92,7 +86,7 @@ void DesignSettings::validate() const {
   using baselines::require_in_range;
   if (std::string why; !base.IsValid(&why)) throw InputError("the base design: " + why);
   if (!(base.operation.belt_speed_m_s > 0))
-    throw InputError("belt.speed = " + text(base.operation.belt_speed_m_s) +
+    throw InputError("belt.speed = " + number_text(base.operation.belt_speed_m_s) +
                      " m/s: the designer needs a running belt, allowed > 0");
   require_in_range("constraints.sag_ratio_max", sag_ratio_limit, 0.0, 0.1, "-", true);
   require_in_range("din22101.friction_coefficient", din_friction_coefficient, 0.0, 0.1, "-", true);
@@ -103,13 +97,14 @@ void DesignSettings::validate() const {
                      " rolls per station; the trough is a three-roll station");
   if (std::abs(idler.roll_diameter_m - base.station.roll_diameter_m) > 1e-6)
     throw InputError("idler class '" + idler.name + "' has rolls of " +
-                     text(idler.roll_diameter_m) + " m; the design's trough.roll.diameter is " +
-                     text(base.station.roll_diameter_m) + " m");
+                     number_text(idler.roll_diameter_m) +
+                     " m; the design's trough.roll.diameter is " +
+                     number_text(base.station.roll_diameter_m) + " m");
   for (const auto& v : variables) {
     if (v.fixed) continue;
     if (!(std::isfinite(v.lower) && std::isfinite(v.upper) && v.lower < v.upper))
-      throw InputError("variables." + v.name + ": min = " + text(v.lower) + " " + v.unit +
-                       " must be below max = " + text(v.upper) + " " + v.unit);
+      throw InputError("variables." + v.name + ": min = " + number_text(v.lower) + " " + v.unit +
+                       " must be below max = " + number_text(v.upper) + " " + v.unit);
   }
 }
 
@@ -121,8 +116,8 @@ DesignProblem::DesignProblem(DesignSettings settings, BeltOption belt, bool mode
   settings_.cost.validate();
   belt_.bottom_cover.validate();
   if (!(belt_.safety_factor >= 1))
-    throw InputError("belt '" + belt_.name + "': safety factor " + text(belt_.safety_factor) +
-                     ", allowed >= 1");
+    throw InputError("belt '" + belt_.name + "': safety factor " +
+                     number_text(belt_.safety_factor) + ", allowed >= 1");
 
   const conveyor::ConveyorDesign base = design_at({});
   for (std::size_t j = 0; j < settings_.variables.size(); ++j) {

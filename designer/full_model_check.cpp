@@ -11,22 +11,10 @@ namespace beltlab::designer {
 
 namespace {
 
-constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % quantile of the normal distribution
-
-ModelOutputs as_outputs(const TruthResult& t) {
-  ModelOutputs y;
-  y.mean = t.value;
-  for (std::size_t i = 0; i < t.value.size(); ++i) {
-    y.lower95.push_back(t.value[i] - kZ95 * t.standard_error[i]);
-    y.upper95.push_back(t.value[i] + kZ95 * t.standard_error[i]);
-  }
-  return y;
-}
-
 // The truth's design point and its constraint verdicts.
 void judge_truth(const DesignProblem& problem, const std::vector<double>& x, const TruthResult& t,
                  FullModelCheck& c) {
-  c.truth_point = problem.evaluate(problem.design_at(x), as_outputs(t));
+  c.truth_point = problem.evaluate(problem.design_at(x), truth_as_outputs(t));
   c.truth_feasible = true;
   for (std::size_t i = 0; i < problem.constraints().size(); ++i) {
     const auto& k = problem.constraints()[i];

@@ -8,10 +8,6 @@
 
 namespace beltlab::designer {
 
-namespace {
-
-constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % quantile of the normal distribution
-
 ModelOutputs truth_as_outputs(const TruthResult& t) {
   ModelOutputs y;
   y.mean = t.value;
@@ -21,6 +17,8 @@ ModelOutputs truth_as_outputs(const TruthResult& t) {
   }
   return y;
 }
+
+namespace {
 
 double max_scaled_constraint(const ManagedProblem& p, const std::vector<double>& x,
                              const ModelOutputs& y) {

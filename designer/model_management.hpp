@@ -31,6 +31,13 @@ struct TruthResult {
   std::vector<double> value, standard_error;
 };
 
+/// The two-sided 95 % quantile of the normal distribution.
+inline constexpr double kZ95 = 1.959963984540054;
+
+/// A truth run as model outputs: its value, and its 95 % bounds from its standard error (the
+/// normal quantile 1.96: a window mean over many batches).
+ModelOutputs truth_as_outputs(const TruthResult& t);
+
 /// A cheap model with uncertainty that can take truth points and be refitted.
 class Surrogate {
  public:

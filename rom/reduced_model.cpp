@@ -5,6 +5,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
 #include "fullmodel/io/isolated_reader.hpp"
 #include "fullmodel/io/output_files.hpp"
@@ -19,13 +20,6 @@ namespace {
 
 /// The two-sided 95 % normal quantile.
 constexpr double kZ95 = 1.959963984540054;
-
-std::string text(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 /// Relative errors |p - o| / o of predictions p against observations o (o > 0): RMS and max.
 std::pair<double, double> relative_errors(const std::vector<double>& predicted,
@@ -67,7 +61,8 @@ Eigen::VectorXd ReducedModel::unit_point(const std::vector<double>& x) const {
   for (size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) throw InputError(variables_[i] + ": not a finite value");
     if (log_[i]) {
-      if (!(x[i] > 0)) throw InputError(variables_[i] + " = " + text(x[i]) + ": allowed > 0");
+      if (!(x[i] > 0))
+        throw InputError(variables_[i] + " = " + number_text(x[i]) + ": allowed > 0");
       u[i] = (std::log(x[i]) - std::log(min_[i])) / (std::log(max_[i]) - std::log(min_[i]));
     } else {
       u[i] = (x[i] - min_[i]) / (max_[i] - min_[i]);
@@ -106,9 +101,9 @@ std::vector<std::string> ReducedModel::outside_training_range(const std::vector<
   std::vector<std::string> out;
   for (size_t i = 0; i < x.size() && i < variables_.size(); ++i)
     if (x[i] < min_[i] || x[i] > max_[i])
-      out.push_back(variables_[i] + " = " + text(x[i]) + " " + units_[i] +
-                    " is outside the training range [" + text(min_[i]) + ", " + text(max_[i]) +
-                    "]");
+      out.push_back(variables_[i] + " = " + number_text(x[i]) + " " + units_[i] +
+                    " is outside the training range [" + number_text(min_[i]) + ", " +
+                    number_text(max_[i]) + "]");
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/scene_config.hpp"
 #include "fullmodel/io/scene_schema.hpp"
@@ -19,13 +20,6 @@ namespace beltlab::rom {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string text_of(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 /// FNV-1a, 64 bit, as hex: identifies a plan's content (not a cryptographic hash).
 std::string fnv1a_hex(const std::string& s) {
@@ -74,15 +68,15 @@ bool TrainingPlan::IsValid(std::string* why) const {
   if (name.empty()) return fail("plan: a name is required");
   if (variables.empty()) return fail("[variables]: at least one design variable is required");
   if (runs < 0 || heldout_runs < 0)
-    return fail("runs = " + std::to_string(runs) + ", heldout_runs = " +
-                std::to_string(heldout_runs) + ": allowed >= 0");
+    return fail("runs = " + std::to_string(runs) +
+                ", heldout_runs = " + std::to_string(heldout_runs) + ": allowed >= 0");
   // A plan of held-out runs only (a reference at a finer fidelity, say) is allowed; a plan
   // without any run, or with one training run (no model fits one run), is not.
   if (runs + heldout_runs == 0)
-    return fail("runs = 0 and heldout_runs = 0: a plan without runs (allowed: runs >= 2, or "
-                "runs = 0 with heldout_runs >= 1)");
-  if (runs == 1)
-    return fail("runs = 1: allowed 0 (held-out runs only) or at least 2");
+    return fail(
+        "runs = 0 and heldout_runs = 0: a plan without runs (allowed: runs >= 2, or "
+        "runs = 0 with heldout_runs >= 1)");
+  if (runs == 1) return fail("runs = 1: allowed 0 (held-out runs only) or at least 2");
   if (threads < 1) return fail("threads = " + std::to_string(threads) + ": allowed >= 1");
   for (size_t i = 0; i < variables.size(); ++i) {
     const PlanVariable& v = variables[i];
@@ -90,10 +84,10 @@ bool TrainingPlan::IsValid(std::string* why) const {
     for (size_t j = 0; j < i; ++j)
       if (variables[j].key == v.key) return fail(where + ": given twice");
     if (!(v.min < v.max))
-      return fail(where + ": min = " + text_of(v.min) + " is not below max = " + text_of(v.max) +
-                  " (a reversed or empty range)");
+      return fail(where + ": min = " + number_text(v.min) +
+                  " is not below max = " + number_text(v.max) + " (a reversed or empty range)");
     if (v.log_scale && !(v.min > 0))
-      return fail(where + ": log = true needs min > 0 (it is " + text_of(v.min) + ")");
+      return fail(where + ": log = true needs min > 0 (it is " + number_text(v.min) + ")");
     if (v.why.empty())
       return fail(where + ".why: say why the range covers practice (the range's source)");
     // Both corners of the range must be valid designs of the base.
@@ -101,7 +95,7 @@ bool TrainingPlan::IsValid(std::string* why) const {
       conveyor::ConveyorDesign d = base;
       conveyor::set_design_value(d, v.key, x);
       if (std::string w; !d.IsValid(&w))
-        return fail(where + ": the base design with " + v.key + " = " + text_of(x) +
+        return fail(where + ": the base design with " + v.key + " = " + number_text(x) +
                     " is not a valid conveyor: " + w);
     }
   }

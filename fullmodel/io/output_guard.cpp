@@ -4,16 +4,11 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace beltlab::io {
 
 namespace {
-
-std::string text(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 // Depth first through tables and arrays; `path` is the dotted key (array elements by index).
 std::string first_in_node(const toml::node& n, const std::string& path) {
@@ -26,7 +21,7 @@ std::string first_in_node(const toml::node& n, const std::string& path) {
     for (size_t i = 0; i < a->size(); ++i)
       if (auto s = first_in_node(*a->get(i), path + "." + std::to_string(i)); !s.empty()) return s;
   } else if (const auto* f = n.as_floating_point()) {
-    if (!std::isfinite(f->get())) return "result '" + path + "' = " + text(f->get());
+    if (!std::isfinite(f->get())) return "result '" + path + "' = " + number_text(f->get());
   }
   return {};
 }
@@ -41,18 +36,18 @@ std::string first_non_finite_output(const io::RunRecord& r) {
     for (size_t i = 0; i < d.size(); ++i)
       if (!std::isfinite(d[i]))
         return "series '" + ts.name() + "' column '" + ts.columns()[i % nc] + "' row " +
-               std::to_string(i / nc) + " = " + text(d[i]);
+               std::to_string(i / nc) + " = " + number_text(d[i]);
   }
   for (const auto& f : r.fields)
     for (size_t i = 0; i < f.data.size(); ++i)
       if (!std::isfinite(f.data[i]))
-        return "field '" + f.path + "' entry " + std::to_string(i) + " = " + text(f.data[i]);
+        return "field '" + f.path + "' entry " + std::to_string(i) + " = " + number_text(f.data[i]);
   const std::pair<const char*, double> stats[] = {
       {"dt_s", r.stats.dt_s},
       {"wall_time_s", r.stats.wall_time_s},
       {"particle_steps_per_s", r.stats.particle_steps_per_s}};
   for (const auto& [name, v] : stats)
-    if (!std::isfinite(v)) return std::string("run statistic '") + name + "' = " + text(v);
+    if (!std::isfinite(v)) return std::string("run statistic '") + name + "' = " + number_text(v);
   return {};
 }
 
