@@ -44,6 +44,8 @@ toml::table validation_table(const rom::OutputValidation& v) {
                      {"coverage_95_high", v.coverage_95_high},
                      {"heldout_coverage_95", v.heldout_coverage_95},
                      {"rms_standardised_residual", v.rms_standardised_residual},
+                     {"interval_scale", v.interval_scale},
+                     {"coverage_95_unscaled", v.coverage_95_unscaled},
                      {"fit", v.fit_report}};
 }
 
@@ -95,15 +97,26 @@ int run_fit(const FitArgs& args, const std::string& command_line) {
   model.write(args.out);
   std::printf("fit %s: %zu outputs of plan %s, %.1f s\n", args.runs.c_str(), model.outputs().size(),
               model.plan_name().c_str(), fit_s);
-  std::printf("  %-28s %6s %10s %10s %10s %10s %9s\n", "output", "runs", "cv rms", "held rms",
-              "held max", "baseline", "cover95");
+  // The baseline's error and the held-out columns are on the held-out runs; "-" without any.
+  std::printf("  %-32s %5s %8s %8s %8s %8s %8s %7s %8s %6s\n", "output", "runs", "cv rms",
+              "base cv", "held rms", "held max", "base held", "cover95", "held cov", "scale");
   toml::table outputs;
   for (const auto& om : model.outputs()) {
     const auto& v = om.validation;
-    std::printf("  %-28s %6d %9.2f%% %9.2f%% %9.2f%% %9.2f%% %8.2f\n", om.output.name.c_str(),
-                v.training_runs, 100 * v.cv_rms_relative_error, 100 * v.heldout_rms_relative_error,
-                100 * v.heldout_max_relative_error, 100 * v.baseline_heldout_rms_relative_error,
-                v.coverage_95);
+    const auto percent = [&](double x) {
+      char b[32];
+      if (v.heldout_runs == 0) return std::string("-");
+      std::snprintf(b, sizeof b, "%.2f%%", 100 * x);
+      return std::string(b);
+    };
+    std::printf(
+        "  %-32s %5d %7.2f%% %7.2f%% %8s %8s %8s %7.2f %8s %6.2f\n", om.output.name.c_str(),
+        v.training_runs, 100 * v.cv_rms_relative_error, 100 * v.baseline_cv_rms_relative_error,
+        percent(v.heldout_rms_relative_error).c_str(),
+        percent(v.heldout_max_relative_error).c_str(),
+        percent(v.baseline_heldout_rms_relative_error).c_str(), v.coverage_95,
+        v.heldout_runs == 0 ? "-" : (std::to_string(v.heldout_coverage_95).substr(0, 4)).c_str(),
+        v.interval_scale);
     toml::table t = validation_table(v);
     t.insert("unit", om.output.unit);
     t.insert("baseline", rom::baseline_name(om.output.baseline));

@@ -135,7 +135,7 @@ std::vector<OutputPrediction> ReducedModel::predict_design(
     const Prediction p = outputs_[j].gp.predict(u);
     OutputPrediction& o = out[j];
     o.baseline = b[static_cast<int>(outputs_[j].output.baseline)];
-    o.log_sd = std::sqrt(p.observation_variance);
+    o.log_sd = std::sqrt(p.observation_variance) * outputs_[j].validation.interval_scale;
     o.value = o.baseline * std::exp(p.mean);
     o.lower_95 = o.baseline * std::exp(p.mean - kZ95 * o.log_sd);
     o.upper_95 = o.baseline * std::exp(p.mean + kZ95 * o.log_sd);
@@ -164,7 +164,8 @@ ReducedModel::Batch ReducedModel::predict_batch(const Eigen::MatrixXd& x) const 
   for (size_t j = 0; j < outputs_.size(); ++j) {
     const BatchPrediction p = outputs_[j].gp.predict_batch(u);
     const Eigen::Index c = static_cast<Eigen::Index>(j);
-    const Eigen::ArrayXd sd = p.observation_variance.array().sqrt();
+    const Eigen::ArrayXd sd =
+        p.observation_variance.array().sqrt() * outputs_[j].validation.interval_scale;
     out.value.col(c) = b.col(c).array() * p.mean.array().exp();
     out.lower_95.col(c) = b.col(c).array() * (p.mean.array() - kZ95 * sd).exp();
     out.upper_95.col(c) = b.col(c).array() * (p.mean.array() + kZ95 * sd).exp();
@@ -288,11 +289,21 @@ ReducedModel ReducedModel::fit(const TrainingRuns& runs, const ReducedModelOptio
     std::tie(v.cv_rms_relative_error, v.cv_max_relative_error) = relative_errors(pred, obs);
     v.baseline_cv_rms_relative_error = relative_errors(base_pred, obs).first;
     // Coverage of the observed value (its own noise is in the predictive variance).
-    v.coverage_n = cv.predictions.metrics.points;
-    v.coverage_95 = cv.predictions.metrics.coverage_95;
-    v.coverage_95_low = cv.predictions.metrics.coverage_95_low;
-    v.coverage_95_high = cv.predictions.metrics.coverage_95_high;
     v.rms_standardised_residual = cv.predictions.metrics.rms_standardised_residual;
+    v.coverage_95_unscaled = cv.predictions.metrics.coverage_95;
+    v.interval_scale = std::max(1.0, v.rms_standardised_residual);
+    const double scale2 = v.interval_scale * v.interval_scale;
+    // The predictive variance of the observed value: the run's own noise is not scaled.
+    const auto scaled_variance = [&](const OutOfSamplePredictions& p, const TrainingData& t) {
+      return Eigen::VectorXd(scale2 * (p.predictive_variance - t.noise_variance) +
+                             t.noise_variance);
+    };
+    const ValidationMetrics cvm =
+        validation_metrics(data.y, cv.predictions.mean, scaled_variance(cv.predictions, data));
+    v.coverage_n = cvm.points;
+    v.coverage_95 = cvm.coverage_95;
+    v.coverage_95_low = cvm.coverage_95_low;
+    v.coverage_95_high = cvm.coverage_95_high;
 
     if (!held_rows.empty()) {
       const TrainingData test = data_of(heldout, b_held, held_rows);
@@ -308,7 +319,8 @@ ReducedModel ReducedModel::fit(const TrainingRuns& runs, const ReducedModelOptio
       std::tie(v.heldout_rms_relative_error, v.heldout_max_relative_error) =
           relative_errors(hpred, hobs);
       v.baseline_heldout_rms_relative_error = relative_errors(hbase, hobs).first;
-      v.heldout_coverage_95 = hp.metrics.coverage_95;
+      v.heldout_coverage_95 =
+          validation_metrics(test.y, hp.mean, scaled_variance(hp, test)).coverage_95;
     }
     m.outputs_.push_back(std::move(om));
   }
@@ -359,7 +371,9 @@ void write_model(H5File& f, const ReducedModel& m, const std::vector<std::string
                                          v.coverage_95_low,
                                          v.coverage_95_high,
                                          v.heldout_coverage_95,
-                                         v.rms_standardised_residual};
+                                         v.rms_standardised_residual,
+                                         v.interval_scale,
+                                         v.coverage_95_unscaled};
     io::write_numbers(g, "validation", metrics, 1, PredType::NATIVE_DOUBLE, "-");
     io::write_string_dataset(g, "fit_report", v.fit_report);
     Group gp = g.createGroup("gp");
@@ -422,8 +436,8 @@ ReducedModel ReducedModel::read(const fs::path& file) {
       if (io::read_string_attribute(g, "baseline") != baseline_name(mo.baseline))
         throw InputError(what + ": output '" + name + "' has another baseline than this beltlab's");
       const auto metrics = io::read_numbers<double>(g, "validation", PredType::NATIVE_DOUBLE);
-      if (metrics.size() != 14)
-        throw InputError(what + ": outputs/" + name + "/validation does not hold 14 values");
+      if (metrics.size() != 16)
+        throw InputError(what + ": outputs/" + name + "/validation does not hold 16 values");
       OutputValidation v;
       v.training_runs = static_cast<int>(metrics[0]);
       v.heldout_runs = static_cast<int>(metrics[1]);
@@ -439,6 +453,11 @@ ReducedModel ReducedModel::read(const fs::path& file) {
       v.coverage_95_high = metrics[11];
       v.heldout_coverage_95 = metrics[12];
       v.rms_standardised_residual = metrics[13];
+      v.interval_scale = metrics[14];
+      v.coverage_95_unscaled = metrics[15];
+      if (!(std::isfinite(v.interval_scale) && v.interval_scale >= 1))
+        throw InputError(what + ": outputs/" + name + "/validation's interval scale " +
+                         number_text(v.interval_scale) + " is not a number >= 1");
       const auto report = io::read_strings(g.openDataSet("fit_report"), "fit_report");
       v.fit_report = report.empty() ? "" : report[0];
       GaussianProcess gp = read_gaussian_process(g.openGroup("gp"), what + ": outputs/" + name);

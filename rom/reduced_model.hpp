@@ -57,8 +57,16 @@ struct OutputValidation {
   int coverage_n = 0;
   double coverage_95 = 0, coverage_95_low = 0, coverage_95_high = 0;
   double heldout_coverage_95 = 0;
-  double rms_standardised_residual = 0;  // k-fold, about 1 when the intervals are right
-  std::string fit_report;                // the full fit's summary
+  double rms_standardised_residual = 0;  // k-fold, of the GP's own intervals; about 1 if right
+  /// The factor on the GP's standard deviation of log(value) in every prediction: the k-fold
+  /// RMS standardised residual where it exceeds 1 (the leave-out estimate of the process
+  /// variance, Bachoc 2013), else 1. The GP's marginal-likelihood variances over a few dozen
+  /// runs in 7 dimensions came out too small (k-fold coverage of 0.4-0.75 at a nominal 0.95).
+  /// coverage_95 is that of the scaled intervals (its scale fitted on the same residuals);
+  /// heldout_coverage_95, on runs the fit never saw, is the honest one.
+  double interval_scale = 1;
+  double coverage_95_unscaled = 0;  // k-fold coverage of the GP's own intervals
+  std::string fit_report;           // the full fit's summary
 };
 
 struct OutputModel {

@@ -44,6 +44,15 @@ TEST_CASE("the reduced model recovers a known correction of the baselines to the
     // more than 4 sd below 0.95, so only intervals that are too narrow fail it.
     CHECK(v.coverage_95 >= 0.80);
     CHECK(v.coverage_n == 40);
+    // The held-out runs never seen by the fit, against the scaled intervals: the same bound.
+    CHECK(v.heldout_coverage_95 >= 0.80);
+    // A model whose variances are right needs no scale: the RMS standardised residual of 40
+    // runs is 1 with a standard deviation of about 1 / sqrt(2 x 40) = 0.11, so a scale above
+    // 1.5 (more than 4 sd) would say the GP's own intervals are too narrow where they are not.
+    INFO("interval scale " << v.interval_scale << ", k-fold coverage of the GP's own intervals "
+                           << v.coverage_95_unscaled);
+    CHECK(v.interval_scale >= 1.0);
+    CHECK(v.interval_scale < 1.5);
   }
 }
 
