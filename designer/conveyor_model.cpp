@@ -51,7 +51,8 @@ std::vector<std::string> differing_scene_keys(const conveyor::ConveyorDesign& de
                                               const std::vector<std::string>& ignore) {
   std::vector<std::string> out;
   const auto differs = [](double a, double b) {
-    return std::abs(a - b) > 1e-12 * std::max(std::abs(a), std::abs(b));
+    // Below a part per million: the same value (catalogues give six figures).
+    return std::abs(a - b) > 1e-6 * std::max(std::abs(a), std::abs(b));
   };
   for (const auto& k : conveyor::design_keys()) {
     if (!(k.scenes & conveyor::kTroughScene)) continue;

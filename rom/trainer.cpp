@@ -171,14 +171,13 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
       throw InputError(what + " holds runs of plan '" + other.plan_name +
                        "', whose runs are not this plan's: another template or fidelity, other "
                        "variables or threads");
-    // Its outputs by name: every output of this file must be among them.
-    std::vector<size_t> column(file.outputs.size());
+    // Its outputs by name; one it does not hold (made by a beltlab whose trough declared fewer
+    // results) is absent from the reused runs (NaN), as from a run that gives none.
+    constexpr size_t kAbsent = static_cast<size_t>(-1);
+    std::vector<size_t> column(file.outputs.size(), kAbsent);
     for (size_t j = 0; j < file.outputs.size(); ++j) {
       const auto at = std::find(other.outputs.begin(), other.outputs.end(), file.outputs[j]);
-      if (at == other.outputs.end())
-        throw InputError(what + " holds no output '" + file.outputs[j] +
-                         "' (made by another beltlab): its runs cannot be taken");
-      column[j] = static_cast<size_t>(at - other.outputs.begin());
+      if (at != other.outputs.end()) column[j] = static_cast<size_t>(at - other.outputs.begin());
     }
     for (const auto& p : points) {
       if (file.find(p.index)) continue;
@@ -188,12 +187,13 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
         TrainingRun copy = r;
         copy.index = p.index;
         copy.kind = p.kind;
-        for (size_t j = 0; j < column.size(); ++j) {
-          copy.value[j] = r.value[column[j]];
-          copy.std_error[j] = r.std_error[column[j]];
-        }
-        copy.value.resize(column.size());
-        copy.std_error.resize(column.size());
+        copy.value.assign(column.size(), NAN);
+        copy.std_error.assign(column.size(), NAN);
+        for (size_t j = 0; j < column.size(); ++j)
+          if (column[j] != kAbsent) {
+            copy.value[j] = r.value[column[j]];
+            copy.std_error[j] = r.std_error[column[j]];
+          }
         file.runs.push_back(std::move(copy));
         ++sum.reused_from_other;
         break;
