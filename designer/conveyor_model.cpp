@@ -51,8 +51,9 @@ std::vector<std::string> differing_scene_keys(const conveyor::ConveyorDesign& de
                                               const std::vector<std::string>& ignore) {
   std::vector<std::string> out;
   const auto differs = [](double a, double b) {
-    // Below a part per million: the same value (catalogues give six figures).
-    return std::abs(a - b) > 1e-6 * std::max(std::abs(a), std::abs(b));
+    // Below 1e-5 relative: the same value (catalogues give six significant figures, rounding
+    // by up to 5e-6).
+    return std::abs(a - b) > 1e-5 * std::max(std::abs(a), std::abs(b));
   };
   for (const auto& k : conveyor::design_keys()) {
     if (!(k.scenes & conveyor::kTroughScene)) continue;

@@ -62,11 +62,12 @@ std::string TroughScene::summary() const {
 }
 
 void TroughScene::declare_results(io::ResultSchema& r) const {
-  r.add("load_ratio", "-", "zeta = F_middle / F_side of the measured station (seed 001 eq. 2)");
+  r.add_with_error("load_ratio", "-",
+                   "zeta = F_middle / F_side of the measured station (seed 001 eq. 2)");
   r.add("load_ratio_std", "-", "standard deviation of the load ratio's samples in the window");
-  r.add("sag_max_m", "m", "largest sag of the belt's centre line between stations");
-  r.add("sag_ratio", "-", "sag_max_m / lT");
-  r.add("sag_position_x_over_lT", "-", "position of the largest sag in the span");
+  r.add_with_error("sag_max_m", "m", "largest sag of the belt's centre line between stations");
+  r.add_with_error("sag_ratio", "-", "sag_max_m / lT");
+  r.add_with_error("sag_position_x_over_lT", "-", "position of the largest sag in the span");
   r.add("roll_reaction_sum_N", "N", "vertical roll reactions, window mean");
   r.add("roll_reaction_error", "-",
         "(roll reactions - belt and bed weight) / that weight: the bed's support");
@@ -79,12 +80,13 @@ void TroughScene::declare_results(io::ResultSchema& r) const {
   r.add("middle_normal_over_krause_hettler", "-", "middle roll load over Krause-Hettler's");
   r.add("side_inner_bearing_over_krause_hettler", "-",
         "side rolls' inner bearing load over Krause-Hettler's");
-  r.add("bulk_flexure_resistance_N", "N",
-        "bulk flexure resistance per idler spacing from the drive's power on the bulk, P / v",
-        true);
-  r.add("bulk_flexure_resistance_energy_N", "N",
-        "bulk flexure resistance per idler spacing from the bulk's dissipated power, P_diss / v",
-        true);
+  r.add_with_error(
+      "bulk_flexure_resistance_N", "N",
+      "bulk flexure resistance per idler spacing from the drive's power on the bulk, P / v", true);
+  r.add_with_error(
+      "bulk_flexure_resistance_energy_N", "N",
+      "bulk flexure resistance per idler spacing from the bulk's dissipated power, P_diss / v",
+      true);
   r.add("bulk_force_x_mean_N", "N", "the bulk's x force on the belt, window mean");
   r.add("energy_balance_error", "-", "coupled energy balance error over the window");
   r.add("force_balance_error", "-", "largest force transfer error DEM -> FEM");

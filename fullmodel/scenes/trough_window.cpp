@@ -37,15 +37,6 @@ void declare_trough_window_results(io::ResultSchema& r) {
   r.add_with_error("side_inner_bearing_N", "N",
                    "its side rolls' inner bearing force (next to the centre roll, mean of two)");
   r.add_with_error("side_outer_bearing_N", "N", "its side rolls' outer bearing force");
-  r.add("load_ratio_std_error", "-", "standard error of load_ratio (batch means)", true);
-  r.add("sag_max_std_error_m", "m", "standard error of sag_max_m (batch means)", true);
-  r.add("sag_ratio_std_error", "-", "standard error of sag_ratio (batch means)", true);
-  r.add("sag_position_x_over_lT_std_error", "-", "standard error of sag_position_x_over_lT", true);
-  r.add("bulk_flexure_resistance_std_error_N", "N",
-        "standard error of bulk_flexure_resistance_N (batch means of the drive power)", true);
-  r.add("bulk_flexure_resistance_energy_std_error_N", "N",
-        "standard error of bulk_flexure_resistance_energy_N (batch means of the dissipation)",
-        true);
   r.add_with_error("belt_flexure_resistance_N", "N",
                    "belt flexure resistance per idler spacing from the belt's damping power over "
                    "v (the model's Kelvin-Voigt damping, belt.kelvin_voigt_time)",

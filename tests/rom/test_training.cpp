@@ -11,6 +11,9 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/result_schema.hpp"
+#include "rom/output_baselines.hpp"
 #include "rom/training_plan.hpp"
 #include "rom/training_runs.hpp"
 #include "tests/cli/cli_test_support.hpp"
@@ -225,4 +228,18 @@ TEST_CASE("a killed training resumes to the runs file of an unbroken one", "[rom
   CHECK(refused_reuse.code == 2);
   CHECK_THAT(refused_reuse.output, Contains("--reuse") && Contains("are not this plan's"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("every output the reduced model fits carries the trough's standard error", "[rom]") {
+  // The fit takes each run's standard error as its known noise (docs/rom.md): an output whose
+  // declaration lacks its error key would be read without one, and its noise left to the
+  // nugget. The key follows std_error_key_of (the unit suffix last).
+  const io::ResultSchema& declared = fullmodel::scene_results("trough");
+  for (const auto& o : rom::modelled_outputs()) {
+    INFO(o.name);
+    const io::ResultSpec* spec = declared.find(o.name);
+    REQUIRE(spec != nullptr);
+    CHECK(spec->std_error_key == io::std_error_key_of(o.name));
+    CHECK(declared.find(spec->std_error_key) != nullptr);
+  }
 }
