@@ -22,13 +22,16 @@ void add_report_command(CLI::App& app, ReportArgs& a) {
   const auto common = [&](CLI::App* c) {
     c->add_option("--json", a.json, "JSON report");
     c->add_option("--png", a.png, "plot (PNG)");
-    c->add_option("--folds", a.folds, "k of the k-fold cross-validation")->check(CLI::Range(2, 100));
+    c->add_option("--folds", a.folds, "k of the k-fold cross-validation")
+        ->check(CLI::Range(2, 100));
     c->add_option("--seed", a.seed, "folds and the optimiser's starts");
     c->add_flag("--overwrite", a.overwrite, "replace existing output files");
   };
   a.error_vs_time = a.command->add_subcommand(
       "error-vs-time", "every model level's error against the finest, and its time per evaluation");
-  a.error_vs_time->add_option("--reference", a.reference, "finest training file (held-out runs)")
+  a.error_vs_time
+      ->add_option("--reference", a.reference,
+                   "[NAME=]FILE: the finest level's training file (its held-out runs)")
       ->required();
   a.error_vs_time->add_option("--level", a.levels, "NAME=FILE, another fidelity (repeatable)");
   a.error_vs_time->add_option("--rom", a.rom, "reduced model file")->required();
@@ -67,9 +70,13 @@ void print_levels(const toml::array& rows) {
                 t["wall_time_per_evaluation_s"].value_or(0.0));
     for (const auto& n : names) {
       const auto* o = t["outputs"][n].as_table();
-      const double e = o ? (*o)["rms_relative_error"].value_or(
-                               (*o)["rms_relative_std_error"].value_or(0.0))
-                         : 0.0;
+      // No value where no run gave one (a level without the output, runs without errors).
+      if (!o || (*o)["n"].value_or(0) == 0) {
+        std::printf(" %14s", "-");
+        continue;
+      }
+      const double e =
+          (*o)["rms_relative_error"].value_or((*o)["rms_relative_std_error"].value_or(0.0));
       std::printf(" %13.2f%%", 100 * e);
     }
     std::printf("\n");
@@ -100,7 +107,13 @@ int run_report(const ReportArgs& a, const std::string& command_line) {
                      {"command_line", command_line},
                      {"created_utc", io::utc_now_iso8601()}};
   if (*a.error_vs_time) {
-    const rom::FidelityLevel reference{"reference", rom::read_training_runs(a.reference)};
+    // --reference NAME=FILE or FILE (named "reference").
+    const auto eq_at = a.reference.find('=');
+    const rom::FidelityLevel reference =
+        eq_at == std::string::npos
+            ? rom::FidelityLevel{"reference", rom::read_training_runs(a.reference)}
+            : rom::FidelityLevel{a.reference.substr(0, eq_at),
+                                 rom::read_training_runs(a.reference.substr(eq_at + 1))};
     std::vector<rom::FidelityLevel> levels;
     for (const auto& l : a.levels) {
       const auto eq = l.find('=');

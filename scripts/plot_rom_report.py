@@ -33,7 +33,7 @@ def error_vs_time(r, out):
         for i, lv in enumerate(levels):
             o = lv["outputs"].get(name, {})
             e = o.get("rms_relative_error", o.get("rms_relative_std_error"))
-            if e is None or e <= 0:
+            if e is None or e <= 0 or o.get("n", 0) == 0:
                 continue
             ax.loglog(lv["wall_time_per_evaluation_s"], e, markers[i % len(markers)],
                       label=lv["level"])
