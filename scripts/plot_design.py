@@ -16,17 +16,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_common import save  # noqa: E402
 
 PARTS = [("bulk_flexure_N_per_m", "bulk flexure"), ("belt_flexure_N_per_m", "belt flexure"),
          ("indentation_N_per_m", "indentation"), ("idler_rotating_N_per_m", "idler rotating")]
-
-
-def save(fig, folder, name):
-    path = os.path.join(folder, name)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    print(path)
 
 
 def plot_pareto(report, folder):

@@ -15,6 +15,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_common import finish_panels  # noqa: E402
 
 
 def panels(n):
@@ -41,12 +42,8 @@ def error_vs_time(r, out):
         ax.set_xlabel("wall time per evaluation (s)")
         ax.set_ylabel("RMS relative error")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=7)
-    for ax in axes[len(names):]:
-        ax.axis("off")
     fig.suptitle(f"error against run time, {r['designs']} held-out designs, reference {r['reference']}")
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    finish_panels(fig, axes, len(names), out)
 
 
 def learning_curve(r, out):
@@ -66,12 +63,7 @@ def learning_curve(r, out):
         ax.set_xlabel("full-model runs")
         ax.set_ylabel("held-out RMS relative error")
         ax.grid(True, which="both", alpha=0.3)
-    if names:
-        axes[0].legend(fontsize=7)
-    for ax in axes[len(names):]:
-        ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    finish_panels(fig, axes, len(names) if names else 0, out)
 
 
 def multi_fidelity(r, out):
@@ -91,12 +83,7 @@ def multi_fidelity(r, out):
         ax.set_xlabel("total run time (s)")
         ax.set_ylabel("fine held-out RMS relative error")
         ax.grid(True, which="both", alpha=0.3)
-    if names:
-        axes[0].legend(fontsize=7)
-    for ax in axes[len(names):]:
-        ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    finish_panels(fig, axes, len(names) if names else 0, out)
 
 
 def main():

@@ -23,18 +23,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_common import save  # noqa: E402
 
 
 def ok_points(table):
     return [p for p in table["points"] if "outputs" in p]
-
-
-def save(fig, folder, name):
-    path = os.path.join(folder, name)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    print(path)
 
 
 def plot_seed000(table, folder):
