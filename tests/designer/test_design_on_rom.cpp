@@ -150,7 +150,18 @@ TEST_CASE(
   };
   const rom::TrainingRuns runs = designer_test::synthetic_training(
       designer_test::hettler_rig(), kSpacingAndTension, 12, 0, 0.002, 21, truth_factor);
-  ReducedConveyorModel rom(designer_test::fit_rom(runs), "synthetic ROM");
+  // The GP's own intervals, unscaled (no k-fold validation): the ROM's 12 runs of an
+  // under-resolved truth give k-fold residuals that widen every interval, its sag's upper 95 %
+  // bound then holds the design back from the truth's optimum on the sag limit, and the test is
+  // of the loop's mechanics, not of the intervals' calibration (tests/rom).
+  const auto unscaled = [] {
+    rom::ReducedModelOptions o;
+    o.gp.starts = 2;
+    o.folds = 2;
+    o.validate = false;
+    return o;
+  };
+  ReducedConveyorModel rom(rom::ReducedModel::fit(runs, unscaled()), "synthetic ROM");
   const double truth_se = 5e-4;  // a full-model run's window noise, relative
   const DesignSettings s = rig_settings();
   const DesignProblem problem(s, rig_belt(), true);
@@ -167,15 +178,7 @@ TEST_CASE(
   CHECK(std::abs(rom_opt.x[0] / truth_opt.x[0] - 1) > 0.05);  // the ROM alone: 5 % or more off
 
   designer_test::SyntheticTruth truth(problem, truth_se, truth_factor);
-  RomSurrogate surrogate(
-      problem, rom, runs, "",
-      [] {
-        rom::ReducedModelOptions o;
-        o.gp.starts = 2;
-        o.folds = 2;
-        return o;
-      }(),
-      nullptr);
+  RomSurrogate surrogate(problem, rom, runs, "", unscaled(), nullptr);
   TrustRegionOptions tr;
   tr.max_rounds = 8;
   const FullModelCheck c = manage_design(problem, surrogate, rom, rom_opt.x, truth, tr);
