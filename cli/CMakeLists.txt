@@ -1,4 +1,4 @@
-add_executable(beltlab main.cpp estimate_command.cpp study_command.cpp check_command.cpp
+add_executable(beltlab main.cpp calibrate_command.cpp estimate_command.cpp study_command.cpp check_command.cpp
   train_command.cpp rom_commands.cpp)
 target_link_libraries(beltlab PRIVATE beltlab_fullmodel beltlab_calibration beltlab_baselines
   beltlab_batch beltlab_studies beltlab_stability beltlab_conveyor beltlab_rom CLI11::CLI11)

@@ -8,7 +8,7 @@
 
 #include "batch/session.hpp"
 #include "beltlab/version.hpp"
-#include "calibration/calibrate.hpp"
+#include "cli/calibrate_command.hpp"
 #include "cli/check_command.hpp"
 #include "cli/estimate_command.hpp"
 #include "cli/rom_commands.hpp"
@@ -112,24 +112,9 @@ int main(int argc, char** argv) {
   // beltlab scenes
   auto* scenes = app.add_subcommand("scenes", "list the scene builders");
 
-  // beltlab calibrate CONFIG.toml (logic in calibration/calibrate.hpp)
-  auto* calib = app.add_subcommand(
-      "calibrate", "calibrate DEM friction parameters against angle of repose and wall friction");
-  beltlab::calibration::CalibrateCommand calib_cmd;
-  unsigned long long calib_seed = 0;
-  int calib_budget = 0;
-  calib->add_option("config", calib_cmd.config, "calibration config (TOML)")->required();
-  calib->add_option("--json", calib_cmd.json, "JSON report file")->required();
-  calib->add_option("--runs", calib_cmd.runs,
-                    "HDF5 file of all DEM runs (default: <json stem>_runs.h5); reused on restart");
-  calib->add_option("--threads", calib_cmd.threads, "OpenMP threads per DEM run")
-      ->check(CLI::Range(1, 1024));
-  auto* calib_seed_opt = calib->add_option("--seed", calib_seed, "random seed (design and DEM)");
-  auto* calib_budget_opt =
-      calib->add_option("--budget", calib_budget, "DEM run budget (overrides the config's)");
-  calib->add_flag("--overwrite", calib_cmd.overwrite, "replace an existing JSON report");
-  calib->add_flag("--fresh", calib_cmd.fresh, "ignore runs stored in the runs file");
-  calib->add_flag("--quiet", calib_cmd.quiet, "no progress lines");
+  // beltlab calibrate CONFIG.toml (cli/calibrate_command.hpp)
+  beltlab::cli::CalibrateArgs calibrate_args;
+  beltlab::cli::add_calibrate_command(app, calibrate_args);
 
   // beltlab estimate RIG.toml (cli/estimate_command.hpp)
   beltlab::cli::EstimateArgs estimate_args;
@@ -172,14 +157,11 @@ int main(int argc, char** argv) {
           kept.size());
       return 0;
     }
-    if (*calib) {
+    if (*calibrate_args.command) {
       // Under mpirun rank 0 calibrates and the other ranks run its DEM runs (docs/cluster.md).
       beltlab::batch::Session session(argc, argv);
       if (!session.is_root()) return session.serve();
-      if (*calib_seed_opt) calib_cmd.seed = calib_seed;
-      if (*calib_budget_opt) calib_cmd.budget = calib_budget;
-      calib_cmd.command_line = command_line(argc, argv);
-      return beltlab::calibration::run_calibrate_command(calib_cmd);
+      return beltlab::cli::run_calibrate_command(calibrate_args, command_line(argc, argv));
     }
     if (*study_args.command) {
       // Under mpirun rank 0 runs the study and the other ranks run its points.

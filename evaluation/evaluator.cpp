@@ -124,41 +124,45 @@ Evaluation Evaluator::read_outputs(const io::RunRecord& record) const {
   return e;
 }
 
-Evaluation Evaluator::evaluate(const std::vector<double>& parameters,
-                               unsigned long long seed) const {
+batch::Job Evaluator::job(const std::vector<double>& parameters, unsigned long long seed) const {
   batch::Job job;
   job.scene = scene_table(parameters);
   job.source = source_;
   job.options.threads = options_.threads;
   job.options.seed = seed;
   job.options.quiet = options_.quiet;
-  io::RunRecord record = batch::run_job(job);
+  return job;
+}
+
+Evaluation Evaluator::finish(io::RunRecord&& record, const std::vector<double>& parameters) const {
   Evaluation e = read_outputs(record);
   e.parameters = parameters;
   if (options_.keep_records) e.record = std::move(record);
   return e;
 }
 
+Evaluation Evaluator::evaluate(const std::vector<double>& parameters,
+                               unsigned long long seed) const {
+  return finish(batch::run_job(job(parameters, seed)), parameters);
+}
+
 void Evaluator::evaluate_all(const std::vector<Request>& requests,
                              const EvaluationDone& done) const {
+  std::vector<BatchRequest> all;
+  for (const auto& r : requests) all.push_back({this, r.parameters, r.seed});
+  evaluate_batch(all, done);
+}
+
+void evaluate_batch(const std::vector<BatchRequest>& requests, const EvaluationDone& done) {
   std::vector<batch::Job> jobs;
-  for (const auto& r : requests) {
-    batch::Job job;
-    job.scene = scene_table(r.parameters);
-    job.source = source_;
-    job.options.threads = options_.threads;
-    job.options.seed = r.seed;
-    job.options.quiet = options_.quiet;
-    jobs.push_back(std::move(job));
-  }
+  for (const auto& r : requests) jobs.push_back(r.evaluator->job(r.parameters, r.seed));
   batch::run_batch(jobs, [&](batch::Outcome&& o) {
+    const BatchRequest& r = requests[o.index];
     Evaluation e;
     std::exception_ptr error = o.error;
     if (!error) {
       try {
-        e = read_outputs(o.record);
-        e.parameters = requests[o.index].parameters;
-        if (options_.keep_records) e.record = std::move(o.record);
+        e = r.evaluator->finish(std::move(o.record), r.parameters);
       } catch (...) {
         error = std::current_exception();
       }

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "batch/job.hpp"
 #include "conveyor/conveyor_design.hpp"
 #include "fullmodel/io/result_schema.hpp"
 #include "fullmodel/io/run_record.hpp"
@@ -86,6 +87,10 @@ class Evaluator {
   void evaluate_all(const std::vector<Request>& requests, const EvaluationDone& done) const;
   /// The outputs of a record this evaluator's scene wrote (InputError if one is missing).
   Evaluation read_outputs(const io::RunRecord& record) const;
+  /// The batch job of one evaluation (its scene table, source, threads, seed).
+  batch::Job job(const std::vector<double>& parameters, unsigned long long seed) const;
+  /// The evaluation of a finished job's record: its outputs, the parameters, the record if kept.
+  Evaluation finish(io::RunRecord&& record, const std::vector<double>& parameters) const;
 
  protected:
   /// scene: the template's scene name; outputs: results it must declare.
@@ -98,6 +103,17 @@ class Evaluator {
   std::vector<io::ResultSpec> specs_;  // of outputs_
   EvaluatorOptions options_;
 };
+
+/// One evaluation of a batch that spans several evaluators (the calibration's targets, each a
+/// scene of its own): the evaluator, its parameter values and the seed.
+struct BatchRequest {
+  const Evaluator* evaluator = nullptr;
+  std::vector<double> parameters;
+  unsigned long long seed = 1;
+};
+/// A batch over several evaluators: serially, or over the MPI ranks when beltlab runs under
+/// mpirun (batch/); done as each evaluation finishes, with its index in `requests`.
+void evaluate_batch(const std::vector<BatchRequest>& requests, const EvaluationDone& done);
 
 /// A parameter bound to scene keys: every key is set to the parameter's value (a calibration's
 /// mu_s may apply to several [[pairs]] entries: "pairs.0.friction", "pairs.2.friction").

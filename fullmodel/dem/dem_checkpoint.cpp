@@ -5,8 +5,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "dem_system.hpp"
 #include "core/error.hpp"
+#include "dem_system.hpp"
 #include "fullmodel/io/binary_io.hpp"
 #include "mesh_wall.hpp"
 
@@ -24,13 +24,14 @@ constexpr char kMagicFormat1[8] = {'B', 'E', 'L', 'T', 'D', 'E', 'M', '1'};
 }  // namespace
 
 void DemCheckpoint::save(const DemSystem& s, std::ostream& o) {
+  const NeighbourList& nl = s.neighbours_;
   o.write(kMagic, 8);
   io::BinaryWriter put(o);
   put(s.time_);
   put(s.steps_);
-  put(s.rebuilds_);
-  put(s.wall_rebuilds_);
-  put(s.max_radius_);
+  put(nl.rebuilds_);
+  put(nl.wall_rebuilds_);
+  put(nl.max_radius_);
   put(static_cast<unsigned char>(s.forces_valid_ ? 1 : 0));
   const ParticleArrays& p = s.p_;
   put(p.position);
@@ -45,17 +46,17 @@ void DemCheckpoint::save(const DemSystem& s, std::ostream& o) {
   put(p.material);
   put(p.id);
   put(p.next_id_);
-  put(s.pair_offset_);
-  put(s.pair_j_);
-  put(s.pair_hist_);
-  put(s.pair_touch_);
-  put(s.wall_offset_);
-  put(s.wall_id_);
-  put(s.wall_feature_);
-  put(s.wall_hist_);
-  put(s.wall_touch_);
-  put(s.built_position_);
-  put(s.wall_built_position_);
+  put(nl.pairs_.offset);
+  put(nl.pairs_.j);
+  put(nl.pairs_.history);
+  put(nl.pairs_.touch);
+  put(nl.wall_candidates_.offset);
+  put(nl.wall_candidates_.wall);
+  put(nl.wall_candidates_.feature);
+  put(nl.wall_candidates_.history);
+  put(nl.wall_candidates_.touch);
+  put(nl.built_position_);
+  put(nl.wall_built_position_);
   put(static_cast<uint64_t>(s.walls_.size()));
   for (const auto& w : s.walls_) w->save_state(o);
   if (!o) throw OutputError("DEM checkpoint: write failed");
@@ -71,13 +72,16 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
   if (!i || std::memcmp(magic, kMagic, 8) != 0)
     throw InputError("DEM checkpoint: not a beltlab DEM checkpoint (bad magic)");
   io::BinaryReader get(i, "DEM checkpoint");
+  NeighbourList& nl = s.neighbours_;
+  PairList& pairs = nl.pairs_;
+  WallCandidates& cands = nl.wall_candidates_;
   s.time_ = get.get<double>();
   s.steps_ = get.get<long long>();
-  s.rebuilds_ = get.get<long long>();
-  s.wall_rebuilds_ = get.get<long long>();
-  s.max_radius_ = get.get<double>();
+  nl.rebuilds_ = get.get<long long>();
+  nl.wall_rebuilds_ = get.get<long long>();
+  nl.max_radius_ = get.get<double>();
   s.forces_valid_ = get.get<unsigned char>() != 0;
-  s.ranges_threads_ = 0;  // the force loops' ranges follow from the lists read below
+  nl.ranges_threads_ = 0;  // the force loops' ranges follow from the lists read below
   ParticleArrays& p = s.p_;
   get(p.position);
   get(p.velocity);
@@ -99,18 +103,18 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
   for (int m : p.material)
     if (m < 0 || m >= s.materials_.size())
       throw InputError("DEM checkpoint: particle material out of range for this scene");
-  get(s.pair_offset_);
-  get(s.pair_j_);
-  get(s.pair_hist_);
-  get(s.pair_touch_);
-  get(s.wall_offset_);
-  get(s.wall_id_);
-  get(s.wall_feature_);
-  get(s.wall_hist_);
-  get(s.wall_touch_);
-  get(s.built_position_);
-  get(s.wall_built_position_);
-  for (const auto* built : {&s.built_position_, &s.wall_built_position_})
+  get(pairs.offset);
+  get(pairs.j);
+  get(pairs.history);
+  get(pairs.touch);
+  get(cands.offset);
+  get(cands.wall);
+  get(cands.feature);
+  get(cands.history);
+  get(cands.touch);
+  get(nl.built_position_);
+  get(nl.wall_built_position_);
+  for (const auto* built : {&nl.built_position_, &nl.wall_built_position_})
     if (!built->empty() && built->size() != n)
       throw InputError("DEM checkpoint: build positions do not match the particles");
   auto check_csr = [&](const std::vector<int>& off, size_t entries, const char* what) {
@@ -121,19 +125,19 @@ void DemCheckpoint::load(DemSystem& s, std::istream& i) {
       if (off[k + 1] < off[k])
         throw InputError(std::string("DEM checkpoint: inconsistent ") + what + " list");
   };
-  check_csr(s.pair_offset_, s.pair_j_.size(), "pair");
-  check_csr(s.wall_offset_, s.wall_id_.size(), "wall");
-  for (int j : s.pair_j_)
+  check_csr(pairs.offset, pairs.j.size(), "pair");
+  check_csr(cands.offset, cands.wall.size(), "wall");
+  for (int j : pairs.j)
     if (j < 0 || static_cast<size_t>(j) >= n) throw InputError("DEM checkpoint: bad pair index");
-  if (s.pair_hist_.size() != s.pair_j_.size() || s.pair_touch_.size() != s.pair_j_.size() ||
-      s.wall_feature_.size() != s.wall_id_.size() || s.wall_hist_.size() != s.wall_id_.size() ||
-      s.wall_touch_.size() != s.wall_id_.size())
+  if (pairs.history.size() != pairs.j.size() || pairs.touch.size() != pairs.j.size() ||
+      cands.feature.size() != cands.wall.size() || cands.history.size() != cands.wall.size() ||
+      cands.touch.size() != cands.wall.size())
     throw InputError("DEM checkpoint: contact histories do not match the lists");
   const uint64_t nw = get.get<uint64_t>();
   if (nw != s.walls_.size())
     throw InputError("DEM checkpoint: it holds " + std::to_string(nw) + " walls, the scene " +
                      std::to_string(s.walls_.size()));
-  for (int w : s.wall_id_)
+  for (int w : cands.wall)
     if (w < 0 || static_cast<uint64_t>(w) >= nw) throw InputError("DEM checkpoint: bad wall index");
   for (auto& w : s.walls_) w->load_state(i);
 }

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "fullmodel/dem/dem_system.hpp"
 #include "fullmodel/dem/insertion.hpp"
+#include "fullmodel/dem/time_step.hpp"
 #include "fullmodel/io/run_record.hpp"
 #include "fullmodel/io/scene_config.hpp"
 #include "phase.hpp"

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "dem_test_util.hpp"
+#include "fullmodel/dem/time_step.hpp"
 
 using namespace beltlab;
 using namespace beltlab::dem;

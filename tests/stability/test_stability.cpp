@@ -11,6 +11,7 @@
 #include "../cli/cli_test_support.hpp"
 #include "core/error.hpp"
 #include "fullmodel/dem/dem_system.hpp"
+#include "fullmodel/dem/time_step.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_guard.hpp"
 #include "stability/stability.hpp"
