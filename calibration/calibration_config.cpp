@@ -141,7 +141,8 @@ TargetSpec read_target(const toml::table& tt, const std::string& path, const fs:
   ts.value = need_real(tt, "value", tp + ".value", src);
   ts.uncertainty = need_real(tt, "uncertainty", tp + ".uncertainty", src);
   if (const auto* s = tt.get("set")) {
-    if (!s->is_array()) throw InputError(where(src) + tp + ".set must be an array of \"key=value\"");
+    if (!s->is_array())
+      throw InputError(where(src) + tp + ".set must be an array of \"key=value\"");
     for (const auto& e : *s->as_array()) {
       if (!e.is_string())
         throw InputError(where(src) + tp + ".set must be an array of \"key=value\"");
@@ -160,8 +161,7 @@ bool material_is_valid(const MaterialSpec& m, std::string* why) {
   const std::string in = "material file '" + m.file.string() + "': ";
   if (!(m.density_kg_m3 > 0) || m.density_kg_m3 > 1e5)
     return fail(why, in + "material.density (kg/m3) must be in (0, 1e5]");
-  if (!(m.youngs_modulus_Pa > 0))
-    return fail(why, in + "material.youngs_modulus (Pa) must be > 0");
+  if (!(m.youngs_modulus_Pa > 0)) return fail(why, in + "material.youngs_modulus (Pa) must be > 0");
   if (!(m.poisson_ratio >= 0 && m.poisson_ratio <= 0.5))
     return fail(why, in + "material.poisson_ratio (-) must be in [0, 0.5]");
   if (!(m.restitution > 0 && m.restitution <= 1))
@@ -189,8 +189,8 @@ bool parameter_is_valid(const ParameterSpec& p, std::string* why) {
     return fail(why, pp + ".applies_to must list [material, material, key] triples");
   for (const auto& b : p.applies_to)
     if (b.key != "friction" && b.key != "rolling_friction")
-      return fail(why, pp + ".applies_to: key '" + b.key +
-                           "' must be one of: friction, rolling_friction");
+      return fail(
+          why, pp + ".applies_to: key '" + b.key + "' must be one of: friction, rolling_friction");
   return true;
 }
 
@@ -225,18 +225,18 @@ int CalibrationConfig::refinement_points() const {
 
 bool CalibrationConfig::IsValid(std::string* why) const {
   if (material.given && !material_is_valid(material, why)) return false;
-  if (parameters.empty())
-    return fail(why, "[[parameters]] (name, bounds, applies_to) is required");
+  if (parameters.empty()) return fail(why, "[[parameters]] (name, bounds, applies_to) is required");
   for (const auto& p : parameters)
     if (!parameter_is_valid(p, why)) return false;
-  if (parameters.size() > 6) return fail(why, "at most 6 parameters (the surrogate is a quadratic)");
+  if (parameters.size() > 6)
+    return fail(why, "at most 6 parameters (the surrogate is a quadratic)");
   if (targets.empty())
     return fail(why, "[[targets]] (name, scene, result, value, uncertainty) is required");
   for (const auto& t : targets)
     if (!target_is_valid(t, why)) return false;
   if (replicates < 1 || replicates > 100)
-    return fail(why, "calibration.replicates = " + std::to_string(replicates) +
-                         " is outside [1, 100]");
+    return fail(why,
+                "calibration.replicates = " + std::to_string(replicates) + " is outside [1, 100]");
   if (max_rounds < 1) return fail(why, "calibration.max_rounds must be >= 1");
   if (threads < 1) return fail(why, "calibration.threads must be >= 1");
   if (initial_points < 0 || refine_points < 0)
@@ -244,13 +244,13 @@ bool CalibrationConfig::IsValid(std::string* why) const {
   const int p = static_cast<int>(free_parameters().size());
   if (p == 0) return fail(why, "every parameter is fixed: nothing to calibrate");
   if (budget <= 0)
-    return fail(why, "calibration.budget = " + std::to_string(budget) +
-                         ": the DEM run budget must be > 0");
+    return fail(
+        why, "calibration.budget = " + std::to_string(budget) + ": the DEM run budget must be > 0");
   const int n0 = design_points();
   const int min_points = basis_terms(Basis::Linear, p) + 2;
   if (n0 < min_points)
-    return fail(why, "calibration.initial_points = " + std::to_string(n0) +
-                         ": a surrogate in " + std::to_string(p) + " parameters needs at least " +
+    return fail(why, "calibration.initial_points = " + std::to_string(n0) + ": a surrogate in " +
+                         std::to_string(p) + " parameters needs at least " +
                          std::to_string(min_points) + " design points");
   const int need = n0 * runs_per_point() + runs_per_point();
   if (budget < need)

@@ -66,7 +66,7 @@ struct CalibrationConfig {
   std::vector<int> free_parameters() const;
   int runs_per_point() const { return replicates * static_cast<int>(targets.size()); }
   int automatic_initial_points() const;
-  int design_points() const;  // initial_points, or the automatic number
+  int design_points() const;      // initial_points, or the automatic number
   int refinement_points() const;  // refine_points, or the automatic number
   /// False, with the reason naming the key and its allowed range, if a value is out of range
   /// or the budget cannot cover the initial design and one verification.

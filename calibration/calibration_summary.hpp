@@ -54,7 +54,7 @@ struct TargetOutcome {
   double value = 0, uncertainty = 0;  // measured
   std::optional<Verification> verified;
   std::optional<std::pair<double, double>> dem_range;  // of every DEM run of the target
-  std::string note;  // the target lies outside every DEM run
+  std::string note;                                    // the target lies outside every DEM run
   int replicates = 1;
   double surrogate = 0, surrogate_std_error = 0, dem_noise_sd = 0;  // at the reported point
 };
@@ -62,7 +62,7 @@ struct TargetOutcome {
 /// One round: the surrogate optimum and its DEM verification.
 struct CalibrationRound {
   int round = 0;
-  double surrogate_locality_radius = -1;  // normalised units; -1: global (every run weighed 1)
+  double surrogate_locality_radius = -1;    // normalised units; -1: global (every run weighed 1)
   std::vector<std::string> surrogate_fits;  // per target: its fit's message
   std::vector<double> surrogate_optimum;    // physical, every parameter
   double surrogate_cost = 0;
@@ -72,7 +72,7 @@ struct CalibrationRound {
 };
 
 struct TradeOffPoint {
-  std::vector<double> parameters;  // physical, every parameter
+  std::vector<double> parameters;                      // physical, every parameter
   std::vector<double> surrogate, surrogate_std_error;  // per target
   bool within_uncertainty = false;
 };

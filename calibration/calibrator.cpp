@@ -209,8 +209,7 @@ WeightedSolution Calibrator::optimise(const Point& start) {
   for (const auto& o : observations_) {
     auto& e = chi[o.group];
     e.first = o.x;
-    const double d =
-        (o.value - cfg_.targets[o.target].value) / cfg_.targets[o.target].uncertainty;
+    const double d = (o.value - cfg_.targets[o.target].value) / cfg_.targets[o.target].uncertainty;
     e.second += d * d;
   }
   std::vector<std::pair<double, Point>> ranked;
@@ -258,7 +257,8 @@ bool Calibrator::run_round(int round) {
   CalibrationRound report;
   report.round = round;
   report.surrogate_locality_radius = std::isfinite(locality_radius_) ? locality_radius_ : -1.0;
-  for (int t = 0; t < n_targets_; ++t) report.surrogate_fits.push_back(surrogates_[t].report().message);
+  for (int t = 0; t < n_targets_; ++t)
+    report.surrogate_fits.push_back(surrogates_[t].report().message);
   report.surrogate_optimum = physical(optimum_.x);
   report.surrogate_cost = optimum_.cost;
   if (const std::string why = unreachable(optimum_); !why.empty()) {
@@ -366,7 +366,8 @@ std::optional<TradeOff> Calibrator::trade_off(const Point& reported,
   for (const auto& [v, s] : found) {
     TradeOffPoint point;
     point.within_uncertainty = true;
-    for (double r : s.residuals) point.within_uncertainty = point.within_uncertainty && std::abs(r) <= 1.0;
+    for (double r : s.residuals)
+      point.within_uncertainty = point.within_uncertainty && std::abs(r) <= 1.0;
     point.parameters = physical(s.x);
     for (int t = 0; t < n_targets_; ++t) {
       point.surrogate.push_back(surrogates_[t].predict(s.x));
@@ -469,8 +470,8 @@ void Calibrator::summarise(CalibrationSummary& out) {
       v.dem_mean = verified->mean[t];
       v.dem_std_error = noise_sd_[t] / std::sqrt(double(replicates_));
       v.deviation = verified->mean[t] - ts.value;
-      v.tolerance = std::sqrt(ts.uncertainty * ts.uncertainty +
-                              noise_sd_[t] * noise_sd_[t] / replicates_);
+      v.tolerance =
+          std::sqrt(ts.uncertainty * ts.uncertainty + noise_sd_[t] * noise_sd_[t] / replicates_);
       v.met = std::abs(verified->mean[t] - ts.value) <= v.tolerance;
       o.verified = v;
     }
@@ -542,8 +543,8 @@ CalibrationSummary Calibrator::run() {
   return summary;
 }
 
-CalibrationSummary calibrate(const CalibrationConfig& config, Simulator& simulator,
-                             RunStore& store, const CalibrationOptions& options) {
+CalibrationSummary calibrate(const CalibrationConfig& config, Simulator& simulator, RunStore& store,
+                             const CalibrationOptions& options) {
   return Calibrator(config, simulator, store, options).run();
 }
 

@@ -103,7 +103,7 @@ class Calibrator {
 };
 
 /// Runs the calibration (a Calibrator).
-CalibrationSummary calibrate(const CalibrationConfig& config, Simulator& simulator,
-                             RunStore& store, const CalibrationOptions& options = {});
+CalibrationSummary calibrate(const CalibrationConfig& config, Simulator& simulator, RunStore& store,
+                             const CalibrationOptions& options = {});
 
 }  // namespace beltlab::calibration

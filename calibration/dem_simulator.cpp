@@ -77,19 +77,6 @@ void apply_material(const MaterialSpec& m, const TargetSpec& target, toml::table
 
 }  // namespace
 
-void Simulator::run_all(const std::vector<RunRequest>& runs, const RunDone& done) {
-  for (size_t i = 0; i < runs.size(); ++i) {
-    RunResult r;
-    std::exception_ptr error;
-    try {
-      r = run(runs[i].target, runs[i].parameters, runs[i].seed);
-    } catch (...) {
-      error = std::current_exception();
-    }
-    done(i, r, error);
-  }
-}
-
 DemSimulator::DemSimulator(const CalibrationConfig& config, fs::path runs_dir, int threads,
                            bool quiet)
     : cfg_(config), runs_dir_(std::move(runs_dir)) {
@@ -202,21 +189,21 @@ RunResult DemSimulator::run(int target, const std::vector<double>& parameters,
 void DemSimulator::run_all(const std::vector<RunRequest>& runs, const RunDone& done) {
   std::vector<evaluation::BatchRequest> requests;
   for (const auto& r : runs)
-    requests.push_back({targets_[r.target].evaluator.get(),
-                        evaluator_values(r.target, r.parameters), r.seed});
-  evaluation::evaluate_batch(requests, [&](size_t index, evaluation::Evaluation&& e,
-                                           std::exception_ptr error) {
-    const RunRequest& r = runs[index];
-    RunResult result;
-    if (!error) {
-      try {
-        result = accept(r.target, r.parameters, r.seed, e);
-      } catch (...) {
-        error = std::current_exception();
-      }
-    }
-    done(index, result, error);
-  });
+    requests.push_back(
+        {targets_[r.target].evaluator.get(), evaluator_values(r.target, r.parameters), r.seed});
+  evaluation::evaluate_batch(
+      requests, [&](size_t index, evaluation::Evaluation&& e, std::exception_ptr error) {
+        const RunRequest& r = runs[index];
+        RunResult result;
+        if (!error) {
+          try {
+            result = accept(r.target, r.parameters, r.seed, e);
+          } catch (...) {
+            error = std::current_exception();
+          }
+        }
+        done(index, result, error);
+      });
 }
 
 RunResult DemSimulator::accept(int target, const std::vector<double>& parameters,

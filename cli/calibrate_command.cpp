@@ -8,8 +8,11 @@
 #include "calibration/calibration_report.hpp"
 #include "calibration/calibrator.hpp"
 #include "calibration/dem_simulator.hpp"
+#include "cli/flag_checks.hpp"
 #include "core/error.hpp"
+#include "core/stop_request.hpp"
 #include "fullmodel/io/output_files.hpp"
+#include "fullmodel/io/output_lock.hpp"
 
 namespace beltlab::cli {
 
@@ -51,10 +54,12 @@ void add_calibrate_command(CLI::App& app, CalibrateArgs& args) {
   c->add_option("--runs", args.runs,
                 "HDF5 file of all DEM runs (default: <json stem>_runs.h5); reused on restart");
   c->add_option("--threads", args.threads, "OpenMP threads per DEM run")
-      ->check(CLI::Range(1, 1024));
-  args.seed_option = c->add_option("--seed", args.seed, "random seed (design and DEM)");
+      ->check(whole_number(1, kMaxThreads));
+  args.seed_option = c->add_option("--seed", args.seed, "random seed (design and DEM)")
+                         ->check(whole_number(0, kMaxSeed));
   args.budget_option =
-      c->add_option("--budget", args.budget, "DEM run budget (overrides the config's)");
+      c->add_option("--budget", args.budget, "DEM run budget (overrides the config's)")
+          ->check(whole_number(1, 1000000));
   c->add_flag("--overwrite", args.overwrite, "replace an existing JSON report");
   c->add_flag("--fresh", args.fresh, "ignore runs stored in the runs file");
   c->add_flag("--quiet", args.quiet, "no progress lines");
@@ -77,6 +82,11 @@ int run_calibrate_command(const CalibrateArgs& args, const std::string& command_
   fs::path runs = args.runs;
   if (runs.empty()) runs = json.parent_path() / (json.stem().string() + "_runs.h5");
   const fs::path runs_dir = runs.parent_path() / (runs.stem().string());
+  // Every output checked before the first DEM run (the runs file is reused: it may exist), and
+  // one calibration per report and runs file at a time: two would rewrite each other's runs.
+  io::check_output_path(runs, true, "--runs");
+  io::check_output_folder(runs_dir, "--runs (its folder of run files)");
+  const io::OutputLock json_lock(json, "--json"), runs_lock(runs, "--runs");
   if (fs::exists(runs) && !args.fresh && !args.quiet)
     std::cerr << "beltlab calibrate: resuming from the runs stored in " << runs.string() << "\n";
   std::vector<std::string> names;
@@ -85,7 +95,16 @@ int run_calibrate_command(const CalibrateArgs& args, const std::string& command_
   DemSimulator simulator(cfg, runs_dir, cfg.threads, true);
   CalibrationOptions options;
   if (!args.quiet) options.log = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
-  const CalibrationSummary summary = calibrate(cfg, simulator, store, options);
+  CalibrationSummary summary;
+  try {
+    summary = calibrate(cfg, simulator, store, options);
+  } catch (const RunStopped&) {
+    throw RunStopped("calibration stopped by " + std::string(stop_signal_name()) + ": the " +
+                         std::to_string(store.runs().size()) + " DEM runs done are stored in " +
+                         runs.string() +
+                         " (the runs under way are not); the same command continues from them",
+                     true);
+  }
   toml::table report = calibration_report(summary);
   toml::table inputs;
   inputs.insert("config_file", args.config);

@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "calibration/calibrate.hpp"
+#include "calibration/run_store.hpp"
 #include "tests/batch/mpi_test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -8,7 +8,9 @@
 #include <functional>
 #include <random>
 
-#include "calibration/calibrate.hpp"
+#include "calibration/calibration_report.hpp"
+#include "calibration/calibrator.hpp"
+#include "calibration/dem_simulator.hpp"
 #include "calibration/surrogate.hpp"
 #include "calibration/weighted_fit.hpp"
 #include "core/error.hpp"
@@ -234,7 +236,7 @@ TEST_CASE(
   const auto cfg = parse_calibration_config(tab, kScenes / "calib.toml");
   AnalyticSim sim(f, {0.5, 0.5, 0.5});
   RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
-  const auto rep = calibrate(cfg, sim, store);
+  const auto rep = calibration_report(calibrate(cfg, sim, store));
   INFO(io::to_json(rep));
   CHECK(rep["status"].value_or(std::string()) == "converged");
   CHECK(rep["covariance"]["full_rank"].value_or(false));
@@ -251,7 +253,7 @@ TEST_CASE(
   // Restart: the same calibration on the same store reruns nothing and reports the same answer.
   RunStore store2(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
   AnalyticSim sim2(f, {0.5, 0.5, 0.5});
-  const auto rep2 = calibrate(cfg, sim2, store2);
+  const auto rep2 = calibration_report(calibrate(cfg, sim2, store2));
   CHECK(sim2.calls == 0);
   CHECK(rep2["dem_runs_new"].value_or(-1LL) == 0);
   CHECK(value_of(rep2, "mu_s") == value_of(rep, "mu_s"));
@@ -274,7 +276,7 @@ TEST_CASE(
   const auto cfg = parse_calibration_config(tab, kScenes / "calib.toml");
   AnalyticSim sim(f, {0.3, 0.3});
   RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
-  const auto rep = calibrate(cfg, sim, store);
+  const auto rep = calibration_report(calibrate(cfg, sim, store));
   INFO(io::to_json(rep));
   io::write_text_atomically(dir / "report.json",
                             io::to_json(rep));  // for scripts/plot_calibration.py
@@ -346,7 +348,7 @@ TEST_CASE("calibration: bad configs give clear errors, unreachable targets an ho
   AnalyticSim sim(f, {0.3});
   const auto dir = scratch("unreach");
   RunStore store(dir / "runs.h5", {"mu_s"}, false);
-  const auto rep = calibrate(cfg, sim, store);
+  const auto rep = calibration_report(calibrate(cfg, sim, store));
   CHECK(rep["status"].value_or(std::string()) == "not_reachable");
   CHECK(rep["status_message"].value_or(std::string()).find("not reachable") != std::string::npos);
   CHECK(rep["mu_s"]["at_bound"].value_or(false));
@@ -437,7 +439,7 @@ TEST_CASE(
   const auto dir = scratch("dem");
   DemSimulator sim(cfg, dir / "runs", 1, true);
   RunStore store(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
-  const auto rep = calibrate(cfg, sim, store);
+  const auto rep = calibration_report(calibrate(cfg, sim, store));
   INFO(io::to_json(rep));
   io::write_text_atomically(dir / "report.json", io::to_json(rep));
   const long long runs = rep["dem_runs"].value_or(1000LL);
@@ -485,7 +487,7 @@ TEST_CASE(
     }
     bool affects(int t, int k) const override { return inner.affects(t, k); }
   } counting(sim);
-  const auto rep2 = calibrate(cfg, counting, reread);
+  const auto rep2 = calibration_report(calibrate(cfg, counting, reread));
   io::write_text_atomically(dir / "report2.json", io::to_json(rep2));
   CHECK(counting.calls == 0);
   CHECK(value_of(rep2, "mu_w") == value_of(rep, "mu_w"));

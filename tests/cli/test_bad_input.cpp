@@ -11,7 +11,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "calibration/calibrate.hpp"
+#include "calibration/run_store.hpp"
 #include "cli_test_support.hpp"
 #include "core/error.hpp"
 
