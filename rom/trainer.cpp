@@ -1,5 +1,6 @@
 #include "trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -96,7 +97,7 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
   const auto log = [&](const std::string& line) {
     if (options.log) options.log(line);
   };
-  const std::vector<std::string> outputs = training_outputs();
+  std::vector<std::string> outputs = training_outputs();
   TrainingRuns file = new_runs_file(plan, outputs);
   if (fs::exists(options.out) && !options.overwrite) {
     TrainingRuns stored = read_training_runs(options.out);
@@ -107,11 +108,24 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
                        file.plan_fingerprint +
                        "): another plan, or its template was edited; give another --out, or "
                        "--overwrite to start it anew");
-    if (stored.outputs != file.outputs)
-      throw InputError("--out '" + options.out.string() +
-                       "' was made by a beltlab whose trough scene declared other results; give "
-                       "another --out, or --overwrite to start it anew");
+    // A file of an older beltlab whose trough declared fewer results resumes with its own
+    // outputs (the newer results are not stored); one whose outputs the trough no longer
+    // declares, or declares in another unit, cannot.
+    const io::ResultSchema& declared = fullmodel::scene_results("trough");
+    for (size_t j = 0; j < stored.outputs.size(); ++j) {
+      const io::ResultSpec* spec = declared.find(stored.outputs[j]);
+      if (!spec || spec->unit != stored.output_units[j])
+        throw InputError(
+            "--out '" + options.out.string() + "' holds the output '" + stored.outputs[j] +
+            "', which this beltlab's trough scene does not declare in " + stored.output_units[j] +
+            "; give another --out, or --overwrite to start it anew");
+    }
+    outputs = stored.outputs;
+    file.outputs = stored.outputs;
+    file.output_units = stored.output_units;
     file.runs = std::move(stored.runs);
+    if (options.retry_failed)
+      std::erase_if(file.runs, [](const TrainingRun& r) { return r.failed; });
   }
 
   // The plan's points: the training set, then the held-out set; each run's seed depends on its
@@ -137,6 +151,57 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
 
   TrainSummary sum;
   sum.planned = static_cast<int>(points.size());
+  if (!options.reuse.empty()) {
+    const TrainingRuns other = read_training_runs(options.reuse);
+    const std::string what = "--reuse '" + options.reuse.string() + "'";
+    const TrainingPlan made_by = read_training_plan_text(other.plan_text, what, plan.template_file);
+    const auto same_scene = [](const toml::table& a, const toml::table& b) {
+      std::ostringstream x, y;
+      x << toml::toml_formatter{a};
+      y << toml::toml_formatter{b};
+      return x.str() == y.str();
+    };
+    std::vector<std::string> other_keys;
+    for (const auto& v : made_by.variables) other_keys.push_back(v.key);
+    if (made_by.fingerprint() != other.plan_fingerprint)
+      throw InputError(what + ": its plan's template " + plan.template_file.string() +
+                       " was edited since its runs were made");
+    if (!same_scene(made_by.scene, plan.scene) || other_keys != keys ||
+        made_by.threads != eo.threads)
+      throw InputError(what + " holds runs of plan '" + other.plan_name +
+                       "', whose runs are not this plan's: another template or fidelity, other "
+                       "variables or threads");
+    // Its outputs by name; one it does not hold (made by a beltlab whose trough declared fewer
+    // results) is absent from the reused runs (NaN), as from a run that gives none.
+    constexpr size_t kAbsent = static_cast<size_t>(-1);
+    std::vector<size_t> column(file.outputs.size(), kAbsent);
+    for (size_t j = 0; j < file.outputs.size(); ++j) {
+      const auto at = std::find(other.outputs.begin(), other.outputs.end(), file.outputs[j]);
+      if (at != other.outputs.end()) column[j] = static_cast<size_t>(at - other.outputs.begin());
+    }
+    for (const auto& p : points) {
+      if (file.find(p.index)) continue;
+      const unsigned long long seed = batch::job_seed(plan.seed, static_cast<size_t>(p.index));
+      for (const TrainingRun& r : other.runs) {
+        if (r.x != p.x || r.seed != seed || (r.failed && options.retry_failed)) continue;
+        TrainingRun copy = r;
+        copy.index = p.index;
+        copy.kind = p.kind;
+        copy.value.assign(column.size(), NAN);
+        copy.std_error.assign(column.size(), NAN);
+        for (size_t j = 0; j < column.size(); ++j)
+          if (column[j] != kAbsent) {
+            copy.value[j] = r.value[column[j]];
+            copy.std_error[j] = r.std_error[column[j]];
+          }
+        file.runs.push_back(std::move(copy));
+        ++sum.reused_from_other;
+        break;
+      }
+    }
+    std::sort(file.runs.begin(), file.runs.end(),
+              [](const TrainingRun& a, const TrainingRun& b) { return a.index < b.index; });
+  }
   std::vector<evaluation::Request> requests;
   std::vector<const Point*> requested;
   for (const auto& p : points) {
@@ -152,9 +217,13 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
   }
   log("train " + plan.name + ": " + std::to_string(points.size()) + " runs (" +
       std::to_string(plan.runs) + " training, " + std::to_string(plan.heldout_runs) +
-      " held out), " + std::to_string(sum.reused) + " in " + options.out.string() + ", " +
-      std::to_string(requests.size()) + " to run");
-  if (sum.reused == 0 || options.overwrite) write_training_runs(file, options.out);
+      " held out), " + std::to_string(sum.reused) + " in " + options.out.string() +
+      (sum.reused_from_other > 0 ? " (" + std::to_string(sum.reused_from_other) + " of them from " +
+                                       options.reuse.string() + ")"
+                                 : std::string()) +
+      ", " + std::to_string(requests.size()) + " to run");
+  if (sum.reused == 0 || options.overwrite || sum.reused_from_other > 0)
+    write_training_runs(file, options.out);
 
   // One finished run into the file (rewritten atomically), and its progress line.
   size_t done = 0, to_do = requests.size() + static_cast<size_t>(std::max(0, options.adaptive));

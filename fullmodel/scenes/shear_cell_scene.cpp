@@ -90,26 +90,20 @@ std::string ShearCellScene::summary() const {
 }
 
 void ShearCellScene::declare_results(io::ResultSchema& r) const {
-  r.add_with_error("steady_shear_stress_Pa", "Pa", "shear stress of steady flow at pre-shear");
-  r.add_with_error("steady_normal_stress_Pa", "Pa", "normal stress at pre-shear");
+  r.add_with_error("steady_shear_stress_Pa", "Pa", "shear stress of steady flow at the pre-shear");
+  r.add_with_error("steady_normal_stress_Pa", "Pa", "normal stress at the pre-shear");
   r.add_with_error("steady_friction_coefficient", "-",
-                   "shear over normal stress of steady flow at pre-shear");
-  r.add_with_error("bulk_density_kg_m3", "kg/m3", "bulk density of the layer at pre-shear");
-  r.add_with_error("solid_fraction", "-", "solid fraction of the layer at pre-shear");
-  r.add("shear_rate_1_s", "1/s", "shear rate: lid speed over the layer's height");
-  r.add("inertial_number", "-", "inertial number of the first pre-shear");
-  r.add("mean_diameter_m", "m", "mean particle diameter");
-  // The yield locus needs at least two shears to failure: absent otherwise.
+                   "tau / sigma of steady flow: the bulk's internal friction at the pre-shear");
+  r.add_with_error("bulk_density_kg_m3", "kg/m3", "bulk density of the sheared layer");
+  r.add_with_error("solid_fraction", "-", "solid fraction of the sheared layer");
+  r.add("inertial_number", "-", "I = shear rate x mean diameter / sqrt(sigma / rho_p)");
+  // The yield locus needs two shears to failure or more (shear_cell.shear_normal_stresses).
   r.add_with_error("linearized_angle_of_internal_friction_deg", "deg",
-                   "slope angle of the linearised yield locus", true);
+                   "slope of the linearised yield locus (Schulze)", true);
   r.add_with_error("effective_angle_of_internal_friction_deg", "deg",
-                   "angle of the effective yield locus (Jenike)", true);
-  r.add_with_error("yield_locus_intercept_Pa", "Pa", "shear stress of the yield locus at zero "
-                   "normal stress", true);
-  r.add_with_error("major_principal_stress_Pa", "Pa",
-                   "major principal stress of the Mohr circle of steady flow", true);
-  r.add_with_error("unconfined_yield_strength_Pa", "Pa", "unconfined yield strength", true);
-  r.add("yield_locus_reduced_chi2", "-", "reduced chi-square of the linearised locus fit", true);
+                   "the Mohr circle of steady flow through the origin (Jenike, Schulze)", true);
+  r.add_with_error("major_principal_stress_Pa", "Pa", "sigma_1 of steady flow", true);
+  r.add_with_error("unconfined_yield_strength_Pa", "Pa", "sigma_c of the yield locus", true);
 }
 
 void ShearCellScene::declare_keys(io::SceneSchema& s) const {
