@@ -241,22 +241,23 @@ bool CalibrationConfig::IsValid(std::string* why) const {
   if (threads < 1) return fail(why, "calibration.threads must be >= 1");
   if (initial_points < 0 || refine_points < 0)
     return fail(why, "calibration.initial_points and refine_points must be >= 0 (0: automatic)");
-  const int p = static_cast<int>(free_parameters().size());
-  if (p == 0) return fail(why, "every parameter is fixed: nothing to calibrate");
+  const int free_count = static_cast<int>(free_parameters().size());
+  if (free_count == 0) return fail(why, "every parameter is fixed: nothing to calibrate");
   if (budget <= 0)
     return fail(
         why, "calibration.budget = " + std::to_string(budget) + ": the DEM run budget must be > 0");
-  const int n0 = design_points();
-  const int min_points = basis_terms(Basis::Linear, p) + 2;
-  if (n0 < min_points)
-    return fail(why, "calibration.initial_points = " + std::to_string(n0) + ": a surrogate in " +
-                         std::to_string(p) + " parameters needs at least " +
-                         std::to_string(min_points) + " design points");
-  const int need = n0 * runs_per_point() + runs_per_point();
+  const int points = design_points();
+  const int min_points = basis_terms(Basis::Linear, free_count) + 2;
+  if (points < min_points)
+    return fail(why, "calibration.initial_points = " + std::to_string(points) +
+                         ": a surrogate in " + std::to_string(free_count) +
+                         " parameters needs at least " + std::to_string(min_points) +
+                         " design points");
+  const int need = points * runs_per_point() + runs_per_point();
   if (budget < need)
     return fail(why, "calibration.budget = " + std::to_string(budget) +
                          " DEM runs cannot cover the initial design and one verification: (" +
-                         std::to_string(n0) + " points + 1) x " + std::to_string(replicates) +
+                         std::to_string(points) + " points + 1) x " + std::to_string(replicates) +
                          " replicates x " + std::to_string(targets.size()) +
                          " targets = " + std::to_string(need) +
                          " runs; raise the budget or lower "
