@@ -71,8 +71,7 @@ def ccx_deflection(nx, ny, workdir):
 def beltlab_deflection(build, ne):
     env = dict(os.environ, CCX_L=str(P["l"]), CCX_B=str(P["b"]), CCX_T=str(P["t"]),
                CCX_E=str(P["E"]), CCX_NU=str(P["nu"]), CCX_P=str(P["p"]), CCX_NE=str(ne))
-    out = subprocess.run([os.path.join(build, "tests", "beltlab_tests"),
-                          "bench: simply supported isotropic strip*"],
+    out = subprocess.run([os.path.join(build, "bench", "fem", "fem_bench"), "strip"],
                          env=env, check=True, capture_output=True, text=True).stdout
     w = dict(re.findall(r"beltlab_deflection eta=(\S+) w=(\S+)", out))
     vals = sorted(((float(k), float(v)) for k, v in w.items()), reverse=True)

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Benchmark of issue 3, section 4: the trough_empty static solve with > 10 k dofs (element size
+# The trough_empty static solve with > 10 k dofs (element size
 # BENCH_ELEMENT, default 0.02 m: 13 158 dofs). Prints the time per Newton iteration split into
 # assembly (with line-search residuals) and linear solve, and a bare CHOLMOD factorise + solve
 # of the same (final) tangent. Frictionless, so every Newton system is symmetric (CHOLMOD).
@@ -8,7 +8,7 @@
 set -e
 BUILD=${1:-build}
 echo "machine: $(nproc) cores, $(uname -m); load average: $(cut -d' ' -f1-3 /proc/loadavg)"
-"$BUILD/tests/beltlab_tests" "bench: trough*" | grep -v '^$' | grep -v -E '^(=|Filters|test cases|assertions)'
+"$BUILD/bench/fem/fem_bench" trough
 "$BUILD/beltlab" run data/scenes/trough_empty.toml --json /tmp/beltlab_trough_bench.json --overwrite --quiet
 python3 - <<'PY'
 import json

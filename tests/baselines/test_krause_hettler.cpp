@@ -81,23 +81,38 @@ TEST_CASE("Krause-Hettler loads of Hettler's rig match a hand computation", "[ba
         Approx(r.side_roll_normal_n).epsilon(1e-12));
 }
 
-TEST_CASE("Krause-Hettler roll forces balance the bulk weight over lT", "[baselines]") {
-  // Tolerance 1e-12 relative: the balance holds exactly in the formulas (the middle roll takes
-  // what the side parts do not, and the column integrals add up to the DIN area), so only
+TEST_CASE("Krause-Hettler roll forces carry the bulk weight of DIN 22101's section over lT",
+          "[baselines]") {
+  // The weight the rolls carry is computed here on its own, from DIN 22101's cross section
+  // (rolls without gap, l_M = 0.315 m, b = 0.9 B - 0.05 = 0.67 m, beta = 15 deg):
+  //   A1 = 1/4 [l_M + (b - l_M) cos lambda]^2 tan beta,
+  //   A2 = [l_M + (b - l_M)/2 cos lambda] (b - l_M)/2 sin lambda,
+  // and W = rho g (A1 + A2) lT. The roll forces' vertical sum must equal it in every stress
+  // state: a wrong section, a lost side part or a wrong projection of the wall shear shows.
+  // Tolerance 1e-12 relative: the two are the same quantity written in other terms, so only
   // round-off of a few dozen operations remains (~1e-15 each).
-  for (double lambda : {0.0, 20.0, 36.0, 45.0, 60.0})
-    for (auto state :
-         {StressState::Active, StressState::Passive, StressState::AtRest, StressState::Hydrostatic})
-      for (double gap : {0.0, 0.01}) {
-        auto in = hettler_rig();
-        in.trough.troughing_angle_deg = lambda;
-        in.trough.roll_gap_m = gap;
-        in.stress_state = state;
-        in.idler_spacing_m = 1.2;
-        const auto r = krause_hettler_loads(in);
-        INFO("lambda " << lambda << " state " << stress_state_name(state) << " gap " << gap);
-        CHECK(vertical_roll_forces(r) == Approx(r.bulk_weight_n).epsilon(1e-12));
-      }
+  const double l_m = 0.315, b = 0.9 * 0.8 - 0.05, beta = 15.0 * M_PI / 180;
+  const double rho = 1400, g = 9.81, l_t = 1.2;
+  for (double lambda_deg : {0.0, 20.0, 36.0, 45.0, 60.0}) {
+    const double lambda = lambda_deg * M_PI / 180;
+    const double a1 = 0.25 * std::pow(l_m + (b - l_m) * std::cos(lambda), 2) * std::tan(beta);
+    const double a2 =
+        (l_m + 0.5 * (b - l_m) * std::cos(lambda)) * 0.5 * (b - l_m) * std::sin(lambda);
+    const double weight_n = rho * g * (a1 + a2) * l_t;
+    for (auto state : {StressState::Active, StressState::Passive, StressState::AtRest,
+                       StressState::Hydrostatic}) {
+      auto in = hettler_rig();
+      in.trough.troughing_angle_deg = lambda_deg;
+      in.trough.roll_gap_m = 0;
+      in.stress_state = state;
+      in.idler_spacing_m = l_t;
+      REQUIRE(in.bulk.bulk_density_kg_m3 == rho);
+      REQUIRE(in.gravity_m_s2 == g);
+      const auto r = krause_hettler_loads(in);
+      INFO("lambda " << lambda_deg << " state " << stress_state_name(state));
+      CHECK(vertical_roll_forces(r) == Approx(weight_n).epsilon(1e-12));
+    }
+  }
 }
 
 TEST_CASE("the cross section is DIN 22101's when the rolls have no gap", "[baselines]") {

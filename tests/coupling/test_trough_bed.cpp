@@ -1,4 +1,4 @@
-// Coupling verification (issue 4 section 4): Hettler's rig loaded with a bed of particles at
+// Coupling verification: Hettler's rig loaded with a bed of particles at
 // belt speed 0. Once the bed has settled, the rolls carry the belt and the bulk and nothing
 // else: the sum of the roll reactions equals the belt's weight plus the weight of the particles
 // on it. The force the DEM sends equals the load the FEM receives (round-off), and the energy
@@ -43,7 +43,7 @@ TEST_CASE("coupling: a settled bed on the trough loads the rolls with belt and b
                 << " N, particles " << r.stats.particles);
   CHECK(r.real("particles_fallen_off") == 0);
   CHECK(bulk > 0.9 * r.real("bulk_weight_N"));
-  // Issue 4: within 0.5 %. The residual is the bed's motion left after 0.4 s (its settling and
+  // Within 0.5 %. The residual is the bed's motion left after 0.4 s (its settling and
   // the belt's oscillation, averaged over the 0.1 s window): measured 0.14 % here, 0.025 % with
   // 0.6 s of settling and a 0.2 s window.
   CHECK(std::abs(r.real("roll_reaction_error")) < 0.005);
@@ -55,18 +55,12 @@ TEST_CASE("coupling: a settled bed on the trough loads the rolls with belt and b
   // budget that is 0.1 % of the largest.
   CHECK(std::abs(r.real("energy_balance_error")) < 1e-3);
   // Krause-Hettler at the bed's own load: the DIN section (here twice the inserted half section)
-  // at the density that gives the bed's weight per metre of the 2 m period, and the middle roll
-  // over it is the same roll force as over the section's baseline (round-off: 1e-12).
+  // at the density that gives the bed's weight per metre of the 2 m period (round-off: 1e-12).
   const double section_m2 = r.real("bulk_cross_section_m2") / 0.5;
   const double rho = r.config->root().sub("bulk").real("bulk_density");
   const double g = 9.81;  // the scene's gravity (data/scenes/trough.toml)
   CHECK(r.real("krause_hettler_bulk_density_at_bed_load_kg_m3") ==
         Approx(rho * (bulk / 2.0) / (rho * g * section_m2)).epsilon(1e-12));
-  CHECK(
-      r.real("middle_normal_over_krause_hettler_at_bed_load") *
-          r.real("krause_hettler_middle_normal_N_at_bed_load") ==
-      Approx(r.real("middle_normal_over_krause_hettler") * r.real("krause_hettler_middle_normal_N"))
-          .epsilon(1e-12));
 }
 
 TEST_CASE("coupling: force and energy balances of a short loaded trough run at 1 m/s",

@@ -1,14 +1,17 @@
-// FEM benchmarks (hidden: run with `build/tests/beltlab_tests "[fem-bench]"`, driven by the
-// scripts in bench/fem/). Not part of ctest.
-#include <catch2/catch.hpp>
+// FEM benchmarks, driven by the scripts in bench/fem/:
+//   fem_bench trough   the trough_empty static Newton step against a bare CHOLMOD solve
+//                      (bench/fem/trough_newton.sh; element size BENCH_ELEMENT)
+//   fem_bench strip    a simply supported isotropic strip under pressure, its deflections for
+//                      the CalculiX comparison (bench/fem/calculix_span.py; CCX_* variables)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
-#include "fem_test_support.hpp"
 #include "fullmodel/fem/belt_problem.hpp"
 #include "fullmodel/fem/idler_station.hpp"
 #include "fullmodel/fem/roll_contact.hpp"
+#include "tests/fem/fem_test_support.hpp"
 
 using namespace beltlab::fem;
 using beltlab::Vec3;
@@ -21,9 +24,9 @@ double env(const char* name, double dflt) {
   const char* v = std::getenv(name);
   return v ? std::atof(v) : dflt;
 }
-}  // namespace
 
-TEST_CASE("bench: trough_empty static Newton step against a bare CHOLMOD solve", "[.][fem-bench]") {
+/// The trough_empty static Newton step against a bare CHOLMOD solve of its final tangent.
+void trough_newton() {
   // The trough_empty model (data/scenes/trough_empty.toml values), frictionless so that every
   // tangent is symmetric and the comparison is CHOLMOD against CHOLMOD.
   const double h = env("BENCH_ELEMENT", 0.02);
@@ -91,7 +94,8 @@ TEST_CASE("bench: trough_empty static Newton step against a bare CHOLMOD solve",
   std::printf("  ratio Newton iteration / bare solve: %.2f\n", (total / it) / bare);
 }
 
-TEST_CASE("bench: simply supported isotropic strip for the CalculiX comparison", "[.][fem-bench]") {
+/// A simply supported isotropic strip under pressure: its deflection at mid-span.
+void supported_strip() {
   // Strip l x b, ends simply supported (w = 0 along x = 0 and x = l), long edges free, uniform
   // pressure p, isotropic E, nu, thickness t: D = E t^3/(12 (1 - nu^2)).
   const double l = env("CCX_L", 1.0), b = env("CCX_B", 0.8), t = env("CCX_T", 0.01);
@@ -124,4 +128,19 @@ TEST_CASE("bench: simply supported isotropic strip for the CalculiX comparison",
                 -(mesh.point(x, mesh.sample(0.5 * l, eta)) -
                   mesh.point(mesh.reference(), mesh.sample(0.5 * l, eta)))
                      .z());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 2 && std::strcmp(argv[1], "trough") == 0) {
+    trough_newton();
+    return 0;
+  }
+  if (argc == 2 && std::strcmp(argv[1], "strip") == 0) {
+    supported_strip();
+    return 0;
+  }
+  std::fprintf(stderr, "usage: fem_bench trough | strip\n");
+  return 2;
 }
