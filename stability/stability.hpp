@@ -1,5 +1,5 @@
 #pragma once
-// The numerical stability suite (issue 6 section 1; docs/stability.md): a list of cases, each a
+// The numerical stability suite (docs/stability.md): a list of cases, each a
 // shipped scene file of data/scenes/ with --set-style overrides and what is expected of it:
 // either it runs (every output finite, energy bounded, chosen results within stated ranges) or
 // it stops with a named diagnosis and a saved state. `beltlab check stability` runs the list,

@@ -1,4 +1,4 @@
-// The stability case list (issue 6 section 1): one table, the single source of docs/stability.md,
+// The stability case list: one table, the single source of docs/stability.md,
 // `beltlab check stability` and tests/stability.
 #include "stability.hpp"
 

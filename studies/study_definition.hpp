@@ -1,6 +1,6 @@
 #pragma once
 // A parameter study of the full model: a template scene and the points that sweep it. The
-// built-in studies are the seed papers' (issue 4 section 3):
+// built-in studies are the seed papers':
 //   seed001: Hettler's trough (data/scenes/trough.toml) at v in {1, 2, 4, 6} m/s and
 //            Fpre in {5, 10, 15, 20} kN (seed 001 figs. 3, 9, 10 and the Krause-Hettler
 //            comparison), then a slice (data/scenes/slice.toml) over each point's stationary

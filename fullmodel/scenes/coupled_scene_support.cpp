@@ -58,7 +58,7 @@ void declare_coupling_keys(io::SceneSchema& s) {
   s.add(io::real_key("coupling.rho_infinity", "-", 1.0, 0.0, 1.0,
                      "generalised-alpha spectral radius of the coupled belt steps"));
   // On by default: 2.3 -> 0.25 factorisations per FEM step on the shipped trough, results
-  // equal to full Newton's within the solver tolerance (bench/RESULTS.md, issue 4).
+  // equal to full Newton's within the solver tolerance (bench/RESULTS.md).
   s.add(io::bool_key("coupling.reuse_factorisation", true,
                      "modified Newton in the coupled belt steps: reuse the last factorisation over "
                      "iterations and steps, refactorise when the residual falls by less than "

@@ -1,4 +1,4 @@
-// Bad input (issue 6 section 3) that the other tests do not cover: truncated HDF5 files, output
+// Bad input that the other tests do not cover: truncated HDF5 files, output
 // folders that cannot be written, particles larger than the repose cylinder. (An output path
 // that exists is refused without --overwrite: test_cli.cpp and io/test_output_files.cpp.)
 #include <sys/stat.h>

@@ -1,4 +1,4 @@
-// The `pipe` scene (issue 4 section 2): the empty cases build no DEM, and a filled pipe's rolls
+// The `pipe` scene: the empty cases build no DEM, and a filled pipe's rolls
 // carry the belt and the bulk. The shipped data/scenes/pipe.toml made cheap: one panel (the bulk
 // over its whole pitch), 35 mm elements across, 30 mm particles (about 500 at VF 40 %).
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// Coupling verification (issue 4 section 4): one particle resting on a pretensioned belt span.
+// Coupling verification: one particle resting on a pretensioned belt span.
 // At rest, the coupled belt must carry the particle's weight exactly as a static FEM load at the
 // contact point would: the deflection under the particle equals that of a static solve of the
 // same shell under a point load m g there. The force the DEM sends must be the force the FEM
@@ -140,7 +140,7 @@ TEST_CASE("coupling: a particle resting on a span deflects it as a static point 
     stat.solve_static(newton_static, xs, 2, "point load");
     const double w_static = model.mesh().point(xs, mid).z();
     INFO("rho_inf " << rho_inf << ": coupled " << w_coupled << " m, static " << w_static << " m");
-    // Issue 4: within 1 %. At rest the only difference is the residual motion (decayed to
+    // Within 1 %. At rest the only difference is the residual motion (decayed to
     // ~1e-6) and where the weight lands: the particle sits over the centre node, so the lumping
     // puts its weight on that node, the static load's point.
     CHECK(w_static < -1e-3);

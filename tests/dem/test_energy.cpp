@@ -1,4 +1,4 @@
-// Verification 5 (issue 2, section 4): energy conservation of elastic frictionless spheres in
+// Verification 5: energy conservation of elastic frictionless spheres in
 // a closed box, and momentum conservation across periodic boundaries.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// Verification 1 (issue 2, section 4): elastic Hertz normal impact against Hertz theory
+// Verification 1: elastic Hertz normal impact against Hertz theory
 // (Johnson, Contact Mechanics, 1985, section 11.4):
 //   delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5),  F_max = 4/3 E* sqrt(R*) delta_max^1.5,
 //   t_c = 2.868 (m*^2 / (R* E*^2 v))^(1/5),

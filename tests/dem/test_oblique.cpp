@@ -1,4 +1,4 @@
-// Verification 3 (issue 2, section 4): oblique impact of a solid sphere (no initial spin) on a
+// Verification 3: oblique impact of a solid sphere (no initial spin) on a
 // plane with Coulomb friction mu, against rigid-body impact theory (Brach 1991; Wu, Thornton &
 // Li, Powder Technol. 2009, "A semi-analytical model for oblique impacts of elastoplastic
 // spheres", section 2; Maw, Barber & Fawcett, Wear 1976).

@@ -1,4 +1,4 @@
-// Verification 2 (issue 2, section 4): the coefficient of restitution given as input is
+// Verification 2: the coefficient of restitution given as input is
 // recovered by a normal impact, for the hertz and hooke normal laws with the `restitution`
 // damping (dashpot calibrated on the clipped contact ODE, restitution_damping.cpp), sphere-sphere
 // and sphere-wall. Plus a record of how far the LIGGGHTS `viscoelastic` damping is off for

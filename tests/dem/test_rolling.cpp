@@ -1,4 +1,4 @@
-// Verification 4 (issue 2, section 4): rolling resistance. A solid sphere rolls on a horizontal
+// Verification 4: rolling resistance. A solid sphere rolls on a horizontal
 // plane under gravity; once the rolling spring is saturated the resisting torque is the cap
 // |Mr| = mu_r R Fn with Fn = m g. Derivation of the deceleration: with the friction force F
 // (along x) at the contact point -R z and the rolling torque -Mr y,

@@ -1,5 +1,5 @@
 // The belt scenes end to end on coarse meshes: equilibrium of the roll reactions with the belt
-// weight and loads, symmetry of the trough, and the stops for bad input (issue 3, section 5).
+// weight and loads, symmetry of the trough, and the stops for bad input.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -34,7 +34,7 @@ std::string error_of(const std::string& name, std::vector<io::Override> o) {
 double roll_value(const io::RunRecord& r, size_t k, const char* key) {
   return r.results["roll_forces"].as_array()->at(k).as_table()->get(key)->value<double>().value();
 }
-/// Left and right wing rolls of every station carry the same forces: 1e-6 relative (issue 3);
+/// Left and right wing rolls of every station carry the same forces: 1e-6 relative;
 /// the mesh, loads and supports are mirror symmetric in y, so only round-off separates them.
 void check_wings_symmetric(const io::RunRecord& r, size_t stations) {
   for (size_t st = 0; st < stations; ++st)
@@ -49,7 +49,7 @@ void check_wings_symmetric(const io::RunRecord& r, size_t stations) {
 TEST_CASE("belt_span: roll reactions balance weight and load; sag near the string formula",
           "[fem]") {
   const auto r = run("belt_span", {{"span.spans", "2"}, {"mesh.element_width", "0.2"}});
-  // 0.1 % (issue 3); Newton converges to 1e-8 of the forces, so the balance holds to ~1e-8.
+  // 0.1 %; Newton converges to 1e-8 of the forces, so the balance holds to ~1e-8.
   CHECK(r.real("equilibrium_error") < 1e-3);
   // The continuous two-span belt with bending stiffness and ends on the rolls: the string
   // formula is a design estimate, within 5 % here (8 EI/(F l^2) = 0.3 % is the bending part).
@@ -74,7 +74,7 @@ TEST_CASE("trough_empty periodic: image stations agree, symmetric wings, equilib
   // Three stations periodic: stations 0 (at the seam, carrying both sides of it) and 1 are
   // modelled, station 2 is station 0's image.
   REQUIRE(r.results["roll_forces"].as_array()->size() == 6u);
-  // Equilibrium: 0.1 % (issue 3); Newton leaves ~1e-8.
+  // Equilibrium: 0.1 %; Newton leaves ~1e-8.
   CHECK(r.real("equilibrium_error") < 1e-3);
   check_wings_symmetric(r, 2);
   // The empty belt is periodic with lT as well, and the mesh (the same number of elements per

@@ -46,7 +46,7 @@ TEST_CASE("large rotation: an end moment rolls a cantilever into a full circle",
   }
   std::printf("large rotation: max tip error / L = %.3e, Newton iterations %lld\n", max_err,
               newton.total_iterations());
-  // 1 % of L (issue 3, section 3), over the whole path up to the closed circle.
+  // 1 % of L, over the whole path up to the closed circle.
   CHECK(max_err < 0.01);
   CHECK(moment.rotation(x) == Approx(2 * M_PI).epsilon(0.01));
 }

@@ -1,6 +1,6 @@
 // Static load stepping (BeltProblem::solve_static): a load step whose Newton solve fails is
 // halved and the ramp goes on; the state the failed attempt saved for its diagnosis is removed
-// once the ramp has succeeded (issue 3, section 5: a saved state means a failure), and kept
+// once the ramp has succeeded (a saved state means a failure), and kept
 // when the ramp fails for good.
 #include <unistd.h>
 #include <catch2/catch.hpp>

@@ -1,5 +1,5 @@
 // The axially moving belt in the Eulerian view (docs/fem.md, "Eulerian moving belt"), integrated
-// in time by generalised-alpha on a belt periodic in x (issue 3: dynamics of the periodic belt,
+// in time by generalised-alpha on a belt periodic in x (dynamics of the periodic belt,
 // the transport and Coriolis terms).
 //
 // A string of mass m' per length, axial speed v and tension T moves by

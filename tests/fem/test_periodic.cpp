@@ -1,4 +1,4 @@
-// Periodic belt ends in x (issue 3): the periodic B-spline strip whose period P is an extra dof
+// Periodic belt ends in x: the periodic B-spline strip whose period P is an extra dof
 // conjugate to the axial force T (docs/fem.md, "Periodic ends"). Pretension alone, a span on one
 // roll per period, the tangent with the period coupling, and the trough of seed 001 periodic.
 #include <catch2/catch.hpp>
@@ -172,13 +172,13 @@ TEST_CASE("periodic span on one roll per period: string sag, equilibrium, seam",
   const double z_string = qt * s.span * s.span / (8 * T);
   std::printf("periodic span: sag %.6e m, q P^2/(8T) %.6e m, ratio %.5f, sag/P %.4f\n", s.sag,
               z_string, s.sag / z_string, s.sag / s.span);
-  // 2 % (issue 3) as in test_span_sag.cpp; here the belt also wraps the roll over the angle
+  // 2 % as in test_span_sag.cpp; here the belt also wraps the roll over the angle
   // 2 x 4z/l = 0.08 rad, which shortens the free span by 2 R 4z/l = 4 mm (-0.9 % of the sag)
   // and lowers the belt's tangent points by R (4z/l)^2/2 (+0.4 %), and the C1 spline rounds
   // the kink over the 2 mm elements at the roll (-0.2 %): about -0.7 % estimated, -1.1 % found.
   CHECK(s.sag / z_string == Approx(1.0).epsilon(0.02));
   CHECK(s.sag / s.span < 0.02);
-  // Equilibrium: the roll carries the belt weight plus load, 0.1 % (issue 3); the Newton
+  // Equilibrium: the roll carries the belt weight plus load, 0.1 %; the Newton
   // tolerance (1e-9 of the forces) leaves ~1e-9.
   CHECK(std::abs(s.reaction - s.applied) < 1e-3 * s.applied);
   // Seam: slope continuous to round-off (1e-12; a translate of the same basis), and the belt

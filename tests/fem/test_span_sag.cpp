@@ -40,7 +40,7 @@ TEST_CASE("span sag: negligible bending stiffness gives the string sag q l^2/(8F
   const double z_string = q * L * L / (8 * F);
   std::printf("string span: sag %.6e m, q l^2/(8F) %.6e m, ratio %.5f, sag/l %.4f\n", z, z_string,
               z / z_string, z / L);
-  // 2 % (issue 3): the remaining differences are the load per reference (not horizontal) length
+  // 2 %: the remaining differences are the load per reference (not horizontal) length
   // and the parabola vs catenary shape, both O((z/l)^2) ~ 1e-4 at z/l = 0.01.
   CHECK(z / z_string == Approx(1.0).epsilon(0.02));
   CHECK(z / L < 0.02);

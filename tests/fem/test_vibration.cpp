@@ -60,7 +60,7 @@ TEST_CASE("free vibration: Kelvin-Voigt frequency and decay", "[fem]") {
   const double zeta_num = delta / std::sqrt(4 * M_PI * M_PI + delta * delta);
   std::printf("free vibration: omega_d %.5f rad/s (analytic %.5f), zeta %.5f (analytic %.5f)\n",
               2 * M_PI / T_num, wd, zeta_num, zeta);
-  // 2 % (issue 3): time-integration period error ~1e-3, mesh error of mode 1 ~1e-5, higher-mode
+  // 2 %: time-integration period error ~1e-3, mesh error of mode 1 ~1e-5, higher-mode
   // remnants in the peaks below 1e-3 after the first period.
   CHECK(2 * M_PI / T_num == Approx(wd).epsilon(0.02));
   CHECK(zeta_num == Approx(zeta).epsilon(0.02));

@@ -1,4 +1,4 @@
-// The `slice` scene (seed 001 section 2.2-2.3, issue 4): a slice of bulk between frictionless
+// The `slice` scene (seed 001 section 2.2-2.3): a slice of bulk between frictionless
 // walls carried at belt speed over a stored belt shape. The belt files are made here from a
 // cheap trough_empty run (the shipped file at 50 mm elements, a few seconds): its belt is 10 x
 // as heavy as the real one, which stands in for the bulk load of a loaded trough (belt 90 N/m +

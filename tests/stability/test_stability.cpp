@@ -1,4 +1,4 @@
-// The numerical stability suite (issue 6 section 1; docs/stability.md). The quick subset of the
+// The numerical stability suite (docs/stability.md). The quick subset of the
 // case list (stability/stability_cases.cpp) runs here, each case judged by the same
 // code as `beltlab check stability`: a case that runs passes its stated checks (every output
 // finite, energy bounded, the ranges given and justified in the case list); a case that stops
@@ -52,7 +52,7 @@ TEST_CASE("stability: the quick cases meet their expectations", "[stability]") {
 }
 
 TEST_CASE("stability: the case list is complete and well formed", "[stability]") {
-  // Every case of issue 6 section 1 is in the list, each with a reason for its expectation.
+  // Every case of the suite is in the list, each with a reason for its expectation.
   const auto& list = st::cases();
   for (const char* n :
        {"steel_cord_belt", "real_stiffness_10GPa", "real_stiffness_70GPa", "very_soft_particles",
