@@ -124,7 +124,8 @@ std::string key_reference_markdown() {
       "with its SI unit, default and allowed range. Keys are dotted paths into the TOML file "
       "(`dem.dt` is `dt` in table `[dem]`); `*` stands for any table name, `[]` for an array of "
       "tables (`[[impact.particles]]`). Any key can be overridden on the command line with "
-      "`--set key=value`.\n\n";
+      "`--set key=value`; an element of an array of tables is named by its index from 0, "
+      "`--set impact.particles.0.radius=0.01` or `--set impact.particles[0].radius=0.01`.\n\n";
   for (const auto& sc : scenes::registered_scenes()) {
     s += "## Scene `" + sc->name() + "`\n\n" + sc->summary() + "\n\n";
     s += scenes::scene_schema(sc->name()).to_markdown("Keys of `" + sc->name() + "`") + "\n";

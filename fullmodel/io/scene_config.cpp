@@ -237,7 +237,26 @@ Override parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set '" + text + "': expected key=value, e.g. --set dem.dt=1e-5");
-  return {text.substr(0, eq), text.substr(eq + 1)};
+  // An element of an array of tables is named by its index, as a segment (particles.0.radius)
+  // or in brackets (particles[0].radius): the bracket form is rewritten to the segment form.
+  const std::string given = text.substr(0, eq);
+  std::string key;
+  for (size_t i = 0; i < given.size(); ++i) {
+    if (given[i] != '[') {
+      key += given[i];
+      continue;
+    }
+    const size_t close = given.find(']', i);
+    const std::string index =
+        close == std::string::npos ? std::string() : given.substr(i + 1, close - i - 1);
+    if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("--set '" + text +
+                       "': an element of an array of tables is named by its index, from 0: "
+                       "e.g. impact.particles[0].radius or impact.particles.0.radius");
+    key += "." + index;
+    i = close;
+  }
+  return {key, text.substr(eq + 1)};
 }
 
 void apply_overrides(toml::table& table, const std::vector<Override>& overrides) {

@@ -106,6 +106,25 @@ TEST_CASE("overrides (--set) reach any key, including bare words and array eleme
   CHECK(s->root().sub("packing").real_list("diameters").size() == 2);
   CHECK_THROWS_AS(io::parse_override("dem.dt"), InputError);
   CHECK_THAT(error_of(packing_table(), {{"dem.nokey", "1"}}), Catch::Contains("dem.nokey"));
+  // An array element by its index in brackets is the same key as by its index as a segment.
+  const auto bracket = io::parse_override("pairs[0].friction=0.3");
+  CHECK(bracket.key == "pairs.0.friction");
+  CHECK(bracket.value == "0.3");
+  auto b = fullmodel::make_scene(packing_table(), {bracket});
+  CHECK(b->root().list("pairs")[0].real("friction") == 0.3);
+  CHECK(io::parse_override("impact.particles[12].radius=0.01").key == "impact.particles.12.radius");
+  // Without an index, or with one that is not a number, the message names both right forms.
+  for (const char* wrong : {"impact.particles[].radius=0.01", "impact.particles[a].radius=0.01",
+                            "impact.particles[0.radius=0.01"}) {
+    INFO(wrong);
+    try {
+      io::parse_override(wrong);
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      CHECK_THAT(std::string(e.what()), Catch::Contains("impact.particles[0].radius") &&
+                                            Catch::Contains("impact.particles.0.radius"));
+    }
+  }
 }
 
 TEST_CASE("unknown scene and TOML syntax errors", "[io]") {
