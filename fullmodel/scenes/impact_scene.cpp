@@ -1,5 +1,6 @@
 #include "impact_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <type_traits>
@@ -18,6 +19,9 @@ class ContactRecorder : public dem::ContactObserver {
     int i = 0, j = 0;  // j: particle index, or -(wall + 1)
     double first_time = 0, last_time = 0;
     long long steps = 0;
+    // The overlaps of the first two and the last two steps in contact: where the contact began
+    // and ended between steps (contact_duration).
+    double first_overlap = 0, second_overlap = 0, previous_overlap = 0, last_overlap = 0;
     double max_overlap = 0, max_force = 0;
     Vec3 n = Vec3::Zero();
     double r_i = 0, r_j = 0;
@@ -105,8 +109,9 @@ class ContactRecorder : public dem::ContactObserver {
     for (Event& e : events) {
       rw(e.i);
       rw(e.j);
-      for (auto field : {&Event::first_time, &Event::last_time, &Event::max_overlap,
-                         &Event::max_force, &Event::r_i, &Event::r_j})
+      for (auto field : {&Event::first_time, &Event::last_time, &Event::first_overlap,
+                         &Event::second_overlap, &Event::previous_overlap, &Event::last_overlap,
+                         &Event::max_overlap, &Event::max_force, &Event::r_i, &Event::r_j})
         rw(e.*field);
       for (auto field : {&Event::n, &Event::vrel_pre, &Event::vc_pre, &Event::v_post_i,
                          &Event::w_post_i, &Event::vrel_post, &Event::vc_post})
@@ -135,6 +140,7 @@ class ContactRecorder : public dem::ContactObserver {
       e.i = i;
       e.j = j;
       e.first_time = s_.time() + s_.options().dt;  // forces of this step act at t + dt
+      e.first_overlap = in.overlap;
       e.n = in.n;
       e.r_i = in.r_i;
       e.r_j = in.r_j;
@@ -151,6 +157,9 @@ class ContactRecorder : public dem::ContactObserver {
     e.seen_step = step_;
     e.last_time = s_.time() + s_.options().dt;
     ++e.steps;
+    if (e.steps == 2) e.second_overlap = in.overlap;
+    e.previous_overlap = e.last_overlap;
+    e.last_overlap = in.overlap;
     e.n = in.n;
     e.max_overlap = std::max(e.max_overlap, in.overlap);
     e.max_force = std::max(e.max_force, out.normal_force);
@@ -163,6 +172,26 @@ class ContactRecorder : public dem::ContactObserver {
   std::vector<Event> done_;
   std::map<int, Vec3> wall_velocity_, wall_omega_;
 };
+
+/// The contact's duration, s. The overlap is sampled at the steps' force evaluations, and the
+/// contact begins after the last sample without overlap and ends before the first one without:
+/// counted in whole steps its duration is off by up to a step at each end. The overlap is
+/// extrapolated linearly to zero from the first two samples back and from the last two forward;
+/// near zero overlap the force, and so the change of the overlap rate over a step, is small
+/// (Hertz: F ~ delta^1.5), so the ends are found to a small fraction of a step. A contact of one
+/// step, or one under way at the end of the run, keeps the whole-step count at that end.
+double contact_duration(const ContactRecorder::Event& e, double dt) {
+  if (e.steps < 2) return static_cast<double>(e.steps) * dt;
+  double start = e.first_time - 0.5 * dt, end = e.last_time + 0.5 * dt;
+  const double rise = e.second_overlap - e.first_overlap;
+  if (rise > 0) start = e.first_time - dt * std::min(1.0, e.first_overlap / rise);
+  const double fall = e.previous_overlap - e.last_overlap;
+  if (!e.ended)
+    end = e.last_time;
+  else if (fall > 0)
+    end = e.last_time + dt * std::min(1.0, e.last_overlap / fall);
+  return end - start;
+}
 
 toml::array vec_array(const Vec3& v) {
   return toml::array{v.x(), v.y(), v.z()};
@@ -248,7 +277,7 @@ void ImpactScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
     t.insert("ended", e.ended);
     t.insert("max_overlap_m", e.max_overlap);
     t.insert("max_normal_force_N", e.max_force);
-    t.insert("contact_duration_s", static_cast<double>(e.steps) * sys.options().dt);
+    t.insert("contact_duration_s", contact_duration(e, sys.options().dt));
     const double vn_pre = e.vrel_pre.dot(e.n);
     t.insert("impact_normal_speed_m_s", -vn_pre);
     t.insert("impact_tangential_speed_m_s", e.vc_pre.norm());

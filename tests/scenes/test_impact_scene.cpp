@@ -29,10 +29,19 @@ TEST_CASE("impact scene reports Hertz contact quantities for a head-on collision
     const double dmax = std::pow(15 * ms * v * v / (16 * Es * std::sqrt(Rs)), 0.4);
     const double fmax = 4.0 / 3.0 * Es * std::sqrt(Rs) * std::pow(dmax, 1.5);
     const double tc = 2.868 * std::pow(ms * ms / (Rs * Es * Es * v), 0.2);
-    // Hertz theory (elastic impact); 1 % is the tolerance of issue 2, met with ~300 steps per
-    // contact (the duration is counted in whole steps: error <= dt/tc ~ 0.3 %).
+    // Hertz theory (elastic impact, Johnson 1985 eq. 11.24 for t_c); 1 % is the verification's
+    // tolerance for the peak overlap and force, met with ~100 steps per contact.
     CHECK(pair->get("max_overlap_m")->value<double>().value() == Approx(dmax).epsilon(0.01));
     CHECK(pair->get("max_normal_force_N")->value<double>().value() == Approx(fmax).epsilon(0.01));
-    CHECK(pair->get("contact_duration_s")->value<double>().value() == Approx(tc).epsilon(0.01));
+    // The duration's ends are interpolated between steps: counted in whole steps it could be off
+    // by a step at each end (dt / tc ~ 1 % here); interpolated, what remains is the change of the
+    // overlap rate over the fraction of a step at each end, where the force is near zero, and
+    // velocity Verlet's O((omega dt)^2) error over the contact, both far below a tenth of a
+    // step, and the rounding of eq. 11.24's constant to 2.868 (1.7e-4 relative, a twentieth of a
+    // step here): a tenth of a step is the tolerance.
+    const double dt = r.config->root().sub("dem").real("dt");
+    INFO("contact " << pair->get("contact_duration_s")->value<double>().value() << " s, Hertz "
+                    << tc << " s, dt " << dt << " s");
+    CHECK(std::abs(pair->get("contact_duration_s")->value<double>().value() - tc) < 0.1 * dt);
   }
 }
