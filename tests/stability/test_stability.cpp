@@ -1,4 +1,4 @@
-// The numerical stability suite (issue 6 section 1; docs/stability.md). The quick subset of the
+// The numerical stability suite (docs/stability.md). The quick subset of the
 // case list (stability/stability_cases.cpp) runs here, each case judged by the same
 // code as `beltlab check stability`: a case that runs passes its stated checks (every output
 // finite, energy bounded, the ranges given and justified in the case list); a case that stops
@@ -11,6 +11,7 @@
 #include "../cli/cli_test_support.hpp"
 #include "core/error.hpp"
 #include "fullmodel/dem/dem_system.hpp"
+#include "fullmodel/dem/time_step.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/output_guard.hpp"
 #include "stability/stability.hpp"
@@ -51,7 +52,7 @@ TEST_CASE("stability: the quick cases meet their expectations", "[stability]") {
 }
 
 TEST_CASE("stability: the case list is complete and well formed", "[stability]") {
-  // Every case of issue 6 section 1 is in the list, each with a reason for its expectation.
+  // Every case of the suite is in the list, each with a reason for its expectation.
   const auto& list = st::cases();
   for (const char* n :
        {"steel_cord_belt", "real_stiffness_10GPa", "real_stiffness_70GPa", "very_soft_particles",
