@@ -31,7 +31,9 @@ struct RelativeErrors {
   }
 };
 
-bool usable(const TrainingRun& r) { return !r.failed && r.balanced; }
+bool usable(const TrainingRun& r) {
+  return !r.failed && r.balanced;
+}
 
 /// The reference's usable held-out runs.
 std::vector<const TrainingRun*> heldout_of(const TrainingRuns& runs) {
@@ -112,8 +114,8 @@ toml::table error_vs_time(const FidelityLevel& reference, const std::vector<Fide
     const std::vector<double> x0 = designs.front()->x;
     const double t_base = seconds_per_call([&] { (void)baseline_values(model.design_at(x0)); });
     const double t_rom = seconds_per_call([&] { (void)model.predict(x0); });
-    for (auto [name, errors, t] :
-         {std::tuple{"analytic baselines", &base, t_base}, std::tuple{"reduced model", &rom, t_rom}}) {
+    for (auto [name, errors, t] : {std::tuple{"analytic baselines", &base, t_base},
+                                   std::tuple{"reduced model", &rom, t_rom}}) {
       toml::table outs;
       for (size_t j = 0; j < names.size(); ++j) outs.insert(names[j], (*errors)[j].table());
       rows.push_back(toml::table{
@@ -139,9 +141,10 @@ toml::table error_vs_time(const FidelityLevel& reference, const std::vector<Fide
     }
     toml::table outs;
     for (size_t j = 0; j < names.size(); ++j) outs.insert(names[j], e[j].table());
-    rows.push_back(toml::table{{"level", level.name},
-                               {"wall_time_per_evaluation_s", mean_wall_time(level.runs, "heldout")},
-                               {"outputs", std::move(outs)}});
+    rows.push_back(
+        toml::table{{"level", level.name},
+                    {"wall_time_per_evaluation_s", mean_wall_time(level.runs, "heldout")},
+                    {"outputs", std::move(outs)}});
   }
   // The reference itself: its time, and its own window noise as its error floor.
   {
@@ -157,10 +160,10 @@ toml::table error_vs_time(const FidelityLevel& reference, const std::vector<Fide
       outs.insert(names[j], toml::table{{"rms_relative_std_error", n > 0 ? std::sqrt(s / n) : 0.0},
                                         {"n", n}});
     }
-    rows.push_back(toml::table{{"level", reference.name + " (reference)"},
-                               {"wall_time_per_evaluation_s",
-                                mean_wall_time(reference.runs, "heldout")},
-                               {"outputs", std::move(outs)}});
+    rows.push_back(
+        toml::table{{"level", reference.name + " (reference)"},
+                    {"wall_time_per_evaluation_s", mean_wall_time(reference.runs, "heldout")},
+                    {"outputs", std::move(outs)}});
   }
   return toml::table{{"reference", reference.name},
                      {"designs", static_cast<int64_t>(designs.size())},
@@ -168,7 +171,8 @@ toml::table error_vs_time(const FidelityLevel& reference, const std::vector<Fide
 }
 
 toml::table learning_curve(const TrainingRuns& runs, const std::vector<int>& sizes,
-                           int adaptive_base, int adaptive_step, const ReducedModelOptions& options) {
+                           int adaptive_base, int adaptive_step,
+                           const ReducedModelOptions& options) {
   toml::array space_filling, adaptive;
   for (int k : sizes) {
     ReducedModelOptions o = options;
@@ -288,14 +292,16 @@ toml::table multi_fidelity(const TrainingRuns& fine, const TrainingRuns& coarse,
       } catch (const InputError&) {
       }
     }
-    rows.push_back(toml::table{{"budget_fine_runs", budget},
-                               {"budget_s", budget * c_fine},
-                               {"fine_only", std::move(fine_only)},
-                               {"multi_fidelity_fine_runs", static_cast<int64_t>(fine_set.size())},
-                               {"multi_fidelity_coarse_runs", static_cast<int64_t>(coarse_set.size())},
-                               {"multi_fidelity", std::move(co)}});
+    rows.push_back(
+        toml::table{{"budget_fine_runs", budget},
+                    {"budget_s", budget * c_fine},
+                    {"fine_only", std::move(fine_only)},
+                    {"multi_fidelity_fine_runs", static_cast<int64_t>(fine_set.size())},
+                    {"multi_fidelity_coarse_runs", static_cast<int64_t>(coarse_set.size())},
+                    {"multi_fidelity", std::move(co)}});
   }
-  return toml::table{{"fine_run_s", c_fine}, {"coarse_run_s", c_coarse}, {"budgets", std::move(rows)}};
+  return toml::table{
+      {"fine_run_s", c_fine}, {"coarse_run_s", c_coarse}, {"budgets", std::move(rows)}};
 }
 
 }  // namespace beltlab::rom

@@ -33,7 +33,8 @@ toml::table error_vs_time(const FidelityLevel& reference, const std::vector<Fide
 /// The space-filling sizes `sizes` (first k training runs) and the adaptive runs after a base of
 /// `adaptive_base` training runs, every `adaptive_step` runs; options as for the shipped fit.
 toml::table learning_curve(const TrainingRuns& runs, const std::vector<int>& sizes,
-                           int adaptive_base, int adaptive_step, const ReducedModelOptions& options);
+                           int adaptive_base, int adaptive_step,
+                           const ReducedModelOptions& options);
 
 /// Budgets of `budgets` fine runs' mean wall time each: the fine-only model of that many fine
 /// runs, and the co-kriging of half as many fine runs on the coarse runs the other half of the

@@ -53,8 +53,8 @@ TEST_CASE("beltlab design: the main job's design file on a reduced model, its re
   const fs::path dir = fresh_dir("beltlab_design_main");
   const fs::path rom = write_rom(dir, "rom.h5", plan_base());
   const std::string out = (dir / "out").string();
-  const auto r = run_beltlab("design " + kDesign + " --rom " + rom.string() +
-                             " --no-check --out " + out);
+  const auto r =
+      run_beltlab("design " + kDesign + " --rom " + rom.string() + " --no-check --out " + out);
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.output, Contains("optimum") && Contains("saved") && Contains("ACTIVE") &&
@@ -69,8 +69,8 @@ TEST_CASE("beltlab design: the main job's design file on a reduced model, its re
   CHECK_THAT(json, Contains("full model's centre line"));
   CHECK(fs::exists(dir / "out" / "plots" / "pareto.png"));
   // No result is overwritten without --overwrite (exit 3), the report stays as it was.
-  const auto again = run_beltlab("design " + kDesign + " --rom " + rom.string() +
-                                 " --no-check --out " + out);
+  const auto again =
+      run_beltlab("design " + kDesign + " --rom " + rom.string() + " --no-check --out " + out);
   CHECK(again.code == 3);
   CHECK(text_of(dir / "out" / "design.json") == json);
   const std::string j = (dir / "d.json").string();
@@ -88,8 +88,8 @@ TEST_CASE("beltlab design: the main job's design file on a reduced model, its re
   const auto far = run_beltlab("estimate " + kSource + "/data/rigs/hettler_rig.toml --rom " +
                                rom.string() + " --set trough.idler_spacing=2.5");
   CHECK(far.code == 0);
-  CHECK_THAT(far.output, Contains("OUTSIDE the training ranges") &&
-                             Contains("trough.idler_spacing = 2.5"));
+  CHECK_THAT(far.output,
+             Contains("OUTSIDE the training ranges") && Contains("trough.idler_spacing = 2.5"));
 }
 
 TEST_CASE("beltlab design: bad input is named with exit 2, an infeasible space with exit 5",
@@ -103,7 +103,8 @@ TEST_CASE("beltlab design: bad input is named with exit 2, an infeasible space w
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Contains("objective.price"));
   // Bounds reversed.
-  r = run_beltlab(base + "--set variables.idler_spacing.min=1.5 --set variables.idler_spacing.max=1.0");
+  r = run_beltlab(base +
+                  "--set variables.idler_spacing.min=1.5 --set variables.idler_spacing.max=1.0");
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Contains("variables.idler_spacing") && Contains("must be below"));
   // A free variable beyond the ROM's training range, a held one outside it.
@@ -119,13 +120,12 @@ TEST_CASE("beltlab design: bad input is named with exit 2, an infeasible space w
   const fs::path other_rom = write_rom(dir, "other.h5", other);
   r = run_beltlab(base + "--rom " + other_rom.string());
   CHECK(r.code == 2);
-  CHECK_THAT(r.output, Contains("trained on another conveyor") &&
-                           Contains("trough.troughing_angle = 36"));
+  CHECK_THAT(r.output,
+             Contains("trained on another conveyor") && Contains("trough.troughing_angle = 36"));
   const fs::path runs = dir / "runs.h5";
-  rom::write_training_runs(
-      designer_test::synthetic_training(plan_base(), {{"trough.pretension", 5e3, 3e4}}, 4, 0,
-                                        0.01, 1),
-      runs);
+  rom::write_training_runs(designer_test::synthetic_training(
+                               plan_base(), {{"trough.pretension", 5e3, 3e4}}, 4, 0, 0.01, 1),
+                           runs);
   r = run_beltlab(base + "--rom " + runs.string());
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Contains("beltlab-training-1"));
@@ -157,5 +157,6 @@ TEST_CASE("beltlab design: the optimum checked by a full-model run (tiny trough)
   CHECK_THAT(r.output, Contains("full-model check (verification, the template's own"));
   const std::string report = text_of(json);
   CHECK_THAT(report, Contains("\"full_model\"") && Contains("\"std_error\"") &&
-                         Contains("\"inside_interval\"") && Contains("\"kind\" : \"verification\""));
+                         Contains("\"inside_interval\"") &&
+                         Contains("\"kind\" : \"verification\""));
 }

@@ -65,8 +65,8 @@ TEST_CASE("learning curve and multi-fidelity comparison on synthetic levels", "[
   // Budget 16 fine runs: 8 fine, and 8 x 100 s / 10 s = 80 coarse wanted, 64 available.
   CHECK((*b[1].as_table())["multi_fidelity_fine_runs"].value_or(0) == 8);
   CHECK((*b[1].as_table())["multi_fidelity_coarse_runs"].value_or(0) == 64);
-  const double co = (*b[1].as_table())["multi_fidelity"]["middle_normal_N"]["rms_relative_error"]
-                        .value_or(1.0);
+  const double co =
+      (*b[1].as_table())["multi_fidelity"]["middle_normal_N"]["rms_relative_error"].value_or(1.0);
   // The coarse runs carry the truth's shape: co-kriging with 8 fine runs stays within the noise
   // of a model of twice as many fine ones (a factor 2 of margin: 8 fine runs fix rho).
   CHECK(co < 2 * 0.005 + 0.01);
