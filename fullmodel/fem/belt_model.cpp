@@ -72,6 +72,20 @@ BeltModel::BeltModel(BeltMesh mesh, BeltMaterial material, double speed,
   }
 }
 
+void BeltModel::set_bending_scale(double factor) {
+  if (!(factor > 0))
+    throw std::invalid_argument("BeltModel::set_bending_scale: factor " + std::to_string(factor) +
+                                ", allowed > 0");
+  if (own_bending_.empty()) {
+    if (factor == 1.0) return;
+    for (const auto& q : qp_) own_bending_.push_back(q.reference.Db);
+  }
+  for (size_t k = 0; k < qp_.size(); ++k)
+    qp_[k].reference.Db =
+        factor == 1.0 ? own_bending_[k] : Eigen::Matrix3d(factor * own_bending_[k]);
+  bending_scale_ = factor;
+}
+
 double BeltModel::total_mass() const {
   double A = 0;
   for (const auto& q : qp_) A += q.area;

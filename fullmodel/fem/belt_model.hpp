@@ -32,6 +32,12 @@ class BeltModel {
   const ElementColouring& colouring() const { return *colouring_; }
   int dofs() const { return mesh_.dofs(); }
   double belt_speed() const { return speed_; }
+  /// Multiplies every quadrature point's bending law by factor (> 0) against the material's
+  /// own; 1 puts the material's back exactly (a copy, not a product). A continuation parameter
+  /// of static forming (bending_continuation.hpp), not a change of the belt: material() keeps
+  /// its stiffnesses, and every result must be taken at 1.
+  void set_bending_scale(double factor);
+  double bending_scale() const { return bending_scale_; }
   const std::vector<ShellQuadraturePoint>& quadrature() const { return qp_; }
   int points_per_element() const { return ppe_; }
   /// Consistent mass matrix (rho h N_A N_B over the reference area), kg.
@@ -90,6 +96,8 @@ class BeltModel {
   std::unique_ptr<BlockPattern> pattern_;
   std::unique_ptr<ElementColouring> colouring_;
   SparseMatrix mass_;
+  double bending_scale_ = 1.0;
+  std::vector<Eigen::Matrix3d> own_bending_;  // the points' bending laws, once scaled
 };
 
 /// Kinematic map of one quadrature point: q = G x_local (15 x 3n).

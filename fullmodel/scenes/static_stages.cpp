@@ -1,6 +1,7 @@
 #include "static_stages.hpp"
 
 #include <sstream>
+#include <stdexcept>
 
 #include "checkpointer.hpp"
 #include "core/error.hpp"
@@ -17,12 +18,13 @@ StaticStages::StaticStages(fem::BeltProblem& problem, fem::NewtonSolver& newton,
     : problem_(problem), newton_(newton), x_(x), ctx_(context), record_(record) {}
 
 void StaticStages::add_ramp(std::string label, int steps, std::function<void()> set_up,
-                            std::function<void(double)> after_increment) {
+                            std::function<void(double)> after_increment, RampFallback fallback) {
   Stage s;
   s.label = std::move(label);
   s.ramp_steps = std::max(steps, 1);
   s.set_up = std::move(set_up);
   s.after_increment = std::move(after_increment);
+  s.fallback = std::move(fallback);
   stages_.push_back(std::move(s));
 }
 
@@ -77,10 +79,22 @@ void StaticStages::advance(int i, long long done) {
   if (st.ramp_steps > 0) {
     // Entered fresh, a new ramp; resumed inside the stage, the ramp load() restored.
     if (done == 0) ramp_ = fem::LoadRamp::start(0.0, st.ramp_steps);
-    problem_.solve_static(newton_, x_, ramp_, st.label, [&](const fem::LoadRamp& r) {
+    const auto after = [&](const fem::LoadRamp& r) {
       if (st.after_increment) st.after_increment(r.load_factor);
       increment_done(i);
-    });
+    };
+    try {
+      problem_.solve_static(newton_, x_, ramp_, st.label, after);
+    } catch (const fem::NewtonFailure& failure) {
+      if (!st.fallback) throw;
+      // One increment to the ramp's end: its intermediate states are no equilibria of the
+      // stage's problem, so no restart file holds them.
+      st.fallback(newton_, x_, ramp_, failure);
+      if (!ramp_.done())
+        throw std::logic_error("StaticStages: the fallback of '" + st.label +
+                               "' returned before the ramp's end");
+      after(ramp_);
+    }
     return;
   }
   for (int k = static_cast<int>(done) + 1; k <= st.solves; ++k) {

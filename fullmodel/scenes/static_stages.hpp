@@ -32,9 +32,15 @@ class StaticStages {
   // Stages run in the order added. set_up puts the stage's loads and supports on the problem as
   // assignments (not increments): a resumed run also sets up the stages it skips, in order, so
   // that the problem is as the unbroken run left it.
+  /// What finishes a ramp that load stepping gave up on (the NewtonFailure it threw): from the
+  /// ramp's last converged state (x, its load factor) to load factor 1, or it throws.
+  using RampFallback = std::function<void(fem::NewtonSolver& newton, Eigen::VectorXd& x,
+                                          fem::LoadRamp& ramp, const fem::NewtonFailure& failure)>;
   /// A ramp of the dead load from 0 to 1 in `steps` increments; after_increment(load factor).
+  /// A fallback, if given, is taken only where the ramp fails; its end counts as one increment.
   void add_ramp(std::string label, int steps, std::function<void()> set_up,
-                std::function<void(double load_factor)> after_increment = nullptr);
+                std::function<void(double load_factor)> after_increment = nullptr,
+                RampFallback fallback = nullptr);
   /// `solves` Newton solves at load factor 0, the k-th (k = 1 .. solves) after prepare(k) (a
   /// moment released in steps); after_increment(k). Resuming past the stage calls prepare(solves).
   void add_solves(std::string label, int solves, std::function<void()> set_up,
@@ -56,6 +62,7 @@ class StaticStages {
     std::function<void()> set_up;
     std::function<void(int)> prepare;
     std::function<void(double)> after_increment;  // load factor (ramps) or k (solves)
+    RampFallback fallback;                        // ramps only; may be empty
   };
   void advance(int stage, long long done);
   void increment_done(int stage);

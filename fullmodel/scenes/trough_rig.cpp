@@ -5,6 +5,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "fullmodel/fem/bending_continuation.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -153,6 +154,22 @@ void add_trough_forming(TroughRig& rig, StaticStages& stages, int steps, RunCont
     series.append({lw, lp, s.sag_max_m, f[3 * mid + 1].normal_N,
                    0.5 * (f[3 * mid].normal_N + f[3 * mid + 2].normal_N)});
   };
+  // Where load stepping fails (a transversely stiff belt, fem/bending_continuation.hpp), the
+  // ramp is finished by continuation in the bending stiffness. Only then: a ramp that load
+  // stepping finishes takes the same path as without the fallback.
+  const auto fallback = [&rig](std::string label) -> StaticStages::RampFallback {
+    return [&rig, label](fem::NewtonSolver& newton, Eigen::VectorXd& x, fem::LoadRamp& ramp,
+                         const fem::NewtonFailure& failure) {
+      try {
+        fem::finish_ramp_by_bending_continuation(*rig.problem, *rig.model, newton, x, ramp, label);
+      } catch (const fem::NewtonFailure& again) {
+        throw fem::NewtonFailure(
+            std::string(failure.what()) +
+                "; the continuation in the bending stiffness failed too: " + again.what(),
+            failure.report());
+      }
+    };
+  };
   // Steps a-c: belt weight with the roll contacts; a small pretension (1 %) keeps the ends
   // from folding while the weight comes on.
   stages.add_ramp(
@@ -164,7 +181,8 @@ void add_trough_forming(TroughRig& rig, StaticStages& stages, int steps, RunCont
       [sample, &ctx, p0, p1](double l) {
         sample(l, 0.01);
         ctx.progress().update(p0 + 0.5 * (p1 - p0) * l, "weight");
-      });
+      },
+      fallback("belt weight (steps a-c)"));
   // Step d: pretension.
   stages.add_ramp(
       "pretension (step d)", steps,
@@ -175,7 +193,8 @@ void add_trough_forming(TroughRig& rig, StaticStages& stages, int steps, RunCont
       [sample, &ctx, p0, p1](double l) {
         sample(1.0, 0.01 + 0.99 * l);
         ctx.progress().update(p0 + (0.5 + 0.5 * l) * (p1 - p0), "pretension");
-      });
+      },
+      fallback("pretension (step d)"));
 }
 
 double load_ratio(const TroughRig& rig, const std::vector<fem::RollForces>& f) {
