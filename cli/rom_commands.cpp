@@ -103,20 +103,21 @@ int run_fit(const FitArgs& args, const std::string& command_line) {
   toml::table outputs;
   for (const auto& om : model.outputs()) {
     const auto& v = om.validation;
-    const auto percent = [&](double x) {
+    // A held-out figure, or "-" without held-out runs.
+    const auto held = [&](const char* format, double x) {
       char b[32];
       if (v.heldout_runs == 0) return std::string("-");
-      std::snprintf(b, sizeof b, "%.2f%%", 100 * x);
+      std::snprintf(b, sizeof b, format, x);
       return std::string(b);
     };
-    std::printf(
-        "  %-32s %5d %7.2f%% %7.2f%% %8s %8s %8s %7.2f %8s %6.2f\n", om.output.name.c_str(),
-        v.training_runs, 100 * v.cv_rms_relative_error, 100 * v.baseline_cv_rms_relative_error,
-        percent(v.heldout_rms_relative_error).c_str(),
-        percent(v.heldout_max_relative_error).c_str(),
-        percent(v.baseline_heldout_rms_relative_error).c_str(), v.coverage_95,
-        v.heldout_runs == 0 ? "-" : (std::to_string(v.heldout_coverage_95).substr(0, 4)).c_str(),
-        v.interval_scale);
+    const auto percent = [&](double x) { return held("%.2f%%", 100 * x); };
+    std::printf("  %-32s %5d %7.2f%% %7.2f%% %8s %8s %8s %7.2f %8s %6.2f\n", om.output.name.c_str(),
+                v.training_runs, 100 * v.cv_rms_relative_error,
+                100 * v.baseline_cv_rms_relative_error,
+                percent(v.heldout_rms_relative_error).c_str(),
+                percent(v.heldout_max_relative_error).c_str(),
+                percent(v.baseline_heldout_rms_relative_error).c_str(), v.coverage_95,
+                held("%.2f", v.heldout_coverage_95).c_str(), v.interval_scale);
     toml::table t = validation_table(v);
     t.insert("unit", om.output.unit);
     t.insert("baseline", rom::baseline_name(om.output.baseline));
