@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "core/error.hpp"
 
@@ -17,25 +18,27 @@ inline double radians(double deg) {
 }
 
 /// Throws InputError unless lo <= value <= hi (the bound is excluded where *_open is true).
-/// The message reads e.g. "belt_width_m = -0.8 is outside (0, 5] m".
-inline void require_in_range(const std::string& name, double value, double lo, double hi,
-                             const std::string& unit, bool lo_open = false, bool hi_open = false) {
+/// The message reads e.g. "belt_width_m = -0.8 is outside (0, 5] m". Names and units are views:
+/// a check that passes allocates nothing (the baselines run inside the ROM's every prediction).
+inline void require_in_range(std::string_view name, double value, double lo, double hi,
+                             std::string_view unit, bool lo_open = false, bool hi_open = false) {
   const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) &&
                   (hi_open ? value < hi : value <= hi);
   if (ok) return;
   std::ostringstream os;
   os << name << " = " << value << " is outside " << (lo_open ? "(" : "[") << lo << ", " << hi
-     << (hi_open ? ")" : "]") << (unit.empty() || unit == "-" ? "" : " " + unit);
+     << (hi_open ? ")" : "]");
+  if (!unit.empty() && unit != "-") os << ' ' << unit;
   throw InputError(os.str());
 }
 
 /// Throws InputError unless value > 0 and finite.
-inline void require_positive(const std::string& name, double value, const std::string& unit) {
+inline void require_positive(std::string_view name, double value, std::string_view unit) {
   require_in_range(name, value, 0.0, INFINITY, unit, true, true);
 }
 
 /// Throws InputError unless value >= 0 and finite.
-inline void require_non_negative(const std::string& name, double value, const std::string& unit) {
+inline void require_non_negative(std::string_view name, double value, std::string_view unit) {
   require_in_range(name, value, 0.0, INFINITY, unit, false, true);
 }
 

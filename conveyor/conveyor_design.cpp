@@ -41,9 +41,11 @@ bool fail(std::string* why, const std::string& message) {
 }  // namespace
 
 bool ConveyorDesign::IsValid(std::string* why) const {
-  // Every key within its range (the same ranges the scenes and design files enforce).
+  // Every key within its range (the same ranges the scenes and design files enforce). The keys
+  // reach the members through a mutable reference: read them off one copy.
+  ConveyorDesign values = *this;
   for (const auto& k : design_keys()) {
-    const double v = design_value(*this, k.spec.path);
+    const double v = k.value(values);
     const auto& s = k.spec;
     const bool above = s.min_inclusive ? v >= s.min : v > s.min;
     const bool below = s.max_inclusive ? v <= s.max : v < s.max;

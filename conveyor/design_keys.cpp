@@ -138,11 +138,10 @@ const std::vector<DesignKey>& design_keys() {
 }
 
 const DesignKey& design_key(const std::string& path) {
-  std::string known;
-  for (const auto& k : design_keys()) {
+  for (const auto& k : design_keys())
     if (k.spec.path == path) return k;
-    known += (known.empty() ? "" : ", ") + k.spec.path;
-  }
+  std::string known;
+  for (const auto& k : design_keys()) known += (known.empty() ? "" : ", ") + k.spec.path;
   throw InputError("'" + path + "' is not a design key; the design keys: " + known);
 }
 

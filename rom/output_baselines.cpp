@@ -33,11 +33,10 @@ std::string baseline_name(Baseline baseline) {
 }
 
 Baseline baseline_from_name(const std::string& name, const std::string& what) {
-  std::string known;
-  for (const auto& n : kNames) {
+  for (const auto& n : kNames)
     if (name == n.name) return n.baseline;
-    known += (known.empty() ? "" : ", ") + std::string(n.name);
-  }
+  std::string known;
+  for (const auto& n : kNames) known += (known.empty() ? "" : ", ") + std::string(n.name);
   throw InputError(what + ": unknown baseline '" + name + "'; known: " + known);
 }
 

@@ -71,18 +71,24 @@ Eigen::VectorXd ReducedModel::unit_point(const std::vector<double>& x) const {
   return u;
 }
 
-conveyor::ConveyorDesign ReducedModel::design_at(const std::vector<double>& x) const {
-  conveyor::ConveyorDesign d;
+void ReducedModel::resolve_design() {
+  base_design_ = conveyor::ConveyorDesign{};
   for (size_t i = 0; i < design_keys_.size(); ++i) {
     if (design_keys_[i] == kGravityKey)
-      d.operation.gravity_m_s2 = design_values_[i];
+      base_design_.operation.gravity_m_s2 = design_values_[i];
     else
-      conveyor::set_design_value(d, design_keys_[i], design_values_[i]);
+      conveyor::set_design_value(base_design_, design_keys_[i], design_values_[i]);
   }
+  variable_members_.clear();
+  for (const auto& v : variables_) variable_members_.push_back(conveyor::design_key(v).value);
+}
+
+conveyor::ConveyorDesign ReducedModel::design_at(const std::vector<double>& x) const {
   if (x.size() != variables_.size())
     throw InputError("a design point of " + std::to_string(x.size()) + " values; the model has " +
                      std::to_string(variables_.size()) + " variables");
-  for (size_t i = 0; i < x.size(); ++i) conveyor::set_design_value(d, variables_[i], x[i]);
+  conveyor::ConveyorDesign d = base_design_;
+  for (size_t i = 0; i < x.size(); ++i) variable_members_[i](d) = x[i];
   return d;
 }
 
@@ -108,17 +114,17 @@ std::vector<std::string> ReducedModel::outside_training_range(const std::vector<
 }
 
 size_t ReducedModel::output_index(const std::string& name) const {
-  std::string all;
-  for (size_t j = 0; j < outputs_.size(); ++j) {
+  for (size_t j = 0; j < outputs_.size(); ++j)
     if (outputs_[j].output.name == name) return j;
-    all += (all.empty() ? "" : ", ") + outputs_[j].output.name;
-  }
+  std::string all;
+  for (const auto& o : outputs_) all += (all.empty() ? "" : ", ") + o.output.name;
   throw InputError("the reduced model has no output '" + name + "'; its outputs: " + all);
 }
 
 std::vector<double> ReducedModel::point_of(const conveyor::ConveyorDesign& design) const {
+  conveyor::ConveyorDesign values = design;  // the members are reached by mutable reference
   std::vector<double> x;
-  for (const auto& v : variables_) x.push_back(conveyor::design_value(design, v));
+  for (const auto& member : variable_members_) x.push_back(member(values));
   return x;
 }
 
@@ -185,6 +191,7 @@ ReducedModel ReducedModel::frame_of(const TrainingRuns& runs) {
   m.log_ = runs.variable_log;
   m.design_keys_ = runs.design_keys;
   m.design_values_ = runs.design_values;
+  m.resolve_design();
   return m;
 }
 
@@ -423,7 +430,7 @@ ReducedModel ReducedModel::read(const fs::path& file) {
         throw InputError(what + ": variable '" + m.variables_[i] + "' has an invalid range");
     if (m.design_values_.size() != m.design_keys_.size())
       throw InputError(what + ": design_keys and design_values differ in length");
-    m.design_at(std::vector<double>(m.min_.begin(), m.min_.end()));  // the keys exist
+    m.resolve_design();  // InputError for a key this beltlab does not know
     const auto names = io::read_strings(root, "output_names");
     Group outs = root.openGroup("outputs");
     for (const auto& name : names) {

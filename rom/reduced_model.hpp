@@ -139,6 +139,11 @@ class ReducedModel {
   // The base design (TrainingRuns::design_keys and values): the design a point varies.
   std::vector<std::string> design_keys_;
   std::vector<double> design_values_;
+  // Resolved once from the keys above (resolve_design): the base design and the member each
+  // variable sets, so that a prediction looks up no key by name.
+  void resolve_design();
+  conveyor::ConveyorDesign base_design_;
+  std::vector<double& (*)(conveyor::ConveyorDesign&)> variable_members_;
   std::vector<OutputModel> outputs_;
 };
 

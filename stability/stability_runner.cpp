@@ -95,11 +95,10 @@ std::string diagnosis_of(const std::string& m) {
 }
 
 const Case& find_case(const std::string& name) {
-  std::string known;
-  for (const auto& c : cases()) {
+  for (const auto& c : cases())
     if (c.name == name) return c;
-    known += (known.empty() ? "" : ", ") + c.name;
-  }
+  std::string known;
+  for (const auto& c : cases()) known += (known.empty() ? "" : ", ") + c.name;
   throw InputError("--case " + name + ": unknown stability case; known: " + known);
 }
 

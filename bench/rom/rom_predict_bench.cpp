@@ -1,0 +1,111 @@
+// Speed of the reduced model's predictions of whole designs (bench/rom/rom_predict.sh runs it;
+// figures in bench/RESULTS.md): a shipped ROM file is read and, on one thread,
+//   - the analytic baselines alone (the design at a point, Krause-Hettler, DIN sag, Hettler),
+//   - ReducedModel::predict of one design point (every output with its 95 % interval),
+//   - ReducedModel::predict_batch of many points,
+// at scrambled Sobol' points inside the training ranges. The reference in the same run is the
+// baselines' own time: what the GP correction adds to them.
+//
+//   rom_predict_bench ROM.h5 [--single S] [--batch M]
+#include <time.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "core/thread_scope.hpp"
+#include "rom/output_baselines.hpp"
+#include "rom/reduced_model.hpp"
+#include "sampling/sobol.hpp"
+
+using namespace beltlab;
+using namespace beltlab::rom;
+
+namespace {
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/// Sobol' points of the unit cube mapped onto the model's training ranges (log where it samples
+/// in log), as design points in the variables' units.
+std::vector<std::vector<double>> design_points(const ReducedModel& m, int count) {
+  sampling::SobolOptions so;
+  so.seed = 7;
+  const int dim = static_cast<int>(m.variables().size());
+  const Eigen::MatrixXd u = sampling::sobol_points(count, dim, so);
+  std::vector<std::vector<double>> points(static_cast<size_t>(count), std::vector<double>(dim));
+  for (int i = 0; i < count; ++i)
+    for (int d = 0; d < dim; ++d) {
+      const double lo = m.range_min(d), hi = m.range_max(d);
+      points[i][d] = m.log_scale(d) ? lo * std::pow(hi / lo, u(i, d)) : lo + (hi - lo) * u(i, d);
+    }
+  return points;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: rom_predict_bench ROM.h5 [--single S] [--batch M]\n");
+    return 2;
+  }
+  int single = 200000, batch = 200000;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--single")
+      single = std::atoi(argv[i + 1]);
+    else if (a == "--batch")
+      batch = std::atoi(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", argv[i]);
+      return 2;
+    }
+  }
+  if (single < 1 || batch < 1) {
+    std::fprintf(stderr, "--single and --batch: allowed >= 1\n");
+    return 2;
+  }
+  try {
+    const ThreadScope one_thread(1);
+    const ReducedModel m = ReducedModel::read(argv[1]);
+    std::printf("ROM %s: plan %s, %zu variables, %zu outputs, one thread\n", argv[1],
+                m.plan_name().c_str(), m.variables().size(), m.outputs().size());
+    const auto points = design_points(m, single);
+    double sink = 0;
+    {
+      const double t0 = cpu_seconds();
+      for (const auto& x : points) sink += baseline_values(m.design_at(x))[0];
+      std::printf("the analytic baselines of one design: %.2f us CPU per design (%d designs)\n",
+                  1e6 * (cpu_seconds() - t0) / single, single);
+    }
+    {
+      const double t0 = cpu_seconds();
+      for (const auto& x : points) sink += m.predict(x)[0].upper_95;
+      std::printf(
+          "predict, one design (every output, value and 95 %% interval): %.2f us CPU per design\n",
+          1e6 * (cpu_seconds() - t0) / single);
+    }
+    {
+      const auto rows = design_points(m, batch);
+      Eigen::MatrixXd x(batch, static_cast<Eigen::Index>(m.variables().size()));
+      for (int i = 0; i < batch; ++i)
+        for (Eigen::Index d = 0; d < x.cols(); ++d) x(i, d) = rows[i][d];
+      const double t0 = cpu_seconds();
+      const ReducedModel::Batch b = m.predict_batch(x);
+      const double t = cpu_seconds() - t0;
+      sink += b.upper_95.sum();
+      std::printf("predict_batch of %d designs: %.3f s CPU, %.3g designs/s\n", batch, t, batch / t);
+    }
+    std::printf("(checksum %.6g)\n", sink);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rom_predict_bench: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
