@@ -30,6 +30,13 @@ void add_fit_command(CLI::App& app, FitArgs& args) {
 namespace {
 
 toml::table validation_table(const rom::OutputValidation& v) {
+  toml::array heldout;
+  for (const auto& h : v.heldout)
+    heldout.push_back(toml::table{{"run", h.index},
+                                  {"observed", h.observed},
+                                  {"predicted", h.predicted},
+                                  {"lower_95", h.lower_95},
+                                  {"upper_95", h.upper_95}});
   return toml::table{{"training_runs", v.training_runs},
                      {"heldout_runs", v.heldout_runs},
                      {"cv_rms_relative_error", v.cv_rms_relative_error},
@@ -46,7 +53,8 @@ toml::table validation_table(const rom::OutputValidation& v) {
                      {"rms_standardised_residual", v.rms_standardised_residual},
                      {"interval_scale", v.interval_scale},
                      {"coverage_95_unscaled", v.coverage_95_unscaled},
-                     {"fit", v.fit_report}};
+                     {"fit", v.fit_report},
+                     {"heldout", std::move(heldout)}};
 }
 
 /// The two flexure-resistance estimators over the training runs: their relative difference

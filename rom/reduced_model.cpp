@@ -326,8 +326,14 @@ ReducedModel ReducedModel::fit(const TrainingRuns& runs, const ReducedModelOptio
       std::tie(v.heldout_rms_relative_error, v.heldout_max_relative_error) =
           relative_errors(hpred, hobs);
       v.baseline_heldout_rms_relative_error = relative_errors(hbase, hobs).first;
-      v.heldout_coverage_95 =
-          validation_metrics(test.y, hp.mean, scaled_variance(hp, test)).coverage_95;
+      const Eigen::VectorXd held_variance = scaled_variance(hp, test);
+      v.heldout_coverage_95 = validation_metrics(test.y, hp.mean, held_variance).coverage_95;
+      for (size_t k = 0; k < held_rows.size(); ++k) {
+        const Eigen::Index i = static_cast<Eigen::Index>(k);
+        const double b = hbase[k], half = kZ95 * std::sqrt(held_variance[i]);
+        v.heldout.push_back({heldout[held_rows[k]]->index, hobs[k], hpred[k],
+                             b * std::exp(hp.mean[i] - half), b * std::exp(hp.mean[i] + half)});
+      }
     }
     m.outputs_.push_back(std::move(om));
   }

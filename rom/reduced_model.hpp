@@ -67,6 +67,13 @@ struct OutputValidation {
   double interval_scale = 1;
   double coverage_95_unscaled = 0;  // k-fold coverage of the GP's own intervals
   std::string fit_report;           // the full fit's summary
+  /// Each held-out run's prediction against what the full model gave, in the order of the
+  /// training file (the fit's report; not stored in the model file).
+  struct HeldoutRun {
+    long long index = 0;  // TrainingRun::index
+    double observed = 0, predicted = 0, lower_95 = 0, upper_95 = 0;
+  };
+  std::vector<HeldoutRun> heldout;
 };
 
 struct OutputModel {
