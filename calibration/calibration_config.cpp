@@ -83,7 +83,9 @@ MaterialSpec read_material(const fs::path& file) {
   m.given = true;
   m.file = file;
   const toml::table t = io::read_toml_file(file);
-  check_keys(t, {"material", "measured"}, "", file);
+  // A material file's [[pairs]] and [calibration] (fullmodel/io/material_file.hpp) are the
+  // scenes' and the provenance's: a calibration sets its own pair parameters.
+  check_keys(t, {"material", "measured", "pairs", "calibration"}, "", file);
   const auto* mt = t["material"].as_table();
   if (!mt) throw InputError(where(file) + "[material] table is required");
   check_keys(*mt,

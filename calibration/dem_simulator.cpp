@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/output_files.hpp"
 
 namespace beltlab::calibration {
@@ -89,7 +90,7 @@ DemSimulator::DemSimulator(const CalibrationConfig& config, fs::path runs_dir, i
   std::vector<std::vector<bool>> bound;
   for (const auto& p : cfg_.parameters) bound.emplace_back(p.applies_to.size(), false);
   for (const auto& target : cfg_.targets) {
-    toml::table tab = io::read_toml_file(target.scene);
+    toml::table tab = io::read_scene_file(target.scene);
     const std::string source = target.scene.string();
     try {
       if (cfg_.material.given) apply_material(cfg_.material, target, tab);

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "beltlab/version.hpp"
+#include "calibration/calibrated_material.hpp"
 #include "calibration/calibration_report.hpp"
 #include "calibration/calibrator.hpp"
 #include "calibration/dem_simulator.hpp"
@@ -60,7 +62,10 @@ void add_calibrate_command(CLI::App& app, CalibrateArgs& args) {
   args.budget_option =
       c->add_option("--budget", args.budget, "DEM run budget (overrides the config's)")
           ->check(whole_number(1, 1000000));
-  c->add_flag("--overwrite", args.overwrite, "replace an existing JSON report");
+  c->add_option("--material-out", args.material_out,
+                "write the calibrated material (TOML material file: the particle material, the "
+                "calibrated pairs, provenance and uncertainty) for scenes' material_files");
+  c->add_flag("--overwrite", args.overwrite, "replace an existing JSON report (and material file)");
   c->add_flag("--fresh", args.fresh, "ignore runs stored in the runs file");
   c->add_flag("--quiet", args.quiet, "no progress lines");
 }
@@ -79,6 +84,13 @@ int run_calibrate_command(const CalibrateArgs& args, const std::string& command_
   if (args.json.empty()) throw InputError("--json: the report file is required");
   const fs::path json = args.json;
   io::check_output_path(json, args.overwrite, "--json");
+  if (!args.material_out.empty()) {
+    io::check_output_path(args.material_out, args.overwrite, "--material-out");
+    if (!cfg.material.given)
+      throw InputError("--material-out: the calibration config " + args.config +
+                       " names no material file ([calibration] material), so there is no "
+                       "particle material to write");
+  }
   fs::path runs = args.runs;
   if (runs.empty()) runs = json.parent_path() / (json.stem().string() + "_runs.h5");
   const fs::path runs_dir = runs.parent_path() / (runs.stem().string());
@@ -121,6 +133,14 @@ int run_calibrate_command(const CalibrateArgs& args, const std::string& command_
   report.insert("created_utc", io::utc_now_iso8601());
   io::write_text_atomically(json, io::to_json(report));
   if (!args.quiet) print_summary(summary, json.string());
+  if (!args.material_out.empty()) {
+    const toml::table material = calibrated_material(cfg, summary, command_line, kGitVersion,
+                                                     report["created_utc"].value_or(std::string()));
+    io::write_text_atomically(args.material_out, calibrated_material_text(material));
+    if (!args.quiet)
+      std::printf("  calibrated material: %s (status %s)\n", args.material_out.c_str(),
+                  termination_name(summary.termination));
+  }
   return summary.converged() ? 0 : 5;
 }
 

@@ -12,6 +12,7 @@ namespace beltlab::cli {
 
 struct CalibrateArgs {
   std::string config, json, runs;  // runs empty: <json stem>_runs.h5
+  std::string material_out;        // empty: no calibrated material file
   int threads = 0;                 // 0: the config's
   unsigned long long seed = 0;
   int budget = 0;

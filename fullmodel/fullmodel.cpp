@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/thread_scope.hpp"
+#include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/output_guard.hpp"
 #include "fullmodel/scenes/scene_registry.hpp"
 
@@ -77,6 +78,9 @@ const io::ResultSchema& scene_results(const std::string& name) {
 std::shared_ptr<const io::SceneConfig> make_scene(toml::table table,
                                                   const std::vector<io::Override>& overrides,
                                                   const std::string& source) {
+  // A table built in code or read without read_scene_file: its material files against the
+  // folder of its source.
+  io::expand_material_files(table, std::filesystem::path(source).parent_path(), source);
   io::apply_overrides(table, overrides);
   return scenes::make_config(std::move(table), source);
 }
@@ -87,7 +91,7 @@ std::shared_ptr<const io::SceneConfig> config_of(const io::RunRecord& record) {
 
 std::shared_ptr<const io::SceneConfig> load_scene(const std::filesystem::path& file,
                                                   const std::vector<io::Override>& overrides) {
-  return make_scene(io::read_toml_file(file), overrides, file.string());
+  return make_scene(io::read_scene_file(file), overrides, file.string());
 }
 
 io::RunRecord run_scene(std::shared_ptr<const io::SceneConfig> scene, const RunOptions& options) {

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/number_text.hpp"
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/scene_config.hpp"
 #include "fullmodel/io/scene_schema.hpp"
 #include "sampling/latin_hypercube.hpp"
@@ -221,7 +222,7 @@ TrainingPlan parse_training_plan(toml::table t, const fs::path& file,
   if (!fs::is_regular_file(p.template_file))
     throw InputError(where + "template = \"" + templ + "\": no such file (" +
                      p.template_file.string() + ")");
-  p.scene = io::read_toml_file(p.template_file);
+  p.scene = io::read_scene_file(p.template_file);
   if (p.scene["scene"].value_or(std::string()) != "trough")
     throw InputError(where + "template = \"" + templ + "\" is a scene '" +
                      p.scene["scene"].value_or(std::string()) + "'; allowed: a trough scene");

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/output_guard.hpp"
 #include "stability.hpp"
 
@@ -108,7 +109,7 @@ CaseResult run_case(const Case& c, const SuiteOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::filesystem::create_directories(o.state_dir);
   const auto file = o.scenes_dir / c.scene_file;
-  toml::table table = io::read_toml_file(file);
+  toml::table table = io::read_scene_file(file);
   const std::string scene = io::scene_name_of(table, file.string());
   std::vector<io::Override> ov;
   for (const auto& s : c.overrides) ov.push_back(io::parse_override(s));

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/scene_config.hpp"
 
 namespace beltlab::studies {
@@ -240,7 +241,7 @@ StudyDefinition load_study_file(const fs::path& file, const fs::path& data_dir) 
 
   const std::string scene_name = r.string(t, "scene", "scene", "", true);
   const fs::path scene_file = find_scene(r, scene_name, file.parent_path(), data_dir);
-  const toml::table scene_table = io::read_toml_file(scene_file);
+  const toml::table scene_table = io::read_scene_file(scene_file);
   const std::string scene = io::scene_name_of(scene_table, scene_file.string());
   const io::SceneSchema& schema = fullmodel::scene_schema(scene);
 

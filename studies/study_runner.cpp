@@ -13,6 +13,7 @@
 #include "core/stop_request.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
+#include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "fullmodel/io/output_lock.hpp"
 #include "fullmodel/io/run_reader.hpp"
@@ -150,7 +151,7 @@ StudySummary run_study(const StudyDefinition& full_study, const StudyOptions& op
   std::vector<fs::path> files(n);
   for (size_t i = 0; i < n; ++i) {
     const StudyPoint& p = study.points[i];
-    toml::table t = io::read_toml_file(p.scene_file);
+    toml::table t = io::read_scene_file(p.scene_file);
     auto o = p.overrides;
     o.insert(o.end(), opt.overrides.begin(), opt.overrides.end());
     for (const auto& [key, from] : p.file_inputs) {

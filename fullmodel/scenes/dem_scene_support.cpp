@@ -60,6 +60,9 @@ void declare_dem_keys(io::SceneSchema& s) {
   s.add(real_key("materials.*.youngs_modulus", "Pa", std::nullopt, 0.0, 1e13, "Young's modulus E",
                  false));
   s.add(real_key("materials.*.poisson_ratio", "-", 0.3, 0.0, 0.5, "Poisson's ratio", true, false));
+  s.add(string_key("materials.*.source", std::string(), {},
+                   "the material file it was taken from (the scene's material_files; "
+                   "set when the scene is read)"));
 
   s.describe_section("pairs[]", "interaction of two materials: [[pairs]] blocks");
   s.add(string_list_key("pairs[].materials", std::nullopt, "the two materials' names", 2));
@@ -73,6 +76,8 @@ void declare_dem_keys(io::SceneSchema& s) {
   s.add(real_key("pairs[].normal_stiffness", "N/m", 0.0, 0.0, inf, "kn (hooke normal law only)"));
   s.add(real_key("pairs[].tangential_stiffness_ratio", "-", 2.0 / 7.0, 0.0, 10.0,
                  "kt/kn (hooke normal law only)", false));
+  s.add(string_key("pairs[].source", std::string(), {},
+                   "the material file it was taken from (set when the scene is read)"));
 
   s.describe_section("output", "sampling of time series and VTK frames");
   s.add(int_key("output.series_every", 0, 0, 1000000000,
