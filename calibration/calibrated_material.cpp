@@ -6,18 +6,9 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "fullmodel/io/toml_arrays.hpp"
 
 namespace beltlab::calibration {
-
-namespace {
-
-toml::array numbers(const std::vector<double>& v) {
-  toml::array a;
-  for (double x : v) a.push_back(x);
-  return a;
-}
-
-}  // namespace
 
 toml::table calibrated_material(const CalibrationConfig& config, const CalibrationSummary& summary,
                                 const std::string& command_line, const std::string& code_version,
@@ -33,8 +24,9 @@ toml::table calibrated_material(const CalibrationConfig& config, const Calibrati
                        {"youngs_modulus", m.youngs_modulus_Pa},
                        {"poisson_ratio", m.poisson_ratio},
                        {"restitution", m.restitution}};
-  if (!m.diameters_m.empty()) material.insert("diameters", numbers(m.diameters_m));
-  if (!m.mass_fractions.empty()) material.insert("mass_fractions", numbers(m.mass_fractions));
+  if (!m.diameters_m.empty()) material.insert("diameters", io::number_array(m.diameters_m));
+  if (!m.mass_fractions.empty())
+    material.insert("mass_fractions", io::number_array(m.mass_fractions));
 
   // The pairs the parameters set, in the order they first appear; each with the material's
   // restitution, as the calibration's scenes had it.
@@ -70,10 +62,8 @@ toml::table calibrated_material(const CalibrationConfig& config, const Calibrati
                   {"fixed", e.fixed}, {"identifiable", e.identifiable}, {"at_bound", e.at_bound}};
     if (e.std_error) t.insert("std_error", *e.std_error);
     if (e.trade_off_range) {
-      toml::array r;
-      r.push_back(e.trade_off_range->first);
-      r.push_back(e.trade_off_range->second);
-      t.insert("trade_off_range", r);
+      t.insert("trade_off_range",
+               io::number_array({e.trade_off_range->first, e.trade_off_range->second}));
     }
     if (!e.note.empty()) t.insert("note", e.note);
     if (!e.caveat.empty()) t.insert("caveat", e.caveat);

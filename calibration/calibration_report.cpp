@@ -1,17 +1,12 @@
 #include "calibration_report.hpp"
+#include "fullmodel/io/toml_arrays.hpp"
 
 namespace beltlab::calibration {
 
 namespace {
 
-toml::array array_of(const std::vector<double>& v) {
-  toml::array a;
-  for (double x : v) a.push_back(x);
-  return a;
-}
-
 toml::array pair_of(const std::pair<double, double>& p) {
-  return array_of({p.first, p.second});
+  return io::number_array({p.first, p.second});
 }
 
 /// {name: value} over the parameters (or targets) of `names`.
@@ -25,7 +20,7 @@ toml::table named(const Names& items, const std::vector<double>& values) {
 toml::table parameter_table(const ParameterEstimate& e) {
   toml::table pt;
   pt.insert("value", e.value);
-  pt.insert("bounds", array_of({e.lower, e.upper}));
+  pt.insert("bounds", io::number_array({e.lower, e.upper}));
   pt.insert("fixed", e.fixed);
   if (!e.fixed) {
     if (e.std_error) pt.insert("std_error", *e.std_error);
@@ -136,7 +131,7 @@ toml::table surrogates_table(const CalibrationSummary& s) {
     const SurrogateSummary& m = s.surrogates[t];
     toml::table st;
     st.insert("basis", m.basis);
-    st.insert("coefficients", array_of(m.coefficients));
+    st.insert("coefficients", io::number_array(m.coefficients));
     toml::array active;
     for (bool a : m.active) active.push_back(a);
     st.insert("active", active);

@@ -8,6 +8,7 @@
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/output_files.hpp"
+#include "fullmodel/io/toml_arrays.hpp"
 
 namespace beltlab::calibration {
 
@@ -24,12 +25,6 @@ std::string fnv1a_hex(const std::string& s) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", h);
   return buf;
-}
-
-toml::array to_array(const std::vector<double>& v) {
-  toml::array a;
-  for (double x : v) a.push_back(x);
-  return a;
 }
 
 bool binds(const PairBinding& b, const std::string& a0, const std::string& a1) {
@@ -72,8 +67,8 @@ void apply_material(const MaterialSpec& m, const TargetSpec& target, toml::table
     t.insert(scene, toml::table{});
     st = t[scene].as_table();
   }
-  st->insert_or_assign("diameters", to_array(m.diameters_m));
-  st->insert_or_assign("mass_fractions", to_array(m.mass_fractions));
+  st->insert_or_assign("diameters", io::number_array(m.diameters_m));
+  st->insert_or_assign("mass_fractions", io::number_array(m.mass_fractions));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "conveyor/design_keys.hpp"
+#include "fullmodel/io/toml_arrays.hpp"
 
 namespace beltlab::designer {
 
@@ -13,12 +14,6 @@ namespace {
 toml::array strings(const std::vector<std::string>& v) {
   toml::array a;
   for (const auto& s : v) a.push_back(s);
-  return a;
-}
-
-toml::array numbers(const std::vector<double>& v) {
-  toml::array a;
-  for (double d : v) a.push_back(d);
   return a;
 }
 
@@ -185,7 +180,7 @@ toml::table check_table(const DesignReport& r, const DesignProblem& problem, boo
       {"inside_interval", c.inside_interval},
       {"feasible_on_full_model", c.truth_feasible},
       {"violated_on_full_model", strings(c.violated_on_truth)},
-      {"x", numbers(c.x)},
+      {"x", io::number_array(c.x)},
       {"full_model_design",
        toml::table{{"objective", c.truth_point.objective},
                    {"breakdown", breakdown_table(c.truth_point)},
@@ -212,7 +207,7 @@ toml::array rounds_array(const DesignReport& r) {
       if (!o.inside) outside.push_back(o.name);
     a.push_back(toml::table{{"round", 1},
                             {"kind", "verification"},
-                            {"x", numbers(c.x)},
+                            {"x", io::number_array(c.x)},
                             {"truth_evaluated", true},
                             {"truth_feasible", c.truth_feasible},
                             {"truth_inside_interval", c.inside_interval},
@@ -224,8 +219,8 @@ toml::array rounds_array(const DesignReport& r) {
     a.push_back(toml::table{{"round", rr.round},
                             {"kind", "trust region"},
                             {"radius", rr.radius},
-                            {"centre", numbers(rr.centre)},
-                            {"candidate", numbers(rr.candidate)},
+                            {"centre", io::number_array(rr.centre)},
+                            {"candidate", io::number_array(rr.candidate)},
                             {"predicted_centre", rr.predicted_centre},
                             {"predicted_candidate", rr.predicted_candidate},
                             {"truth_centre", rr.truth_centre},
@@ -261,7 +256,7 @@ toml::table design_report_table(const DesignReport& r) {
       t.insert("feasible", b.summary.feasible);
       t.insert("termination", to_string(b.summary.termination));
       t.insert("objective", b.summary.objective);
-      t.insert("x", numbers(b.summary.x));
+      t.insert("x", io::number_array(b.summary.x));
       t.insert("evaluations", b.summary.evaluations);
       t.insert("violated_constraints", strings(b.summary.violated_constraints));
     }
@@ -280,7 +275,7 @@ toml::table design_report_table(const DesignReport& r) {
                               {"feasible", p.feasible},
                               {"pareto_optimal", p.pareto_optimal},
                               {"termination", p.termination},
-                              {"x", numbers(p.x)},
+                              {"x", io::number_array(p.x)},
                               {"parts", parts_table(p.parts)}});
   pareto.insert("points", std::move(pts));
 

@@ -6,15 +6,9 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 build="${1:-$root/build}"
 shift || true
-log="$(mktemp)"
-if ! cmake --build "$build" --target gp_predict_bench -j 2 > "$log" 2>&1; then
-  tail -40 "$log"
-  rm -f "$log"
-  exit 1
-fi
-rm -f "$log"
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p') ($(nproc) cores), load average $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "commit: $(git -C "$root" rev-parse --short HEAD)"
+source "$root/bench/rom/bench_common.sh"
+build_bench "$build" gp_predict_bench
+print_machine "$root"
 for kernel in matern52 squared_exponential; do
   cmd=("$build/bench/rom/gp_predict_bench" --runs 150 --inputs 7 --kernel "$kernel" "$@")
   echo "\$ ${cmd[*]#$root/}"

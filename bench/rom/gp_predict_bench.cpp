@@ -4,15 +4,14 @@
 //
 //   gp_predict_bench [--runs N] [--inputs D] [--batch M] [--single S] [--kernel
 //   matern52|squared_exponential]
-#include <time.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
+#include "bench/rom/bench_timer.hpp"
 #include "core/thread_scope.hpp"
 #include "rom/gaussian_process.hpp"
 #include "rom/kernel.hpp"
@@ -20,24 +19,9 @@
 
 using namespace beltlab;
 using namespace beltlab::rom;
+using beltlab::bench::Timer;
 
 namespace {
-
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-double wall_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-struct Timer {
-  double cpu0 = cpu_seconds(), wall0 = wall_seconds();
-  double cpu() const { return cpu_seconds() - cpu0; }
-  double wall() const { return wall_seconds() - wall0; }
-};
 
 // A smooth test function of the belt-bulk kind on the unit cube: a product of gentle trends with
 // one interaction, O(1) values.

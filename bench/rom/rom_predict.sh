@@ -8,15 +8,9 @@ root="$(cd "$(dirname "$0")/../.." && pwd)"
 build="${1:-$root/build}"
 rom="${2:-$root/data/rom/hettler_trough.rom.h5}"
 shift 2 || shift $# || true
-log="$(mktemp)"
-if ! cmake --build "$build" --target rom_predict_bench -j 2 > "$log" 2>&1; then
-  tail -40 "$log"
-  rm -f "$log"
-  exit 1
-fi
-rm -f "$log"
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p') ($(nproc) cores), load average $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "commit: $(git -C "$root" rev-parse --short HEAD)"
+source "$root/bench/rom/bench_common.sh"
+build_bench "$build" rom_predict_bench
+print_machine "$root"
 cmd=("$build/bench/rom/rom_predict_bench" "$rom" "$@")
 echo "\$ ${cmd[*]#$root/}"
 "${cmd[@]}"

@@ -7,8 +7,6 @@
 // baselines' own time: what the GP correction adds to them.
 //
 //   rom_predict_bench ROM.h5 [--single S] [--batch M]
-#include <time.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/rom/bench_timer.hpp"
 #include "core/thread_scope.hpp"
 #include "rom/output_baselines.hpp"
 #include "rom/reduced_model.hpp"
@@ -25,12 +24,6 @@ using namespace beltlab;
 using namespace beltlab::rom;
 
 namespace {
-
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 /// Sobol' points of the unit cube mapped onto the model's training ranges (log where it samples
 /// in log), as design points in the variables' units.
@@ -79,26 +72,26 @@ int main(int argc, char** argv) {
     const auto points = design_points(m, single);
     double sink = 0;
     {
-      const double t0 = cpu_seconds();
+      const double t0 = bench::thread_cpu_seconds();
       for (const auto& x : points) sink += baseline_values(m.design_at(x))[0];
       std::printf("the analytic baselines of one design: %.2f us CPU per design (%d designs)\n",
-                  1e6 * (cpu_seconds() - t0) / single, single);
+                  1e6 * (bench::thread_cpu_seconds() - t0) / single, single);
     }
     {
-      const double t0 = cpu_seconds();
+      const double t0 = bench::thread_cpu_seconds();
       for (const auto& x : points) sink += m.predict(x)[0].upper_95;
       std::printf(
           "predict, one design (every output, value and 95 %% interval): %.2f us CPU per design\n",
-          1e6 * (cpu_seconds() - t0) / single);
+          1e6 * (bench::thread_cpu_seconds() - t0) / single);
     }
     {
       const auto rows = design_points(m, batch);
       Eigen::MatrixXd x(batch, static_cast<Eigen::Index>(m.variables().size()));
       for (int i = 0; i < batch; ++i)
         for (Eigen::Index d = 0; d < x.cols(); ++d) x(i, d) = rows[i][d];
-      const double t0 = cpu_seconds();
+      const double t0 = bench::thread_cpu_seconds();
       const ReducedModel::Batch b = m.predict_batch(x);
-      const double t = cpu_seconds() - t0;
+      const double t = bench::thread_cpu_seconds() - t0;
       sink += b.upper_95.sum();
       std::printf("predict_batch of %d designs: %.3f s CPU, %.3g designs/s\n", batch, t, batch / t);
     }
