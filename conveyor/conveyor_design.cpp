@@ -144,4 +144,15 @@ double hettler_bulk_flexure_resistance_N(const BaselineInputs& b) {
   return baselines::din_bulk_flexure_resistance_n(hettler_flexure_resistance_N(b));
 }
 
+HettlerFlexure hettler_flexure(const BaselineInputs& b) {
+  HettlerFlexure h;
+  h.total_N = hettler_flexure_resistance_N(b);
+  h.bulk_N = baselines::din_bulk_flexure_resistance_n(h.total_N);
+  return h;
+}
+
+HettlerFlexure hettler_flexure(const ConveyorDesign& design) {
+  return hettler_flexure(design.to_baseline_inputs());
+}
+
 }  // namespace beltlab::conveyor

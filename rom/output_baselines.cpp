@@ -70,11 +70,9 @@ std::vector<double> baseline_values(const conveyor::ConveyorDesign& design) {
   v[static_cast<int>(Baseline::kKrauseHettlerSideInnerBearing)] = k.side_inner_bearing_n;
   v[static_cast<int>(Baseline::kKrauseHettlerSideOuterBearing)] = k.side_outer_bearing_n;
   v[static_cast<int>(Baseline::kKrauseHettlerLoadRatio)] = k.load_ratio;
-  const double total = conveyor::hettler_flexure_resistance_N(b);
-  v[static_cast<int>(Baseline::kHettlerBulkFlexure)] =
-      conveyor::hettler_bulk_flexure_resistance_N(b);
-  v[static_cast<int>(Baseline::kHettlerBeltFlexure)] =
-      total - v[static_cast<int>(Baseline::kHettlerBulkFlexure)];
+  const conveyor::HettlerFlexure h = conveyor::hettler_flexure(b);
+  v[static_cast<int>(Baseline::kHettlerBulkFlexure)] = h.bulk_N;
+  v[static_cast<int>(Baseline::kHettlerBeltFlexure)] = h.belt_N();
   return v;
 }
 

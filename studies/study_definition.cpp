@@ -61,10 +61,10 @@ StudyDefinition seed001(const std::filesystem::path& data, const StudyVariant& v
   // comparison of the bulk flexure resistance (figs. 9-10).
   d.derive = [](const io::RunRecord& r, toml::table& out) {
     if (r.scene != "trough") return;  // the slices report their own baseline
-    const conveyor::BaselineInputs b =
-        conveyor::read_design(*fullmodel::config_of(r)).to_baseline_inputs();
-    out.insert_or_assign("hettler_flexure_eq4_N", conveyor::hettler_flexure_resistance_N(b));
-    out.insert_or_assign("hettler_bulk_flexure_N", conveyor::hettler_bulk_flexure_resistance_N(b));
+    const conveyor::HettlerFlexure h =
+        conveyor::hettler_flexure(conveyor::read_design(*fullmodel::config_of(r)));
+    out.insert_or_assign("hettler_flexure_eq4_N", h.total_N);
+    out.insert_or_assign("hettler_bulk_flexure_N", h.bulk_N);
   };
   std::vector<io::Override> fidelity;
   if (variant.quick)

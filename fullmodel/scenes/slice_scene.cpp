@@ -467,8 +467,7 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
   rec.set("bulk_flexure_resistance_energy_N", dissipated / w, "N");
   // Hettler's eqs. (3)-(4) with the DIN 22101 bulk share (baselines/hettler_flexure.hpp), for the
   // stored rig: belt and bulk weight over lT.
-  rec.set("hettler_bulk_flexure_resistance_N",
-          conveyor::hettler_bulk_flexure_resistance_N(design.to_baseline_inputs()), "N");
+  rec.set("hettler_bulk_flexure_resistance_N", conveyor::hettler_flexure(design).bulk_N, "N");
   // Bookkeeping check: the bulk's x momentum changes by the impulse of the belt, the walls and
   // gravity (velocity Verlet conserves it to the end-point terms of the trapezoidal rule).
   const double dp = px1 - tally.px0;
