@@ -6,6 +6,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "scene.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -286,10 +287,7 @@ void record_belt_run_end(io::RunRecord& rec, const fem::BeltModel& model, const 
   record_belt_shape(rec, model, x);
   record_solver_stats(rec, newton, earlier);
   rec.set("dofs", static_cast<long long>(model.dofs()));
-  rec.set("wall_time_s",
-          earlier_wall_time_s +
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-          "s");
+  record_wall_time(rec, start, earlier_wall_time_s);
 }
 
 Vec3 total_roll_force(const std::vector<fem::RollForces>& forces) {

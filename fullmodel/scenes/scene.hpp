@@ -1,5 +1,6 @@
 #pragma once
 // A scene builder: declares its keys, builds only what it needs (particles, belt, rolls) and runs.
+#include <chrono>
 #include <map>
 #include <memory>
 #include <random>
@@ -47,6 +48,11 @@ class RunContext {
   Checkpointer checkpoints_;
   std::unique_ptr<io::VtkSeriesWriter> vtk_;
 };
+
+/// wall_time_s: the wall time since `start` plus that of a resumed run's earlier parts
+/// (Checkpointer::earlier_wall_time_s, docs/restart.md), s; returns it.
+double record_wall_time(io::RunRecord& record, std::chrono::steady_clock::time_point start,
+                        double earlier_wall_time_s);
 
 class Scene {
  public:
