@@ -191,6 +191,13 @@ void add_pipe_forming(PipeRig& rig, StaticStages& stages, int steps, bool belt_w
       [progress](double l) { progress(0.6 + 0.4 * l, "loading"); });
 }
 
+std::vector<double> middle_panel_normals_N(const PipeRig& rig,
+                                           const std::vector<fem::RollForces>& forces) {
+  std::vector<double> mid;
+  for (int k = 0; k < 6; ++k) mid.push_back(forces[6 * rig.measured + k].normal_N);
+  return mid;
+}
+
 void record_pipe_panel(const PipeRig& rig, const std::vector<double>& normals,
                        const io::SceneConfig::View& root, io::RunRecord& rec) {
   toml::array mid;
@@ -232,9 +239,7 @@ void run_pipe_without_bulk(const io::SceneConfig::View& root, RunContext& ctx, i
   forming.run();
   const auto forces = rig->contact->roll_forces(rig->x);
   record_roll_forces(rec, rig->rolls, forces);
-  std::vector<double> mid;
-  for (int k = 0; k < 6; ++k) mid.push_back(forces[6 * rig->measured + k].normal_N);
-  record_pipe_panel(*rig, mid, root, rec);
+  record_pipe_panel(*rig, middle_panel_normals_N(*rig, forces), root, rec);
   const Vec3 total = total_roll_force(forces);
   const double w = -rig->weight.sum();
   rec.set("roll_reaction_sum_z_N", -total.z(), "N");

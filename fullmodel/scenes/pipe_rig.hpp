@@ -61,6 +61,10 @@ void form_pipe(PipeRig& rig, fem::NewtonSolver& newton, int load_steps, bool bel
 void add_pipe_forming(PipeRig& rig, StaticStages& stages, int load_steps, bool belt_weight,
                       const Vec3& gravity, RunContext& context, double progress_from,
                       double progress_to);
+/// The normal forces of the measured panel's six rolls (k = 0 at the bottom, counter-clockwise
+/// seen along +x) among every roll's `forces`, N.
+std::vector<double> middle_panel_normals_N(const PipeRig& rig,
+                                           const std::vector<fem::RollForces>& forces);
 /// The panel results: `middle_panel_normal_N` (the six rolls of the measured panel, k = 0 at the
 /// bottom, counter-clockwise seen along +x), `middle_panel_normal_sum_N`, `overlap_m`,
 /// `rotation_angle_deg`, and the overlap's `overlap_min_distance_m` (mid-surface to
