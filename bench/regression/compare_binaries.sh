@@ -2,9 +2,9 @@
 # Runs short cases of every scene with two beltlab binaries and compares their results to the
 # bit (compare_results.py): the check that a refactoring changed no physics.
 #   bench/regression/compare_binaries.sh OLD_BELTLAB NEW_BELTLAB OUT_DIR [THREADS]
-# The cases are the restart tests' short ones (seconds each) plus a coarse trough point and a
-# slice over a trough_empty belt. Both binaries run the same scene files of this checkout with
-# the same seed and thread count.
+# The cases are the restart tests' short ones (seconds each) plus a coarse trough point, the filled
+# pipe with and without dynamic coupling and a slice over a trough_empty belt. Both binaries run
+# the same scene files of this checkout with the same seed and thread count.
 set -uo pipefail
 old="$1"; new="$2"; out="$3"; threads="${4:-2}"
 here="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -41,13 +41,19 @@ run_case trough "$scenes/trough.toml" 'bulk.diameters=[0.03,0.035,0.04]' mesh.el
   run.settle_time=0.3 run.transport_time=0.2 run.measure_time=0.1
 run_case pipe "$scenes/pipe.toml" pipe.panels=1 mesh.element_width=0.035 'bulk.diameters=[0.03]' \
   'bulk.mass_fractions=[1.0]' run.couple_time=0.05 run.measure_time=0.05
-# The slice over each binary's own trough_empty belt.
+# The filled pipe with static coupling only (run.measure_time = 0: its roll forces are the results).
+run_case pipe_static "$scenes/pipe.toml" pipe.panels=1 mesh.element_width=0.035 \
+  'bulk.diameters=[0.03]' 'bulk.mass_fractions=[1.0]' run.measure_time=0
+# The slice over each binary's own trough_empty belt, copied to the same relative path in a folder
+# of its own (the slice records the path it read as belt_file).
 for which in old new; do
   bin="$old"; [[ $which == new ]] && bin="$new"
-  "$bin" run "$scenes/slice.toml" --set "slice.belt_file=\"$out/trough_empty.$which.h5\"" \
+  mkdir -p "$out/slice_$which"
+  cp "$out/trough_empty.$which.h5" "$out/slice_$which/belt.h5"
+  (cd "$out/slice_$which" && "$bin" run "$scenes/slice.toml" --set 'slice.belt_file="belt.h5"' \
     --set 'bulk.diameters=[0.015,0.02]' --set 'bulk.mass_fractions=[0.5,0.5]' \
     --threads "$threads" --seed 11 --quiet --overwrite --json "$out/slice.$which.json" \
-    > "$out/slice.$which.log" 2>&1 || { echo "slice: $which failed"; status=1; }
+    > "$out/slice.$which.log" 2>&1) || { echo "slice: $which failed"; status=1; }
 done
 echo "== slice"
 python3 "$here/bench/regression/compare_results.py" "$out/slice.old.json" "$out/slice.new.json" \
