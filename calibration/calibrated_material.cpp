@@ -10,14 +10,25 @@
 
 namespace beltlab::calibration {
 
-toml::table calibrated_material(const CalibrationConfig& config, const CalibrationSummary& summary,
-                                const std::string& command_line, const std::string& code_version,
-                                const std::string& created_utc) {
+void check_calibrated_material(const CalibrationConfig& config) {
   const MaterialSpec& m = config.material;
   if (!m.given)
     throw InputError("--material-out: the calibration config " + config.source.string() +
                      " names no material file ([calibration] material), so there is no particle "
                      "material to write");
+  for (const ParameterSpec& p : config.parameters)
+    for (const PairBinding& b : p.applies_to)
+      if (b.material_a != m.name && b.material_b != m.name)
+        throw InputError("--material-out: parameter " + p.name + " sets the pair " + b.material_a +
+                         "-" + b.material_b + ", which does not involve the material '" + m.name +
+                         "' of the material file");
+}
+
+toml::table calibrated_material(const CalibrationConfig& config, const CalibrationSummary& summary,
+                                const std::string& command_line, const std::string& code_version,
+                                const std::string& created_utc) {
+  check_calibrated_material(config);
+  const MaterialSpec& m = config.material;
   toml::table material{{"name", m.name},
                        {"doc", "calibrated by beltlab calibrate (see [calibration])"},
                        {"density", m.density_kg_m3},
@@ -36,10 +47,6 @@ toml::table calibrated_material(const CalibrationConfig& config, const Calibrati
     const ParameterSpec& p = config.parameters[i];
     const double value = summary.parameters.at(i).value;
     for (const PairBinding& b : p.applies_to) {
-      if (b.material_a != m.name && b.material_b != m.name)
-        throw InputError("--material-out: parameter " + p.name + " sets the pair " + b.material_a +
-                         "-" + b.material_b + ", which does not involve the material '" + m.name +
-                         "' of the material file");
       std::array<std::string, 2> key = {b.material_a, b.material_b};
       std::sort(key.begin(), key.end());
       if (!pairs.count(key)) {

@@ -15,8 +15,12 @@
 
 namespace beltlab::calibration {
 
-/// The material file's table. InputError where the config has no material file (there is no
-/// particle material to write) or a parameter sets a pair that does not involve the material.
+/// InputError where a calibrated material cannot be written for this config: it names no
+/// material file (there is no particle material to write) or a parameter sets a pair that does
+/// not involve the material. Checked before the first DEM run, and by calibrated_material.
+void check_calibrated_material(const CalibrationConfig& config);
+
+/// The material file's table (check_calibrated_material first).
 toml::table calibrated_material(const CalibrationConfig& config, const CalibrationSummary& summary,
                                 const std::string& command_line, const std::string& code_version,
                                 const std::string& created_utc);

@@ -86,10 +86,7 @@ int run_calibrate_command(const CalibrateArgs& args, const std::string& command_
   io::check_output_path(json, args.overwrite, "--json");
   if (!args.material_out.empty()) {
     io::check_output_path(args.material_out, args.overwrite, "--material-out");
-    if (!cfg.material.given)
-      throw InputError("--material-out: the calibration config " + args.config +
-                       " names no material file ([calibration] material), so there is no "
-                       "particle material to write");
+    check_calibrated_material(cfg);
   }
   fs::path runs = args.runs;
   if (runs.empty()) runs = json.parent_path() / (json.stem().string() + "_runs.h5");

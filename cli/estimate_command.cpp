@@ -299,8 +299,9 @@ int run_estimate(const EstimateArgs& args, const std::string& command_line) {
                           cema_misalignment_load_n(rig.misalignment_height_m, f, lT))};
     for (double v : rig.speeds_m_s) {
       at.belt_speed_m_s = v;
-      p.flexure_at_speed_n.push_back(conveyor::hettler_flexure_resistance_N(at));
-      p.bulk_flexure_at_speed_n.push_back(conveyor::hettler_bulk_flexure_resistance_N(at));
+      const conveyor::HettlerFlexure h = conveyor::hettler_flexure(at);
+      p.flexure_at_speed_n.push_back(h.total_N);
+      p.bulk_flexure_at_speed_n.push_back(h.bulk_N);
     }
     points.push_back(std::move(p));
   }

@@ -140,10 +140,6 @@ double hettler_flexure_resistance_N(const BaselineInputs& b) {
   return baselines::hettler_flexure_resistance_at_speed_n(u3, b.belt_speed_m_s);
 }
 
-double hettler_bulk_flexure_resistance_N(const BaselineInputs& b) {
-  return baselines::din_bulk_flexure_resistance_n(hettler_flexure_resistance_N(b));
-}
-
 HettlerFlexure hettler_flexure(const BaselineInputs& b) {
   HettlerFlexure h;
   h.total_N = hettler_flexure_resistance_N(b);

@@ -107,15 +107,13 @@ baselines::DinSag din_sag(const BaselineInputs& inputs);
 /// Hettler's flexure resistance (belt + bulk) per idler spacing at the design's pretension and
 /// speed, eqs. (3)-(4) of seed 001 with F_B, F_L over lT (baselines/hettler_flexure.hpp), N.
 double hettler_flexure_resistance_N(const BaselineInputs& inputs);
-/// Its bulk share by DIN 22101's split 18 : 5 (seed 001 section 2.3), N per idler spacing.
-double hettler_bulk_flexure_resistance_N(const BaselineInputs& inputs);
 
 /// Hettler's flexure resistance at a design point, N per idler spacing: the baseline the full
 /// model's bulk flexure resistance is compared with (seed 001 figs. 9-10; the trough study and the
 /// slice scene).
 struct HettlerFlexure {
   double total_N = 0;  // belt + bulk, eq. (4) (hettler_flexure_resistance_N)
-  double bulk_N = 0;   // its bulk share by DIN 22101 (hettler_bulk_flexure_resistance_N)
+  double bulk_N = 0;   // its bulk share by DIN 22101's split 18 : 5 (seed 001 section 2.3)
   double belt_N() const { return total_N - bulk_N; }
 };
 HettlerFlexure hettler_flexure(const BaselineInputs& inputs);

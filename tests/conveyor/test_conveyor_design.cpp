@@ -80,7 +80,8 @@ TEST_CASE("baseline inputs of a design against DIN 22101 by hand", "[conveyor]")
   const double u3 = 1.321 * std::pow(12000.0, -0.8) *
                     std::pow(b.belt_weight_N_per_m + b.bulk_weight_N_per_m, 1.4);
   CHECK(conveyor::hettler_flexure_resistance_N(b) == Approx(u3 * (0.9 + 0.1 * 3)).epsilon(1e-12));
-  CHECK(conveyor::hettler_bulk_flexure_resistance_N(b) ==
+  CHECK(conveyor::hettler_flexure(b).total_N == Approx(u3 * (0.9 + 0.1 * 3)).epsilon(1e-12));
+  CHECK(conveyor::hettler_flexure(b).bulk_N ==
         Approx(u3 * (0.9 + 0.1 * 3) * 18.0 / 23.0).epsilon(1e-12));
   // Krause-Hettler takes the design's station, bulk and the belt's weight.
   CHECK(b.krause_hettler.include_belt_weight);
