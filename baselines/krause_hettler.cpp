@@ -28,9 +28,14 @@ void check(const KrauseHettlerInput& in) {
 }  // namespace
 
 KrauseHettlerLoads krause_hettler_loads(const KrauseHettlerInput& in) {
+  return krause_hettler_loads(in, trough_cross_section(in.trough));
+}
+
+KrauseHettlerLoads krause_hettler_loads(const KrauseHettlerInput& in,
+                                        const TroughCrossSection& section) {
   check(in);
   KrauseHettlerLoads r;
-  r.section = trough_cross_section(in.trough);
+  r.section = section;
   const TroughCrossSection& c = r.section;
   if (in.stress_state == StressState::Custom) {
     if (!std::isfinite(in.lateral_stress_ratio))

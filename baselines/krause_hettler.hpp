@@ -81,5 +81,9 @@ struct KrauseHettlerLoads {
 
 /// Checks the input (InputError naming the parameter and range) and computes the loads.
 KrauseHettlerLoads krause_hettler_loads(const KrauseHettlerInput& in);
+/// The same with the cross section of in.trough given (trough_cross_section(in.trough)): a
+/// caller that has it already saves its trigonometry.
+KrauseHettlerLoads krause_hettler_loads(const KrauseHettlerInput& in,
+                                        const TroughCrossSection& section);
 
 }  // namespace beltlab::baselines

@@ -38,12 +38,27 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
+// IsValid, and the bulk cross section it computes to check the trough (to_baseline_inputs
+// keeps it rather than computing it again).
+bool valid_design(const ConveyorDesign& design, std::string* why,
+                  baselines::TroughCrossSection* section);
+
 }  // namespace
 
 bool ConveyorDesign::IsValid(std::string* why) const {
+  return valid_design(*this, why, nullptr);
+}
+
+namespace {
+bool valid_design(const ConveyorDesign& design, std::string* why,
+                  baselines::TroughCrossSection* section) {
+  const Belt& belt = design.belt;
+  const IdlerStation& station = design.station;
+  const Operation& operation = design.operation;
+  const Bulk& bulk = design.bulk;
   // Every key within its range (the same ranges the scenes and design files enforce). The keys
   // reach the members through a mutable reference: read them off one copy.
-  ConveyorDesign values = *this;
+  ConveyorDesign values = design;
   for (const auto& k : design_keys()) {
     const double v = k.value(values);
     const auto& s = k.spec;
@@ -88,12 +103,15 @@ bool ConveyorDesign::IsValid(std::string* why) const {
                          " N is not above m'_B v^2 = " + number_text(centrifugal) +
                          " N; allowed T > m'_B v^2 at belt.speed");
   try {
-    baselines::trough_cross_section(trough_geometry());
+    const baselines::TroughCrossSection c =
+        baselines::trough_cross_section(design.trough_geometry());
+    if (section) *section = c;
   } catch (const InputError& e) {
     return fail(why, "the bulk cross section: " + with_design_key_names(e.what()));
   }
   return true;
 }
+}  // namespace
 
 baselines::TroughGeometry ConveyorDesign::trough_geometry() const {
   baselines::TroughGeometry g;
@@ -108,8 +126,9 @@ baselines::TroughGeometry ConveyorDesign::trough_geometry() const {
 }
 
 BaselineInputs ConveyorDesign::to_baseline_inputs() const {
-  if (std::string why; !IsValid(&why)) throw InputError("the design: " + why);
   BaselineInputs b;
+  if (std::string why; !valid_design(*this, &why, &b.cross_section))
+    throw InputError("the design: " + why);
   baselines::KrauseHettlerInput& kh = b.krause_hettler;
   kh.trough = trough_geometry();
   kh.bulk.bulk_density_kg_m3 = bulk.bulk_density_kg_m3;
@@ -119,7 +138,6 @@ BaselineInputs ConveyorDesign::to_baseline_inputs() const {
   kh.include_belt_weight = true;
   kh.belt_mass_per_area_kg_m2 = belt.mass_per_area_kg_m2();
   kh.gravity_m_s2 = operation.gravity_m_s2;
-  b.cross_section = baselines::trough_cross_section(kh.trough);
   b.belt_weight_N_per_m = belt.mass_per_length_kg_m() * operation.gravity_m_s2;
   b.bulk_weight_N_per_m =
       bulk.bulk_density_kg_m3 * (bulk.fill * b.cross_section.area_m2) * operation.gravity_m_s2;

@@ -24,10 +24,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // point below); callers parallelise over GPs or over blocks of points instead.
 constexpr int kEigenThreads = 1;
 
-// Rows per block of the batch path: the block's kernel matrix (rows x N doubles) stays in the
-// L2 cache for N up to a few hundred.
-constexpr Eigen::Index kBatchRows = 256;
-
 bool positive_finite(double v) {
   return std::isfinite(v) && v > 0;
 }
@@ -359,6 +355,10 @@ GaussianProcess::GaussianProcess(GaussianProcessState state) : state_(std::move(
   scaled_x_t_ = scaled_x_.transpose();
   const auto lower = l.triangularView<Eigen::Lower>();
   whitened_basis_ = lower.solve(state_.h);
+  // L^-T, for the batch path: v_i^T = k_i^T L^-T as one matrix product per block, which runs
+  // several times faster than the blocked triangular solve for the N of a ROM (a few dozen), at
+  // the accuracy of a triangular inverse (the error of each v grows with cond(L), not cond(K)).
+  inverse_cholesky_t_ = lower.solve(Eigen::MatrixXd::Identity(l.rows(), l.cols())).transpose();
   k_inverse_basis_ = lower.transpose().solve(whitened_basis_);
   if (p > 0) {
     const Eigen::LLT<Eigen::MatrixXd> a(whitened_basis_.transpose() * whitened_basis_);
@@ -367,8 +367,14 @@ GaussianProcess::GaussianProcess(GaussianProcessState state) : state_(std::move(
                        ": H^T K^-1 H is not positive definite (the basis h is rank "
                        "deficient)");
     basis_cholesky_ = a.matrixL();
+    inverse_basis_cholesky_t_ = basis_cholesky_.triangularView<Eigen::Lower>()
+                                    .solve(Eigen::MatrixXd::Identity(p, p))
+                                    .transpose();
+    whitened_basis_solved_ = whitened_basis_ * inverse_basis_cholesky_t_;
   } else {
     basis_cholesky_.resize(0, 0);
+    inverse_basis_cholesky_t_.resize(0, 0);
+    whitened_basis_solved_.resize(state_.x.rows(), 0);
   }
 }
 
@@ -463,41 +469,52 @@ BatchPrediction GaussianProcess::predict_batch(const Eigen::MatrixXd& x,
 BatchPrediction GaussianProcess::predict_rows(const Eigen::MatrixXd& x,
                                               const Eigen::MatrixXd* h) const {
   const ThreadScope serial(kEigenThreads);
-  const Eigen::Index m = x.rows(), n = training_size(), p = basis_size();
-  const double sf2 = state_.hyperparameters.signal_variance;
+  const Eigen::Index m = x.rows();
   BatchPrediction out;
   out.mean.resize(m);
   out.latent_variance.resize(m);
-  const auto upper = state_.cholesky.transpose().triangularView<Eigen::Upper>();
-  const auto basis_upper = basis_cholesky_.transpose().triangularView<Eigen::Upper>();
   // Buffers reused by every block: a block's kernel matrix is too large for the small-object
   // allocator, and allocating it per block costs page faults.
-  Eigen::MatrixXd scaled(kBatchRows, dimension()), k(kBatchRows, n), hb, z;
-  for (Eigen::Index b = 0; b < m; b += kBatchRows) {
-    const Eigen::Index rows = std::min(kBatchRows, m - b);
-    scaled.noalias() = x.middleRows(b, rows) * inv_length_.asDiagonal();
-    hb = h ? h->middleRows(b, rows) : basis_rows(state_.mean_basis, x.middleRows(b, rows));
-    // The block's rows are k_i^T; after the solve they are v_i^T = (L^-1 k_i)^T (eqs. 2.41
-    // and 2.42 as in predict_point, for `rows` points at once).
-    squared_distances(scaled, scaled_x_, &k);
-    correlation_in_place(state_.kernel, k);
-    k *= sf2;
-    out.mean.segment(b, rows).noalias() = k * state_.alpha;
-    if (p > 0) out.mean.segment(b, rows).noalias() += hb * state_.beta;
-    upper.solveInPlace<Eigen::OnTheRight>(k);
-    auto var = out.latent_variance.segment(b, rows);
-    var = (sf2 - k.rowwise().squaredNorm().array()).matrix();
-    if (p > 0) {
-      z = hb;
-      z.noalias() -= k * whitened_basis_;
-      basis_upper.solveInPlace<Eigen::OnTheRight>(z);
-      var += z.rowwise().squaredNorm();
-    }
-    var = var.cwiseMax(0.0);
+  BlockWorkspace w;
+  for (Eigen::Index b = 0; b < m; b += kBlockRows) {
+    const Eigen::Index rows = std::min(kBlockRows, m - b);
+    w.hb = h ? h->middleRows(b, rows) : basis_rows(state_.mean_basis, x.middleRows(b, rows));
+    block(x.middleRows(b, rows), w.hb, w, out.mean.segment(b, rows),
+          out.latent_variance.segment(b, rows));
   }
   out.observation_variance =
       (out.latent_variance.array() + state_.hyperparameters.nugget_variance).matrix();
   return out;
+}
+
+void GaussianProcess::predict_block(const Eigen::Ref<const Eigen::MatrixXd>& x, BlockWorkspace& w,
+                                    Eigen::Ref<Eigen::VectorXd> mean,
+                                    Eigen::Ref<Eigen::VectorXd> latent_variance) const {
+  const ThreadScope serial(kEigenThreads);
+  basis_rows_into(state_.mean_basis, x, &w.hb);
+  block(x, w.hb, w, mean, latent_variance);
+}
+
+void GaussianProcess::block(const Eigen::Ref<const Eigen::MatrixXd>& x, const Eigen::MatrixXd& hb,
+                            BlockWorkspace& w, Eigen::Ref<Eigen::VectorXd> mean,
+                            Eigen::Ref<Eigen::VectorXd> latent_variance) const {
+  const Eigen::Index p = basis_size();
+  const double sf2 = state_.hyperparameters.signal_variance;
+  // The block's rows are k_i^T, then v_i^T = (L^-1 k_i)^T (eqs. 2.41 and 2.42 as in
+  // predict_point, for the block's points at once); the basis term's z_i^T = (L_A^-1 (h_i -
+  // W^T v_i))^T = h_i^T L_A^-T - v_i^T (W L_A^-T), with both factors formed once.
+  w.scaled.noalias() = x * inv_length_.asDiagonal();
+  covariance_rows(state_.kernel, sf2, w.scaled, scaled_x_, &w.k);
+  mean.noalias() = w.k * state_.alpha;
+  if (p > 0) mean.noalias() += hb * state_.beta;
+  w.v.noalias() = w.k * inverse_cholesky_t_.triangularView<Eigen::Upper>();
+  latent_variance = (sf2 - w.v.rowwise().squaredNorm().array()).matrix();
+  if (p > 0) {
+    w.z.noalias() = hb * inverse_basis_cholesky_t_;
+    w.z.noalias() -= w.v * whitened_basis_solved_;
+    latent_variance += w.z.rowwise().squaredNorm();
+  }
+  latent_variance = latent_variance.cwiseMax(0.0);
 }
 
 PredictionGradient GaussianProcess::predict_gradient(const Eigen::VectorXd& x) const {

@@ -130,6 +130,19 @@ class GaussianProcess {
   /// once); built-in basis, or explicit with h (M x P).
   BatchPrediction predict_batch(const Eigen::MatrixXd& x) const;
   BatchPrediction predict_batch(const Eigen::MatrixXd& x, const Eigen::MatrixXd& h) const;
+  /// The buffers of predict_block, kept by a caller that predicts many blocks (no allocation
+  /// after the first block).
+  struct BlockWorkspace {
+    Eigen::MatrixXd scaled, k, v, hb, z;
+  };
+  /// Rows per block that keep a block's kernel matrix (rows x N doubles) in the L2 cache.
+  static constexpr Eigen::Index kBlockRows = 256;
+  /// Mean and latent variance at the rows of x (at most kBlockRows, unit cube, built-in basis),
+  /// written to mean and latent_variance (x.rows() each). Unchecked: the caller has checked the
+  /// points (predict_batch does; so does ReducedModel::predict_batch).
+  void predict_block(const Eigen::Ref<const Eigen::MatrixXd>& x, BlockWorkspace& w,
+                     Eigen::Ref<Eigen::VectorXd> mean,
+                     Eigen::Ref<Eigen::VectorXd> latent_variance) const;
   /// Mean and latent standard deviation with their gradients in x; built-in basis, or explicit
   /// with h and its Jacobian dh_dx (P x D).
   PredictionGradient predict_gradient(const Eigen::VectorXd& x) const;
@@ -158,15 +171,22 @@ class GaussianProcess {
                                     const Eigen::MatrixXd& dh_dx) const;
   // h null: the built-in basis, block by block.
   BatchPrediction predict_rows(const Eigen::MatrixXd& x, const Eigen::MatrixXd* h) const;
+  // One block; hb its basis rows.
+  void block(const Eigen::Ref<const Eigen::MatrixXd>& x, const Eigen::MatrixXd& hb,
+             BlockWorkspace& w, Eigen::Ref<Eigen::VectorXd> mean,
+             Eigen::Ref<Eigen::VectorXd> latent_variance) const;
 
   GaussianProcessState state_;
   // Derived from the state alone (so a stored GP predicts bitwise as the one that was written).
-  Eigen::VectorXd inv_length_;       // 1 / l
-  Eigen::MatrixXd scaled_x_;         // N x D, x / l
-  Eigen::MatrixXd scaled_x_t_;       // D x N, its transpose (contiguous per training point)
-  Eigen::MatrixXd whitened_basis_;   // L^-1 H (N x P)
-  Eigen::MatrixXd basis_cholesky_;   // chol(H^T K^-1 H) (P x P)
-  Eigen::MatrixXd k_inverse_basis_;  // K^-1 H (N x P)
+  Eigen::VectorXd inv_length_;          // 1 / l
+  Eigen::MatrixXd scaled_x_;            // N x D, x / l
+  Eigen::MatrixXd scaled_x_t_;          // D x N, its transpose (contiguous per training point)
+  Eigen::MatrixXd whitened_basis_;      // L^-1 H (N x P)
+  Eigen::MatrixXd inverse_cholesky_t_;  // L^-T (N x N)
+  Eigen::MatrixXd inverse_basis_cholesky_t_;  // L_A^-T (P x P), L_A = basis_cholesky_
+  Eigen::MatrixXd whitened_basis_solved_;     // L^-1 H L_A^-T (N x P)
+  Eigen::MatrixXd basis_cholesky_;            // chol(H^T K^-1 H) (P x P)
+  Eigen::MatrixXd k_inverse_basis_;           // K^-1 H (N x P)
 };
 
 }  // namespace beltlab::rom

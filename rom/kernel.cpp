@@ -9,7 +9,10 @@ namespace beltlab::rom {
 
 namespace {
 const double kSqrt5 = std::sqrt(5.0);
-}
+// t^2 / 3 as a product: a division costs as much as the square root in the batch path's
+// vectorised kernel matrix (and the scalar and vector paths must do the same arithmetic).
+constexpr double kThird = 1.0 / 3.0;
+}  // namespace
 
 namespace {
 constexpr EnumNames<Kernel, 2> kKernelNames{
@@ -27,7 +30,7 @@ Kernel kernel_from_name(const std::string& name, const std::string& what) {
 double correlation(Kernel kernel, double q) {
   if (kernel == Kernel::kSquaredExponential) return std::exp(-0.5 * q);
   const double t = kSqrt5 * std::sqrt(q);
-  return (1.0 + t + t * t / 3.0) * std::exp(-t);
+  return (1.0 + t + t * t * kThird) * std::exp(-t);
 }
 
 double correlation_slope(Kernel kernel, double q) {
@@ -38,23 +41,45 @@ double correlation_slope(Kernel kernel, double q) {
   return (5.0 / 3.0) * (1.0 + t) * std::exp(-t);
 }
 
-void correlation_in_place(Kernel kernel, Eigen::MatrixXd& q) {
-  auto a = q.array();
+namespace {
+// r(q) of every entry of an array expression, in place (coefficient-wise expressions may read
+// and write the same array).
+template <class Array>
+void correlation_of(Kernel kernel, Array&& a) {
   if (kernel == Kernel::kSquaredExponential) {
     a = (-0.5 * a).exp();
     return;
   }
-  // Coefficient-wise expressions may read and write the same array.
   a = kSqrt5 * a.sqrt();
-  a = (1.0 + a + a.square() / 3.0) * (-a).exp();
+  a = (1.0 + a + a.square() * kThird) * (-a).exp();
+}
+
+// Column j of the squared distances, |a_i - b_j|^2 for every row i of a.
+template <class Column>
+void squared_distance_column(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Index j,
+                             Column&& column) {
+  column = (a.col(0).array() - b(j, 0)).square();
+  for (Eigen::Index d = 1; d < a.cols(); ++d) column += (a.col(d).array() - b(j, d)).square();
+}
+}  // namespace
+
+void correlation_in_place(Kernel kernel, Eigen::MatrixXd& q) {
+  correlation_of(kernel, q.array());
 }
 
 void squared_distances(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd* q) {
   q->resize(a.rows(), b.rows());
+  for (Eigen::Index j = 0; j < b.rows(); ++j) squared_distance_column(a, b, j, q->col(j).array());
+}
+
+void covariance_rows(Kernel kernel, double sf2, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                     Eigen::MatrixXd* q) {
+  q->resize(a.rows(), b.rows());
   for (Eigen::Index j = 0; j < b.rows(); ++j) {
     auto column = q->col(j).array();
-    column = (a.col(0).array() - b(j, 0)).square();
-    for (Eigen::Index d = 1; d < a.cols(); ++d) column += (a.col(d).array() - b(j, d)).square();
+    squared_distance_column(a, b, j, column);
+    correlation_of(kernel, column);
+    column *= sf2;
   }
 }
 

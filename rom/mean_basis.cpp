@@ -32,11 +32,17 @@ int basis_size(MeanBasis basis, int dimension) {
   return basis == MeanBasis::kZero ? 0 : basis == MeanBasis::kConstant ? 1 : 1 + dimension;
 }
 
-Eigen::MatrixXd basis_rows(MeanBasis basis, const Eigen::MatrixXd& x) {
+void basis_rows_into(MeanBasis basis, const Eigen::Ref<const Eigen::MatrixXd>& x,
+                     Eigen::MatrixXd* h) {
   const int p = basis_size(basis, static_cast<int>(x.cols()));
-  Eigen::MatrixXd h(x.rows(), p);
-  if (p > 0) h.col(0).setOnes();
-  if (basis == MeanBasis::kLinear) h.rightCols(x.cols()) = x;
+  h->resize(x.rows(), p);
+  if (p > 0) h->col(0).setOnes();
+  if (basis == MeanBasis::kLinear) h->rightCols(x.cols()) = x;
+}
+
+Eigen::MatrixXd basis_rows(MeanBasis basis, const Eigen::MatrixXd& x) {
+  Eigen::MatrixXd h;
+  basis_rows_into(basis, x, &h);
   return h;
 }
 

@@ -22,6 +22,9 @@ MeanBasis mean_basis_from_name(const std::string& name, const std::string& what)
 int basis_size(MeanBasis basis, int dimension);
 /// The rows h(x_i)^T of a built-in basis at the rows of x (n x P).
 Eigen::MatrixXd basis_rows(MeanBasis basis, const Eigen::MatrixXd& x);
+/// The same into *h (resized; its storage reused when the size is the same).
+void basis_rows_into(MeanBasis basis, const Eigen::Ref<const Eigen::MatrixXd>& x,
+                     Eigen::MatrixXd* h);
 /// dh/dx (P x D) of a built-in basis; constant for the bases above.
 Eigen::MatrixXd basis_jacobian(MeanBasis basis, int dimension);
 

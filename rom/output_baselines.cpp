@@ -22,7 +22,7 @@ constexpr BaselineName kNames[] = {
     {Baseline::kHettlerBulkFlexure, "hettler_bulk_flexure"},
     {Baseline::kHettlerBeltFlexure, "hettler_belt_flexure"},
 };
-constexpr int kBaselines = sizeof(kNames) / sizeof(kNames[0]);
+static_assert(sizeof(kNames) / sizeof(kNames[0]) == kBaselineCount, "a baseline without a name");
 
 }  // namespace
 
@@ -56,15 +56,20 @@ const std::vector<ModelledOutput>& modelled_outputs() {
 }
 
 std::vector<double> baseline_values(const conveyor::ConveyorDesign& design) {
+  BaselineValues v;
+  baseline_values(design, v);
+  return {v.begin(), v.end()};
+}
+
+void baseline_values(const conveyor::ConveyorDesign& design, BaselineValues& v) {
   const conveyor::BaselineInputs b = design.to_baseline_inputs();
-  std::vector<double> v(kBaselines, 0.0);
   v[static_cast<int>(Baseline::kDinSag)] = conveyor::din_sag(b).max_sag_m;
   v[static_cast<int>(Baseline::kHalfSpan)] = 0.5;
   // Krause-Hettler at the design's load: the full section's pressures scale with rho g, so the
   // fill enters as a density factor (the trough scene compares so, "at the bed's load").
   baselines::KrauseHettlerInput kh = b.krause_hettler;
   kh.bulk.bulk_density_kg_m3 *= design.bulk.fill;
-  const baselines::KrauseHettlerLoads k = baselines::krause_hettler_loads(kh);
+  const baselines::KrauseHettlerLoads k = baselines::krause_hettler_loads(kh, b.cross_section);
   v[static_cast<int>(Baseline::kKrauseHettlerMiddle)] = k.middle_roll_normal_n;
   v[static_cast<int>(Baseline::kKrauseHettlerSide)] = k.side_roll_normal_n;
   v[static_cast<int>(Baseline::kKrauseHettlerSideInnerBearing)] = k.side_inner_bearing_n;
@@ -73,7 +78,6 @@ std::vector<double> baseline_values(const conveyor::ConveyorDesign& design) {
   const conveyor::HettlerFlexure h = conveyor::hettler_flexure(b);
   v[static_cast<int>(Baseline::kHettlerBulkFlexure)] = h.bulk_N;
   v[static_cast<int>(Baseline::kHettlerBeltFlexure)] = h.belt_N();
-  return v;
 }
 
 }  // namespace beltlab::rom

@@ -17,6 +17,7 @@
 //   belt_flexure_resistance_N     Hettler's eq. (4), belt share by DIN 22101 (5 of 23)
 //
 // sag_ratio is sag_max_m / lT exactly and is derived from sag_max_m, not modelled apart.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ enum class Baseline {
   kHettlerBulkFlexure,
   kHettlerBeltFlexure,
 };
+inline constexpr int kBaselineCount = static_cast<int>(Baseline::kHettlerBeltFlexure) + 1;
+using BaselineValues = std::array<double, kBaselineCount>;
 std::string baseline_name(Baseline baseline);
 Baseline baseline_from_name(const std::string& name, const std::string& what);
 
@@ -50,5 +53,7 @@ const std::vector<ModelledOutput>& modelled_outputs();
 /// Every baseline of a design at once (the Krause-Hettler loads are computed once), indexed by
 /// Baseline. InputError for an invalid design.
 std::vector<double> baseline_values(const conveyor::ConveyorDesign& design);
+/// The same without allocating (the batch prediction's per-design path).
+void baseline_values(const conveyor::ConveyorDesign& design, BaselineValues& values);
 
 }  // namespace beltlab::rom

@@ -58,20 +58,25 @@ Eigen::VectorXd ReducedModel::unit_point(const std::vector<double>& x) const {
     throw InputError("a design point of " + std::to_string(x.size()) + " values; the model has " +
                      std::to_string(variables_.size()) + " variables");
   Eigen::VectorXd u(static_cast<Eigen::Index>(x.size()));
-  for (size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i])) throw InputError(variables_[i] + ": not a finite value");
-    if (log_[i]) {
-      if (!(x[i] > 0))
-        throw InputError(variables_[i] + " = " + number_text(x[i]) + ": allowed > 0");
-      u[i] = (std::log(x[i]) - std::log(min_[i])) / (std::log(max_[i]) - std::log(min_[i]));
-    } else {
-      u[i] = (x[i] - min_[i]) / (max_[i] - min_[i]);
-    }
-  }
+  for (size_t i = 0; i < x.size(); ++i) u[i] = unit_coordinate(i, x[i]);
   return u;
 }
 
+double ReducedModel::unit_coordinate(size_t i, double x) const {
+  if (!std::isfinite(x)) throw InputError(variables_[i] + ": not a finite value");
+  if (!log_[i]) return (x - min_[i]) / (max_[i] - min_[i]);
+  if (!(x > 0)) throw InputError(variables_[i] + " = " + number_text(x) + ": allowed > 0");
+  return (std::log(x) - log_min_[i]) / log_span_[i];
+}
+
 void ReducedModel::resolve_design() {
+  log_min_.assign(min_.size(), 0.0);
+  log_span_.assign(min_.size(), 0.0);
+  for (size_t i = 0; i < min_.size(); ++i)
+    if (log_[i]) {
+      log_min_[i] = std::log(min_[i]);
+      log_span_[i] = std::log(max_[i]) - log_min_[i];
+    }
   base_design_ = conveyor::ConveyorDesign{};
   for (size_t i = 0; i < design_keys_.size(); ++i) {
     if (design_keys_[i] == kGravityKey)
@@ -143,40 +148,62 @@ std::vector<OutputPrediction> ReducedModel::predict_design(
     o.baseline = b[static_cast<int>(outputs_[j].output.baseline)];
     o.log_sd = std::sqrt(p.observation_variance) * outputs_[j].validation.interval_scale;
     o.value = o.baseline * std::exp(p.mean);
-    o.lower_95 = o.baseline * std::exp(p.mean - kZ95 * o.log_sd);
-    o.upper_95 = o.baseline * std::exp(p.mean + kZ95 * o.log_sd);
+    // value * exp(-+1.96 sd): one exponential for both bounds.
+    const double e = std::exp(kZ95 * o.log_sd);
+    o.lower_95 = o.value / e;
+    o.upper_95 = o.value * e;
   }
   return out;
 }
 
-ReducedModel::Batch ReducedModel::predict_batch(const Eigen::MatrixXd& x) const {
+ReducedModel::Batch ReducedModel::predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& x) const {
+  Batch out;
+  predict_batch(x, &out);
+  return out;
+}
+
+void ReducedModel::predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& x, Batch* out) const {
   const Eigen::Index m = x.rows(), d = static_cast<Eigen::Index>(variables_.size());
+  const Eigen::Index n_out = static_cast<Eigen::Index>(outputs_.size());
   if (x.cols() != d)
     throw InputError("design points of " + std::to_string(x.cols()) + " columns; the model has " +
                      std::to_string(d) + " variables");
-  Eigen::MatrixXd u(m, d), b(m, static_cast<Eigen::Index>(outputs_.size()));
-  std::vector<double> row(static_cast<size_t>(d));
-  for (Eigen::Index i = 0; i < m; ++i) {
-    for (Eigen::Index k = 0; k < d; ++k) row[k] = x(i, k);
-    u.row(i) = unit_point(row).transpose();
-    const std::vector<double> bv = baseline_values(design_at(row));
-    for (size_t j = 0; j < outputs_.size(); ++j)
-      b(i, static_cast<Eigen::Index>(j)) = bv[static_cast<int>(outputs_[j].output.baseline)];
+  out->value.resize(m, n_out);
+  out->lower_95.resize(m, n_out);
+  out->upper_95.resize(m, n_out);
+  // Block by block, so that the unit points, the baselines and the GPs' kernel matrices of a
+  // block stay in cache and nothing is allocated per design.
+  constexpr Eigen::Index kRows = GaussianProcess::kBlockRows;
+  Eigen::MatrixXd u(kRows, d), base(kRows, n_out);
+  Eigen::ArrayXd mean(kRows), variance(kRows), spread(kRows);
+  GaussianProcess::BlockWorkspace w;
+  BaselineValues bv;
+  for (Eigen::Index b0 = 0; b0 < m; b0 += kRows) {
+    const Eigen::Index rows = std::min(kRows, m - b0);
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      conveyor::ConveyorDesign design = base_design_;
+      for (Eigen::Index k = 0; k < d; ++k) {
+        u(i, k) = unit_coordinate(static_cast<size_t>(k), x(b0 + i, k));
+        variable_members_[k](design) = x(b0 + i, k);
+      }
+      baseline_values(design, bv);
+      for (Eigen::Index j = 0; j < n_out; ++j)
+        base(i, j) = bv[static_cast<int>(outputs_[j].output.baseline)];
+    }
+    for (Eigen::Index j = 0; j < n_out; ++j) {
+      const OutputModel& o = outputs_[j];
+      o.gp.predict_block(u.topRows(rows), w, mean.head(rows).matrix(),
+                         variance.head(rows).matrix());
+      const double nugget = o.gp.state().hyperparameters.nugget_variance;
+      auto value = out->value.col(j).segment(b0, rows).array();
+      value = base.col(j).head(rows).array() * mean.head(rows).exp();
+      // As in predict_design: the bounds are value * exp(-+1.96 sd), sd of log(value).
+      auto e = spread.head(rows);
+      e = (kZ95 * ((variance.head(rows) + nugget).sqrt() * o.validation.interval_scale)).exp();
+      out->upper_95.col(j).segment(b0, rows).array() = value * e;
+      out->lower_95.col(j).segment(b0, rows).array() = value / e;
+    }
   }
-  Batch out;
-  out.value.resize(m, b.cols());
-  out.lower_95.resize(m, b.cols());
-  out.upper_95.resize(m, b.cols());
-  for (size_t j = 0; j < outputs_.size(); ++j) {
-    const BatchPrediction p = outputs_[j].gp.predict_batch(u);
-    const Eigen::Index c = static_cast<Eigen::Index>(j);
-    const Eigen::ArrayXd sd =
-        p.observation_variance.array().sqrt() * outputs_[j].validation.interval_scale;
-    out.value.col(c) = b.col(c).array() * p.mean.array().exp();
-    out.lower_95.col(c) = b.col(c).array() * (p.mean.array() - kZ95 * sd).exp();
-    out.upper_95.col(c) = b.col(c).array() * (p.mean.array() + kZ95 * sd).exp();
-  }
-  return out;
 }
 
 ReducedModel ReducedModel::frame_of(const TrainingRuns& runs) {

@@ -124,7 +124,10 @@ class ReducedModel {
   struct Batch {
     Eigen::MatrixXd value, lower_95, upper_95;
   };
-  Batch predict_batch(const Eigen::MatrixXd& x) const;
+  Batch predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
+  /// The same into *out, whose storage is reused when it has the size already (a caller that
+  /// predicts many batches of one size allocates nothing after the first).
+  void predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& x, Batch* out) const;
   /// The output's index (InputError naming the outputs there are).
   size_t output_index(const std::string& name) const;
 
@@ -146,11 +149,15 @@ class ReducedModel {
   // The base design (TrainingRuns::design_keys and values): the design a point varies.
   std::vector<std::string> design_keys_;
   std::vector<double> design_values_;
-  // Resolved once from the keys above (resolve_design): the base design and the member each
-  // variable sets, so that a prediction looks up no key by name.
+  // Resolved once from the keys and ranges above (resolve_design): the base design and the
+  // member each variable sets, so that a prediction looks up no key by name.
   void resolve_design();
+  // Variable i's unit-cube coordinate (InputError naming it if not finite, or not > 0 in log).
+  double unit_coordinate(size_t i, double x) const;
   conveyor::ConveyorDesign base_design_;
   std::vector<double& (*)(conveyor::ConveyorDesign&)> variable_members_;
+  // log(min) and log(max) - log(min) of the variables sampled in log (unit_coordinate).
+  std::vector<double> log_min_, log_span_;
   std::vector<OutputModel> outputs_;
 };
 

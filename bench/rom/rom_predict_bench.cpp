@@ -6,7 +6,7 @@
 // at scrambled Sobol' points inside the training ranges. The reference in the same run is the
 // baselines' own time: what the GP correction adds to them.
 //
-//   rom_predict_bench ROM.h5 [--single S] [--batch M]
+//   rom_predict_bench ROM.h5 [--single S] [--batch M] [--chunk C]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -45,23 +45,25 @@ std::vector<std::vector<double>> design_points(const ReducedModel& m, int count)
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: rom_predict_bench ROM.h5 [--single S] [--batch M]\n");
+    std::fprintf(stderr, "usage: rom_predict_bench ROM.h5 [--single S] [--batch M] [--chunk C]\n");
     return 2;
   }
-  int single = 200000, batch = 200000;
+  int single = 200000, batch = 200000, chunk = 10000;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--single")
       single = std::atoi(argv[i + 1]);
     else if (a == "--batch")
       batch = std::atoi(argv[i + 1]);
+    else if (a == "--chunk")
+      chunk = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "unknown option %s\n", argv[i]);
       return 2;
     }
   }
-  if (single < 1 || batch < 1) {
-    std::fprintf(stderr, "--single and --batch: allowed >= 1\n");
+  if (single < 1 || batch < 1 || chunk < 1) {
+    std::fprintf(stderr, "--single, --batch and --chunk: allowed >= 1\n");
     return 2;
   }
   try {
@@ -73,7 +75,11 @@ int main(int argc, char** argv) {
     double sink = 0;
     {
       const double t0 = bench::thread_cpu_seconds();
-      for (const auto& x : points) sink += baseline_values(m.design_at(x))[0];
+      BaselineValues b;
+      for (const auto& x : points) {
+        baseline_values(m.design_at(x), b);
+        sink += b[0];
+      }
       std::printf("the analytic baselines of one design: %.2f us CPU per design (%d designs)\n",
                   1e6 * (bench::thread_cpu_seconds() - t0) / single, single);
     }
@@ -93,7 +99,24 @@ int main(int argc, char** argv) {
       const ReducedModel::Batch b = m.predict_batch(x);
       const double t = bench::thread_cpu_seconds() - t0;
       sink += b.upper_95.sum();
-      std::printf("predict_batch of %d designs: %.3f s CPU, %.3g designs/s\n", batch, t, batch / t);
+      std::printf("predict_batch of %d designs at once: %.3f s CPU, %.3g designs/s\n", batch, t,
+                  batch / t);
+      // As an optimiser or a sweep calls it: batches of `chunk` designs into one reused result
+      // (no allocation after the first call: the page faults of fresh memory are not counted).
+      const Eigen::Index c = std::min<Eigen::Index>(chunk, batch);
+      ReducedModel::Batch reused;
+      m.predict_batch(x.topRows(c), &reused);
+      const double t1 = bench::thread_cpu_seconds();
+      Eigen::Index done = 0;
+      for (Eigen::Index b0 = 0; b0 + c <= batch; b0 += c, done += c) {
+        m.predict_batch(x.middleRows(b0, c), &reused);
+        sink += reused.upper_95(0, 0);
+      }
+      const double tc = bench::thread_cpu_seconds() - t1;
+      std::printf(
+          "predict_batch in batches of %ld designs, result reused: %.3f s CPU, %.3g "
+          "designs/s\n",
+          static_cast<long>(c), tc, done / tc);
     }
     std::printf("(checksum %.6g)\n", sink);
   } catch (const std::exception& e) {
