@@ -8,6 +8,7 @@
 
 #include "beltlab/version.hpp"
 #include "core/error.hpp"
+#include "designer/bias_corrected_surrogate.hpp"
 #include "designer/conveyor_designer.hpp"
 #include "designer/design_file.hpp"
 #include "designer/design_report.hpp"
@@ -133,8 +134,16 @@ int run_design(const DesignArgs& a, const std::string& command_line) {
     std::printf("design: optimum found in %.1f s; full-model check at %s (%s) ...\n",
                 summary.design_time_s, scene.source.c_str(), scene.fidelity.c_str());
     std::fflush(stdout);
+    designer::TrustRegionOptions trust_region;
+    trust_region.max_rounds = file.check.max_rounds;
+    trust_region.optimizer = file.options.optimizer;
     const bool can_refit = !a.runs.empty() && scene.training_plan &&
                            rom->is_training_design(summary.optimum().point.design);
+    if (!a.runs.empty() && !rom->reduced_model().fidelity_correction().empty())
+      throw InputError("--runs: the reduced model " + a.rom + " is corrected to plan " +
+                       rom->reduced_model().fidelity_correction().plan_name +
+                       ", whose runs the check makes; they cannot join its training set (give "
+                       "the model without --fine, or no --runs)");
     if (!a.runs.empty() && !scene.training_plan)
       throw InputError("--runs: the check's template " + scene.source +
                        " with the plan's fidelity is not the scene the reduced model was "
@@ -164,10 +173,8 @@ int run_design(const DesignArgs& a, const std::string& command_line) {
       rom::ReducedModelOptions fit;
       fit.seed = 1;  // beltlab fit's defaults
       designer::RomSurrogate surrogate(*problem, *rom, std::move(runs), a.runs, fit, full_run);
-      designer::TrustRegionOptions tr;
-      tr.max_rounds = file.check.max_rounds;
-      tr.optimizer = file.options.optimizer;
-      report.check = designer::manage_design(*problem, surrogate, *rom, x, truth, tr);
+      report.check = designer::manage_design(*problem, surrogate, x, truth, trust_region);
+      report.check->runs_added = surrogate.added();
       if (report.check->refits > 0) {
         rom->reduced_model().write(refitted);
         report.refitted_model = refitted.string();
@@ -179,10 +186,29 @@ int run_design(const DesignArgs& a, const std::string& command_line) {
             "belt '" + summary.optimum().belt.name +
             "' is not the training's base belt: its run cannot join the training set, the "
             "reduced model was not refitted");
-      else if (rom && !report.check->inside_interval)
-        report.check->notes.push_back(
-            "the full model falls outside the reduced model's interval; give --runs with the "
-            "training file to add the run, refit and design again");
+      if (rom && !report.check->inside_interval && !a.quick && trust_region.max_rounds > 0) {
+        // The run cannot join the training set: the trust region goes on with the reduced
+        // model corrected by the full model's runs (the verification's run is its first).
+        std::string outside;
+        for (const auto& o : report.check->outputs)
+          if (!o.inside) outside += (outside.empty() ? "" : ", ") + o.name;
+        std::printf(
+            "design: the full model falls outside the reduced model's interval (%s); "
+            "trust region on the model corrected by the full model's runs ...\n",
+            outside.c_str());
+        std::fflush(stdout);
+        std::vector<std::string> notes = std::move(report.check->notes);
+        designer::BiasCorrectedSurrogate corrected(*problem, *model);
+        report.check = designer::manage_design(*problem, corrected, x, truth, trust_region);
+        report.check->mode = "trust region (bias-corrected model)";
+        report.check->bias_factors = corrected.factors();
+        report.check->bias_log_std_errors = corrected.log_factor_std_errors();
+        notes.push_back(
+            "the verification run fell outside the reduced model's interval (" + outside +
+            "); the design was repeated on the reduced model times the full model's ratios at " +
+            std::to_string(corrected.runs()) + " run(s) (bias-corrected trust region)");
+        report.check->notes = std::move(notes);
+      }
       if (a.quick && rom)
         report.check->notes.push_back(
             "a quick check runs at another fidelity than the reduced model's training: a "
@@ -190,6 +216,7 @@ int run_design(const DesignArgs& a, const std::string& command_line) {
             "fidelities: coarse against fine roll loads -7 ... -8 %, sag -19 %, bulk flexure "
             "-30 %), not the reduced model's");
     }
+    report.check->truth_runs = static_cast<int>(truth.runs().size());
     for (const auto& m : truth.missing_std_errors())
       report.check->notes.push_back("the run gave no standard error of " + m +
                                     " (taken as 0 in the interval test)");

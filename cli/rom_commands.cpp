@@ -24,6 +24,10 @@ void add_fit_command(CLI::App& app, FitArgs& args) {
   args.command->add_option("--seed", args.seed, "folds and the optimiser's starts");
   args.command->add_flag("--include-unbalanced", args.include_unbalanced,
                          "fit runs whose balances missed their tolerance too");
+  args.command->add_option("--fine", args.fine,
+                           "training file of the same variables at a higher fidelity: the model "
+                           "predicts at that level (a constant factor per output, fitted on its "
+                           "training runs, judged on its held-out runs; docs/rom.md)");
   args.command->add_flag("--overwrite", args.overwrite, "replace existing output files");
 }
 
@@ -100,7 +104,10 @@ int run_fit(const FitArgs& args, const std::string& command_line) {
   o.folds = args.folds;
   o.seed = args.seed;
   o.include_unbalanced = args.include_unbalanced;
-  const rom::ReducedModel model = rom::ReducedModel::fit(runs, o);
+  rom::ReducedModel model = rom::ReducedModel::fit(runs, o);
+  if (!args.fine.empty())
+    model.set_fidelity_correction(
+        rom::fit_fidelity_correction(model, rom::read_training_runs(args.fine)));
   const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   model.write(args.out);
   std::printf("fit %s: %zu outputs of plan %s, %.1f s\n", args.runs.c_str(), model.outputs().size(),
@@ -131,6 +138,33 @@ int run_fit(const FitArgs& args, const std::string& command_line) {
     t.insert("baseline", rom::baseline_name(om.output.baseline));
     outputs.insert(om.output.name, std::move(t));
   }
+  const rom::FidelityCorrection& fc = model.fidelity_correction();
+  toml::table fidelity;
+  if (!fc.empty()) {
+    std::printf(
+        "  corrected to plan %s (%s): per output exp(c), s, held-out RMS corrected / "
+        "uncorrected, held-out coverage\n",
+        fc.plan_name.c_str(), args.fine.c_str());
+    for (std::size_t j = 0; j < fc.outputs.size(); ++j) {
+      const auto& c = fc.outputs[j];
+      const std::string& name = model.outputs()[j].output.name;
+      std::printf("  %-32s %2d runs  x %.4f  s %.4f  held %d: %6.2f%% / %6.2f%%  cov %.2f\n",
+                  name.c_str(), c.runs, std::exp(c.log_factor), c.log_sd, c.heldout_runs,
+                  100 * c.heldout_rms_relative_error,
+                  100 * c.heldout_rms_relative_error_uncorrected, c.heldout_coverage_95);
+      fidelity.insert(name,
+                      toml::table{{"runs", c.runs},
+                                  {"factor", std::exp(c.log_factor)},
+                                  {"log_factor", c.log_factor},
+                                  {"log_sd", c.log_sd},
+                                  {"heldout_runs", c.heldout_runs},
+                                  {"heldout_rms_relative_error", c.heldout_rms_relative_error},
+                                  {"heldout_max_relative_error", c.heldout_max_relative_error},
+                                  {"heldout_rms_relative_error_uncorrected",
+                                   c.heldout_rms_relative_error_uncorrected},
+                                  {"heldout_coverage_95", c.heldout_coverage_95}});
+    }
+  }
   if (!args.json.empty()) {
     toml::table report{{"command", "fit"},
                        {"code_version", std::string(kGitVersion)},
@@ -141,6 +175,16 @@ int run_fit(const FitArgs& args, const std::string& command_line) {
                        {"fit_time_s", fit_s},
                        {"outputs", std::move(outputs)},
                        {"flexure_estimator_difference", estimator_difference(runs)}};
+    if (!fc.empty()) {
+      report.insert("fidelity_correction",
+                    toml::table{{"plan", fc.plan_name},
+                                {"runs_file", args.fine},
+                                {"model",
+                                 "log y_high = log y_model + c + e, e ~ N(0, s^2): c and s over "
+                                 "the higher level's training runs; predictions add c and "
+                                 "s^2 (1 + 1/n) (rom/fidelity_correction.hpp)"},
+                                {"outputs", std::move(fidelity)}});
+    }
     io::write_text_atomically(args.json, io::to_json(report));
   }
   return 0;
@@ -188,7 +232,13 @@ int run_predict(const PredictArgs& args, const std::string& command_line) {
   const auto p = model.predict(x);
   const double predict_us =
       1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("reduced model %s (plan %s) at:\n", args.rom.c_str(), model.plan_name().c_str());
+  // The level the predictions are at: the training's, or the corrected-to plan's.
+  const std::string fidelity = model.fidelity_correction().empty()
+                                   ? "the training plan's (" + model.plan_name() + ")"
+                                   : "plan " + model.fidelity_correction().plan_name +
+                                         "'s (corrected from " + model.plan_name() + ")";
+  std::printf("reduced model %s (plan %s, fidelity %s) at:\n", args.rom.c_str(),
+              model.plan_name().c_str(), fidelity.c_str());
   for (size_t i = 0; i < x.size(); ++i)
     std::printf("  %s = %g %s\n", model.variables()[i].c_str(), x[i],
                 model.variable_units()[i].c_str());
@@ -216,13 +266,10 @@ int run_predict(const PredictArgs& args, const std::string& command_line) {
     for (size_t i = 0; i < x.size(); ++i) xs.insert(model.variables()[i], x[i]);
     toml::array warnings;
     for (const auto& w : outside) warnings.push_back(w);
-    toml::table report{{"command", "predict"},
-                       {"code_version", std::string(kGitVersion)},
-                       {"command_line", command_line},
-                       {"rom", args.rom},
-                       {"x", std::move(xs)},
-                       {"outputs", std::move(outputs)},
-                       {"predict_time_us", predict_us},
+    toml::table report{{"command", "predict"},           {"code_version", std::string(kGitVersion)},
+                       {"command_line", command_line},   {"rom", args.rom},
+                       {"fidelity", fidelity},           {"x", std::move(xs)},
+                       {"outputs", std::move(outputs)},  {"predict_time_us", predict_us},
                        {"warnings", std::move(warnings)}};
     io::write_text_atomically(args.json, io::to_json(report));
   }

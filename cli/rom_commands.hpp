@@ -11,7 +11,7 @@
 namespace beltlab::cli {
 
 struct FitArgs {
-  std::string runs, out, json;
+  std::string runs, out, json, fine;
   int folds = 5;
   unsigned long long seed = 1;
   bool overwrite = false, include_unbalanced = false;

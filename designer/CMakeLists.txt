@@ -7,6 +7,7 @@ add_library(beltlab_designer STATIC
   indentation_resistance.cpp idler_rotating_resistance.cpp main_resistance.cpp catalogue.cpp
   optimizer.cpp model_management.cpp
   conveyor_model.cpp design_problem.cpp conveyor_designer.cpp design_file.cpp full_model_check.cpp
+  bias_corrected_surrogate.cpp
   design_report.cpp)
 target_include_directories(beltlab_designer PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(beltlab_designer PUBLIC beltlab_core beltlab_baselines beltlab_conveyor

@@ -122,7 +122,9 @@ void ReducedConveyorModel::replace(rom::ReducedModel model) {
 }
 
 std::string ReducedConveyorModel::description() const {
+  const rom::FidelityCorrection& fc = model_->fidelity_correction();
   return "reduced model " + source_ + " (plan " + model_->plan_name() +
+         (fc.empty() ? "" : ", corrected to plan " + fc.plan_name) +
          "): the baselines times the full model's correction, 95 % intervals";
 }
 

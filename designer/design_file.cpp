@@ -112,7 +112,8 @@ io::SceneSchema make_schema() {
                        "trough scene template (relative to the design file)"));
   s.add(io::int_key("check.threads", 2, 1, 1024, "OpenMP threads of a full-model run"));
   s.add(io::int_key("check.seed", 1, 0, 1ll << 31, "seed of the runs"));
-  s.add(io::int_key("check.max_rounds", 3, 1, 20, "trust-region rounds (with --runs)"));
+  s.add(io::int_key("check.max_rounds", 3, 1, 20,
+                    "trust-region rounds when the check falls outside the model's interval"));
   s.describe_section("check.quick", "the quick check's fidelity (--quick)");
   s.add(io::real_list_key("check.quick.bulk_diameters", "m", std::vector<double>{0.04}, 1e-3, 0.2,
                           "particle classes"));
@@ -372,14 +373,25 @@ CheckScene check_scene(const DesignFile& f, const ReducedConveyorModel* rom, boo
   CheckScene c;
   c.source = f.check.template_file.string();
   if (rom) {
+    // The check runs at the level the model predicts at: its training plan's fidelity, or
+    // that of the plan it was corrected to (whose runs cannot join its training set).
     const rom::ReducedModel& m = rom->reduced_model();
+    const rom::FidelityCorrection& fc = m.fidelity_correction();
+    const bool corrected = !fc.empty();
+    const std::string name = corrected ? fc.plan_name : m.plan_name();
     const rom::TrainingPlan plan = rom::read_training_plan_text(
-        m.plan_text(), "the reduced model's plan " + m.plan_name(), f.check.template_file);
+        corrected ? fc.plan_text : m.plan_text(),
+        (corrected ? "the reduced model's corrected-to plan " : "the reduced model's plan ") + name,
+        f.check.template_file);
     c.scene = plan.scene;
-    c.training_plan = plan.fingerprint() == m.plan_fingerprint();
-    c.fidelity = c.training_plan ? "the training plan's [fidelity] on its template"
-                                 : "the training plan's [fidelity] on " + c.source +
-                                       ", which is not the template the plan was made with";
+    c.training_plan = !corrected && plan.fingerprint() == m.plan_fingerprint();
+    const std::string level = corrected ? "the plan " + name +
+                                              "'s [fidelity] (the model's "
+                                              "correction) on "
+                                        : "the training plan's [fidelity] on ";
+    c.fidelity = plan.fingerprint() == (corrected ? fc.plan_fingerprint : m.plan_fingerprint())
+                     ? level + "its template"
+                     : level + c.source + ", which is not the template the plan was made with";
   } else {
     c.scene = io::read_toml_file(f.check.template_file);
     c.fidelity = "the template's own";

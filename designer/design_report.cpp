@@ -194,6 +194,14 @@ toml::table check_table(const DesignReport& r, const DesignProblem& problem, boo
       {"notes", strings(c.notes)}};
   if (!c.trust_region_report.empty()) t.insert("trust_region", c.trust_region_report);
   if (!r.refitted_model.empty()) t.insert("refitted_model", r.refitted_model);
+  if (!c.bias_factors.empty()) {
+    toml::table b;
+    for (std::size_t i = 0; i < c.bias_factors.size(); ++i)
+      b.insert(
+          conveyor_output_names()[i],
+          toml::table{{"factor", c.bias_factors[i]}, {"log_std_error", c.bias_log_std_errors[i]}});
+    t.insert("bias_correction", std::move(b));
+  }
   return t;
 }
 
@@ -479,6 +487,17 @@ std::string design_summary_text(const DesignReport& r) {
     std::snprintf(line, sizeof line, "  full-model check (%s, %s; %d run(s), %.0f s):\n",
                   c.mode.c_str(), r.check_fidelity.c_str(), c.truth_runs, r.check_time_s);
     os << line;
+    if (c.mode != "verification") {
+      const conveyor::ConveyorDesign& d = c.truth_point.design;
+      std::snprintf(line, sizeof line,
+                    "    the design after the trust region: idler spacing %.3f m, pretension "
+                    "%.2f kN; main resistance %.3f N/m on the model, %.3f N/m on the full model "
+                    "(on the model %.1f %% below the base design)\n",
+                    d.station.idler_spacing_m, d.operation.pretension_N / 1e3,
+                    c.model_point.parts.total_N_per_m(), c.truth_point.parts.total_N_per_m(),
+                    100 * (1 - c.model_point.parts.total_N_per_m() / b.parts.total_N_per_m()));
+      os << line;
+    }
     for (const auto& q : c.outputs) {
       std::snprintf(line, sizeof line,
                     "    %-28s model %10.4g [%10.4g, %10.4g]  full model %10.4g +- %.2g  %s\n",

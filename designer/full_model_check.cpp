@@ -44,13 +44,19 @@ const FullModelTruth::Run* FullModelTruth::find(const std::vector<double>& x) co
 }
 
 TruthResult FullModelTruth::evaluate(const std::vector<double>& x) {
+  // A design is run once: the verification's run is the trust region's first.
+  if (const Run* r = find(x)) return truth_of(*r);
   // The design itself is the evaluator's base design; no keys vary on top of it.
   evaluation::EvaluatorOptions eo;
   eo.threads = threads_;
   eo.keep_records = false;
   const evaluation::DesignEvaluator evaluator(problem_.design_at(x), scene_, source_, {},
                                               rom::training_outputs(), eo);
-  Run run{x, evaluator.evaluate({}, batch::job_seed(seed_, runs_.size()))};
+  runs_.push_back(Run{x, evaluator.evaluate({}, batch::job_seed(seed_, runs_.size()))});
+  return truth_of(runs_.back());
+}
+
+TruthResult FullModelTruth::truth_of(const Run& run) {
   TruthResult t;
   for (const auto& name : conveyor_output_names()) {
     if (!run.evaluation.has(name))
@@ -67,7 +73,6 @@ TruthResult FullModelTruth::evaluate(const std::vector<double>& x) {
       if (!known) missing_.push_back(name);
     }
   }
-  runs_.push_back(std::move(run));
   return t;
 }
 
@@ -163,9 +168,9 @@ FullModelCheck verify_design(const DesignProblem& problem, const ConveyorModel& 
   return c;
 }
 
-FullModelCheck manage_design(const DesignProblem& problem, RomSurrogate& surrogate,
-                             const ConveyorModel& model, const std::vector<double>& x,
-                             TruthModel& truth, const TrustRegionOptions& options) {
+FullModelCheck manage_design(const DesignProblem& problem, Surrogate& surrogate,
+                             const std::vector<double>& x, TruthModel& truth,
+                             const TrustRegionOptions& options) {
   ManagedProblem mp = problem.managed_problem();
   for (std::size_t j = 0; j < mp.variables.size(); ++j)
     if (!mp.variables[j].fixed) mp.variables[j].start = x[j];
@@ -177,10 +182,8 @@ FullModelCheck manage_design(const DesignProblem& problem, RomSurrogate& surroga
   c.trust_region_report = s.BriefReport();
   c.truth_runs = s.truth_evaluations;
   c.refits = s.refits;
-  c.runs_added = surrogate.added();
-  const conveyor::ConveyorDesign d = problem.design_at(s.x);
-  const ModelOutputs y = model.predict(d);  // the refitted model
-  c.model_point = problem.evaluate(d, y);
+  const ModelOutputs y = surrogate.predict(s.x);  // the refitted or corrected model
+  c.model_point = problem.evaluate(problem.design_at(s.x), y);
   c.outputs = compare_outputs(y, s.truth);
   c.inside_interval = true;
   for (const auto& o : c.outputs) c.inside_interval = c.inside_interval && o.inside;

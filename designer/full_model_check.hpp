@@ -3,10 +3,13 @@
 //  - verification: the optimum found on the model is run once in the full model; every output is
 //    compared with the model's 95 % interval there (widened by 1.96 standard errors of the run's
 //    own window noise, as model_management.hpp does), and the constraints are judged on the run;
-//  - trust region (with a reduced model and a training file): the run that falls outside the
-//    ROM's interval joins the training set (kind "adaptive", beltlab-training-1), the ROM is
-//    refitted (rom::ReducedModel::fit) and the optimisation repeated within a trust region around
-//    the last accepted design (model_management.hpp), at most a few rounds, each reported.
+//  - trust region, when the run falls outside the model's interval: with a reduced model and its
+//    training file, for a design of the training plan, the run joins the training set (kind
+//    "adaptive", beltlab-training-1) and the ROM is refitted (rom::ReducedModel::fit); otherwise
+//    (a catalogue belt other than the training's, or no training file) the model is corrected by
+//    the runs' ratios (bias_corrected_surrogate.hpp). Either way the optimisation is repeated
+//    within a trust region around the last accepted design (model_management.hpp), at most a few
+//    rounds, each reported.
 // The full model is reached through evaluation::DesignEvaluator (a trough scene template with its
 // fidelity); a synthetic truth can stand in for it (the tests').
 #include <toml++/toml.h>
@@ -33,6 +36,7 @@ class FullModelTruth final : public TruthModel {
   /// scene: a trough scene table (the template with its fidelity); source names it in messages.
   FullModelTruth(const DesignProblem& problem, toml::table scene, std::string source, int threads,
                  unsigned long long seed);
+  /// A design run before is not run again: its result is returned.
   TruthResult evaluate(const std::vector<double>& x) override;
 
   struct Run {
@@ -46,6 +50,8 @@ class FullModelTruth final : public TruthModel {
   const std::vector<std::string>& missing_std_errors() const { return missing_; }
 
  private:
+  // The designer's outputs of a run (missing standard errors noted).
+  TruthResult truth_of(const Run& run);
   const DesignProblem& problem_;
   toml::table scene_;
   std::string source_;
@@ -92,8 +98,8 @@ struct OutputCheck {
 };
 
 struct FullModelCheck {
-  std::string mode;         // "verification" or "trust region"
-  std::vector<double> x;    // the checked (final) design's variables
+  std::string mode;       // "verification", "trust region" or "trust region (bias-corrected model)"
+  std::vector<double> x;  // the checked (final) design's variables
   DesignPoint model_point;  // the final design under the model (refitted, in the trust region)
   DesignPoint truth_point;  // under the full model's values (bounds value -+ 1.96 s.e.)
   std::vector<OutputCheck> outputs;
@@ -104,6 +110,9 @@ struct FullModelCheck {
   std::vector<TrustRegionRound> rounds;
   std::string trust_region_report;
   int truth_runs = 0, refits = 0, runs_added = 0;
+  // The bias-corrected trust region's factors beta per output (conveyor_output_names() order)
+  // and the standard errors of log beta; empty otherwise.
+  std::vector<double> bias_factors, bias_log_std_errors;
   std::vector<std::string> notes;
 };
 
@@ -111,10 +120,11 @@ struct FullModelCheck {
 FullModelCheck verify_design(const DesignProblem& problem, const ConveyorModel& model,
                              const std::vector<double>& x, TruthModel& truth);
 
-/// The trust-region loop from x (the model's optimum): truth runs, training points, refits.
-FullModelCheck manage_design(const DesignProblem& problem, RomSurrogate& surrogate,
-                             const ConveyorModel& model, const std::vector<double>& x,
-                             TruthModel& truth, const TrustRegionOptions& options);
+/// The trust-region loop from x (the model's optimum): truth runs, training points, refits; the
+/// checked design's outputs are the surrogate's after its last refit.
+FullModelCheck manage_design(const DesignProblem& problem, Surrogate& surrogate,
+                             const std::vector<double>& x, TruthModel& truth,
+                             const TrustRegionOptions& options);
 
 /// The outputs of the checked design, from the model's prediction y and the truth t.
 std::vector<OutputCheck> compare_outputs(const ModelOutputs& y, const TruthResult& t);

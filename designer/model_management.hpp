@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/normal_quantile.hpp"
 #include "designer/optimizer.hpp"
 
 namespace beltlab::designer {
@@ -30,9 +31,6 @@ struct ModelOutputs {
 struct TruthResult {
   std::vector<double> value, standard_error;
 };
-
-/// The two-sided 95 % quantile of the normal distribution.
-inline constexpr double kZ95 = 1.959963984540054;
 
 /// A truth run as model outputs: its value, and its 95 % bounds from its standard error (the
 /// normal quantile 1.96: a window mean over many batches).

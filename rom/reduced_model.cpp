@@ -5,6 +5,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/normal_quantile.hpp"
 #include "core/number_text.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
 #include "fullmodel/io/isolated_reader.hpp"
@@ -19,7 +20,6 @@ using namespace H5;
 namespace {
 
 /// The two-sided 95 % normal quantile.
-constexpr double kZ95 = 1.959963984540054;
 
 /// Relative errors |p - o| / o of predictions p against observations o (o > 0): RMS and max.
 std::pair<double, double> relative_errors(const std::vector<double>& predicted,
@@ -147,7 +147,13 @@ std::vector<OutputPrediction> ReducedModel::predict_design(
     OutputPrediction& o = out[j];
     o.baseline = b[static_cast<int>(outputs_[j].output.baseline)];
     o.log_sd = std::sqrt(p.observation_variance) * outputs_[j].validation.interval_scale;
-    o.value = o.baseline * std::exp(p.mean);
+    double log_value = p.mean;
+    if (!fidelity_.empty()) {
+      const OutputFidelityCorrection& c = fidelity_.outputs[j];
+      log_value += c.log_factor;
+      o.log_sd = std::sqrt(o.log_sd * o.log_sd + c.added_log_variance());
+    }
+    o.value = o.baseline * std::exp(log_value);
     // value * exp(-+1.96 sd): one exponential for both bounds.
     const double e = std::exp(kZ95 * o.log_sd);
     o.lower_95 = o.value / e;
@@ -196,14 +202,29 @@ void ReducedModel::predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& x, Bat
                          variance.head(rows).matrix());
       const double nugget = o.gp.state().hyperparameters.nugget_variance;
       auto value = out->value.col(j).segment(b0, rows).array();
-      value = base.col(j).head(rows).array() * mean.head(rows).exp();
       // As in predict_design: the bounds are value * exp(-+1.96 sd), sd of log(value).
       auto e = spread.head(rows);
-      e = (kZ95 * ((variance.head(rows) + nugget).sqrt() * o.validation.interval_scale)).exp();
+      if (fidelity_.empty()) {
+        value = base.col(j).head(rows).array() * mean.head(rows).exp();
+        e = (kZ95 * ((variance.head(rows) + nugget).sqrt() * o.validation.interval_scale)).exp();
+      } else {
+        const OutputFidelityCorrection& c = fidelity_.outputs[j];
+        value = base.col(j).head(rows).array() * (mean.head(rows) + c.log_factor).exp();
+        const double scale2 = o.validation.interval_scale * o.validation.interval_scale;
+        e = (kZ95 * ((variance.head(rows) + nugget) * scale2 + c.added_log_variance()).sqrt())
+                .exp();
+      }
       out->upper_95.col(j).segment(b0, rows).array() = value * e;
       out->lower_95.col(j).segment(b0, rows).array() = value / e;
     }
   }
+}
+
+void ReducedModel::set_fidelity_correction(FidelityCorrection correction) {
+  if (!correction.empty() && correction.outputs.size() != outputs_.size())
+    throw InputError("a fidelity correction of " + std::to_string(correction.outputs.size()) +
+                     " outputs for a reduced model of " + std::to_string(outputs_.size()));
+  fidelity_ = std::move(correction);
 }
 
 ReducedModel ReducedModel::frame_of(const TrainingRuns& runs) {
@@ -373,6 +394,10 @@ ReducedModel ReducedModel::fit(const TrainingRuns& runs, const ReducedModelOptio
 
 namespace {
 
+// Per output in the file's fidelity_correction/outputs: runs, log factor, log sd, held-out runs,
+// held-out RMS and max relative error, the uncorrected RMS, held-out coverage.
+constexpr size_t kFidelityColumns = 8;
+
 void write_model(H5File& f, const ReducedModel& m, const std::vector<std::string>& design_keys,
                  const std::vector<double>& design_values, const std::string& plan_text,
                  const std::vector<double>& mn, const std::vector<double>& mx,
@@ -419,6 +444,21 @@ void write_model(H5File& f, const ReducedModel& m, const std::vector<std::string
     Group gp = g.createGroup("gp");
     write_gaussian_process(gp, o.gp);
   }
+  const FidelityCorrection& c = m.fidelity_correction();
+  if (c.empty()) return;
+  // The correction to a higher fidelity: its plan, and per output (output_names' order) the
+  // runs, c, s and the held-out figures (kFidelityColumns).
+  Group fc = root.createGroup("fidelity_correction");
+  io::write_string_attribute(fc, "plan", c.plan_name);
+  io::write_string_attribute(fc, "plan_fingerprint", c.plan_fingerprint);
+  io::write_string_dataset(fc, "plan_toml", c.plan_text);
+  std::vector<double> table;
+  for (const auto& o : c.outputs)
+    table.insert(table.end(), {static_cast<double>(o.runs), o.log_factor, o.log_sd,
+                               static_cast<double>(o.heldout_runs), o.heldout_rms_relative_error,
+                               o.heldout_max_relative_error,
+                               o.heldout_rms_relative_error_uncorrected, o.heldout_coverage_95});
+  io::write_numbers(fc, "outputs", table, kFidelityColumns, PredType::NATIVE_DOUBLE, "-");
 }
 
 }  // namespace
@@ -508,6 +548,37 @@ ReducedModel ReducedModel::read(const fs::path& file) {
       m.outputs_.push_back({mo, std::move(gp), v});
     }
     if (m.outputs_.empty()) throw InputError(what + ": no outputs");
+    if (root.nameExists("fidelity_correction")) {
+      Group fc = root.openGroup("fidelity_correction");
+      FidelityCorrection c;
+      c.plan_name = io::read_string_attribute(fc, "plan");
+      c.plan_fingerprint = io::read_string_attribute(fc, "plan_fingerprint");
+      const auto text = io::read_strings(fc.openDataSet("plan_toml"), "plan_toml");
+      if (text.size() != 1)
+        throw InputError(what + ": fidelity_correction/plan_toml is not one string");
+      c.plan_text = text[0];
+      const auto t = io::read_numbers<double>(fc, "outputs", PredType::NATIVE_DOUBLE);
+      if (t.size() != kFidelityColumns * m.outputs_.size())
+        throw InputError(what + ": fidelity_correction/outputs does not hold " +
+                         std::to_string(kFidelityColumns) + " values per output");
+      for (size_t j = 0; j < m.outputs_.size(); ++j) {
+        const double* r = t.data() + j * kFidelityColumns;
+        OutputFidelityCorrection o;
+        o.runs = static_cast<int>(r[0]);
+        o.log_factor = r[1];
+        o.log_sd = r[2];
+        o.heldout_runs = static_cast<int>(r[3]);
+        o.heldout_rms_relative_error = r[4];
+        o.heldout_max_relative_error = r[5];
+        o.heldout_rms_relative_error_uncorrected = r[6];
+        o.heldout_coverage_95 = r[7];
+        if (!(o.runs >= 3) || !std::isfinite(o.log_factor) || !(o.log_sd >= 0))
+          throw InputError(what + ": fidelity_correction of '" + m.outputs_[j].output.name +
+                           "': runs >= 3, a finite factor and a standard deviation >= 0 needed");
+        c.outputs.push_back(o);
+      }
+      m.fidelity_ = std::move(c);
+    }
     return m;
   };
   // A damaged file may crash libhdf5 (isolated_reader.hpp): it is checked in a child first.

@@ -20,6 +20,7 @@
 
 #include "conveyor/conveyor_design.hpp"
 #include "output_baselines.hpp"
+#include "rom/fidelity_correction.hpp"
 #include "rom/gaussian_process.hpp"
 #include "rom/training_runs.hpp"
 #include "rom/validation.hpp"
@@ -137,6 +138,13 @@ class ReducedModel {
   /// that unit_point and design_at need (rom_reports.cpp fits co-kriging models in it).
   static ReducedModel frame_of(const TrainingRuns& runs);
 
+  /// The correction to a higher fidelity (fidelity_correction.hpp), empty when the model
+  /// predicts at its training's fidelity.
+  const FidelityCorrection& fidelity_correction() const { return fidelity_; }
+  /// From now on every prediction is at the correction's level. InputError for a correction of
+  /// another number of outputs.
+  void set_fidelity_correction(FidelityCorrection correction);
+
   void write(const std::filesystem::path& file) const;
   /// InputError naming the file for a file that is not a beltlab-rom-1 model, or a damaged one.
   static ReducedModel read(const std::filesystem::path& file);
@@ -159,6 +167,7 @@ class ReducedModel {
   // log(min) and log(max) - log(min) of the variables sampled in log (unit_coordinate).
   std::vector<double> log_min_, log_span_;
   std::vector<OutputModel> outputs_;
+  FidelityCorrection fidelity_;
 };
 
 }  // namespace beltlab::rom

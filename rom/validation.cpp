@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "core/normal_quantile.hpp"
 
 namespace beltlab::rom {
 
@@ -54,7 +55,6 @@ ValidationMetrics validation_metrics(const Eigen::VectorXd& observed, const Eige
                      " variances; equal and nonzero counts required");
   if (!(variance.array() > 0).all() || !variance.allFinite())
     throw InputError("validation metrics: a predictive variance is <= 0 or not finite");
-  constexpr double kZ95 = 1.959963984540054;
   ValidationMetrics m;
   m.points = static_cast<int>(n);
   const Eigen::ArrayXd error = mean - observed;

@@ -1,11 +1,13 @@
 // The designer on reduced models fitted in the test to a synthetic full model
 // (tests/designer/synthetic_rom.hpp): the same optimum from two algorithms and several starts,
 // the ROM's view of a catalogue belt, and the trust-region loop on a truth that differs from the
-// ROM ending at the truth's optimum.
+// ROM ending at the truth's optimum; the bias-corrected trust region of a design whose runs cannot
+// join the training set.
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "designer/bias_corrected_surrogate.hpp"
 #include "designer/catalogue.hpp"
 #include "designer/conveyor_designer.hpp"
 #include "designer/full_model_check.hpp"
@@ -181,7 +183,7 @@ TEST_CASE(
   RomSurrogate surrogate(problem, rom, runs, "", unscaled(), nullptr);
   TrustRegionOptions tr;
   tr.max_rounds = 8;
-  const FullModelCheck c = manage_design(problem, surrogate, rom, rom_opt.x, truth, tr);
+  const FullModelCheck c = manage_design(problem, surrogate, rom_opt.x, truth, tr);
   INFO(c.trust_region_report);
   std::string rounds;
   for (const auto& r : c.rounds)
@@ -195,8 +197,8 @@ TEST_CASE(
   INFO(rounds);
   CHECK(c.truth_feasible);
   CHECK(c.inside_interval);
-  CHECK(c.runs_added >= 1);
-  CHECK(surrogate.runs().runs.size() == runs.runs.size() + c.runs_added);
+  CHECK(surrogate.added() >= 1);
+  CHECK(surrogate.runs().runs.size() == runs.runs.size() + surrogate.added());
   CHECK(surrogate.runs().runs.back().kind == "adaptive");
   // The loop's design against the truth's optimum. The pretension is on its bound in both. The
   // loop ends at its last truth-feasible design, on the feasible side of the truth's sag limit;
@@ -204,6 +206,114 @@ TEST_CASE(
   // lT^0.6 there, so each such error is ~1e-3 in lT: lT to 0.5 % (a few of them and the last
   // step's length), the main resistance (flat along the active sag limit) to 0.1 %.
   CHECK(c.x[1] == Approx(truth_opt.x[1]).epsilon(1e-6));
+  CHECK(c.x[0] == Approx(truth_opt.x[0]).epsilon(0.005));
+  CHECK(c.truth_point.objective == Approx(truth_opt.objective).epsilon(0.001));
+}
+
+namespace {
+
+// The synthetic full model with constant factors on three outputs: a model whose bias does not
+// vary over the design space (as the medium fidelity's against the fine, or a catalogue belt's
+// run against a reduced model of another belt).
+designer_test::Factor biased_by(double sag, double middle, double bulk_flexure) {
+  return [=](std::size_t j, const conveyor::ConveyorDesign& d) {
+    const std::string& name = rom::modelled_outputs()[j].name;
+    const double f = designer_test::synthetic_factor(j, d);
+    if (name == "sag_max_m") return sag * f;
+    if (name == "middle_normal_N") return middle * f;
+    if (name == "bulk_flexure_resistance_energy_N") return bulk_flexure * f;
+    return f;
+  };
+}
+
+}  // namespace
+
+TEST_CASE("designer: the bias-corrected model equals the truth at its run, its interval widened",
+          "[designer]") {
+  const DesignSettings s = rig_settings();
+  const DesignProblem problem(s, rig_belt(), true);
+  const double se = 5e-4;
+  const designer_test::SyntheticModel model(se);
+  designer_test::SyntheticTruth truth(problem, se, biased_by(0.93, 0.97, 1.2));
+  BiasCorrectedSurrogate corrected(problem, model);
+  const std::vector<double> x0 = {1.2, 20000}, x1 = {1.5, 12000};
+  // Before any run: the model itself.
+  CHECK(corrected.predict(x0).mean == model.predict(problem.design_at(x0)).mean);
+
+  const TruthResult t0 = truth.evaluate(x0);
+  corrected.add_training_point(x0, t0);
+  corrected.refit();
+  const ModelOutputs y0 = corrected.predict(x0);
+  const ModelOutputs m0 = model.predict(problem.design_at(x0));
+  for (std::size_t i = 0; i < y0.mean.size(); ++i) {
+    INFO(conveyor_output_names()[i]);
+    // One run: beta = t / y there, so the corrected mean is the run's value to rounding.
+    CHECK(y0.mean[i] == Approx(t0.value[i]).epsilon(1e-12));
+    // The interval: the model's half-width (1.96 x 5e-4 in log, to first order) and 1.96 x the
+    // run's relative standard error 5e-4 in quadrature: sqrt(2) x the model's.
+    const double model_half = std::log(m0.upper95[i] / m0.mean[i]);
+    CHECK(std::log(y0.upper95[i] / y0.mean[i]) ==
+          Approx(std::sqrt(2.0) * model_half).epsilon(1e-3));
+    CHECK(y0.lower95[i] < t0.value[i]);
+    CHECK(y0.upper95[i] > t0.value[i]);
+  }
+  CHECK(corrected.factors()[0] == Approx(0.93).epsilon(1e-12));  // sag_max_m
+
+  // Two runs whose ratios differ: the geometric mean, and the standard error of the mean log
+  // ratio from their scatter, |d0 - d1| / 2 (s^2 = (d0 - d1)^2 / 2 over n = 2), which is far
+  // above the runs' noise (5e-4 / sqrt 2).
+  designer_test::SyntheticTruth other(problem, se, biased_by(0.85, 0.97, 1.2));
+  const TruthResult t1 = other.evaluate(x1);
+  corrected.add_training_point(x1, t1);
+  corrected.refit();
+  CHECK(corrected.factors()[0] == Approx(std::sqrt(0.93 * 0.85)).epsilon(1e-12));
+  CHECK(corrected.log_factor_std_errors()[0] ==
+        Approx(std::abs(std::log(0.93) - std::log(0.85)) / 2).epsilon(1e-12));
+
+  // A ratio of a non-positive output is refused with the output's name.
+  TruthResult bad = t0;
+  bad.value[0] = 0;
+  CHECK_THROWS_AS(corrected.add_training_point(x0, bad), InstabilityError);
+  CHECK_THROWS_WITH(corrected.add_training_point(x0, bad), Contains("sag_max_m"));
+}
+
+TEST_CASE(
+    "designer: the bias-corrected trust region ends at the truth's optimum for a model off by "
+    "constant factors",
+    "[designer]") {
+  // The model is the synthetic full model; the truth sags 7 % less, loads the middle roll 3 %
+  // less and has 20 % more bulk flexure resistance. On the model the sag limit holds the idler
+  // spacing back; the corrected model is the truth times its noise after the first run, so the
+  // loop must end at the truth's optimum: lT to 0.5 % (the corrected interval's half-width is
+  // sqrt 2 that of the truth's own bounds, 1.4e-3 against 1e-3 in the sag, and the sag grows as
+  // about lT^0.6 along the limit), the main resistance to 0.1 %.
+  const DesignSettings s = rig_settings();
+  const DesignProblem problem(s, rig_belt(), true);
+  const double se = 5e-4;
+  const designer_test::SyntheticModel model(se);
+  const auto factor = biased_by(0.93, 0.97, 1.2);
+  const designer_test::SyntheticModel truth_model(se, factor);
+  const OptimizerSummary truth_opt =
+      minimize(problem.optimization_problem(truth_model), OptimizerOptions{});
+  const OptimizerSummary model_opt =
+      minimize(problem.optimization_problem(model), OptimizerOptions{});
+  REQUIRE(truth_opt.feasible);
+  REQUIRE(model_opt.feasible);
+  INFO("truth optimum " << truth_opt.x[0] << " m, " << truth_opt.x[1] << " N; the model's "
+                        << model_opt.x[0] << " m, " << model_opt.x[1] << " N");
+  CHECK(std::abs(model_opt.x[0] / truth_opt.x[0] - 1) > 0.02);  // the model alone: 2 % or more off
+
+  designer_test::SyntheticTruth truth(problem, se, factor);
+  BiasCorrectedSurrogate corrected(problem, model);
+  TrustRegionOptions tr;
+  tr.max_rounds = 8;
+  const FullModelCheck c = manage_design(problem, corrected, model_opt.x, truth, tr);
+  INFO(c.trust_region_report);
+  CHECK(c.truth_feasible);
+  CHECK(c.inside_interval);
+  CHECK(c.refits >= 1);
+  CHECK(corrected.factors()[0] == Approx(0.93).epsilon(1e-9));
+  CHECK(c.x[1] == Approx(truth_opt.x[1]).epsilon(1e-3));
   CHECK(c.x[0] == Approx(truth_opt.x[0]).epsilon(0.005));
   CHECK(c.truth_point.objective == Approx(truth_opt.objective).epsilon(0.001));
 }
