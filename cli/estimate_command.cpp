@@ -184,8 +184,8 @@ toml::table rom_estimate(const std::string& file, const conveyor::ConveyorDesign
   const std::vector<std::string> outside = m.outside_training_range(x);
   const std::vector<std::string> extrapolated =
       designer::differing_scene_keys(design, m.design_at(x), {});
-  std::printf("reduced model %s (plan %s) at the rig's design point:\n", file.c_str(),
-              m.plan_name().c_str());
+  std::printf("reduced model %s (plan %s, fidelity %s) at the rig's design point:\n", file.c_str(),
+              m.plan_name().c_str(), m.fidelity_description().c_str());
   std::printf("  %-28s %12s %12s %27s %10s\n", "output", "analytic", "ROM", "ROM 95 % interval",
               "ROM/analytic");
   toml::table outputs;
@@ -237,6 +237,7 @@ toml::table rom_estimate(const std::string& file, const conveyor::ConveyorDesign
                                             {"unit", m.variable_units()[i]}});
   return toml::table{{"file", file},
                      {"plan", m.plan_name()},
+                     {"fidelity", m.fidelity_description()},
                      {"x", std::move(xs)},
                      {"outputs", std::move(outputs)},
                      {"inside_training_range", outside.empty()},

@@ -227,6 +227,12 @@ void ReducedModel::set_fidelity_correction(FidelityCorrection correction) {
   fidelity_ = std::move(correction);
 }
 
+std::string ReducedModel::fidelity_description() const {
+  return fidelity_.empty()
+             ? "the training plan's (" + plan_name_ + ")"
+             : "plan " + fidelity_.plan_name + "'s (corrected from " + plan_name_ + ")";
+}
+
 ReducedModel ReducedModel::frame_of(const TrainingRuns& runs) {
   ReducedModel m;
   m.plan_name_ = runs.plan_name;

@@ -144,6 +144,9 @@ class ReducedModel {
   /// From now on every prediction is at the correction's level. InputError for a correction of
   /// another number of outputs.
   void set_fidelity_correction(FidelityCorrection correction);
+  /// The level the predictions are at, for reports: "the training plan's (NAME)" or "plan
+  /// HIGH's (corrected from NAME)".
+  std::string fidelity_description() const;
 
   void write(const std::filesystem::path& file) const;
   /// InputError naming the file for a file that is not a beltlab-rom-1 model, or a damaged one.
