@@ -467,6 +467,39 @@ void write_model(H5File& f, const ReducedModel& m, const std::vector<std::string
   io::write_numbers(fc, "outputs", table, kFidelityColumns, PredType::NATIVE_DOUBLE, "-");
 }
 
+// The fidelity_correction group of a model file (write_model's layout).
+FidelityCorrection read_fidelity_correction(Group fc, const std::string& what,
+                                            const std::vector<OutputModel>& outputs) {
+  FidelityCorrection c;
+  c.plan_name = io::read_string_attribute(fc, "plan");
+  c.plan_fingerprint = io::read_string_attribute(fc, "plan_fingerprint");
+  const auto text = io::read_strings(fc.openDataSet("plan_toml"), "plan_toml");
+  if (text.size() != 1)
+    throw InputError(what + ": fidelity_correction/plan_toml is not one string");
+  c.plan_text = text[0];
+  const auto t = io::read_numbers<double>(fc, "outputs", PredType::NATIVE_DOUBLE);
+  if (t.size() != kFidelityColumns * outputs.size())
+    throw InputError(what + ": fidelity_correction/outputs does not hold " +
+                     std::to_string(kFidelityColumns) + " values per output");
+  for (size_t j = 0; j < outputs.size(); ++j) {
+    const double* r = t.data() + j * kFidelityColumns;
+    OutputFidelityCorrection o;
+    o.runs = static_cast<int>(r[0]);
+    o.log_factor = r[1];
+    o.log_sd = r[2];
+    o.heldout_runs = static_cast<int>(r[3]);
+    o.heldout_rms_relative_error = r[4];
+    o.heldout_max_relative_error = r[5];
+    o.heldout_rms_relative_error_uncorrected = r[6];
+    o.heldout_coverage_95 = r[7];
+    if (!(o.runs >= 3) || !std::isfinite(o.log_factor) || !(o.log_sd >= 0))
+      throw InputError(what + ": fidelity_correction of '" + outputs[j].output.name +
+                       "': runs >= 3, a finite factor and a standard deviation >= 0 needed");
+    c.outputs.push_back(o);
+  }
+  return c;
+}
+
 }  // namespace
 
 void ReducedModel::write(const fs::path& file) const {
@@ -554,37 +587,9 @@ ReducedModel ReducedModel::read(const fs::path& file) {
       m.outputs_.push_back({mo, std::move(gp), v});
     }
     if (m.outputs_.empty()) throw InputError(what + ": no outputs");
-    if (root.nameExists("fidelity_correction")) {
-      Group fc = root.openGroup("fidelity_correction");
-      FidelityCorrection c;
-      c.plan_name = io::read_string_attribute(fc, "plan");
-      c.plan_fingerprint = io::read_string_attribute(fc, "plan_fingerprint");
-      const auto text = io::read_strings(fc.openDataSet("plan_toml"), "plan_toml");
-      if (text.size() != 1)
-        throw InputError(what + ": fidelity_correction/plan_toml is not one string");
-      c.plan_text = text[0];
-      const auto t = io::read_numbers<double>(fc, "outputs", PredType::NATIVE_DOUBLE);
-      if (t.size() != kFidelityColumns * m.outputs_.size())
-        throw InputError(what + ": fidelity_correction/outputs does not hold " +
-                         std::to_string(kFidelityColumns) + " values per output");
-      for (size_t j = 0; j < m.outputs_.size(); ++j) {
-        const double* r = t.data() + j * kFidelityColumns;
-        OutputFidelityCorrection o;
-        o.runs = static_cast<int>(r[0]);
-        o.log_factor = r[1];
-        o.log_sd = r[2];
-        o.heldout_runs = static_cast<int>(r[3]);
-        o.heldout_rms_relative_error = r[4];
-        o.heldout_max_relative_error = r[5];
-        o.heldout_rms_relative_error_uncorrected = r[6];
-        o.heldout_coverage_95 = r[7];
-        if (!(o.runs >= 3) || !std::isfinite(o.log_factor) || !(o.log_sd >= 0))
-          throw InputError(what + ": fidelity_correction of '" + m.outputs_[j].output.name +
-                           "': runs >= 3, a finite factor and a standard deviation >= 0 needed");
-        c.outputs.push_back(o);
-      }
-      m.fidelity_ = std::move(c);
-    }
+    if (root.nameExists("fidelity_correction"))
+      m.fidelity_ =
+          read_fidelity_correction(root.openGroup("fidelity_correction"), what, m.outputs_);
     return m;
   };
   // A damaged file may crash libhdf5 (isolated_reader.hpp): it is checked in a child first.
