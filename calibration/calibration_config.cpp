@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "surrogate.hpp"
 
 namespace beltlab::calibration {
@@ -70,12 +71,9 @@ std::vector<double> real_list(const toml::table& t, const std::string& key, cons
 void check_keys(const toml::table& t, const std::set<std::string>& allowed, const std::string& path,
                 const fs::path& src) {
   for (auto&& [k, v] : t)
-    if (!allowed.count(std::string(k.str()))) {
-      std::string all;
-      for (const auto& a : allowed) all += (all.empty() ? "" : ", ") + a;
+    if (!allowed.count(std::string(k.str())))
       throw InputError(where(src) + "unknown key '" + (path.empty() ? "" : path + ".") +
-                       std::string(k.str()) + "'; allowed: " + all);
-    }
+                       std::string(k.str()) + "'; allowed: " + known_names(allowed));
 }
 
 MaterialSpec read_material(const fs::path& file) {

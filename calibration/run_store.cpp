@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
 #include "fullmodel/io/isolated_reader.hpp"
 #include "fullmodel/io/output_files.hpp"
@@ -143,10 +144,8 @@ RunStore::RunStore(fs::path file, std::vector<std::string> names, bool fresh)
                      "; pass --fresh to start over or --runs to use another file");
   }
   if (content.parameter_names != names_) {
-    std::string a, b;
-    for (const auto& s : content.parameter_names) a += (a.empty() ? "" : ", ") + s;
-    for (const auto& s : names_) b += (b.empty() ? "" : ", ") + s;
-    throw InputError(what + " holds runs over parameters [" + a + "], this calibration has [" + b +
+    throw InputError(what + " holds runs over parameters [" + known_names(content.parameter_names) +
+                     "], this calibration has [" + known_names(names_) +
                      "]; pass --fresh or another --runs");
   }
   runs_ = std::move(content.runs);

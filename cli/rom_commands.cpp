@@ -6,6 +6,7 @@
 
 #include "beltlab/version.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "fullmodel/io/scene_config.hpp"
 #include "rom/reduced_model.hpp"
@@ -169,10 +170,8 @@ int run_predict(const PredictArgs& args, const std::string& command_line) {
     size_t i = 0;
     while (i < model.variables().size() && model.variables()[i] != o.key) ++i;
     if (i == model.variables().size()) {
-      std::string all;
-      for (const auto& v : model.variables()) all += (all.empty() ? "" : ", ") + v;
-      throw InputError("--set " + o.key +
-                       ": not a variable of the reduced model; its variables: " + all);
+      throw InputError("--set " + o.key + ": not a variable of the reduced model; its variables: " +
+                       known_names(model.variables()));
     }
     try {
       x[i] = std::stod(o.value);

@@ -4,14 +4,14 @@
 
 #include "cli/flag_checks.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "studies/study_file.hpp"
 #include "studies/study_runner.hpp"
 
 namespace beltlab::cli {
 
 void add_study_command(CLI::App& app, StudyArgs& a) {
-  std::string names;
-  for (const auto& n : studies::study_names()) names += (names.empty() ? "" : ", ") + n;
+  const std::string names = known_names(studies::study_names());
   a.command = app.add_subcommand("study", "run a parameter study (built-in: " + names +
                                               "; or a study file, docs/studies.md): HDF5, JSON "
                                               "table, PNG plots");

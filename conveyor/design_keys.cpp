@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 
 namespace beltlab::conveyor {
 
@@ -140,9 +141,8 @@ const std::vector<DesignKey>& design_keys() {
 const DesignKey& design_key(const std::string& path) {
   for (const auto& k : design_keys())
     if (k.spec.path == path) return k;
-  std::string known;
-  for (const auto& k : design_keys()) known += (known.empty() ? "" : ", ") + k.spec.path;
-  throw InputError("'" + path + "' is not a design key; the design keys: " + known);
+  throw InputError("'" + path + "' is not a design key; the design keys: " +
+                   known_names(design_keys(), [](const DesignKey& k) { return k.spec.path; }));
 }
 
 void add_design_key(io::SceneSchema& schema, const std::string& path) {

@@ -5,17 +5,12 @@
 #include "batch/batch.hpp"
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "fullmodel/fullmodel.hpp"
 
 namespace beltlab::evaluation {
 
 namespace {
-
-std::string join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
 
 void check_length(const std::vector<double>& values, size_t n, const std::string& source) {
   if (values.size() != n)
@@ -63,14 +58,11 @@ void set_existing(toml::table& table, const std::string& path, double value,
 
 const OutputValue& Evaluation::output(const std::string& name) const {
   const auto it = outputs.find(name);
-  if (it == outputs.end()) {
-    std::vector<std::string> names;
-    for (const auto& [k, v] : outputs) names.push_back(k);
+  if (it == outputs.end())
     throw InputError("output '" + name +
                      "' was not asked for, or this run did not give it (an optional result); the "
                      "outputs: " +
-                     join(names));
-  }
+                     known_names(std::views::keys(outputs)));
   return it->second;
 }
 
@@ -92,12 +84,9 @@ Evaluator::Evaluator(std::string scene, std::string source, std::vector<std::str
   const io::ResultSchema& declared = fullmodel::scene_results(scene_);
   for (const auto& name : outputs_) {
     const io::ResultSpec* spec = declared.find(name);
-    if (!spec) {
-      std::vector<std::string> names;
-      for (const auto& r : declared.results()) names.push_back(r.key);
+    if (!spec)
       throw InputError(source_ + ": scene '" + scene_ + "' declares no result '" + name +
-                       "'; its results: " + join(names));
-    }
+                       "'; its results: " + known_names(declared.results(), &io::ResultSpec::key));
     specs_.push_back(*spec);
   }
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/output_guard.hpp"
@@ -98,9 +99,8 @@ std::string diagnosis_of(const std::string& m) {
 const Case& find_case(const std::string& name) {
   for (const auto& c : cases())
     if (c.name == name) return c;
-  std::string known;
-  for (const auto& c : cases()) known += (known.empty() ? "" : ", ") + c.name;
-  throw InputError("--case " + name + ": unknown stability case; known: " + known);
+  throw InputError("--case " + name +
+                   ": unknown stability case; known: " + known_names(cases(), &Case::name));
 }
 
 CaseResult run_case(const Case& c, const SuiteOptions& o) {

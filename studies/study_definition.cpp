@@ -4,6 +4,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "fullmodel/fullmodel.hpp"
 
 namespace beltlab::studies {
@@ -165,9 +166,8 @@ StudyDefinition study_definition(const std::string& name, const std::filesystem:
                                  const StudyVariant& variant) {
   if (name == "seed001") return seed001(data_dir, variant);
   if (name == "seed000") return seed000(data_dir, variant);
-  std::string known;
-  for (const auto& n : study_names()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("study '" + name + "' is not a built-in study; known: " + known);
+  throw InputError("study '" + name +
+                   "' is not a built-in study; known: " + known_names(study_names()));
 }
 
 }  // namespace beltlab::studies

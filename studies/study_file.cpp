@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/scene_config.hpp"
@@ -29,12 +30,6 @@ const std::vector<std::string> kSweepKeys = {"key", "name", "values"};
 // Replicates beyond this are a typo rather than a study (each is a full run per grid point).
 constexpr long long kMaxReplicates = 1000;
 
-std::string join_list(const std::vector<std::string>& items) {
-  std::string s;
-  for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
-  return s;
-}
-
 std::string line_of(const toml::node& n) {
   const auto line = n.source().begin.line;
   return line == 0 ? "" : " (line " + std::to_string(line) + ")";
@@ -53,7 +48,7 @@ struct Reader {
     for (auto&& [k, v] : t)
       if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end())
         fail(where + std::string(k.str()),
-             line_of(v) + ": unknown key; allowed: " + join_list(allowed));
+             line_of(v) + ": unknown key; allowed: " + known_names(allowed));
   }
   std::string string(const toml::table& t, const std::string& key, const std::string& field,
                      const std::string& dflt, bool required) const {
@@ -109,12 +104,10 @@ const io::KeySpec& schema_key(const Reader& r, const std::string& field, const s
   const auto segs = io::split_path(key);
   std::string walked;
   const auto no_key = [&](const std::string& seg) {
-    std::vector<std::string> known;
-    for (const auto& [name, child] : node->children) known.push_back(name);
     r.fail(field, "= \"" + key + "\": the " + scene + " scene has no key '" +
                       (walked.empty() ? seg : walked + "." + seg) + "'; keys " +
                       (walked.empty() ? "at the top" : "under '" + walked + "'") + ": " +
-                      join_list(known) + " (docs/scene_reference.md)");
+                      known_names(std::views::keys(node->children)) + " (docs/scene_reference.md)");
   };
   for (size_t i = 0; i < segs.size(); ++i) {
     const std::string& seg = segs[i];
@@ -149,9 +142,9 @@ const io::KeySpec& schema_key(const Reader& r, const std::string& field, const s
     data = next;
   }
   if (!node->leaf) {
-    std::vector<std::string> known;
-    for (const auto& [name, child] : node->children) known.push_back(key + "." + name);
-    r.fail(field, "= \"" + key + "\" is a section, not a key; its keys: " + join_list(known));
+    const auto full_key = [&](const auto& child) { return key + "." + child.first; };
+    r.fail(field, "= \"" + key + "\" is a section, not a key; its keys: " +
+                      known_names(node->children, full_key));
   }
   return *node->leaf;
 }
@@ -168,7 +161,7 @@ fs::path find_scene(const Reader& r, const std::string& scene, const fs::path& s
     if (e.path().extension() == ".toml") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   r.fail("scene", "= \"" + scene + "\": no file " + relative.string() +
-                      " and not a scene of data/scenes (" + join_list(names) + ")");
+                      " and not a scene of data/scenes (" + known_names(names) + ")");
 }
 
 std::string label_value(double v) {
@@ -226,7 +219,7 @@ Sweep read_sweep(const Reader& r, const toml::table& t, size_t index, const io::
 StudyDefinition load_study_file(const fs::path& file, const fs::path& data_dir) {
   if (!fs::is_regular_file(file))
     throw InputError("study file not found: " + file.string() +
-                     " (built-in studies: " + join_list(study_names()) + ")");
+                     " (built-in studies: " + known_names(study_names()) + ")");
   const toml::table t = io::read_toml_file(file);
   const Reader r{file.string()};
   r.only_keys(t, kTopKeys, "");

@@ -1,6 +1,7 @@
 #include "contact_law.hpp"
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 
 namespace beltlab::dem {
 
@@ -45,10 +46,9 @@ static Enum lookup(const std::vector<ModelEntry<Enum>>& table, const std::string
                    const char* slot) {
   for (const auto& e : table)
     if (name == e.name) return e.model;
-  std::string allowed;
-  for (const auto& e : table) allowed += (allowed.empty() ? "" : ", ") + std::string(e.name);
-  throw InputError(std::string("dem.contact.") + slot + " = \"" + name +
-                   "\" is not a known model; allowed: " + allowed);
+  throw InputError(
+      std::string("dem.contact.") + slot + " = \"" + name +
+      "\" is not a known model; allowed: " + known_names(table, &ModelEntry<Enum>::name));
 }
 
 template <class Enum>

@@ -4,6 +4,7 @@
 #include <array>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "scene_config.hpp"
 
 namespace beltlab::io {
@@ -21,13 +22,6 @@ constexpr std::array<const char*, 4> kSections = {"material", "pairs", "measured
 template <size_t N>
 bool is_one_of(const std::string& key, const std::array<const char*, N>& keys) {
   return std::any_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; });
-}
-
-template <size_t N>
-std::string listed(const std::array<const char*, N>& keys) {
-  std::string s;
-  for (const char* k : keys) s += (s.empty() ? "" : ", ") + std::string(k);
-  return s;
 }
 
 /// The two material names of a pair table, sorted (a pair is the same in either order).
@@ -49,7 +43,7 @@ void merge_file(toml::table& scene, const std::string& given, const std::filesys
   for (auto&& [k, v] : m)
     if (!is_one_of(std::string(k.str()), kSections))
       throw InputError(what + ": unknown section '" + std::string(k.str()) +
-                       "'; allowed: " + listed(kSections));
+                       "'; allowed: " + known_names(kSections));
   const toml::table* material = m["material"].as_table();
   if (!material) throw InputError(what + ": no [material] table");
   const auto name = (*material)["name"].value<std::string>();
@@ -59,7 +53,7 @@ void merge_file(toml::table& scene, const std::string& given, const std::filesys
     const std::string key(k.str());
     if (key != "name" && !is_one_of(key, kMaterialKeys) && !is_one_of(key, kInformativeKeys))
       throw InputError(what + ": unknown key material." + key + "; allowed: name, " +
-                       listed(kMaterialKeys) + ", " + listed(kInformativeKeys));
+                       known_names(kMaterialKeys) + ", " + known_names(kInformativeKeys));
   }
 
   // The material's scene keys.

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 
 namespace beltlab::io {
 
@@ -129,9 +130,7 @@ void insert_default(toml::table& t, const std::string& name, const KeySpec& k) {
 }
 
 std::string known_keys(const SceneSchema::Node& n) {
-  std::string s;
-  for (const auto& [seg, child] : n.children) s += (s.empty() ? "" : ", ") + seg;
-  return s;
+  return known_names(std::views::keys(n.children));
 }
 
 bool is_array_of_tables(const toml::node& n) {

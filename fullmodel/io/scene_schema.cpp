@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/known_names.hpp"
+
 namespace beltlab::io {
 
 const char* key_type_name(KeyType t) {
@@ -34,11 +36,7 @@ static std::string fmt_number(double v) {
 }
 
 std::string KeySpec::range_text() const {
-  if (!choices.empty()) {
-    std::string s = "one of: ";
-    for (size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
-    return s;
-  }
+  if (!choices.empty()) return "one of: " + known_names(choices);
   if (type == KeyType::Boolean) return "true, false";
   if (type == KeyType::String || type == KeyType::StringList) return "any";
   std::string s = std::string(min_inclusive && std::isfinite(min) ? "[" : "(") + fmt_number(min) +

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 
 #include "belt_span_scene.hpp"
 #include "impact_scene.hpp"
@@ -82,9 +83,7 @@ std::vector<std::string> scene_names() {
 const Scene& scene_builder(const std::string& name) {
   for (const auto& s : registry().scenes)
     if (s->name() == name) return *s;
-  std::string all;
-  for (const auto& n : scene_names()) all += (all.empty() ? "" : ", ") + n;
-  throw InputError("unknown scene '" + name + "'; known scenes: " + all);
+  throw InputError("unknown scene '" + name + "'; known scenes: " + known_names(scene_names()));
 }
 
 const io::SceneSchema& scene_schema(const std::string& name) {
