@@ -1,6 +1,7 @@
 #include "coupled_window.hpp"
 
 #include <sstream>
+#include <utility>
 
 #include "scene.hpp"
 
@@ -41,6 +42,16 @@ void CoupledWindow::report_progress(RunContext& ctx, const Step& step, const std
   os.precision(3);
   os << phase << " t=" << belt_.belt().time() << " s";
   ctx.progress().update(from + span * static_cast<double>(step.index + 1) / total_steps, os.str());
+}
+
+void attach_window(std::vector<Phase>& phases, long long window_steps,
+                   coupling::BeltBulkCoupling& coupling, const std::function<void()>& after_step) {
+  for (auto& ph : phases) ph.each_step = after_step;
+  Phase& window = phases.back();
+  window.start = [&coupling, window_steps, then = std::move(window.start)](bool resumed) {
+    if (!resumed && window_steps > 0) coupling.reset_balance();
+    if (then) then(resumed);
+  };
 }
 
 }  // namespace beltlab::fullmodel

@@ -4,11 +4,13 @@
 // is due after every series_every-th step. Either needs every roll's forces, which the window's
 // per-roll statistics take while it measures; the Newton iterations of all coupled steps are
 // summed. Both sums carry from step to step and go into every restart file.
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "coupled_scene_support.hpp"
 #include "fullmodel/fem/roll_contact.hpp"
+#include "phase.hpp"
 
 namespace beltlab::fullmodel {
 
@@ -49,5 +51,13 @@ class CoupledWindow {
   std::vector<RollForceWindow> rolls_;
   long long newton_total_ = 0;
 };
+
+/// What the coupled phases of a scene ending in its window (the last of `phases`) do alike:
+/// after_step after every coupled step of every phase, and the coupling's balances reset as the
+/// window begins, so that those recorded are the window's. A run resumed inside the window keeps
+/// its restored balances; a window of no steps (window_steps = 0) resets nothing. A start the
+/// window already has runs after the reset.
+void attach_window(std::vector<Phase>& phases, long long window_steps,
+                   coupling::BeltBulkCoupling& coupling, const std::function<void()>& after_step);
 
 }  // namespace beltlab::fullmodel

@@ -10,8 +10,8 @@
 #include "dem_scene_support.hpp"
 #include "pipe_bed.hpp"
 #include "pipe_measurement.hpp"
+#include "pipe_preload.hpp"
 #include "pipe_rig.hpp"
-#include "pipe_static_coupling.hpp"
 
 namespace beltlab::fullmodel::scenes {
 
@@ -74,8 +74,7 @@ void PipeScene::declare_keys(io::SceneSchema& s) const {
 void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
   const auto root = config.root();
   const std::string load_case = root.sub("pipe").string("case");
-  const bool empty = load_case == "ZG" || load_case == "VF0";
-  if (empty) {
+  if (load_case == "ZG" || load_case == "VF0") {
     // A scene builds only what it needs: no particles in the empty pipe.
     run_pipe_without_bulk(root, ctx, rec, "pipe " + load_case);
     return;
@@ -88,7 +87,6 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
                      ": the filled cases carry the bulk's weight; use case ZG for zero gravity");
   const auto run_keys = root.sub("run");
   auto rig = build_pipe_rig(root);
-  const fem::BeltModel& model = *rig->model;
   fem::NewtonSolver newton(read_solver(root));
   ctx.progress().begin("pipe " + load_case);
   form_pipe(*rig, newton, static_cast<int>(root.sub("solver").integer("load_steps")), true, g, ctx,
@@ -102,83 +100,50 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   PipeFilling filling(bed, zone, ctx.rng());
   if (!filling.insert()) throw std::logic_error("pipe: no particles inserted");
   choose_time_step(root, *bed.bulk, rec);
-  const double t_settle = run_keys.real("settle_time");
-  DemDriver settle(*bed.bulk, ctx, rec, root, t_settle);
+  DemDriver settle(*bed.bulk, ctx, rec, root, run_keys.real("settle_time"));
 
-  // The phases before the coupled steps, DEM steps with the belt held still (docs/restart.md):
-  // the settling rounds, then the static coupling rounds. Without coupled steps
-  // (run.measure_time = 0) they are the run's solver steps and write the restart files; with
-  // them, the coupled steps do, and a resumed run repeats these phases.
+  // The preload, the settling and static coupling rounds on the belt held still
+  // (pipe_preload.hpp): the run's solver steps if no coupled steps follow (run.measure_time = 0).
   const bool coupled_steps = run_keys.real("measure_time") > 0;
-  std::vector<Phase> bed_phases;
-  // Each round settles for at least twice the free-fall time across the pipe.
-  const double t_fall = 2 * std::sqrt(4 * zone.inner_radius_m / g.norm());
-  filling.add_settling(bed_phases, static_cast<int>(run_keys.integer("insertion_rounds")), t_settle,
-                       t_fall, run_keys.real("rest_speed"), g.norm(), rec);
-  PipeStaticCoupling static_coupling(root, *rig, bed, newton, load_case, ctx, rec);
-  static_coupling.add_phases(bed_phases);
-  // Without coupled steps, what these phases carry from step to step outside the DEM state goes
-  // into every restart file: the belt's state (x and the rolls' friction history, which the
-  // static solves commit; the closing moments, released to 0 in the forming, load nothing), the
-  // Newton and linear-solver counts, the insertion and the static coupling's state. The forming
-  // above is repeated by a resumed run (it writes no restart file) and these are loaded over it.
-  RollFrictionHistory friction{*rig->contact};
-  CarriedSolverCounts counts{newton, {}};
-  if (!coupled_steps) {
-    auto& checkpoints = ctx.checkpoints();
-    checkpoints.bind("belt_x", rig->x);
-    checkpoints.bind_fields("roll_friction", friction);
-    checkpoints.bind_fields("solver_counts", counts);
-    filling.bind(checkpoints);
-    static_coupling.bind(checkpoints);
-  }
-  settle.run_phases(bed_phases, !coupled_steps);
-  const auto static_forces = static_coupling.record(rec);
+  PipePreload preload(root, *rig, bed, zone, filling, newton, load_case, ctx, rec);
+  preload.run(settle, !coupled_steps);
+  const auto static_forces = preload.record(rec);
   const double belt_weight = -rig->weight.sum(), bulk_weight = rec.real("bulk_weight_N");
   rec.set("belt_weight_N", belt_weight, "N");
   if (!coupled_steps) {
-    // Static coupling only: its roll forces are the results.
-    record_roll_forces(rec, rig->rolls, static_forces);
-    record_pipe_panel(*rig, middle_panel_normals_N(*rig, static_forces), root, rec);
-    rec.set("roll_reaction_sum_z_N", rec.real("static_roll_reaction_sum_z_N"), "N");
-    rec.set("roll_reaction_error", rec.real("static_roll_reaction_error"), "-");
+    preload.record_as_results(root, static_forces, rec);
     settle.finish();
-    record_coupled_run_end(rec, model, rig->x, newton, t_start, *bed.bulk, counts.earlier,
-                           ctx.checkpoints().earlier_wall_time_s());
+    record_coupled_run_end(rec, *rig->model, rig->x, newton, t_start, *bed.bulk,
+                           preload.earlier_counts(), ctx.checkpoints().earlier_wall_time_s());
     ctx.progress().finish();
     return;
   }
 
   // The coupled belt and bulk: the coupling (the belt takes the bulk load), the window. A
-  // resumed run repeats the forming, settling and static coupling above (deterministic at one
-  // thread: the belt's assembly adds with atomics) and enters the phase of its restart file's
-  // cursor (docs/restart.md).
+  // resumed run repeats the forming and the preload above (deterministic at one thread: the
+  // belt's assembly adds with atomics) and enters the phase of its restart file's cursor
+  // (docs/restart.md).
   CoupledBelt cb(root, *rig->problem, *rig->contact, rig->x, newton, *bed.belt.transfer, *bed.bulk,
                  bed.belt_wall, ctx, rec);
-  const coupling::CouplingOptions& co = cb.options();
-  coupling::BeltBulkCoupling& coupled = cb.coupling();
-  const long long n_couple = std::llround(run_keys.real("couple_time") / co.fem_dt_s);
-  const long long n_measure = std::llround(run_keys.real("measure_time") / co.fem_dt_s);
+  const double fem_dt_s = cb.options().fem_dt_s;
+  const long long n_couple = std::llround(run_keys.real("couple_time") / fem_dt_s);
+  const long long n_measure = std::llround(run_keys.real("measure_time") / fem_dt_s);
   PipeCoupledMeasurement measurement(*rig, *bed.bulk, cb, n_couple,
                                      run_keys.integer("series_every"), ctx.checkpoints(), rec);
-  std::vector<Phase> phases{Phase("couple", n_couple * co.fem_dt_s),
-                            Phase("measure", n_measure * co.fem_dt_s)};
-  for (auto& ph : phases)
-    ph.each_step = [&] {
-      const CoupledWindow::Step step = measurement.after_step();
-      measurement.window().report_progress(ctx, step, step.measuring ? "window" : "coupling", 0.1,
-                                           0.9, n_couple + n_measure);
-    };
-  phases[1].start = [&](bool resumed) {
-    if (!resumed && n_measure > 0) coupled.reset_balance();
-  };
+  std::vector<Phase> phases{Phase("couple", n_couple * fem_dt_s),
+                            Phase("measure", n_measure * fem_dt_s)};
+  attach_window(phases, n_measure, cb.coupling(), [&] {
+    const CoupledWindow::Step step = measurement.after_step();
+    measurement.window().report_progress(ctx, step, step.measuring ? "window" : "coupling", 0.1,
+                                         0.9, n_couple + n_measure);
+  });
   cb.run_phases(phases, settle);
   rig->x = cb.belt().position();
 
   measurement.record(root, belt_weight + bulk_weight, rec);
-  record_coupling_balances(coupled, co.fem_dt_s, measurement.window().newton_iterations(), rec);
+  record_coupling_balances(cb.coupling(), fem_dt_s, measurement.window().newton_iterations(), rec);
   settle.finish();
-  cb.record_run_end(rec, model, rig->x, t_start);
+  cb.record_run_end(rec, *rig->model, rig->x, t_start);
   ctx.progress().finish();
 }
 

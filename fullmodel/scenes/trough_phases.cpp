@@ -60,9 +60,7 @@ std::vector<Phase> trough_phases(const TroughSchedule& schedule, const TroughSte
       for (auto& pv : bulk.particles().velocity) pv.x() += v;
     coupled.set_subcycles(transport_subcycles);
   };
-  const long long measure_max = n.measure_max;
-  phases[2].start = [&coupled, measure_max, transport_subcycles](bool resumed) {
-    if (!resumed && measure_max > 0) coupled.reset_balance();
+  phases[2].start = [&coupled, transport_subcycles](bool) {
     coupled.set_subcycles(transport_subcycles);  // a run resumed in the window skips phase f
   };
   return phases;

@@ -38,8 +38,9 @@ TroughSteps trough_steps(const TroughSchedule& schedule, double fem_dt_s);
 
 /// The phases loading, transport (up to the window) and measure. The transport starts the belt
 /// at belt_speed_m_s (the bed is given it once: a resumed run has it in the restored bulk) and
-/// both it and the window run at transport_subcycles; the window resets the balances as it
-/// begins. window_done: the automatic window's stop rule (null for a fixed window).
+/// both it and the window run at transport_subcycles. window_done: the automatic window's stop
+/// rule (null for a fixed window). The per-step action and the window's reset of the balances
+/// are attach_window's (coupled_window.hpp).
 std::vector<Phase> trough_phases(const TroughSchedule& schedule, const TroughSteps& steps,
                                  double fem_dt_s, TroughBed& bed, CoupledBelt& belt,
                                  double belt_speed_m_s, int transport_subcycles,

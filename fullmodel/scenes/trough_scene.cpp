@@ -6,6 +6,7 @@
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
 #include "coupled_scene_support.hpp"
+#include "coupled_window.hpp"
 #include "dem_scene_support.hpp"
 #include "surcharge_angle.hpp"
 #include "trough_bed.hpp"
@@ -158,12 +159,11 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   std::vector<Phase> phases =
       trough_phases(schedule, steps, fem_dt_s, bed, cb, v, subcycles.transport,
                     [&] { return measurement.window_done(schedule.flexure_error_target); });
-  for (auto& ph : phases)
-    ph.each_step = [&] {
-      const CoupledWindow::Step step = measurement.after_step();
-      if ((step.index + 1) % vtk_every == 0) vtk_frames.write_vtk_frame();
-      measurement.report_progress(ctx, step, 0.05, 0.95, steps.total);
-    };
+  attach_window(phases, steps.measure_max, cb.coupling(), [&] {
+    const CoupledWindow::Step step = measurement.after_step();
+    if ((step.index + 1) % vtk_every == 0) vtk_frames.write_vtk_frame();
+    measurement.report_progress(ctx, step, 0.05, 0.95, steps.total);
+  });
   cb.run_phases(phases, vtk_frames);
   rig->x = cb.belt().position();
 
