@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <numeric>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "thread_ranges.hpp"
@@ -17,6 +18,19 @@ std::vector<int> identity_order(int n) {
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   return order;
+}
+
+/// Thread t's share of the n particles as a parallel region builds per-thread lists: an equal
+/// split by count, [n t / nt, n (t + 1) / nt) of the region's nt threads. Its first index goes
+/// into chunk_begin[t] (and n into chunk_begin[nt], by the last thread): where the thread's
+/// entries start once the per-thread lists are concatenated in thread order.
+std::pair<int, int> thread_share(int n, int t, std::vector<int>& chunk_begin) {
+  const int nt = omp_get_num_threads();
+  const int i0 = static_cast<int>(static_cast<long long>(n) * t / nt);
+  const int i1 = static_cast<int>(static_cast<long long>(n) * (t + 1) / nt);
+  chunk_begin[t] = i0;
+  if (t == nt - 1) chunk_begin[nt] = n;
+  return {i0, i1};
 }
 
 }  // namespace
@@ -137,11 +151,7 @@ void NeighbourList::rebuild(ParticleArrays& p) {
 #pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    const int i0 = static_cast<int>(static_cast<long long>(n) * t / nt);
-    const int i1 = static_cast<int>(static_cast<long long>(n) * (t + 1) / nt);
-    chunk_begin[t] = i0;
-    if (t == nt - 1) chunk_begin[nt] = n;
+    const auto [i0, i1] = thread_share(n, t, chunk_begin);
     auto& partners = tj[t];
     auto& histories = th[t];
     auto& touching = tt[t];
@@ -217,11 +227,7 @@ void NeighbourList::build_wall_lists(const ParticleArrays& p, const KeptHistorie
 #pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    const int i0 = static_cast<int>(static_cast<long long>(n) * t / nt);
-    const int i1 = static_cast<int>(static_cast<long long>(n) * (t + 1) / nt);
-    chunk_begin[t] = i0;
-    if (t == nt - 1) chunk_begin[nt] = n;
+    const auto [i0, i1] = thread_share(n, t, chunk_begin);
     std::vector<int> feats;
     for (int i = i0; i < i1; ++i) {
       const size_t first = wid[t].size();

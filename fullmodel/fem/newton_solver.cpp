@@ -36,6 +36,19 @@ double free_norm(const Eigen::VectorXd& r, const std::vector<char>& fixed) {
     if (!fixed[i]) s += r[i] * r[i];
   return std::sqrt(s);
 }
+/// The test at the top of every Newton iteration, with the residual norm rn recorded: true once
+/// rn <= max(relative_tolerance x the force scale, absolute_tolerance); otherwise `fail` (which
+/// throws) at the iteration limit or for a non-finite residual.
+template <class Fail>
+bool converged(const NewtonOptions& opt, NewtonReport& rep, double rn, double scale,
+               const Fail& fail) {
+  rep.residuals.push_back(rn);
+  const double tol = std::max(opt.relative_tolerance * scale, opt.absolute_tolerance);
+  if (rn <= tol) return true;
+  if (rep.iterations >= opt.max_iterations) fail("iteration limit reached");
+  if (!std::isfinite(rn)) fail("non-finite residual");
+  return false;
+}
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -155,11 +168,7 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
     throw NewtonFailure(failure_diagnosis("Newton solve", label, why, rep, scale, x, r), rep);
   };
   for (;;) {
-    rep.residuals.push_back(rn);
-    const double tol = std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance);
-    if (rn <= tol) break;
-    if (rep.iterations >= opt_.max_iterations) fail("iteration limit reached");
-    if (!std::isfinite(rn)) fail("non-finite residual");
+    if (converged(opt_, rep, rn, scale, fail)) break;
     BlockPattern::fix_dofs(K, fixed);
     shift_tangent(K, fixed, opt_.tangent_shift, rn, r0);
     const auto t0 = std::chrono::steady_clock::now();
@@ -262,11 +271,7 @@ NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::Vector
   };
   if (reusable) ++held_.solves;
   for (;;) {
-    rep.residuals.push_back(rn);
-    const double tol = std::max(opt_.relative_tolerance * scale, opt_.absolute_tolerance);
-    if (rn <= tol) break;
-    if (rep.iterations >= opt_.max_iterations) fail("iteration limit reached");
-    if (!std::isfinite(rn)) fail("non-finite residual");
+    if (converged(opt_, rep, rn, scale, fail)) break;
     if (refactorise) {
       if (!tangent_at_x) {
         rn = evaluate(x, r, &K, scale);

@@ -67,95 +67,79 @@ std::string KeySpec::default_text() const {
   return std::visit(V{}, default_value);
 }
 
-KeySpec real_key(std::string path, std::string unit, std::optional<double> dflt, double min,
-                 double max, std::string doc, bool min_inclusive, bool max_inclusive) {
+namespace {
+
+/// What every key has: its path, type, default (none: the key is required) and meaning.
+template <class T>
+KeySpec key_with(std::string path, KeyType type, std::optional<T> dflt, std::string doc) {
   KeySpec k;
   k.path = std::move(path);
-  k.type = KeyType::Real;
-  k.unit = std::move(unit);
-  if (dflt) k.default_value = *dflt;
+  k.type = type;
+  if (dflt) k.default_value = std::move(*dflt);
   k.required = !dflt.has_value();
+  k.doc = std::move(doc);
+  return k;
+}
+
+/// A key of numbers in [min, max].
+template <class T>
+KeySpec number_key(std::string path, KeyType type, std::optional<T> dflt, double min, double max,
+                   std::string doc) {
+  KeySpec k = key_with(std::move(path), type, std::move(dflt), std::move(doc));
   k.min = min;
   k.max = max;
+  return k;
+}
+
+}  // namespace
+
+KeySpec real_key(std::string path, std::string unit, std::optional<double> dflt, double min,
+                 double max, std::string doc, bool min_inclusive, bool max_inclusive) {
+  KeySpec k = number_key(std::move(path), KeyType::Real, dflt, min, max, std::move(doc));
+  k.unit = std::move(unit);
   k.min_inclusive = min_inclusive;
   k.max_inclusive = max_inclusive;
-  k.doc = std::move(doc);
   return k;
 }
 
 KeySpec int_key(std::string path, std::optional<long long> dflt, long long min, long long max,
                 std::string doc) {
-  KeySpec k;
-  k.path = std::move(path);
-  k.type = KeyType::Integer;
-  if (dflt) k.default_value = *dflt;
-  k.required = !dflt.has_value();
-  k.min = static_cast<double>(min);
-  k.max = static_cast<double>(max);
-  k.doc = std::move(doc);
-  return k;
+  return number_key(std::move(path), KeyType::Integer, dflt, static_cast<double>(min),
+                    static_cast<double>(max), std::move(doc));
 }
 
 KeySpec bool_key(std::string path, bool dflt, std::string doc) {
-  KeySpec k;
-  k.path = std::move(path);
-  k.type = KeyType::Boolean;
-  k.default_value = dflt;
-  k.doc = std::move(doc);
-  return k;
+  return key_with(std::move(path), KeyType::Boolean, std::optional<bool>(dflt), std::move(doc));
 }
 
 KeySpec string_key(std::string path, std::optional<std::string> dflt,
                    std::vector<std::string> choices, std::string doc) {
-  KeySpec k;
-  k.path = std::move(path);
-  k.type = KeyType::String;
-  if (dflt) k.default_value = *dflt;
-  k.required = !dflt.has_value();
+  KeySpec k = key_with(std::move(path), KeyType::String, std::move(dflt), std::move(doc));
   k.choices = std::move(choices);
-  k.doc = std::move(doc);
   return k;
 }
 
 KeySpec vec3_key(std::string path, std::string unit, std::optional<std::vector<double>> dflt,
                  std::string doc, double min, double max) {
-  KeySpec k;
-  k.path = std::move(path);
-  k.type = KeyType::Vec3;
+  KeySpec k = number_key(std::move(path), KeyType::Vec3, std::move(dflt), min, max, std::move(doc));
   k.unit = std::move(unit);
-  if (dflt) k.default_value = *dflt;
-  k.required = !dflt.has_value();
-  k.min = min;
-  k.max = max;
   k.list_size = 3;
-  k.doc = std::move(doc);
   return k;
 }
 
 KeySpec real_list_key(std::string path, std::string unit, std::optional<std::vector<double>> dflt,
                       double min, double max, std::string doc, int size) {
-  KeySpec k;
-  k.path = std::move(path);
-  k.type = KeyType::RealList;
+  KeySpec k =
+      number_key(std::move(path), KeyType::RealList, std::move(dflt), min, max, std::move(doc));
   k.unit = std::move(unit);
-  if (dflt) k.default_value = *dflt;
-  k.required = !dflt.has_value();
-  k.min = min;
-  k.max = max;
   k.list_size = size;
-  k.doc = std::move(doc);
   return k;
 }
 
 KeySpec string_list_key(std::string path, std::optional<std::vector<std::string>> dflt,
                         std::string doc, int size) {
-  KeySpec k;
-  k.path = std::move(path);
-  k.type = KeyType::StringList;
-  if (dflt) k.default_value = *dflt;
-  k.required = !dflt.has_value();
+  KeySpec k = key_with(std::move(path), KeyType::StringList, std::move(dflt), std::move(doc));
   k.list_size = size;
-  k.doc = std::move(doc);
   return k;
 }
 

@@ -325,10 +325,7 @@ void record_roll_force_windows(const std::vector<fem::IdlerRoll>& rolls,
                                const std::vector<RollForceWindow>& windows, io::RunRecord& rec) {
   toml::array list;
   for (size_t r = 0; r < rolls.size(); ++r) {
-    toml::table t;
-    t.insert("station", static_cast<int64_t>(rolls[r].station));
-    t.insert("roll", static_cast<int64_t>(rolls[r].position));
-    t.insert("name", rolls[r].name);
+    toml::table t = roll_row(rolls[r]);
     t.insert("normal_N", windows[r].normal.mean);
     t.insert("normal_std_N", windows[r].normal.std());
     t.insert("bearing_inner_N", windows[r].inner.mean);

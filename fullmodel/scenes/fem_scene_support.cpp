@@ -173,14 +173,19 @@ void check_rolls(const fem::BeltModel& model, const fem::RollContact& contact, d
   }
 }
 
+toml::table roll_row(const fem::IdlerRoll& roll) {
+  toml::table t;
+  t.insert("station", static_cast<int64_t>(roll.station));
+  t.insert("roll", static_cast<int64_t>(roll.position));
+  t.insert("name", roll.name);
+  return t;
+}
+
 void record_roll_forces(io::RunRecord& rec, const std::vector<fem::IdlerRoll>& rolls,
                         const std::vector<fem::RollForces>& f) {
   toml::array a;
   for (size_t r = 0; r < rolls.size(); ++r) {
-    toml::table t;
-    t.insert("station", static_cast<int64_t>(rolls[r].station));
-    t.insert("roll", static_cast<int64_t>(rolls[r].position));
-    t.insert("name", rolls[r].name);
+    toml::table t = roll_row(rolls[r]);
     t.insert("normal_N", f[r].normal_N);
     t.insert("bearing_inner_N", f[r].bearing_inner_N);
     t.insert("bearing_outer_N", f[r].bearing_outer_N);

@@ -38,6 +38,8 @@ int elements_along(double length, double element_size, bool odd = false);
 void check_rolls(const fem::BeltModel& model, const fem::RollContact& contact, double max_gap_m,
                  const std::string& element_length_key);
 
+/// A roll's row of roll_forces begins with which roll it is: {station, roll, name}.
+toml::table roll_row(const fem::IdlerRoll& roll);
 /// roll_forces: [{station, roll, name, normal_N, bearing_inner_N, bearing_outer_N, axial_N}].
 void record_roll_forces(io::RunRecord& record, const std::vector<fem::IdlerRoll>& rolls,
                         const std::vector<fem::RollForces>& forces);

@@ -12,10 +12,7 @@ std::string PipeEmptyScene::summary() const {
 }
 
 void PipeEmptyScene::declare_results(io::ResultSchema& r) const {
-  r.add("middle_panel_normal_sum_N", "N", "sum of the middle panel's six roll normal forces");
-  r.add("overlap_m", "m", "overlap of the belt edges");
-  r.add("roll_reaction_sum_z_N", "N", "vertical roll reactions");
-  r.add("belt_weight_N", "N", "the belt's weight");
+  declare_pipe_results(r);
   r.add("equilibrium_error", "-",
         "|vertical roll reactions - belt weight| / belt weight (case VF0: with gravity)", true);
 }

@@ -30,6 +30,13 @@ void declare_pipe_keys(io::SceneSchema& s, const std::vector<std::string>& cases
   declare_roll_keys(s, "pipe.roll", 0.108, 0.15);
 }
 
+void declare_pipe_results(io::ResultSchema& r) {
+  r.add("middle_panel_normal_sum_N", "N", "sum of the middle panel's six roll normal forces");
+  r.add("overlap_m", "m", "overlap of the belt edges");
+  r.add("roll_reaction_sum_z_N", "N", "vertical roll reactions");
+  r.add("belt_weight_N", "N", "the belt's weight");
+}
+
 std::unique_ptr<PipeRig> build_pipe_rig(const io::SceneConfig::View& root) {
   auto rig = std::make_unique<PipeRig>();
   const auto pp = root.sub("pipe");

@@ -46,6 +46,9 @@ struct PipeRig {
 /// default), e.g. {"VF0", "ZG"} for pipe_empty.
 void declare_pipe_keys(io::SceneSchema& schema, const std::vector<std::string>& cases,
                        const std::string& case_help);
+/// Declares the results of every pipe case: middle_panel_normal_sum_N, overlap_m,
+/// roll_reaction_sum_z_N, belt_weight_N.
+void declare_pipe_results(io::ResultSchema& results);
 /// Checks the geometry (InputError naming the keys) and builds belt, panels and contact.
 std::unique_ptr<PipeRig> build_pipe_rig(const io::SceneConfig::View& root);
 /// Forming: pretension of the rolled belt, release of the closing moments, the belt's weight if

@@ -24,10 +24,7 @@ std::string PipeScene::summary() const {
 }
 
 void PipeScene::declare_results(io::ResultSchema& r) const {
-  r.add("middle_panel_normal_sum_N", "N", "sum of the middle panel's six roll normal forces");
-  r.add("overlap_m", "m", "overlap of the belt edges");
-  r.add("roll_reaction_sum_z_N", "N", "vertical roll reactions");
-  r.add("belt_weight_N", "N", "the belt's weight");
+  declare_pipe_results(r);
   r.add("roll_reaction_error", "-",
         "(vertical roll reactions - belt and bulk weight) / that weight (cases with bulk)", true);
 }
