@@ -8,6 +8,7 @@
 
 #include "beltlab/version.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "designer/bias_corrected_surrogate.hpp"
 #include "designer/conveyor_designer.hpp"
 #include "designer/design_file.hpp"
@@ -189,9 +190,10 @@ int run_design(const DesignArgs& a, const std::string& command_line) {
       if (rom && !report.check->inside_interval && !a.quick && trust_region.max_rounds > 0) {
         // The run cannot join the training set: the trust region goes on with the reduced
         // model corrected by the full model's runs (the verification's run is its first).
-        std::string outside;
+        std::vector<std::string> outside_names;
         for (const auto& o : report.check->outputs)
-          if (!o.inside) outside += (outside.empty() ? "" : ", ") + o.name;
+          if (!o.inside) outside_names.push_back(o.name);
+        const std::string outside = known_names(outside_names);
         std::printf(
             "design: the full model falls outside the reduced model's interval (%s); "
             "trust region on the model corrected by the full model's runs ...\n",

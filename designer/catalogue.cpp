@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 
 namespace beltlab::designer {
 
@@ -65,11 +66,7 @@ class EntryReader {
     for (const auto& [k, v] : t_) {
       bool ok = false;
       for (const char* name : known) ok = ok || k.str() == name;
-      if (!ok) {
-        std::string list;
-        for (const char* name : known) list += std::string(list.empty() ? "" : ", ") + name;
-        fail(std::string(k.str()), "is not a known key (known: " + list + ")");
-      }
+      if (!ok) fail(std::string(k.str()), "is not a known key (known: " + known_names(known) + ")");
     }
   }
 
@@ -241,26 +238,24 @@ std::vector<IdlerClass> read_idler_catalogue(const std::string& path) {
 
 const BeltEntry& find_belt(const std::vector<BeltEntry>& belts, const std::string& name,
                            double width_m) {
-  std::string names;
-  for (const auto& b : belts) {
+  for (const auto& b : belts)
     if (b.name == name && std::abs(b.width_m - width_m) <= 5e-4) return b;
+  const auto with_width = [](const BeltEntry& b) {
     std::ostringstream os;
-    os << (names.empty() ? "" : ", ") << b.name << " (" << b.width_m << " m)";
-    names += os.str();
-  }
+    os << b.name << " (" << b.width_m << " m)";
+    return os.str();
+  };
   std::ostringstream os;
-  os << "belt '" << name << "' of width " << width_m << " m is not in the catalogue (" << names
-     << ")";
+  os << "belt '" << name << "' of width " << width_m << " m is not in the catalogue ("
+     << known_names(belts, with_width) << ")";
   throw InputError(os.str());
 }
 
 const IdlerClass& find_idler(const std::vector<IdlerClass>& idlers, const std::string& name) {
-  std::string names;
-  for (const auto& c : idlers) {
+  for (const auto& c : idlers)
     if (c.name == name) return c;
-    names += (names.empty() ? "" : ", ") + c.name;
-  }
-  throw InputError("idler class '" + name + "' is not in the catalogue (" + names + ")");
+  throw InputError("idler class '" + name + "' is not in the catalogue (" +
+                   known_names(idlers, &IdlerClass::name) + ")");
 }
 
 }  // namespace beltlab::designer

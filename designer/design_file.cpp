@@ -5,6 +5,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "core/number_text.hpp"
 #include "rom/training_plan.hpp"
 
@@ -320,13 +321,7 @@ void check_against_rom(const DesignFile& f, const ReducedConveyorModel& rom) {
     if (v.fixed) continue;
     if (i < 0)
       throw InputError(where + "variables." + v.name + ": the reduced model was not trained over " +
-                       v.key + " (its variables: " +
-                       [&] {
-                         std::string s;
-                         for (const auto& n : m.variables()) s += (s.empty() ? "" : ", ") + n;
-                         return s;
-                       }() +
-                       "); fix it");
+                       v.key + " (its variables: " + known_names(m.variables()) + "); fix it");
     const double lo = m.range_min(static_cast<std::size_t>(i)),
                  hi = m.range_max(static_cast<std::size_t>(i));
     if (v.lower < lo || v.upper > hi)

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 
 namespace beltlab::rom {
 
@@ -15,9 +16,7 @@ using EnumNames = std::array<std::pair<E, std::string_view>, N>;
 
 template <class E, std::size_t N>
 std::string allowed_names(const EnumNames<E, N>& names) {
-  std::string s;
-  for (const auto& [value, name] : names) s += (s.empty() ? "" : ", ") + std::string(name);
-  return s;
+  return known_names(names, [](const auto& entry) { return entry.second; });
 }
 
 /// The name of `value`; `field` (e.g. "kernel") names the enum in the InputError.

@@ -2,6 +2,7 @@
 
 #include "baselines/krause_hettler.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 
 namespace beltlab::rom {
 
@@ -35,9 +36,8 @@ std::string baseline_name(Baseline baseline) {
 Baseline baseline_from_name(const std::string& name, const std::string& what) {
   for (const auto& n : kNames)
     if (name == n.name) return n.baseline;
-  std::string known;
-  for (const auto& n : kNames) known += (known.empty() ? "" : ", ") + std::string(n.name);
-  throw InputError(what + ": unknown baseline '" + name + "'; known: " + known);
+  throw InputError(what + ": unknown baseline '" + name +
+                   "'; known: " + known_names(kNames, &BaselineName::name));
 }
 
 const std::vector<ModelledOutput>& modelled_outputs() {

@@ -5,6 +5,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "core/normal_quantile.hpp"
 #include "core/number_text.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
@@ -121,9 +122,10 @@ std::vector<std::string> ReducedModel::outside_training_range(const std::vector<
 size_t ReducedModel::output_index(const std::string& name) const {
   for (size_t j = 0; j < outputs_.size(); ++j)
     if (outputs_[j].output.name == name) return j;
-  std::string all;
-  for (const auto& o : outputs_) all += (all.empty() ? "" : ", ") + o.output.name;
-  throw InputError("the reduced model has no output '" + name + "'; its outputs: " + all);
+  throw InputError("the reduced model has no output '" + name + "'; its outputs: " +
+                   known_names(outputs_, [](const OutputModel& o) -> const std::string& {
+                     return o.output.name;
+                   }));
 }
 
 std::vector<double> ReducedModel::point_of(const conveyor::ConveyorDesign& design) const {

@@ -8,6 +8,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "core/number_text.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/material_file.hpp"
@@ -173,10 +174,8 @@ TrainingPlan parse_training_plan(toml::table t, const fs::path& file,
     bool known = false;
     for (const char* key : kKeys) known = known || k.str() == key;
     if (!known) {
-      std::string all;
-      for (const char* key : kKeys) all += (all.empty() ? "" : ", ") + std::string(key);
       throw InputError(where + "unknown key '" + std::string(k.str()) +
-                       "'; the plan's keys: " + all);
+                       "'; the plan's keys: " + known_names(kKeys));
     }
   }
   const auto string_of = [&](const char* key, bool required) -> std::string {

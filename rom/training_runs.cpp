@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/known_names.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
 #include "fullmodel/io/isolated_reader.hpp"
 #include "fullmodel/io/output_files.hpp"
@@ -37,9 +38,8 @@ void TrainingRuns::put(TrainingRun run) {
 size_t TrainingRuns::output_column(const std::string& name) const {
   for (size_t j = 0; j < outputs.size(); ++j)
     if (outputs[j] == name) return j;
-  std::string all;
-  for (const auto& o : outputs) all += (all.empty() ? "" : ", ") + o;
-  throw InputError("the training runs hold no output '" + name + "'; they hold: " + all);
+  throw InputError("the training runs hold no output '" + name +
+                   "'; they hold: " + known_names(outputs));
 }
 
 namespace {
