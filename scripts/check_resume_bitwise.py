@@ -2,12 +2,14 @@
 """A run killed by SIGKILL and resumed against the unbroken run, dataset by dataset (docs/restart.md).
 
     scripts/check_resume_bitwise.py build/beltlab data/scenes/trough.toml --threads 2 \\
-        --every 100 --kill 1:0 --kill 2:0 [--set key=value ...] [--unbroken-twice]
+        --every 100 --kill 1:0 --kill 2:0 [--kill-in 1:800] [--set key=value ...] [--unbroken-twice]
 
 1. the unbroken run (--out full.h5);
 2. for each --kill PHASE:STEP, the same run writing a restart file every --every solver steps,
    killed by SIGKILL as soon as its restart file is in phase PHASE (0-based, the scene's phase
-   list; docs/restart.md) or later at solver step STEP or later; for each --kill-after F, as
+   list; docs/restart.md) or later at solver step STEP or later (counted from the run's start);
+   for each --kill-in PHASE:K, as soon as it is K or more steps into phase PHASE, or in a later
+   phase (PHASE was shorter: the line printed says where it was); for each --kill-after F, as
    soon as a restart file written after F times the unbroken run's wall time exists;
 3. `beltlab run --resume` of that file;
 4. every dataset under /results, /time_series and /fields of the resumed run's HDF5 file against
@@ -15,7 +17,9 @@
    memory_bytes_per_particle (docs/restart.md lists them). --unbroken-twice compares a second
    unbroken run first: a scene that is not deterministic cannot resume bitwise.
 
-Prints one line per comparison and exits 1 if a comparison fails. The files go to a temporary
+Prints one line per comparison and exits 1 if a comparison fails. --save-unbroken FILE keeps a
+copy of the unbroken run's HDF5 file (the trough's is the slice's stored belt,
+scripts/check_resume_all_scenes.sh). The files go to a temporary
 folder that is removed at the end (--keep to keep it).
 """
 import argparse
@@ -35,7 +39,8 @@ CLOCK = ('wall_time', 'cpu_time', 'insertion_time', 'steps_per_s', 'steps_per_cp
 
 
 def restart_position(path):
-    """(phase, solver step) of a restart file (fullmodel/io/restart_file.cpp's layout)."""
+    """(phase, steps done in the phase, solver step) of a restart file
+    (fullmodel/io/restart_file.cpp's layout)."""
     with open(path, 'rb') as f:
         b = f.read()
     if b[:8] != b'BELTRST1':
@@ -55,8 +60,8 @@ def restart_position(path):
     pos += 8
     for _ in range(2 * notes):
         string()
-    phase, _step, _start, step_count = struct.unpack_from('<iqdq', b, pos)
-    return phase, step_count
+    phase, in_phase, _start, step_count = struct.unpack_from('<iqdq', b, pos)
+    return phase, in_phase, step_count
 
 
 def datasets(path):
@@ -88,6 +93,7 @@ def compare(a, b):
     differ = [k for k in sorted(da) if da[k] != db[k]]
     if differ:
         return '%d of %d datasets differ, first %s' % (len(differ), len(da), differ[0])
+    compare.count = len(da)
     return ''
 
 
@@ -101,11 +107,15 @@ def main():
     ap.add_argument('--every', type=int, required=True, help='solver steps between restart files')
     ap.add_argument('--kill', action='append', default=[],
                     help='PHASE:STEP, where to kill the run (repeatable; default 0:1)')
+    ap.add_argument('--kill-in', action='append', default=[],
+                    help='PHASE:K, kill the run K steps into phase PHASE (repeatable)')
     ap.add_argument('--kill-after', action='append', type=float, default=[],
                     help='F: kill at the first restart file written after F x the unbroken '
                          "run's wall time (repeatable)")
     ap.add_argument('--unbroken-twice', action='store_true')
     ap.add_argument('--keep', action='store_true')
+    ap.add_argument('--save-unbroken', metavar='FILE',
+                    help="copy the unbroken run's HDF5 file to FILE (a slice's stored belt)")
     a = ap.parse_args()
 
     work = tempfile.mkdtemp(prefix='beltlab_resume_check_')
@@ -119,15 +129,19 @@ def main():
         subprocess.run(base + ['--out', full], check=True)
         unbroken_s = time.time() - t0
         print('unbroken run: %.1f s' % unbroken_s, flush=True)
+        if a.save_unbroken:
+            shutil.copyfile(full, a.save_unbroken)
         if a.unbroken_twice:
             subprocess.run(base + ['--out', again], check=True)
             d = compare(full, again)
-            print('second unbroken run: ' + (d or 'identical'), flush=True)
+            print('second unbroken run: ' + (d or 'identical (%d datasets)' % compare.count),
+                  flush=True)
             failed |= bool(d)
 
-        kills = [('step', k) for k in a.kill] + [('time', f) for f in a.kill_after]
+        kills = [('step', k) for k in a.kill] + [('in', k) for k in a.kill_in] + \
+            [('time', f) for f in a.kill_after]
         for how, kill in kills or [('step', '0:1')]:
-            kill_phase, kill_step = (int(v) for v in kill.split(':')) if how == 'step' else (0, 0)
+            kill_phase, kill_step = (int(v) for v in kill.split(':')) if how != 'time' else (0, 0)
             ckpt, resumed = os.path.join(work, 'run.restart'), os.path.join(work, 'resumed.h5')
             for f in (ckpt, resumed):
                 if os.path.exists(f):
@@ -137,9 +151,13 @@ def main():
                                          '--checkpoint', ckpt])
             while p.poll() is None:
                 if os.path.exists(ckpt):
-                    phase, step = restart_position(ckpt)
-                    late = os.path.getmtime(ckpt) >= started + kill * unbroken_s if how == 'time' \
-                        else phase >= kill_phase and step >= kill_step
+                    phase, in_phase, step = restart_position(ckpt)
+                    if how == 'time':
+                        late = os.path.getmtime(ckpt) >= started + kill * unbroken_s
+                    elif how == 'in':
+                        late = phase > kill_phase or (phase == kill_phase and in_phase >= kill_step)
+                    else:
+                        late = phase >= kill_phase and step >= kill_step
                     if late:
                         p.send_signal(signal.SIGKILL)
                         break
@@ -150,12 +168,15 @@ def main():
                       % (p.returncode, how, kill))
                 failed = True
                 continue
-            phase, step = restart_position(ckpt)
+            phase, in_phase, step = restart_position(ckpt)
+            killed_s = time.time() - started
             t0 = time.time()
             subprocess.run([a.beltlab, 'run', '--resume', ckpt, '--quiet'], check=True)
             d = compare(full, resumed)
-            print('killed by SIGKILL, restart file at phase %d, solver step %d; resumed in %.1f s: '
-                  '%s' % (phase, step, time.time() - t0, d or 'identical to the unbroken run'),
+            print('killed by SIGKILL after %.1f s, restart file at phase %d, step %d of the phase '
+                  '(solver step %d); resumed in %.1f s: %s'
+                  % (killed_s, phase, in_phase, step, time.time() - t0,
+                     d or 'identical to the unbroken run (%d datasets)' % compare.count),
                   flush=True)
             failed |= bool(d)
     finally:
