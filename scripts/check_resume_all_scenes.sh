@@ -15,8 +15,8 @@
 # docs/restart.md), chosen inside each phase of the shipped run: DEM scenes count DEM steps, the
 # trough coupled steps, the static scenes converged load increments.
 # repose and shear_cell run with seed 2: at seed 1 and 2 threads their unbroken runs stop at the
-# overlap guard (exit 4; the DEM's round-off differs between thread counts and seed 1 passes at
-# one thread only), so there is nothing to resume.
+# overlap guard (exit 4; the DEM's round-off differs between thread counts, and repose's seed 1
+# runs through at one thread), so there would be nothing to resume.
 set -uo pipefail
 if (($# < 1)); then
   echo "usage: $0 BELTLAB [SCENE ...]" >&2
