@@ -187,7 +187,7 @@ int run_design(const DesignArgs& a, const std::string& command_line) {
             "belt '" + summary.optimum().belt.name +
             "' is not the training's base belt: its run cannot join the training set, the "
             "reduced model was not refitted");
-      if (rom && !report.check->inside_interval && !a.quick && trust_region.max_rounds > 0) {
+      if (rom && !report.check->inside_interval && !a.quick) {
         // The run cannot join the training set: the trust region goes on with the reduced
         // model corrected by the full model's runs (the verification's run is its first).
         std::vector<std::string> outside_names;

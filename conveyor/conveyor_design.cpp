@@ -41,16 +41,6 @@ bool fail(std::string* why, const std::string& message) {
 // IsValid, and the bulk cross section it computes to check the trough (to_baseline_inputs
 // keeps it rather than computing it again).
 bool valid_design(const ConveyorDesign& design, std::string* why,
-                  baselines::TroughCrossSection* section);
-
-}  // namespace
-
-bool ConveyorDesign::IsValid(std::string* why) const {
-  return valid_design(*this, why, nullptr);
-}
-
-namespace {
-bool valid_design(const ConveyorDesign& design, std::string* why,
                   baselines::TroughCrossSection* section) {
   const Belt& belt = design.belt;
   const IdlerStation& station = design.station;
@@ -111,7 +101,12 @@ bool valid_design(const ConveyorDesign& design, std::string* why,
   }
   return true;
 }
+
 }  // namespace
+
+bool ConveyorDesign::IsValid(std::string* why) const {
+  return valid_design(*this, why, nullptr);
+}
 
 baselines::TroughGeometry ConveyorDesign::trough_geometry() const {
   baselines::TroughGeometry g;

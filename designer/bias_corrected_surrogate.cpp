@@ -49,8 +49,8 @@ void BiasCorrectedSurrogate::add_training_point(const std::vector<double>& x,
 }
 
 void BiasCorrectedSurrogate::refit() {
-  const double n = static_cast<double>(log_ratio_.size());
   if (log_ratio_.empty()) return;
+  const double n = static_cast<double>(log_ratio_.size());
   for (std::size_t i = 0; i < factor_.size(); ++i) {
     double mean = 0, noise = 0;
     for (std::size_t k = 0; k < log_ratio_.size(); ++k) {

@@ -380,10 +380,9 @@ CheckScene check_scene(const DesignFile& f, const ReducedConveyorModel* rom, boo
         f.check.template_file);
     c.scene = plan.scene;
     c.training_plan = !corrected && plan.fingerprint() == m.plan_fingerprint();
-    const std::string level = corrected ? "the plan " + name +
-                                              "'s [fidelity] (the model's "
-                                              "correction) on "
-                                        : "the training plan's [fidelity] on ";
+    const std::string level =
+        corrected ? "the plan " + name + "'s [fidelity] (the model's correction) on "
+                  : std::string("the training plan's [fidelity] on ");
     c.fidelity = plan.fingerprint() == (corrected ? fc.plan_fingerprint : m.plan_fingerprint())
                      ? level + "its template"
                      : level + c.source + ", which is not the template the plan was made with";

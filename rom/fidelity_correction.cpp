@@ -1,12 +1,12 @@
 #include "rom/fidelity_correction.hpp"
 
-#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "core/error.hpp"
-#include "core/normal_quantile.hpp"
 #include "rom/reduced_model.hpp"
 #include "rom/training_runs.hpp"
+#include "rom/validation.hpp"
 
 namespace beltlab::rom {
 
@@ -57,27 +57,31 @@ FidelityCorrection fit_fidelity_correction(const ReducedModel& model, const Trai
     o.log_sd = std::sqrt(o.log_sd);
 
     // The held-out runs: relative errors with and without the correction, and the coverage of
-    // the corrected 95 % interval of the observed value (the run's own noise included).
-    double se2 = 0, se2_alone = 0;
-    int inside = 0;
+    // the corrected 95 % interval of the observed value (the run's own noise included), in log.
+    std::vector<double> observed, corrected, alone, log_observed, log_corrected, variance;
     for (const auto& h : heldout) {
       if (!usable(*h.run)) continue;
       const double y = h.run->value[col];
       const OutputPrediction& p = h.predicted[j];
-      const double corrected = p.value * std::exp(o.log_factor);
-      const double e = corrected / y - 1, e_alone = p.value / y - 1;
-      se2 += e * e;
-      se2_alone += e_alone * e_alone;
-      o.heldout_max_relative_error = std::max(o.heldout_max_relative_error, std::abs(e));
+      observed.push_back(y);
+      alone.push_back(p.value);
+      corrected.push_back(p.value * std::exp(o.log_factor));
+      log_observed.push_back(std::log(y));
+      log_corrected.push_back(std::log(corrected.back()));
       const double noise = std::isfinite(h.run->std_error[col]) ? h.run->std_error[col] / y : 0.0;
-      const double sd = std::sqrt(p.log_sd * p.log_sd + o.added_log_variance() + noise * noise);
-      if (std::abs(std::log(y / corrected)) <= kZ95 * sd) ++inside;
-      ++o.heldout_runs;
+      variance.push_back(p.log_sd * p.log_sd + o.added_log_variance() + noise * noise);
     }
+    o.heldout_runs = static_cast<int>(observed.size());
     if (o.heldout_runs > 0) {
-      o.heldout_rms_relative_error = std::sqrt(se2 / o.heldout_runs);
-      o.heldout_rms_relative_error_uncorrected = std::sqrt(se2_alone / o.heldout_runs);
-      o.heldout_coverage_95 = static_cast<double>(inside) / o.heldout_runs;
+      std::tie(o.heldout_rms_relative_error, o.heldout_max_relative_error) =
+          relative_errors(corrected, observed);
+      o.heldout_rms_relative_error_uncorrected = relative_errors(alone, observed).first;
+      const auto eigen = [](const std::vector<double>& v) {
+        return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+      };
+      o.heldout_coverage_95 =
+          validation_metrics(eigen(log_observed), eigen(log_corrected), eigen(variance))
+              .coverage_95;
     }
     c.outputs.push_back(o);
   }

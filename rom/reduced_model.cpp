@@ -18,24 +18,6 @@ namespace beltlab::rom {
 namespace fs = std::filesystem;
 using namespace H5;
 
-namespace {
-
-/// The two-sided 95 % normal quantile.
-
-/// Relative errors |p - o| / o of predictions p against observations o (o > 0): RMS and max.
-std::pair<double, double> relative_errors(const std::vector<double>& predicted,
-                                          const std::vector<double>& observed) {
-  double s = 0, mx = 0;
-  for (size_t i = 0; i < observed.size(); ++i) {
-    const double e = std::abs(predicted[i] - observed[i]) / observed[i];
-    s += e * e;
-    mx = std::max(mx, e);
-  }
-  return {observed.empty() ? 0.0 : std::sqrt(s / observed.size()), mx};
-}
-
-}  // namespace
-
 ReducedModelOptions::ReducedModelOptions() {
   gp.kernel = Kernel::kMatern52;
   gp.mean_basis = MeanBasis::kLinear;  // the power-law correction of the baseline

@@ -1,5 +1,6 @@
 #include "validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -44,6 +45,17 @@ std::pair<double, double> wilson_interval(int k, int n, double z) {
   const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
   const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::pair<double, double> relative_errors(const std::vector<double>& predicted,
+                                          const std::vector<double>& observed) {
+  double s = 0, mx = 0;
+  for (size_t i = 0; i < observed.size(); ++i) {
+    const double e = std::abs(predicted[i] - observed[i]) / observed[i];
+    s += e * e;
+    mx = std::max(mx, e);
+  }
+  return {observed.empty() ? 0.0 : std::sqrt(s / observed.size()), mx};
 }
 
 ValidationMetrics validation_metrics(const Eigen::VectorXd& observed, const Eigen::VectorXd& mean,

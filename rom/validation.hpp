@@ -35,6 +35,11 @@ struct ValidationMetrics {
 ValidationMetrics validation_metrics(const Eigen::VectorXd& observed, const Eigen::VectorXd& mean,
                                      const Eigen::VectorXd& variance);
 
+/// Relative errors |p - o| / o of predictions p against observations o (o > 0): RMS and max
+/// (0 and 0 for none).
+std::pair<double, double> relative_errors(const std::vector<double>& predicted,
+                                          const std::vector<double>& observed);
+
 /// The Wilson score interval for k successes in n trials at the normal quantile z.
 std::pair<double, double> wilson_interval(int k, int n, double z = 1.959963984540054);
 
