@@ -3,6 +3,7 @@
 # (data/scenes/repose.toml: 3000 beads of 4 mm, 50 mm tube, 0.05 m/s lift), both heaps fitted by
 # the same code (`beltlab fit-repose`). Goal: within 1.5 deg. Same law (hertz, history, epsd2,
 # LIGGGHTS's viscoelastic damping), same dt and skin, fixed phase durations in both codes.
+# Both at the beads' 5 MPa of in.repose (the shipped file's beads have 10 MPa since 2026-12-24).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BELTLAB=${BELTLAB:-build/beltlab}
@@ -47,6 +48,7 @@ fi
 /usr/bin/time -f "beltlab wall %e s" $BELTLAB run data/scenes/repose.toml --threads 1 --quiet \
   --overwrite --out "$WORK/beltlab_heap.h5" --json "$WORK/beltlab_heap.json" \
   --set dem.dt=$DT --set dem.skin=$SKIN --set dem.contact.damping=viscoelastic \
+  --set materials.grit.youngs_modulus=5.0e6 \
   --set repose.rest_speed=1e-9 --set repose.settle_time=$FILL --set repose.heap_settle_time=$HEAP
 echo "--- beltlab heap, fitted by beltlab fit-repose"
 $BELTLAB fit-repose "$WORK/beltlab_heap.h5" --max-z $HC | tee "$WORK/fit_beltlab.txt"

@@ -14,9 +14,6 @@
 # Where to kill: --kill-in PHASE:K, K solver steps into phase PHASE (0-based, the phase lists of
 # docs/restart.md), chosen inside each phase of the shipped run: DEM scenes count DEM steps, the
 # trough coupled steps, the static scenes converged load increments.
-# repose and shear_cell run with seed 2: at seed 1 and 2 threads their unbroken runs stop at the
-# overlap guard (exit 4; the DEM's round-off differs between thread counts, and repose's seed 1
-# runs through at one thread), so there would be nothing to resume.
 set -uo pipefail
 if (($# < 1)); then
   echo "usage: $0 BELTLAB [SCENE ...]" >&2
@@ -51,7 +48,7 @@ want wall_friction && run wall_friction --every 100 --kill-in 0:5000 --kill-in 1
   --kill-in 2:10000 --unbroken-twice
 want bulk_density && run bulk_density --every 1000 --kill-in 0:6000 --kill-in 0:14000 \
   --unbroken-twice
-want repose && run repose --seed 2 --every 1000 --kill-in 0:8000 --kill-in 1:15000 \
+want repose && run repose --every 1000 --kill-in 0:8000 --kill-in 1:15000 \
   --kill-in 2:8000 --unbroken-twice
 want belt_span && run belt_span --every 1 --kill-in 0:1 --kill-in 1:1 --unbroken-twice
 want trough_empty && run trough_empty --every 1 --kill-in 0:1 --kill-in 1:1 --unbroken-twice
@@ -81,5 +78,5 @@ want pipe && run pipe --every 250 --kill-in 0:2000 --kill-in 8:500 --kill-in 9:5
 # The slow DEM scenes last, without a second unbroken run. The shear cell: compress (0),
 # pre-shear (1), unload (2), shear (3), then pre-shear, unload, shear at each further stress.
 want packing && run packing --every 1000 --kill-in 0:20000 --kill-in 1:3000
-want shear_cell && run shear_cell --seed 2 --every 1000 --kill-in 1:35000 --kill-in 3:17000
+want shear_cell && run shear_cell --every 1000 --kill-in 1:35000 --kill-in 3:17000
 exit $status

@@ -39,9 +39,12 @@ TEST_CASE("too small a heap is refused with a reason", "[repose]") {
 namespace {
 double repose_angle(double mu_s, double mu_r) {
   // A smaller heap than data/scenes/repose.toml (1500 beads of 4 mm from a 40 mm tube lifted at
-  // 0.1 m/s) so that each run takes seconds; the same seed and thread count for every run.
+  // 0.1 m/s) so that each run takes seconds; the same seed and thread count for every run. The
+  // beads at 5 MPa, at which the grids below were measured (the shipped file's 10 MPa, chosen for
+  // the margin of its taller column's pour to the overlap guard, takes 1.4x the steps).
   auto scene = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
                                      {{"repose.particles", "1500"},
+                                      {"materials.grit.youngs_modulus", "5.0e6"},
                                       {"repose.cylinder_radius", "0.02"},
                                       {"repose.lift_speed", "0.1"},
                                       {"repose.heap_settle_time", "0.5"},
@@ -78,6 +81,7 @@ TEST_CASE("the lift that stops once the tube has cleared the heap gives the full
   auto run = [](const char* lift) {
     auto scene = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
                                        {{"repose.particles", "1500"},
+                                        {"materials.grit.youngs_modulus", "5.0e6"},
                                         {"repose.cylinder_radius", "0.02"},
                                         {"repose.lift_speed", "0.1"},
                                         {"repose.heap_settle_time", "0.5"},
