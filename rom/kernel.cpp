@@ -74,12 +74,25 @@ void squared_distances(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen
 
 void covariance_rows(Kernel kernel, double sf2, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                      Eigen::MatrixXd* q) {
-  q->resize(a.rows(), b.rows());
-  for (Eigen::Index j = 0; j < b.rows(); ++j) {
-    auto column = q->col(j).array();
-    squared_distance_column(a, b, j, column);
-    correlation_of(kernel, column);
-    column *= sf2;
+  // A chunk of rows at a time, held in registers through the distance, the correlation and the
+  // product by sf2 (one store per entry instead of one per input dimension and per operation);
+  // the last, partial chunk is padded so that every entry takes the same vectorised path.
+  constexpr Eigen::Index kChunk = 64;
+  using Chunk = Eigen::Array<double, kChunk, 1>;
+  const Eigen::Index n = a.rows(), m = b.rows(), dim = a.cols();
+  q->resize(n, m);
+  Eigen::Matrix<double, kChunk, Eigen::Dynamic> rows_of_a(kChunk, dim);
+  for (Eigen::Index i0 = 0; i0 < n; i0 += kChunk) {
+    const Eigen::Index rows = std::min(kChunk, n - i0);
+    if (rows < kChunk) rows_of_a.setZero();
+    rows_of_a.topRows(rows) = a.middleRows(i0, rows);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      Chunk r = (rows_of_a.col(0).array() - b(j, 0)).square();
+      for (Eigen::Index d = 1; d < dim; ++d) r += (rows_of_a.col(d).array() - b(j, d)).square();
+      correlation_of(kernel, r);
+      r *= sf2;
+      q->col(j).segment(i0, rows) = r.head(rows).matrix();
+    }
   }
 }
 

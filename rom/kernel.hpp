@@ -35,9 +35,10 @@ void correlation_in_place(Kernel kernel, Eigen::MatrixXd& q);
 void squared_distances(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd* q);
 Eigen::MatrixXd squared_distances(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
 
-/// sf2 r(|a_i - b_j|^2) into q (n x m), column by column: the distances and the correlation of
-/// a column in one pass while it is in the L1 cache (the batch path's kernel matrix). Entry by
-/// entry the same arithmetic as squared_distances, correlation_in_place and the product by sf2.
+/// sf2 r(|a_i - b_j|^2) into q (n x m), in chunks of rows of a compile-time length: the
+/// distances, the correlation and the product by sf2 of a chunk in one pass (the batch path's
+/// kernel matrix). Entry by entry the same arithmetic as squared_distances, correlation_in_place
+/// and the product by sf2.
 void covariance_rows(Kernel kernel, double sf2, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                      Eigen::MatrixXd* q);
 
