@@ -14,9 +14,8 @@ const std::string rig = std::string(BELTLAB_SOURCE_DIR) + "/data/rigs/hettler_ri
 }  // namespace
 
 TEST_CASE("beltlab estimate prints Hettler's rig and writes JSON once", "[baselines][cli]") {
-  const fs::path dir = fs::temp_directory_path() / "beltlab_estimate_out";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const beltlab_test::ScratchDir scratch("beltlab_estimate_out");
+  const fs::path& dir = scratch.path;
   const std::string json = (dir / "e.json").string();
   auto r = run_beltlab("estimate " + rig + " --json " + json);
   REQUIRE(r.code == 0);

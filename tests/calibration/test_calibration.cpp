@@ -8,6 +8,7 @@
 #include <functional>
 #include <random>
 
+#include "../cli/cli_test_support.hpp"
 #include "calibration/calibration_report.hpp"
 #include "calibration/calibrator.hpp"
 #include "calibration/dem_simulator.hpp"
@@ -25,11 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("beltlab_calib_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+/// The test's folder, removed with its files at the end of the test.
+beltlab_test::ScratchDir scratch(const std::string& name) {
+  return beltlab_test::ScratchDir("beltlab_calib_test_" + name);
 }
 
 /// y_t = f_t(params) + N(0, noise_t^2), the noise drawn from the run's seed and parameters so

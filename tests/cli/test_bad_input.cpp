@@ -38,7 +38,8 @@ void truncate_copy(const fs::path& from, const fs::path& to) {
 }  // namespace
 
 TEST_CASE("fit-repose refuses a truncated HDF5 results file with a message", "[cli][bad_input]") {
-  const fs::path dir = fresh_dir("beltlab_bad_h5");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_bad_h5");
+  const std::filesystem::path& dir = scratch_dir.path;
   REQUIRE(run("run " + short_impact + " --out " + (dir / "r.h5").string()).code == 0);
   truncate_copy(dir / "r.h5", dir / "cut.h5");
   const auto r = run("fit-repose " + (dir / "cut.h5").string());
@@ -49,7 +50,8 @@ TEST_CASE("fit-repose refuses a truncated HDF5 results file with a message", "[c
 
 TEST_CASE("the calibration run store refuses a truncated HDF5 file with a message",
           "[calibration][bad_input]") {
-  const fs::path dir = fresh_dir("beltlab_bad_runs");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_bad_runs");
+  const std::filesystem::path& dir = scratch_dir.path;
   {
     beltlab::calibration::RunStore store(dir / "runs.h5", {"mu_s"}, false);
     beltlab::calibration::StoredRun run;
@@ -83,7 +85,8 @@ TEST_CASE("an output folder that cannot be written is refused before the run, na
     WARN("skipped the chmod 0555 folder case: running as root, who may write to any folder");
     return;
   }
-  const fs::path dir = fresh_dir("beltlab_read_only");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_read_only");
+  const std::filesystem::path& dir = scratch_dir.path;
   fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
   const auto r = run("run " + short_impact + " --json " + (dir / "r.json").string());
   fs::permissions(dir, fs::perms::owner_all);
@@ -103,7 +106,8 @@ TEST_CASE("particles larger than the repose cylinder are refused, naming the key
 TEST_CASE("fit-repose refuses a LIGGGHTS dump without an ATOMS header (fuzz regression)",
           "[cli][bad_input]") {
   // Found by fuzz_results_reader: the header was read past its end (std::out_of_range, abort).
-  const fs::path dir = fresh_dir("beltlab_bad_dump");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_bad_dump");
+  const std::filesystem::path& dir = scratch_dir.path;
   std::ofstream(dir / "cut.dump") << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n";
   const auto r = run("fit-repose " + (dir / "cut.dump").string());
   CHECK(r.code == 2);

@@ -30,9 +30,8 @@ TEST_CASE("a bad --set value exits 2 naming the key", "[cli]") {
 
 TEST_CASE("run writes HDF5 and JSON, refuses to overwrite them, replaces with --overwrite",
           "[cli]") {
-  const fs::path dir = fs::temp_directory_path() / "beltlab_cli_out";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const beltlab_test::ScratchDir scratch("beltlab_cli_out");
+  const fs::path& dir = scratch.path;
   const std::string out = (dir / "r.h5").string(), json = (dir / "r.json").string();
   const std::string base = "run " + scenes +
                            "impact.toml --set impact.duration=5e-5 --quiet --out " + out +

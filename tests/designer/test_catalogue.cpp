@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../cli/cli_test_support.hpp"
 #include "core/error.hpp"
 #include "designer/catalogue.hpp"
 
@@ -15,10 +16,9 @@ namespace {
 const std::string kBelts = std::string(BELTLAB_SOURCE_DIR) + "/data/belts/fabric_ep.toml";
 const std::string kIdlers = std::string(BELTLAB_SOURCE_DIR) + "/data/idlers/idler_classes.toml";
 
-// A catalogue file under the test's temporary directory.
+// A catalogue file in a folder of the test process, removed with it when the process ends.
 std::string write_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "beltlab_designer_catalogue";
-  std::filesystem::create_directories(dir);
+  static const beltlab_test::ScratchDir dir("beltlab_designer_catalogue");
   const auto path = dir / name;
   std::ofstream(path) << text;
   return path.string();

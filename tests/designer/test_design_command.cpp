@@ -50,7 +50,8 @@ conveyor::ConveyorDesign plan_base() {
 
 TEST_CASE("beltlab design: the main job's design file on a reduced model, its report once",
           "[designer][cli]") {
-  const fs::path dir = fresh_dir("beltlab_design_main");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_design_main");
+  const std::filesystem::path& dir = scratch_dir.path;
   const fs::path rom = write_rom(dir, "rom.h5", plan_base());
   const std::string out = (dir / "out").string();
   const auto r =
@@ -94,7 +95,8 @@ TEST_CASE("beltlab design: the main job's design file on a reduced model, its re
 
 TEST_CASE("beltlab design: bad input is named with exit 2, an infeasible space with exit 5",
           "[designer][cli]") {
-  const fs::path dir = fresh_dir("beltlab_design_bad");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_design_bad");
+  const std::filesystem::path& dir = scratch_dir.path;
   const fs::path rom = write_rom(dir, "rom.h5", plan_base());
   const std::string base = "design " + kDesign + " --no-check ";
   const std::string with_rom = base + "--rom " + rom.string() + " ";
@@ -146,7 +148,8 @@ TEST_CASE("beltlab design: the optimum checked by a full-model run (tiny trough)
           "[designer][cli]") {
   // The analytic baselines' optimum run in the tiny trough of the ROM's tests (40 mm grains,
   // 35 ms): the machinery of the check, not a physical verification.
-  const fs::path dir = fresh_dir("beltlab_design_check");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_design_check");
+  const std::filesystem::path& dir = scratch_dir.path;
   const std::string json = (dir / "d.json").string();
   const auto r = run_beltlab("design " + kDesign + " --json " + json +
                              " --set belt_choice.kind=\"continuous\" --set pareto.points=0" +

@@ -157,6 +157,7 @@ TEST_CASE("bad input: a Newton solve that does not converge names step, history 
   CHECK(msg.find("residual history") != std::string::npos);
   CHECK(msg.find("step '") != std::string::npos);
   CHECK(std::filesystem::exists(state));
+  std::filesystem::remove(state);
 }
 
 TEST_CASE("pipe_empty: ZG roll forces balance, VF0 roll reactions carry the belt weight", "[fem]") {

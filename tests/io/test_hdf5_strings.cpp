@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../cli/cli_test_support.hpp"
 #include "core/error.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
 #include "fullmodel/io/run_reader.hpp"
@@ -17,8 +18,10 @@ using namespace beltlab;
 namespace fs = std::filesystem;
 
 namespace {
+// A file of this name in a folder of the test process, removed with it when the process ends.
 fs::path fresh_file(const std::string& name) {
-  const fs::path f = fs::temp_directory_path() / name;
+  static const beltlab_test::ScratchDir dir("beltlab_test_hdf5_strings");
+  const fs::path f = dir / name;
   fs::remove(f);
   return f;
 }

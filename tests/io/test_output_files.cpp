@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../cli/cli_test_support.hpp"
 #include "core/error.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "fullmodel/io/run_reader.hpp"
@@ -31,10 +32,8 @@ io::RunRecord sample_record() {
 }  // namespace
 
 TEST_CASE("HDF5 results hold results with units, series and fields", "[io]") {
-  const fs::path dir = fs::temp_directory_path() / "beltlab_test_h5";
-  fs::create_directories(dir);
+  const beltlab_test::ScratchDir dir("beltlab_test_h5");
   const fs::path f = dir / "run.h5";
-  fs::remove(f);
   io::write_hdf5(sample_record(), {"beltlab test", "2026-01-01T00:00:00Z"}, f);
   H5::H5File h(f.string(), H5F_ACC_RDONLY);
   double v = 0;
@@ -52,7 +51,8 @@ TEST_CASE("HDF5 results hold results with units, series and fields", "[io]") {
   CHECK(h.nameExists("/fields/final/particles/radius"));
   // No temporary file is left behind (atomic write).
   int files = 0;
-  for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string()[0] == '.';
+  for (const auto& e : fs::directory_iterator(dir.path))
+    files += e.path().filename().string()[0] == '.';
   CHECK(files == 0);
 }
 
@@ -60,8 +60,8 @@ TEST_CASE("a results file read back (in the isolated reader) gives the record wr
   // io::read_hdf5 parses in a child process and hands the record back as an image: what comes
   // back is what was written (numbers as reals), from a file at a real path (the core driver
   // must not open that path instead of the image: a slice's belt file failed so).
-  const fs::path f = fs::temp_directory_path() / "beltlab_test_read_back.h5";
-  fs::remove(f);
+  const beltlab_test::ScratchDir dir("beltlab_test_read_back");
+  const fs::path f = dir / "run.h5";
   const io::RunRecord written = sample_record();
   io::write_hdf5(written, {"beltlab test", "2026-01-01T00:00:00Z"}, f);
   const io::RunRecord r = io::read_hdf5(f);
@@ -77,7 +77,8 @@ TEST_CASE("a results file read back (in the isolated reader) gives the record wr
 }
 
 TEST_CASE("existing outputs are refused without --overwrite", "[io]") {
-  const fs::path f = fs::temp_directory_path() / "beltlab_test_exists.json";
+  const beltlab_test::ScratchDir dir("beltlab_test_exists");
+  const fs::path f = dir / "r.json";
   std::ofstream(f) << "{}";
   CHECK_THROWS_AS(io::check_output_path(f, false, "--json"), OutputError);
   CHECK_NOTHROW(io::check_output_path(f, true, "--json"));

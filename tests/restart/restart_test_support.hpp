@@ -20,11 +20,12 @@ namespace fs = std::filesystem;
 namespace io = beltlab::io;
 namespace fullmodel = beltlab::fullmodel;
 
-/// `beltlab run` of a small heap: 300 beads, fill 0.04 s, lift at 0.1 m/s, heap up to 0.2 s; a
-/// few seconds at two threads. Its restart files at every 2000 steps are about 0.15 MB.
+/// `beltlab run` of a small heap: 300 beads at 5 MPa, fill 0.04 s, lift at 0.1 m/s, heap up to
+/// 0.2 s; a few seconds at two threads. Its restart files at every 2000 steps are about 0.15 MB.
 inline const std::string kSmallHeapRun =
     "run " + scenes +
-    "repose.toml --set repose.particles=300 --set repose.cylinder_radius=0.012 "
+    "repose.toml --set repose.particles=300 --set materials.grit.youngs_modulus=5.0e6 "
+    "--set repose.cylinder_radius=0.012 "
     "--set repose.cylinder_height=0.05 --set repose.settle_time=0.04 "
     "--set repose.lift_speed=0.1 --set repose.heap_settle_time=0.2 --threads 2 --quiet";
 

@@ -30,8 +30,10 @@ TEST_CASE("a run killed by SIGKILL and resumed gives the unbroken run's results 
           "[restart][cli]") {
   // A small heap: fill 0.04 s, lift 0.5 s at 0.1 m/s, heap up to 0.2 s; about 4 s per run.
   // Killed as soon as its first restart file (step 2000) exists: past the fill, a phase skipped.
+  // The beads at 5 MPa (the fill's 0.04 s is 1630 steps; at the shipped file's 10 MPa, 2311).
   CHECK(check_killed_and_resumed("repose.toml",
                                  {{"repose.particles", "300"},
+                                  {"materials.grit.youngs_modulus", "5.0e6"},
                                   {"repose.cylinder_radius", "0.012"},
                                   {"repose.cylinder_height", "0.05"},
                                   {"repose.settle_time", "0.04"},

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 
 #include "../cli/cli_test_support.hpp"
 #include "fullmodel/fem/belt_problem.hpp"
@@ -39,21 +40,23 @@ bool same_record(const io::RunRecord& a, const io::RunRecord& b) {
 }
 
 struct StaticRun {
-  io::RunRecord full;    // unbroken, with restart files
-  fs::path restart;      // the last one
-  io::RestartFile file;  // what it holds
+  std::shared_ptr<const beltlab_test::ScratchDir> dir;  // the run's folder, removed with the run
+  io::RunRecord full;                                   // unbroken, with restart files
+  fs::path restart;                                     // the last one
+  io::RestartFile file;                                 // what it holds
 };
 
 StaticRun run_with_restart_files(const std::string& scene_file,
                                  const std::vector<io::Override>& overrides, long long every,
                                  const std::string& dir_name) {
-  const fs::path dir = fresh_dir(dir_name);
+  auto scratch = std::make_shared<const beltlab_test::ScratchDir>(dir_name);
+  const std::filesystem::path& dir = scratch->path;
   auto scene = fullmodel::load_scene(scenes + scene_file, overrides);
   // One thread: the belt assembly adds in loop order (deterministic).
   fullmodel::RunOptions opt{.threads = 1};
   opt.checkpoint_every = every;
   opt.checkpoint_file = (dir / "run.restart").string();
-  StaticRun r{fullmodel::run_scene(scene, opt), opt.checkpoint_file, {}};
+  StaticRun r{scratch, fullmodel::run_scene(scene, opt), opt.checkpoint_file, {}};
   REQUIRE(fs::exists(r.restart));
   r.file = io::read_restart_file(r.restart);
   return r;

@@ -50,7 +50,8 @@ std::vector<double> fingerprint(const GaussianProcess& gp) {
 }  // namespace
 
 TEST_CASE("rom hdf5: a GP read back predicts bitwise as the one written", "[rom]") {
-  const fs::path dir = beltlab_test::fresh_dir("beltlab_rom_test_gp_round_trip");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_rom_test_gp_round_trip");
+  const std::filesystem::path& dir = scratch_dir.path;
   const GaussianProcess gp = small_gp();
   {
     H5::H5File f((dir / "rom.h5").string(), H5F_ACC_TRUNC);
@@ -75,7 +76,8 @@ TEST_CASE("rom hdf5: a GP read back predicts bitwise as the one written", "[rom]
 }
 
 TEST_CASE("rom hdf5: damaged and foreign groups give InputError naming the dataset", "[rom]") {
-  const fs::path dir = beltlab_test::fresh_dir("beltlab_rom_test_gp_damaged");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_rom_test_gp_damaged");
+  const std::filesystem::path& dir = scratch_dir.path;
   const GaussianProcess gp = small_gp();
   const std::string file = (dir / "rom.h5").string();
   // Writes the GP into a fresh file, lets `damage` change it, then reads it back.
@@ -159,7 +161,8 @@ TEST_CASE("rom hdf5: a co-kriging model read back predicts bitwise as the one wr
   CoKrigingOptions o;
   o.coarse.starts = o.difference.starts = 4;
   const CoKriging ck = CoKriging::fit(coarse, fine, o);
-  const fs::path dir = beltlab_test::fresh_dir("beltlab_rom_test_ck_round_trip");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_rom_test_ck_round_trip");
+  const std::filesystem::path& dir = scratch_dir.path;
   {
     H5::H5File f((dir / "rom.h5").string(), H5F_ACC_TRUNC);
     H5::Group g = f.createGroup("sag");

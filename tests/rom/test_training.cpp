@@ -55,7 +55,8 @@ std::string refusal(const fs::path& dir, const std::string& replace, const std::
 }  // namespace
 
 TEST_CASE("a training plan is checked key by key", "[rom]") {
-  const fs::path dir = fresh_dir("beltlab_plan_checks");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_plan_checks");
+  const std::filesystem::path& dir = scratch_dir.path;
   const rom::TrainingPlan ok = rom::read_training_plan(plan_with(dir, "", ""));
   CHECK(ok.variables.size() == 2);
   CHECK(ok.training_points().size() == 3);
@@ -83,7 +84,8 @@ TEST_CASE("a training plan is checked key by key", "[rom]") {
 }
 
 TEST_CASE("a killed training resumes to the runs file of an unbroken one", "[rom][restart]") {
-  const fs::path dir = fresh_dir("beltlab_train_resume");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_train_resume");
+  const std::filesystem::path& dir = scratch_dir.path;
   const fs::path plan = plan_with(dir, "", "");
   // The unbroken training.
   const auto full = run_beltlab("train " + plan.string() + " --out " + (dir / "full.h5").string());

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../cli/cli_test_support.hpp"
 #include "core/error.hpp"
 #include "fullmodel/fem/belt_mesh.hpp"
 #include "fullmodel/fullmodel.hpp"
@@ -28,11 +29,10 @@ namespace {
 
 const std::string kSource = BELTLAB_SOURCE_DIR;
 
-fs::path test_dir() {
-  const fs::path d =
-      fs::temp_directory_path() / ("beltlab_slice_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+// One folder per test process, removed with its files when the process ends.
+const fs::path& test_dir() {
+  static const beltlab_test::ScratchDir d("beltlab_slice_test");
+  return d.path;
 }
 
 // One thread throughout: the cases are small, and on a shared machine an oversubscribed OpenMP

@@ -22,8 +22,9 @@ namespace st = beltlab::stability;
 namespace {
 
 st::SuiteOptions suite_options() {
-  return {std::string(BELTLAB_SOURCE_DIR) + "/data/scenes",
-          std::filesystem::temp_directory_path() / "beltlab_stability_test", 1};
+  // One folder per test process, removed with its files when the process ends.
+  static const beltlab_test::ScratchDir work("beltlab_stability_test");
+  return {std::string(BELTLAB_SOURCE_DIR) + "/data/scenes", work.path, 1};
 }
 
 std::vector<std::string> quick_case_names() {
@@ -147,7 +148,8 @@ TEST_CASE("stability: the output guard refuses NaN and Inf", "[stability]") {
 TEST_CASE("stability: a DEM blow-up saves the particle state it names", "[stability]") {
   // The very soft bed of the case list, run through the public API: the message starts with
   // the diagnosis and ends with the absolute path of a CSV holding every particle.
-  const auto dir = beltlab_test::fresh_dir("beltlab_stability_state");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_stability_state");
+  const std::filesystem::path& dir = scratch_dir.path;
   const auto state = dir / "soft.csv";
   std::vector<io::Override> ov;
   for (const auto& s : st::find_case("very_soft_particles").overrides)
@@ -173,7 +175,8 @@ TEST_CASE("stability: a DEM blow-up saves the particle state it names", "[stabil
 }
 
 TEST_CASE("stability: beltlab check stability runs a case and reports it", "[stability][cli]") {
-  const auto dir = beltlab_test::fresh_dir("beltlab_check_cli");
+  const beltlab_test::ScratchDir scratch_dir("beltlab_check_cli");
+  const std::filesystem::path& dir = scratch_dir.path;
   const auto json = dir / "check.json";
   const auto r = beltlab_test::run_beltlab("check stability --case dt_too_large_70GPa --scenes " +
                                            beltlab_test::scenes + " --state-dir " +
