@@ -162,4 +162,11 @@ TEST_CASE("beltlab design: the optimum checked by a full-model run (tiny trough)
   CHECK_THAT(report, Contains("\"full_model\"") && Contains("\"std_error\"") &&
                          Contains("\"inside_interval\"") &&
                          Contains("\"kind\" : \"verification\""));
+  // The design the check ends on names its variables with units (the JSON's keys are sorted:
+  // the check's next key after full_model_design is inside_interval).
+  const auto from = report.find("\"full_model_design\"");
+  REQUIRE(from != std::string::npos);
+  const std::string design = report.substr(from, report.find("\"inside_interval\"", from) - from);
+  CHECK_THAT(design, Contains("\"idler_spacing\"") && Contains("\"trough.pretension\"") &&
+                         Contains("\"unit\" : \"m\""));
 }
