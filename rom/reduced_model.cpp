@@ -1,7 +1,10 @@
 #include "reduced_model.hpp"
 
+#include <array>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
@@ -384,9 +387,61 @@ ReducedModel ReducedModel::fit(const TrainingRuns& runs, const ReducedModelOptio
 
 namespace {
 
+// A member of a record stored as one double of a row (counts are ints in memory): one list of
+// columns per record serves its writing and its reading, so the two cannot drift apart.
+template <class T>
+using NumberColumn = std::variant<int T::*, double T::*>;
+
+template <class T, std::size_t N>
+void append_row(const T& record, const std::array<NumberColumn<T>, N>& columns,
+                std::vector<double>& row) {
+  for (const auto& c : columns)
+    std::visit([&](auto member) { row.push_back(static_cast<double>(record.*member)); }, c);
+}
+
+template <class T, std::size_t N>
+T record_of_row(const double* row, const std::array<NumberColumn<T>, N>& columns) {
+  T record;
+  for (std::size_t i = 0; i < N; ++i)
+    std::visit(
+        [&](auto member) {
+          using Value = std::remove_reference_t<decltype(record.*member)>;
+          record.*member = static_cast<Value>(row[i]);
+        },
+        columns[i]);
+  return record;
+}
+
+// outputs/NAME/validation, in the file's order.
+const std::array<NumberColumn<OutputValidation>, 16> kValidationColumns{
+    &OutputValidation::training_runs,
+    &OutputValidation::heldout_runs,
+    &OutputValidation::cv_rms_relative_error,
+    &OutputValidation::cv_max_relative_error,
+    &OutputValidation::heldout_rms_relative_error,
+    &OutputValidation::heldout_max_relative_error,
+    &OutputValidation::baseline_heldout_rms_relative_error,
+    &OutputValidation::baseline_cv_rms_relative_error,
+    &OutputValidation::coverage_n,
+    &OutputValidation::coverage_95,
+    &OutputValidation::coverage_95_low,
+    &OutputValidation::coverage_95_high,
+    &OutputValidation::heldout_coverage_95,
+    &OutputValidation::rms_standardised_residual,
+    &OutputValidation::interval_scale,
+    &OutputValidation::coverage_95_unscaled};
+
 // Per output in the file's fidelity_correction/outputs: runs, log factor, log sd, held-out runs,
 // held-out RMS and max relative error, the uncorrected RMS, held-out coverage.
-constexpr size_t kFidelityColumns = 8;
+const std::array<NumberColumn<OutputFidelityCorrection>, 8> kFidelityColumns{
+    &OutputFidelityCorrection::runs,
+    &OutputFidelityCorrection::log_factor,
+    &OutputFidelityCorrection::log_sd,
+    &OutputFidelityCorrection::heldout_runs,
+    &OutputFidelityCorrection::heldout_rms_relative_error,
+    &OutputFidelityCorrection::heldout_max_relative_error,
+    &OutputFidelityCorrection::heldout_rms_relative_error_uncorrected,
+    &OutputFidelityCorrection::heldout_coverage_95};
 
 void write_model(H5File& f, const ReducedModel& m, const std::vector<std::string>& design_keys,
                  const std::vector<double>& design_values, const std::string& plan_text,
@@ -412,25 +467,10 @@ void write_model(H5File& f, const ReducedModel& m, const std::vector<std::string
     Group g = outs.createGroup(o.output.name);
     io::write_string_attribute(g, "unit", o.output.unit);
     io::write_string_attribute(g, "baseline", baseline_name(o.output.baseline));
-    const OutputValidation& v = o.validation;
-    const std::vector<double> metrics = {static_cast<double>(v.training_runs),
-                                         static_cast<double>(v.heldout_runs),
-                                         v.cv_rms_relative_error,
-                                         v.cv_max_relative_error,
-                                         v.heldout_rms_relative_error,
-                                         v.heldout_max_relative_error,
-                                         v.baseline_heldout_rms_relative_error,
-                                         v.baseline_cv_rms_relative_error,
-                                         static_cast<double>(v.coverage_n),
-                                         v.coverage_95,
-                                         v.coverage_95_low,
-                                         v.coverage_95_high,
-                                         v.heldout_coverage_95,
-                                         v.rms_standardised_residual,
-                                         v.interval_scale,
-                                         v.coverage_95_unscaled};
+    std::vector<double> metrics;
+    append_row(o.validation, kValidationColumns, metrics);
     io::write_numbers(g, "validation", metrics, 1, PredType::NATIVE_DOUBLE, "-");
-    io::write_string_dataset(g, "fit_report", v.fit_report);
+    io::write_string_dataset(g, "fit_report", o.validation.fit_report);
     Group gp = g.createGroup("gp");
     write_gaussian_process(gp, o.gp);
   }
@@ -443,12 +483,8 @@ void write_model(H5File& f, const ReducedModel& m, const std::vector<std::string
   io::write_string_attribute(fc, "plan_fingerprint", c.plan_fingerprint);
   io::write_string_dataset(fc, "plan_toml", c.plan_text);
   std::vector<double> table;
-  for (const auto& o : c.outputs)
-    table.insert(table.end(), {static_cast<double>(o.runs), o.log_factor, o.log_sd,
-                               static_cast<double>(o.heldout_runs), o.heldout_rms_relative_error,
-                               o.heldout_max_relative_error,
-                               o.heldout_rms_relative_error_uncorrected, o.heldout_coverage_95});
-  io::write_numbers(fc, "outputs", table, kFidelityColumns, PredType::NATIVE_DOUBLE, "-");
+  for (const auto& o : c.outputs) append_row(o, kFidelityColumns, table);
+  io::write_numbers(fc, "outputs", table, kFidelityColumns.size(), PredType::NATIVE_DOUBLE, "-");
 }
 
 // The fidelity_correction group of a model file (write_model's layout).
@@ -462,20 +498,12 @@ FidelityCorrection read_fidelity_correction(Group fc, const std::string& what,
     throw InputError(what + ": fidelity_correction/plan_toml is not one string");
   c.plan_text = text[0];
   const auto t = io::read_numbers<double>(fc, "outputs", PredType::NATIVE_DOUBLE);
-  if (t.size() != kFidelityColumns * outputs.size())
+  const size_t columns = kFidelityColumns.size();
+  if (t.size() != columns * outputs.size())
     throw InputError(what + ": fidelity_correction/outputs does not hold " +
-                     std::to_string(kFidelityColumns) + " values per output");
+                     std::to_string(columns) + " values per output");
   for (size_t j = 0; j < outputs.size(); ++j) {
-    const double* r = t.data() + j * kFidelityColumns;
-    OutputFidelityCorrection o;
-    o.runs = static_cast<int>(r[0]);
-    o.log_factor = r[1];
-    o.log_sd = r[2];
-    o.heldout_runs = static_cast<int>(r[3]);
-    o.heldout_rms_relative_error = r[4];
-    o.heldout_max_relative_error = r[5];
-    o.heldout_rms_relative_error_uncorrected = r[6];
-    o.heldout_coverage_95 = r[7];
+    const OutputFidelityCorrection o = record_of_row(t.data() + j * columns, kFidelityColumns);
     if (!(o.runs >= 3) || !std::isfinite(o.log_factor) || !(o.log_sd >= 0))
       throw InputError(what + ": fidelity_correction of '" + outputs[j].output.name +
                        "': runs >= 3, a finite factor and a standard deviation >= 0 needed");
@@ -539,25 +567,10 @@ ReducedModel ReducedModel::read(const fs::path& file) {
       if (io::read_string_attribute(g, "baseline") != baseline_name(mo.baseline))
         throw InputError(what + ": output '" + name + "' has another baseline than this beltlab's");
       const auto metrics = io::read_numbers<double>(g, "validation", PredType::NATIVE_DOUBLE);
-      if (metrics.size() != 16)
-        throw InputError(what + ": outputs/" + name + "/validation does not hold 16 values");
-      OutputValidation v;
-      v.training_runs = static_cast<int>(metrics[0]);
-      v.heldout_runs = static_cast<int>(metrics[1]);
-      v.cv_rms_relative_error = metrics[2];
-      v.cv_max_relative_error = metrics[3];
-      v.heldout_rms_relative_error = metrics[4];
-      v.heldout_max_relative_error = metrics[5];
-      v.baseline_heldout_rms_relative_error = metrics[6];
-      v.baseline_cv_rms_relative_error = metrics[7];
-      v.coverage_n = static_cast<int>(metrics[8]);
-      v.coverage_95 = metrics[9];
-      v.coverage_95_low = metrics[10];
-      v.coverage_95_high = metrics[11];
-      v.heldout_coverage_95 = metrics[12];
-      v.rms_standardised_residual = metrics[13];
-      v.interval_scale = metrics[14];
-      v.coverage_95_unscaled = metrics[15];
+      if (metrics.size() != kValidationColumns.size())
+        throw InputError(what + ": outputs/" + name + "/validation does not hold " +
+                         std::to_string(kValidationColumns.size()) + " values");
+      OutputValidation v = record_of_row(metrics.data(), kValidationColumns);
       if (!(std::isfinite(v.interval_scale) && v.interval_scale >= 1))
         throw InputError(what + ": outputs/" + name + "/validation's interval scale " +
                          number_text(v.interval_scale) + " is not a number >= 1");
