@@ -5,7 +5,7 @@
 # evaluation/ and the full model's public API.
 add_library(beltlab_rom STATIC
   adaptive.cpp gaussian_process.cpp gaussian_process_hdf5.cpp hdf5_arrays.cpp kernel.cpp
-  marginal_likelihood.cpp mean_basis.cpp multi_fidelity.cpp training_data.cpp
+  marginal_likelihood.cpp mean_basis.cpp multi_fidelity.cpp posterior_rows.cpp training_data.cpp
   unit_cube_scaling.cpp validation.cpp
   adaptive_training.cpp output_baselines.cpp reduced_model.cpp rom_reports.cpp trainer.cpp
   training_plan.cpp training_runs.cpp fidelity_correction.cpp)

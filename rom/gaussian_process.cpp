@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/thread_scope.hpp"
 #include "rom/enum_names.hpp"
+#include "rom/posterior_rows.hpp"
 #include "sampling/sobol.hpp"
 
 namespace beltlab::rom {
@@ -355,7 +356,7 @@ GaussianProcess::GaussianProcess(GaussianProcessState state) : state_(std::move(
   scaled_x_t_ = scaled_x_.transpose();
   const auto lower = l.triangularView<Eigen::Lower>();
   whitened_basis_ = lower.solve(state_.h);
-  // L^-T, for the batch path: v_i^T = k_i^T L^-T as one matrix product per block, which runs
+  // L^-T, for the batch path: v_i^T = k_i^T L^-T as a product (posterior_rows.hpp), which runs
   // several times faster than the blocked triangular solve for the N of a ROM (a few dozen), at
   // the accuracy of a triangular inverse (the error of each v grows with cond(L), not cond(K)).
   inverse_cholesky_t_ = lower.solve(Eigen::MatrixXd::Identity(l.rows(), l.cols())).transpose();
@@ -498,23 +499,29 @@ void GaussianProcess::predict_block(const Eigen::Ref<const Eigen::MatrixXd>& x, 
 void GaussianProcess::block(const Eigen::Ref<const Eigen::MatrixXd>& x, const Eigen::MatrixXd& hb,
                             BlockWorkspace& w, Eigen::Ref<Eigen::VectorXd> mean,
                             Eigen::Ref<Eigen::VectorXd> latent_variance) const {
-  const Eigen::Index p = basis_size();
   const double sf2 = state_.hyperparameters.signal_variance;
-  // The block's rows are k_i^T, then v_i^T = (L^-1 k_i)^T (eqs. 2.41 and 2.42 as in
-  // predict_point, for the block's points at once); the basis term's z_i^T = (L_A^-1 (h_i -
-  // W^T v_i))^T = h_i^T L_A^-T - v_i^T (W L_A^-T), with both factors formed once.
-  w.scaled.noalias() = x * inv_length_.asDiagonal();
+  // The block's rows padded with zero points to whole chunks of posterior_rows (their values
+  // are computed and dropped), then its kernel rows k_i^T and eqs. 2.41 and 2.42 as in
+  // predict_point, for the block's points at once (posterior_rows.hpp).
+  const Eigen::Index rows = x.rows(), p = basis_size();
+  const Eigen::Index padded =
+      (rows + kPosteriorChunkRows - 1) / kPosteriorChunkRows * kPosteriorChunkRows;
+  w.scaled.resize(padded, x.cols());
+  w.scaled.topRows(rows).noalias() = x * inv_length_.asDiagonal();
+  w.scaled.bottomRows(padded - rows).setZero();
+  w.padded_basis.resize(padded, p);
+  w.padded_basis.topRows(rows) = hb;
+  w.padded_basis.bottomRows(padded - rows).setZero();
   covariance_rows(state_.kernel, sf2, w.scaled, scaled_x_, &w.k);
-  mean.noalias() = w.k * state_.alpha;
-  if (p > 0) mean.noalias() += hb * state_.beta;
-  w.v.noalias() = w.k * inverse_cholesky_t_.triangularView<Eigen::Upper>();
-  latent_variance = (sf2 - w.v.rowwise().squaredNorm().array()).matrix();
-  if (p > 0) {
-    w.z.noalias() = hb * inverse_basis_cholesky_t_;
-    w.z.noalias() -= w.v * whitened_basis_solved_;
-    latent_variance += w.z.rowwise().squaredNorm();
-  }
-  latent_variance = latent_variance.cwiseMax(0.0);
+  w.mean.resize(padded);
+  w.latent_variance.resize(padded);
+  const PosteriorFactors factors{state_.alpha,           state_.beta,
+                                 inverse_cholesky_t_,    inverse_basis_cholesky_t_,
+                                 whitened_basis_solved_, sf2};
+  posterior_rows(factors, w.k, w.padded_basis, w.v, w.mean, w.latent_variance);
+  mean = w.mean.head(rows);
+  // Round-off can leave a variance a little below zero at a noise-free training point.
+  latent_variance = w.latent_variance.head(rows).cwiseMax(0.0);
 }
 
 PredictionGradient GaussianProcess::predict_gradient(const Eigen::VectorXd& x) const {

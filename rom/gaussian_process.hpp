@@ -126,14 +126,15 @@ class GaussianProcess {
   Prediction predict(const Eigen::VectorXd& x) const;
   /// One point with its basis row h(x) (MeanBasis::kExplicit).
   Prediction predict(const Eigen::VectorXd& x, const Eigen::VectorXd& h) const;
-  /// The rows of x (M x D) in blocks (matrix products and triangular solves on many points at
-  /// once); built-in basis, or explicit with h (M x P).
+  /// The rows of x (M x D) in blocks of many points at once (the kernel rows, then
+  /// posterior_rows.hpp); built-in basis, or explicit with h (M x P).
   BatchPrediction predict_batch(const Eigen::MatrixXd& x) const;
   BatchPrediction predict_batch(const Eigen::MatrixXd& x, const Eigen::MatrixXd& h) const;
   /// The buffers of predict_block, kept by a caller that predicts many blocks (no allocation
   /// after the first block).
   struct BlockWorkspace {
-    Eigen::MatrixXd scaled, k, v, hb, z;
+    Eigen::MatrixXd scaled, k, v, hb, padded_basis;  // v: posterior_rows' scratch
+    Eigen::VectorXd mean, latent_variance;
   };
   /// Rows per block that keep a block's kernel matrix (rows x N doubles) in the L2 cache.
   static constexpr Eigen::Index kBlockRows = 256;

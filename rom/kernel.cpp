@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "rom/enum_names.hpp"
+#include "rom/vector_exponential.hpp"
 
 namespace beltlab::rom {
 
@@ -61,6 +62,23 @@ void squared_distance_column(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
   column = (a.col(0).array() - b(j, 0)).square();
   for (Eigen::Index d = 1; d < a.cols(); ++d) column += (a.col(d).array() - b(j, d)).square();
 }
+
+// sf2 r(q) of a chunk in place, with the division-free exponential (vector_exponential.hpp):
+// the formula of correlation_of, its exponential within 1 ulp of Eigen's.
+template <class Chunk>
+void covariance_of_chunk(Kernel kernel, double sf2, Chunk& a) {
+  if (kernel == Kernel::kSquaredExponential) {
+    a *= -0.5;
+    exp_in_place(a.data(), a.size());
+    a *= sf2;
+    return;
+  }
+  Chunk t = kSqrt5 * a.sqrt();
+  a = -t;
+  exp_in_place(a.data(), a.size());
+  a = (1.0 + t + t.square() * kThird) * a;
+  a *= sf2;
+}
 }  // namespace
 
 void correlation_in_place(Kernel kernel, Eigen::MatrixXd& q) {
@@ -89,8 +107,7 @@ void covariance_rows(Kernel kernel, double sf2, const Eigen::MatrixXd& a, const 
     for (Eigen::Index j = 0; j < m; ++j) {
       Chunk r = (rows_of_a.col(0).array() - b(j, 0)).square();
       for (Eigen::Index d = 1; d < dim; ++d) r += (rows_of_a.col(d).array() - b(j, d)).square();
-      correlation_of(kernel, r);
-      r *= sf2;
+      covariance_of_chunk(kernel, sf2, r);
       q->col(j).segment(i0, rows) = r.head(rows).matrix();
     }
   }

@@ -38,7 +38,9 @@ Eigen::MatrixXd squared_distances(const Eigen::MatrixXd& a, const Eigen::MatrixX
 /// sf2 r(|a_i - b_j|^2) into q (n x m), in chunks of rows of a compile-time length: the
 /// distances, the correlation and the product by sf2 of a chunk in one pass (the batch path's
 /// kernel matrix). Entry by entry the same arithmetic as squared_distances, correlation_in_place
-/// and the product by sf2.
+/// and the product by sf2 but for the exponential: the division-free one of
+/// vector_exponential.hpp, within 1 ulp of Eigen's (the fit's kernel matrices keep Eigen's, so
+/// that a fit does not depend on this path).
 void covariance_rows(Kernel kernel, double sf2, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                      Eigen::MatrixXd* q);
 

@@ -154,6 +154,34 @@ TEST_CASE("GP: gradients of the mean and sd against central differences; batch =
   }
 }
 
+TEST_CASE("GP: the batch path = the single points for every basis and kernel", "[rom]") {
+  // The batch path's own arithmetic (posterior_rows: chunks of 16 points, padded) against the
+  // single point's triangular solves, for each built-in basis (P = 0, 1, D + 1), at random points
+  // and at the training points themselves, where the latent variance is the difference of two
+  // nearly equal terms. 37 points: two whole chunks and a padded one.
+  const MeanBasis basis = GENERATE(MeanBasis::kZero, MeanBasis::kConstant, MeanBasis::kLinear);
+  const Kernel kernel = GENERATE(Kernel::kMatern52, Kernel::kSquaredExponential);
+  auto f = [](const Eigen::VectorXd& x) { return std::sin(5 * x[0]) + x[1] * x[2]; };
+  const TrainingData d = test::sample(f, 21, 3, 0.01, 5, true);
+  const GaussianProcess gp =
+      GaussianProcess::condition(d, kernel, basis, hyper(0.7, {0.3, 0.5, 0.8}, 1e-4));
+  Eigen::MatrixXd xs(37, 3);
+  xs.topRows(16) = sampling::sobol_points(16, 3);
+  xs.bottomRows(21) = d.x;
+  const BatchPrediction b = gp.predict_batch(xs);
+  for (Eigen::Index i = 0; i < xs.rows(); ++i) {
+    const Prediction p = gp.predict(xs.row(i).transpose());
+    INFO(kernel_name(kernel) << ", basis " << static_cast<int>(basis) << ", point " << i);
+    // The two paths round differently (another order of the same products, an exponential
+    // within 1 ulp): up to 1e-15 here (1e-16 fails in most points, so the check is not
+    // vacuous). 1e-13, some 150 ulps of the signal variance 0.7, leaves room for another
+    // compiler's rounding and is 1e-9 of the latent variance at the training points (2e-4).
+    // epsilon(0): Approx's default relative 1.2e-5 would hide any difference.
+    CHECK(b.mean[i] == Approx(p.mean).epsilon(0).margin(1e-13));
+    CHECK(b.latent_variance[i] == Approx(p.latent_variance).epsilon(0).margin(1e-13));
+  }
+}
+
 TEST_CASE("GP: Branin recovered from noisy runs to below their noise", "[rom]") {
   // 80 runs of Branin (range 0.4 ... 308) with noise sd 2, each run's noise variance given.
   const double noise_sd = 2.0;
