@@ -30,6 +30,18 @@ def ok_points(table):
     return [p for p in table["points"] if "outputs" in p]
 
 
+def finish(fig, ax, folder, name, xlabel, ylabel, title, **legend):
+    """Labels, title, grid and a legend (matplotlib's legend arguments, none: no legend) on ax,
+    then fig as folder/name."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    if legend:
+        ax.legend(**legend)
+    save(fig, folder, name)
+
+
 def plot_seed000(table, folder):
     pts = ok_points(table)
     for case in sorted({p["case"] for p in pts}):
@@ -42,13 +54,10 @@ def plot_seed000(table, folder):
         for k in range(6):
             f = [p["outputs"]["middle_panel_normal_N"][k] for p in cp]
             ax.plot(angles, f, marker="o", label=f"roll {k} ({-90 + 60 * k:+d} deg)")
-        ax.set_xlabel("pipe rotation angle (overlap from the top), deg")
-        ax.set_ylabel("roll normal force, N")
-        ax.set_title(f"seed 000, case {case}: middle panel ({table['variant']})")
         ax.set_xticks(range(0, 361, 30))
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, ncol=2)
-        save(fig, folder, f"seed000_{case}_roll_forces.png")
+        finish(fig, ax, folder, f"seed000_{case}_roll_forces.png",
+               "pipe rotation angle (overlap from the top), deg", "roll normal force, N",
+               f"seed 000, case {case}: middle panel ({table['variant']})", fontsize=7, ncol=2)
 
 
 def plot_seed001(table, folder, h5_file):
@@ -73,12 +82,8 @@ def plot_seed001(table, folder, h5_file):
     if pts:
         ax.axhline(pts[0]["outputs"].get("krause_hettler_load_ratio", float("nan")), color="k",
                    ls="--", label="Krause-Hettler")
-    ax.set_xlabel("belt speed v, m/s")
-    ax.set_ylabel("load ratio F_middle / F_side")
-    ax.set_title(f"seed 001 fig. 3: load ratio ({variant})")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    save(fig, folder, "seed001_load_ratio.png")
+    finish(fig, ax, folder, "seed001_load_ratio.png", "belt speed v, m/s",
+           "load ratio F_middle / F_side", f"seed 001 fig. 3: load ratio ({variant})", fontsize=7)
 
     # Against Krause-Hettler at the bed's own load where the study has it (the bed weighs less
     # than the DIN section; scripts/seed001_findings.py), else at the section's.
@@ -96,13 +101,9 @@ def plot_seed001(table, folder, h5_file):
     ax.axhline(1.0, color="k", lw=0.8)
     ax.axhspan(1.03, 1.11, color="C0", alpha=0.1, label="seed 001: middle +3 ... 11 %")
     ax.axhspan(0.60, 0.75, color="C1", alpha=0.1, label="seed 001: side inner -25 ... 40 %")
-    ax.set_xlabel("belt speed v, m/s")
-    ax.set_ylabel("coupled / Krause-Hettler" + (" at the bed's load" if at_bed else
-                                                 " (full DIN section)"))
-    ax.set_title(f"seed 001: roll forces against Krause-Hettler ({variant})")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=6, ncol=2)
-    save(fig, folder, "seed001_roll_forces_vs_krause_hettler.png")
+    finish(fig, ax, folder, "seed001_roll_forces_vs_krause_hettler.png", "belt speed v, m/s",
+           "coupled / Krause-Hettler" + (" at the bed's load" if at_bed else " (full DIN section)"),
+           f"seed 001: roll forces against Krause-Hettler ({variant})", fontsize=6, ncol=2)
 
     for x_key, group_key, groups, xlabel, name, scale in (
             ("pretension_N", "belt_speed_m_s", speeds, "pretension Fpre, kN", "fpre", 1e-3),
@@ -114,24 +115,17 @@ def plot_seed001(table, folder, h5_file):
             ax.plot([v * scale for v in x], y, marker="o", color=f"C{i}", label="coupled, " + lab)
             x, y = series(x_key, group_key, g, o("hettler_bulk_flexure_N"))
             ax.plot([v * scale for v in x], y, ls="--", color=f"C{i}", label="Hettler eq. (4), " + lab)
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel("bulk flexure resistance per idler spacing, N")
-        ax.set_title(f"seed 001 figs. 9-10 ({variant})")
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=6, ncol=2)
-        save(fig, folder, f"seed001_flexure_vs_{name}.png")
+        finish(fig, ax, folder, f"seed001_flexure_vs_{name}.png", xlabel,
+               "bulk flexure resistance per idler spacing, N", f"seed 001 figs. 9-10 ({variant})",
+               fontsize=6, ncol=2)
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for v in speeds:
         x, y = series("pretension_N", "belt_speed_m_s", v, o("sag_ratio"))
         ax.plot([a / 1e3 for a in x], y, marker="o", label=f"v {v:g} m/s")
     ax.axhline(0.02, color="k", ls="--", label="sag ratio 0.02 (Hettler's eq. validity)")
-    ax.set_xlabel("pretension Fpre, kN")
-    ax.set_ylabel("sag ratio z_max / lT")
-    ax.set_title(f"seed 001: sag ratio ({variant})")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    save(fig, folder, "seed001_sag_ratio.png")
+    finish(fig, ax, folder, "seed001_sag_ratio.png", "pretension Fpre, kN", "sag ratio z_max / lT",
+           f"seed 001: sag ratio ({variant})", fontsize=7)
     if slices:
         plot_seed001_slices(table, slices, folder, h5_file)
 
@@ -157,12 +151,9 @@ def plot_seed001_slices(table, slices, folder, h5_file):
                 ax.plot(g["t_norm"][:], g["fx"][:], label=f"Fpre {F / 1e3:g} kN")
             ax.axhline(0, color="k", lw=0.8)
             ax.axvspan(0.87, 0.90, color="C3", alpha=0.15, label="seed 001: peak at 0.87-0.9")
-            ax.set_xlabel("t_norm = position / lT")
-            ax.set_ylabel("summed x contact force on the belt Fx, N")
-            ax.set_title(f"seed 001 figs. 5-8: slice at v = {v:g} m/s ({variant})")
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7)
-            save(fig, folder, f"seed001_slice_fx_v{v:g}.png")
+            finish(fig, ax, folder, f"seed001_slice_fx_v{v:g}.png", "t_norm = position / lT",
+                   "summed x contact force on the belt Fx, N",
+                   f"seed 001 figs. 5-8: slice at v = {v:g} m/s ({variant})", fontsize=7)
     ref = [p for p in slices if c(p, "belt_speed_m_s") == 1.0 and c(p, "pretension_N") == 20e3]
     if not ref:
         return
@@ -180,12 +171,9 @@ def plot_seed001_slices(table, slices, folder, h5_file):
                     color=f"C{i}", label="slice, " + lab)
             ax.plot(x, [p["outputs"].get("hettler_bulk_flexure_resistance_N", float("nan")) / h0
                         for p in sel], ls="--", color=f"C{i}", label="Hettler eq. (4), " + lab)
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel("F_Norm (peak / peak at v = 1 m/s, Fpre = 20 kN)")
-        ax.set_title(f"seed 001 figs. 9-10: F_Norm ({variant})")
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=6, ncol=2)
-        save(fig, folder, f"seed001_fnorm_vs_{name}.png")
+        finish(fig, ax, folder, f"seed001_fnorm_vs_{name}.png", xlabel,
+               "F_Norm (peak / peak at v = 1 m/s, Fpre = 20 kN)",
+               f"seed 001 figs. 9-10: F_Norm ({variant})", fontsize=6, ncol=2)
 
 
 def plot_file_study(table, folder):
@@ -219,13 +207,8 @@ def plot_file_study(table, folder):
             if any(len(v) > 1 for v in by_x.values()):
                 ax.plot([x for x in xs for _ in by_x[x]], [y for x in xs for y in by_x[x]],
                         ls="none", marker=".", color=f"C{i % 10}", alpha=0.5)
-        ax.set_xlabel(x_axis["key"] + unit_text(x_axis))
-        ax.set_ylabel(out)
-        ax.set_title(f"{table['study']}: {out}")
-        ax.grid(True, alpha=0.3)
-        if line_axes:
-            ax.legend(fontsize=7)
-        save(fig, folder, f"{table['study']}_{out}.png")
+        finish(fig, ax, folder, f"{table['study']}_{out}.png", x_axis["key"] + unit_text(x_axis),
+               out, f"{table['study']}: {out}", **({"fontsize": 7} if line_axes else {}))
 
 
 def main():
