@@ -2,34 +2,22 @@
 
 #include <cmath>
 
+#include "core/enum_names.hpp"
+#include "core/known_names.hpp"
 #include "input_checks.hpp"
 
 namespace beltlab::baselines {
 
+// In the order of StressState (Active, Passive, AtRest, Hydrostatic, Custom).
+constexpr const char* kStressStates[] = {"active", "passive", "at_rest", "hydrostatic", "custom"};
+
 StressState stress_state_from_name(const std::string& name) {
-  if (name == "active") return StressState::Active;
-  if (name == "passive") return StressState::Passive;
-  if (name == "at_rest") return StressState::AtRest;
-  if (name == "hydrostatic") return StressState::Hydrostatic;
-  if (name == "custom") return StressState::Custom;
-  throw InputError("stress_state = \"" + name +
-                   "\" is not one of: active, passive, at_rest, hydrostatic, custom");
+  if (const auto s = value_named<StressState>(name, kStressStates)) return *s;
+  throw InputError("stress_state = \"" + name + "\" is not one of: " + known_names(kStressStates));
 }
 
 const char* stress_state_name(StressState s) {
-  switch (s) {
-    case StressState::Active:
-      return "active";
-    case StressState::Passive:
-      return "passive";
-    case StressState::AtRest:
-      return "at_rest";
-    case StressState::Hydrostatic:
-      return "hydrostatic";
-    case StressState::Custom:
-      return "custom";
-  }
-  return "?";
+  return name_of(s, kStressStates, "?");
 }
 
 double lateral_stress_ratio(StressState s, double internal_friction_angle_deg) {

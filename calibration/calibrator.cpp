@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/enum_names.hpp"
 #include "core/error.hpp"
 
 namespace beltlab::calibration {
@@ -23,16 +24,11 @@ double distance(const sampling::Point& a, const sampling::Point& b) {
 
 }  // namespace
 
+// In the order of CalibrationTermination (kConverged, kBudgetSpent, kNotReachable).
+constexpr const char* kTerminations[] = {"converged", "budget_spent", "not_reachable"};
+
 const char* termination_name(CalibrationTermination termination) {
-  switch (termination) {
-    case CalibrationTermination::kConverged:
-      return "converged";
-    case CalibrationTermination::kBudgetSpent:
-      return "budget_spent";
-    case CalibrationTermination::kNotReachable:
-      return "not_reachable";
-  }
-  return "unknown";
+  return name_of(termination, kTerminations, "unknown");
 }
 
 Calibrator::Calibrator(const CalibrationConfig& config, Simulator& simulator, RunStore& store,

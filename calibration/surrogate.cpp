@@ -4,17 +4,15 @@
 #include <map>
 #include <set>
 
+#include "core/enum_names.hpp"
+
 namespace beltlab::calibration {
 
+// In the order of Basis (Linear, Squares, Quadratic).
+constexpr const char* kBases[] = {"linear", "linear+squares", "quadratic"};
+
 const char* basis_name(Basis b) {
-  switch (b) {
-    case Basis::Linear:
-      return "linear";
-    case Basis::Squares:
-      return "linear+squares";
-    default:
-      return "quadratic";
-  }
+  return name_of(b, kBases, "quadratic");
 }
 
 int basis_terms(Basis b, int dim) {

@@ -4,28 +4,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/enum_names.hpp"
 #include "core/known_names.hpp"
 
 namespace beltlab::io {
 
+// In the order of KeyType (Real, Integer, Boolean, String, Vec3, RealList, StringList).
+constexpr const char* kKeyTypes[] = {"real",      "integer",       "boolean",        "string",
+                                     "[x, y, z]", "list of reals", "list of strings"};
+
 const char* key_type_name(KeyType t) {
-  switch (t) {
-    case KeyType::Real:
-      return "real";
-    case KeyType::Integer:
-      return "integer";
-    case KeyType::Boolean:
-      return "boolean";
-    case KeyType::String:
-      return "string";
-    case KeyType::Vec3:
-      return "[x, y, z]";
-    case KeyType::RealList:
-      return "list of reals";
-    case KeyType::StringList:
-      return "list of strings";
-  }
-  return "?";
+  return name_of(t, kKeyTypes, "?");
 }
 
 static std::string fmt_number(double v) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 
+#include "core/enum_names.hpp"
 #include "dem_test_util.hpp"
 
 using namespace beltlab;
@@ -21,20 +22,12 @@ namespace {
 // past the fixed mesh of an Eulerian belt), or at rest on it.
 enum class Scene { Confined, Gas, DriftingGas, DriftingGasOnFloor, GasOnFloor };
 
+// In the order of Scene (Confined, Gas, DriftingGas, DriftingGasOnFloor, GasOnFloor).
+constexpr const char* kScenes[] = {"confined", "gas", "drifting gas", "drifting gas on a floor",
+                                   "gas on a floor"};
+
 const char* name(Scene s) {
-  switch (s) {
-    case Scene::Confined:
-      return "confined";
-    case Scene::Gas:
-      return "gas";
-    case Scene::DriftingGas:
-      return "drifting gas";
-    case Scene::DriftingGasOnFloor:
-      return "drifting gas on a floor";
-    case Scene::GasOnFloor:
-      return "gas on a floor";
-  }
-  return "";
+  return name_of(s, kScenes, "");
 }
 
 // A fixed floor z = z0 over [-10, 60] x [-10, 50] mm of 1 mm right triangles.
@@ -69,12 +62,8 @@ State run(Scene scene, double skin, int reorder_every, int threads, int steps) {
   ThreadScope scope(threads);
   const double r = 2e-3;
   MaterialTable t;
-  const int ia = t.add_material({kGrit.name, kGrit.density, kGrit.E, kGrit.nu});
-  PairProperties pp;
-  pp.restitution = 0.5;
-  pp.friction = 0.5;
-  pp.rolling_friction = 0.1;
-  t.set_pair(ia, ia, pp);
+  const int ia = add_material(t, kGrit);
+  t.set_pair(ia, ia, pair_properties(0.5, 0.5, 0.1));
   DemOptions o;
   o.dt = 2e-6;
   o.skin = skin;
