@@ -4,7 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/enum_names.hpp"
 #include "core/error.hpp"
+#include "core/options_validity.hpp"
 
 namespace beltlab::designer {
 
@@ -29,36 +31,28 @@ double max_scaled_constraint(const ManagedProblem& p, const std::vector<double>&
 
 }  // namespace
 
+// In the order of TrustRegionTermination (kConverged, kMaxRounds, kRadiusTooSmall, kInfeasible).
+constexpr const char* kTerminations[] = {"converged", "maximum rounds", "trust region too small",
+                                         "infeasible"};
+
 const char* to_string(TrustRegionTermination t) {
-  switch (t) {
-    case TrustRegionTermination::kConverged:
-      return "converged";
-    case TrustRegionTermination::kMaxRounds:
-      return "maximum rounds";
-    case TrustRegionTermination::kRadiusTooSmall:
-      return "trust region too small";
-    default:
-      return "infeasible";
-  }
+  return name_of(t, kTerminations, "infeasible");
 }
 
 bool TrustRegionOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (max_rounds < 1 || max_rounds > 100) return fail("max_rounds must be in [1, 100]");
+  if (max_rounds < 1 || max_rounds > 100) return invalid(why, "max_rounds must be in [1, 100]");
   if (!(min_radius > 0 && min_radius <= initial_radius && initial_radius <= max_radius &&
         max_radius <= 1))
-    return fail("radii must satisfy 0 < min_radius <= initial_radius <= max_radius <= 1");
-  if (!(shrink_factor > 0 && shrink_factor < 1)) return fail("shrink_factor must be in (0, 1)");
-  if (!(expand_factor >= 1)) return fail("expand_factor must be >= 1");
+    return invalid(why, "radii must satisfy 0 < min_radius <= initial_radius <= max_radius <= 1");
+  if (!(shrink_factor > 0 && shrink_factor < 1))
+    return invalid(why, "shrink_factor must be in (0, 1)");
+  if (!(expand_factor >= 1)) return invalid(why, "expand_factor must be >= 1");
   if (!(accept_ratio >= 0 && accept_ratio <= poor_ratio && poor_ratio < good_ratio &&
         good_ratio <= 1))
-    return fail("ratios must satisfy 0 <= accept_ratio <= poor_ratio < good_ratio <= 1");
-  if (!(improvement_tolerance > 0)) return fail("improvement_tolerance must be > 0");
+    return invalid(why, "ratios must satisfy 0 <= accept_ratio <= poor_ratio < good_ratio <= 1");
+  if (!(improvement_tolerance > 0)) return invalid(why, "improvement_tolerance must be > 0");
   std::string o;
-  if (!optimizer.IsValid(&o)) return fail("optimizer: " + o);
+  if (!optimizer.IsValid(&o)) return invalid(why, "optimizer: " + o);
   return true;
 }
 

@@ -9,7 +9,9 @@
 #include <random>
 #include <sstream>
 
+#include "core/enum_names.hpp"
 #include "core/error.hpp"
+#include "core/options_validity.hpp"
 
 namespace beltlab::designer {
 
@@ -180,31 +182,19 @@ void constraints_callback(unsigned m, double* result, unsigned n, const double* 
   }
 }
 
+// NLopt's result codes (nlopt.h): the failures -1 (FAILURE), -2, ..., -5 and the successes
+// 1 (SUCCESS), 2, ..., 6, each list in the order of its codes.
+constexpr const char* kFailures[] = {"failure", "invalid arguments", "out of memory",
+                                     "roundoff limited", "forced stop"};
+constexpr const char* kSuccesses[] = {"success",      "stopval reached", "ftol reached",
+                                      "xtol reached", "maxeval reached", "maxtime reached"};
+static_assert(nlopt::FAILURE == -1 && std::ssize(kFailures) == -1 - nlopt::NUM_FAILURES);
+static_assert(nlopt::SUCCESS == 1 && std::ssize(kSuccesses) == nlopt::NUM_RESULTS - 1);
+
 const char* result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS:
-      return "success";
-    case nlopt::STOPVAL_REACHED:
-      return "stopval reached";
-    case nlopt::FTOL_REACHED:
-      return "ftol reached";
-    case nlopt::XTOL_REACHED:
-      return "xtol reached";
-    case nlopt::MAXEVAL_REACHED:
-      return "maxeval reached";
-    case nlopt::MAXTIME_REACHED:
-      return "maxtime reached";
-    case nlopt::ROUNDOFF_LIMITED:
-      return "roundoff limited";
-    case nlopt::FORCED_STOP:
-      return "forced stop";
-    case nlopt::OUT_OF_MEMORY:
-      return "out of memory";
-    case nlopt::INVALID_ARGS:
-      return "invalid arguments";
-    default:
-      return "failure";
-  }
+  const int code = r;
+  return code < 0 ? name_of(-code - 1, kFailures, "failure")
+                  : name_of(code - 1, kSuccesses, "failure");
 }
 
 // One NLopt run on the evaluator's problem; NLopt's exceptions end the run with their result
@@ -437,21 +427,13 @@ void kkt_analysis(Evaluator& ev, const std::vector<double>& x, OptimizerSummary&
 
 }  // namespace
 
+// In the order of OptimizerTermination (kConverged, kMaxEvaluations, kRoundoffLimited,
+// kForcedStop, kInfeasible, kFailure).
+constexpr const char* kTerminations[] = {"converged",   "maximum evaluations", "roundoff limited",
+                                         "forced stop", "infeasible",          "failure"};
+
 const char* to_string(OptimizerTermination t) {
-  switch (t) {
-    case OptimizerTermination::kConverged:
-      return "converged";
-    case OptimizerTermination::kMaxEvaluations:
-      return "maximum evaluations";
-    case OptimizerTermination::kRoundoffLimited:
-      return "roundoff limited";
-    case OptimizerTermination::kForcedStop:
-      return "forced stop";
-    case OptimizerTermination::kInfeasible:
-      return "infeasible";
-    default:
-      return "failure";
-  }
+  return name_of(t, kTerminations, "failure");
 }
 
 void OptimizationProblem::validate() const {
@@ -487,25 +469,21 @@ void OptimizationProblem::validate() const {
 }
 
 bool OptimizerOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (multistart_points < 1) return fail("multistart_points must be >= 1");
+  if (multistart_points < 1) return invalid(why, "multistart_points must be >= 1");
   if (multistart_local_runs < 1 || multistart_local_runs > multistart_points)
-    return fail("multistart_local_runs must be in [1, multistart_points]");
-  if (global_max_evaluations < 10) return fail("global_max_evaluations must be >= 10");
-  if (local_max_evaluations < 10) return fail("local_max_evaluations must be >= 10");
+    return invalid(why, "multistart_local_runs must be in [1, multistart_points]");
+  if (global_max_evaluations < 10) return invalid(why, "global_max_evaluations must be >= 10");
+  if (local_max_evaluations < 10) return invalid(why, "local_max_evaluations must be >= 10");
   if (!(x_tolerance_rel > 0 && x_tolerance_rel < 1))
-    return fail("x_tolerance_rel must be in (0, 1)");
+    return invalid(why, "x_tolerance_rel must be in (0, 1)");
   if (!(f_tolerance_rel > 0 && f_tolerance_rel < 1))
-    return fail("f_tolerance_rel must be in (0, 1)");
+    return invalid(why, "f_tolerance_rel must be in (0, 1)");
   if (!(feasibility_tolerance > 0 && feasibility_tolerance < 1))
-    return fail("feasibility_tolerance must be in (0, 1)");
+    return invalid(why, "feasibility_tolerance must be in (0, 1)");
   if (!(active_tolerance >= feasibility_tolerance && active_tolerance < 1))
-    return fail("active_tolerance must be in [feasibility_tolerance, 1)");
+    return invalid(why, "active_tolerance must be in [feasibility_tolerance, 1)");
   if (!(finite_difference_step_rel > 0 && finite_difference_step_rel < 0.1))
-    return fail("finite_difference_step_rel must be in (0, 0.1)");
+    return invalid(why, "finite_difference_step_rel must be in (0, 0.1)");
   return true;
 }
 

@@ -10,6 +10,7 @@
 
 #include "batch/batch.hpp"
 #include "core/error.hpp"
+#include "core/options_validity.hpp"
 #include "core/stop_request.hpp"
 #include "fullmodel/fullmodel.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
@@ -23,13 +24,9 @@ namespace beltlab::studies {
 namespace fs = std::filesystem;
 
 bool StudyOptions::IsValid(std::string* why) const {
-  const auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (out_dir.empty()) return fail("--out: give the study's output folder");
-  if (threads < 0) return fail("--threads must be >= 1");
-  if (plots && plot_script.empty()) return fail("plots asked for but no plot script given");
+  if (out_dir.empty()) return invalid(why, "--out: give the study's output folder");
+  if (threads < 0) return invalid(why, "--threads must be >= 1");
+  if (plots && plot_script.empty()) return invalid(why, "plots asked for but no plot script given");
   return true;
 }
 

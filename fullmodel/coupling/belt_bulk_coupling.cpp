@@ -4,8 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "fem_step_choice.hpp"
 #include "core/error.hpp"
+#include "core/options_validity.hpp"
+#include "fem_step_choice.hpp"
 
 namespace beltlab::coupling {
 
@@ -16,20 +17,17 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 bool CouplingOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
   if (!(fem_dt_s > 0 && fem_dt_s < 1))
-    return fail("coupling FEM time step " + std::to_string(fem_dt_s) + " s: allowed (0, 1) s");
+    return invalid(why,
+                   "coupling FEM time step " + std::to_string(fem_dt_s) + " s: allowed (0, 1) s");
   if (!(max_dem_dt_s > 0))
-    return fail("coupling: the DEM time step must be known (> 0 s) before coupling");
+    return invalid(why, "coupling: the DEM time step must be known (> 0 s) before coupling");
   if (!(rho_infinity >= 0 && rho_infinity <= 1))
-    return fail("coupling: generalised-alpha rho_inf " + std::to_string(rho_infinity) +
-                ": allowed [0, 1]");
+    return invalid(why, "coupling: generalised-alpha rho_inf " + std::to_string(rho_infinity) +
+                            ": allowed [0, 1]");
   if (fem_dt_s / max_dem_dt_s > 1e6)
-    return fail("coupling: more than 1e6 DEM sub-cycles per FEM step (dt_F / dt_D = " +
-                std::to_string(fem_dt_s / max_dem_dt_s) + "); lower the FEM step");
+    return invalid(why, "coupling: more than 1e6 DEM sub-cycles per FEM step (dt_F / dt_D = " +
+                            std::to_string(fem_dt_s / max_dem_dt_s) + "); lower the FEM step");
   return true;
 }
 

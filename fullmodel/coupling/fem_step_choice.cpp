@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "belt_bulk_coupling.hpp"
+#include "core/options_validity.hpp"
 #include "fullmodel/dem/contact_models.hpp"
 
 namespace beltlab::coupling {
@@ -17,20 +18,19 @@ std::vector<double> belt_node_masses(const fem::BeltModel& model, const fem::Bel
 }
 
 bool FemStepOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
   if (!(given_dt_s >= 0 && given_dt_s < 1))
-    return fail("coupling.fem_dt = " + std::to_string(given_dt_s) +
-                " s: allowed [0, 1) s (0: automatic)");
+    return invalid(why, "coupling.fem_dt = " + std::to_string(given_dt_s) +
+                            " s: allowed [0, 1) s (0: automatic)");
   if (!(max_dt_s > 0 && max_dt_s < 1))
-    return fail("coupling.fem_dt_max = " + std::to_string(max_dt_s) + " s: allowed (0, 1) s");
+    return invalid(why,
+                   "coupling.fem_dt_max = " + std::to_string(max_dt_s) + " s: allowed (0, 1) s");
   if (!(omega_dt_target > 0 && omega_dt_target <= 2))
-    return fail("coupling.contact_omega_dt = " + std::to_string(omega_dt_target) +
-                ": allowed (0, 2] (above 2 the contact mode chatters, docs/coupling.md)");
+    return invalid(why,
+                   "coupling.contact_omega_dt = " + std::to_string(omega_dt_target) +
+                       ": allowed (0, 2] (above 2 the contact mode chatters, docs/coupling.md)");
   if (!(impact_speed_m_s >= 0 && std::isfinite(impact_speed_m_s)))
-    return fail("dem.impact_speed = " + std::to_string(impact_speed_m_s) + " m/s: allowed >= 0");
+    return invalid(why,
+                   "dem.impact_speed = " + std::to_string(impact_speed_m_s) + " m/s: allowed >= 0");
   return true;
 }
 

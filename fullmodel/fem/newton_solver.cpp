@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/options_validity.hpp"
 
 namespace beltlab::fem {
 
@@ -71,24 +72,21 @@ std::string save_failure_state(const std::string& path, const std::string& label
 }  // namespace
 
 bool NewtonOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
   if (!(reuse_contraction > 0 && reuse_contraction < 1))
-    return fail("Newton reuse_contraction " + std::to_string(reuse_contraction) +
-                ": allowed (0, 1) (the residual must fall in every modified Newton iteration)");
+    return invalid(
+        why, "Newton reuse_contraction " + std::to_string(reuse_contraction) +
+                 ": allowed (0, 1) (the residual must fall in every modified Newton iteration)");
   if (reuse_max_solves < 0)
-    return fail("Newton reuse_max_solves " + std::to_string(reuse_max_solves) +
-                ": allowed 0 (no limit) or more");
+    return invalid(why, "Newton reuse_max_solves " + std::to_string(reuse_max_solves) +
+                            ": allowed 0 (no limit) or more");
   if (!(max_increment >= 0))
-    return fail("Newton max_increment " + std::to_string(max_increment) +
-                " m: allowed 0 (no limit) or more");
+    return invalid(why, "Newton max_increment " + std::to_string(max_increment) +
+                            " m: allowed 0 (no limit) or more");
   if (symmetric_iteration_matrix && !reuse_factorisation)
-    return fail(
-        "Newton symmetric_iteration_matrix without reuse_factorisation: the symmetric "
-        "approximation is an iteration matrix of the modified Newton only; enable "
-        "reuse_factorisation");
+    return invalid(why,
+                   "Newton symmetric_iteration_matrix without reuse_factorisation: the symmetric "
+                   "approximation is an iteration matrix of the modified Newton only; enable "
+                   "reuse_factorisation");
   return true;
 }
 
