@@ -31,6 +31,16 @@ std::string command_line(int argc, char** argv) {
   return s;
 }
 
+// Under mpirun rank 0 runs `command` (a calibration, a study, a training set) and the other ranks
+// run the DEM and full-model runs it hands out (docs/cluster.md); alone, the command runs. MPI
+// may take its own arguments out of argc, argv before the command reads them.
+template <class Command>
+int on_root_rank(int& argc, char**& argv, const Command& command) {
+  beltlab::batch::Session session(argc, argv);
+  if (!session.is_root()) return session.serve();
+  return command();
+}
+
 void print_summary(const beltlab::io::RunRecord& r) {
   std::printf("scene %s: %lld particles, %lld steps, dt %.3g s, wall %.2f s", r.scene.c_str(),
               r.stats.particles, r.stats.steps, r.stats.dt_s, r.stats.wall_time_s);
@@ -177,24 +187,16 @@ int main(int argc, char** argv) {
           kept.size());
       return 0;
     }
-    if (*calibrate_args.command) {
-      // Under mpirun rank 0 calibrates and the other ranks run its DEM runs (docs/cluster.md).
-      beltlab::batch::Session session(argc, argv);
-      if (!session.is_root()) return session.serve();
-      return beltlab::cli::run_calibrate_command(calibrate_args, command_line(argc, argv));
-    }
-    if (*study_args.command) {
-      // Under mpirun rank 0 runs the study and the other ranks run its points.
-      beltlab::batch::Session session(argc, argv);
-      if (!session.is_root()) return session.serve();
-      return beltlab::cli::run_study_command(study_args, command_line(argc, argv));
-    }
-    if (*train_args.command) {
-      // Under mpirun rank 0 trains and the other ranks run its full-model runs.
-      beltlab::batch::Session session(argc, argv);
-      if (!session.is_root()) return session.serve();
-      return beltlab::cli::run_train(train_args);
-    }
+    if (*calibrate_args.command)
+      return on_root_rank(argc, argv, [&] {
+        return beltlab::cli::run_calibrate_command(calibrate_args, command_line(argc, argv));
+      });
+    if (*study_args.command)
+      return on_root_rank(argc, argv, [&] {
+        return beltlab::cli::run_study_command(study_args, command_line(argc, argv));
+      });
+    if (*train_args.command)
+      return on_root_rank(argc, argv, [&] { return beltlab::cli::run_train(train_args); });
     if (*report_args.command)
       return beltlab::cli::run_report(report_args, command_line(argc, argv));
     if (*fit_args.command) return beltlab::cli::run_fit(fit_args, command_line(argc, argv));
