@@ -10,6 +10,7 @@
 #include "beltlab/version.hpp"
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/input_context.hpp"
 #include "designer/conveyor_model.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "fullmodel/io/scene_config.hpp"
@@ -245,16 +246,6 @@ toml::table rom_estimate(const std::string& file, const conveyor::ConveyorDesign
                      {"extrapolated_inputs", std::move(extra_a)}};
 }
 
-// baselines/ names its parameters (free_belt_edge_m, ...); this adds the file they came from.
-template <class F>
-auto naming_file(const io::SceneConfig& cfg, F&& f) {
-  try {
-    return f();
-  } catch (const InputError& e) {
-    throw InputError(cfg.source() + ": " + e.what());
-  }
-}
-
 }  // namespace
 
 void add_estimate_command(CLI::App& app, EstimateArgs& args) {
@@ -280,8 +271,10 @@ int run_estimate(const EstimateArgs& args, const std::string& command_line) {
   for (const auto& s : args.sets) overrides.push_back(io::parse_override(s));
   io::apply_overrides(table, overrides);
   const io::SceneConfig cfg(std::move(table), rig_schema(), args.config);
-  const Rig rig = naming_file(cfg, [&] { return read_rig(cfg); });
-  const KrauseHettlerLoads k = naming_file(cfg, [&] { return krause_hettler_loads(rig.kh); });
+  // baselines/ names its parameters (free_belt_edge_m, ...); this adds the file they came from.
+  const Rig rig = naming_input(cfg.source(), [&] { return read_rig(cfg); });
+  const KrauseHettlerLoads k =
+      naming_input(cfg.source(), [&] { return krause_hettler_loads(rig.kh); });
   // Sag and flexure at each operating point of the grid, from the design's baseline inputs.
   const conveyor::BaselineInputs base = rig.design.to_baseline_inputs();
   const double lT = base.idler_spacing_m;

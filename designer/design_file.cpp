@@ -5,6 +5,7 @@
 
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
+#include "core/input_context.hpp"
 #include "core/known_names.hpp"
 #include "core/number_text.hpp"
 #include "rom/training_plan.hpp"
@@ -146,17 +147,6 @@ LocalStage local_stage(const std::string& s) {
   return LocalStage::kCobyla;
 }
 
-// InputError messages of the catalogues and the designer name their own fields; this adds the
-// design file.
-template <class F>
-auto naming_file(const fs::path& file, F&& f) {
-  try {
-    return f();
-  } catch (const InputError& e) {
-    throw InputError(file.string() + ": " + e.what());
-  }
-}
-
 }  // namespace
 
 const io::SceneSchema& design_file_schema() {
@@ -173,7 +163,9 @@ DesignFile read_design_file(const fs::path& file, const std::vector<io::Override
   f.source = file;
   f.resolved = cfg.table();
   f.title = root.string("title");
-  return naming_file(file, [&] {
+  // InputError messages of the catalogues and the designer name their own fields; this adds the
+  // design file.
+  return naming_input(file.string(), [&] {
     DesignSettings& s = f.settings;
     s.base = conveyor::read_design(cfg);
 
