@@ -8,7 +8,7 @@
 #include "core/error.hpp"
 #include "core/known_names.hpp"
 #include "fullmodel/io/hdf5_datasets.hpp"
-#include "fullmodel/io/isolated_reader.hpp"
+#include "fullmodel/io/isolated_hdf5_reader.hpp"
 #include "fullmodel/io/output_files.hpp"
 
 namespace beltlab::calibration {
@@ -109,12 +109,7 @@ RunsFileContent read_runs(H5File& f, const std::string& what) {
   return c;
 }
 
-// The runs file as read through `open`; HDF5's own errors become InputErrors naming `what`.
-template <class Open>
-RunsFileContent read_with(const Open& open, const std::string& what) {
-  return io::read_hdf5_named(what, "cannot be read", open,
-                             [&](H5File& f) { return read_runs(f, what); });
-}
+constexpr const char* kCannot = "cannot be read";
 
 }  // namespace
 
@@ -123,7 +118,9 @@ std::string runs_file_image(const RunsFileContent& content) {
 }
 
 RunsFileContent read_runs_file_image(const std::string& image, const std::string& what) {
-  return read_with([&] { return io::open_hdf5_image(image); }, what);
+  return io::read_hdf5_named(
+      what, kCannot, [&] { return io::open_hdf5_image(image); },
+      [&](H5File& f) { return read_runs(f, what); });
 }
 
 RunStore::RunStore(fs::path file, std::vector<std::string> names, bool fresh)
@@ -132,13 +129,8 @@ RunStore::RunStore(fs::path file, std::vector<std::string> names, bool fresh)
   const std::string what = "runs file '" + file_.string() + "'";
   RunsFileContent content;
   try {
-    // libhdf5 does not survive every damaged file (isolated_reader.hpp): a child reads it and
-    // sends back an image beltlab wrote.
-    const std::string image = io::run_isolated(what, io::kIsolatedReadTimeLimit_s, [&] {
-      return runs_file_image(
-          read_with([&] { return H5File(file_.string(), H5F_ACC_RDONLY); }, what));
-    });
-    content = read_runs_file_image(image, what);
+    content = io::read_hdf5_isolated(
+        file_, what, kCannot, [&](H5File& f) { return read_runs(f, what); }, runs_file_image);
   } catch (const InputError& e) {
     throw InputError(std::string(e.what()) +
                      "; pass --fresh to start over or --runs to use another file");
