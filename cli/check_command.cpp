@@ -10,6 +10,7 @@
 #include "cli/flag_checks.hpp"
 #include "core/error.hpp"
 #include "fullmodel/io/output_files.hpp"
+#include "fullmodel/io/toml_arrays.hpp"
 #include "stability/stability.hpp"
 
 namespace beltlab::cli {
@@ -77,9 +78,7 @@ int run_check(const CheckArgs& a, const std::string& command_line) {
     toml::table row;
     row.insert("case", c->name);
     row.insert("scene_file", c->scene_file);
-    toml::array ov;
-    for (const auto& s : c->overrides) ov.push_back(s);
-    row.insert("overrides", std::move(ov));
+    row.insert("overrides", io::string_array(c->overrides));
     row.insert("expected", c->expect_stop ? "stops" : "runs");
     if (c->expect_stop) row.insert("expected_diagnosis", c->diagnosis);
     row.insert("outcome", r.outcome);
@@ -90,12 +89,8 @@ int run_check(const CheckArgs& a, const std::string& command_line) {
       row.insert("message", r.message);
       row.insert("saved_state", r.saved_state);
     }
-    toml::table figs;
-    for (const auto& [k, v] : r.figures) figs.insert(k, v);
-    row.insert("figures", std::move(figs));
-    toml::array dev;
-    for (const auto& f : r.failures) dev.push_back(f);
-    row.insert("deviations", std::move(dev));
+    row.insert("figures", io::key_value_table(r.figures));
+    row.insert("deviations", io::string_array(r.failures));
     rows.push_back(std::move(row));
   }
   std::printf("%zu cases, %d deviating, %.1f s\n", list.size(), deviations, total);

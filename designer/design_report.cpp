@@ -11,12 +11,6 @@ namespace beltlab::designer {
 
 namespace {
 
-toml::array strings(const std::vector<std::string>& v) {
-  toml::array a;
-  for (const auto& s : v) a.push_back(s);
-  return a;
-}
-
 // (base - optimum) / base in %, 0 where the base is 0.
 double saved_percent(double base, double optimum) {
   return base != 0 ? 100 * (base - optimum) / base : 0.0;
@@ -179,7 +173,7 @@ toml::table check_table(const DesignReport& r, const DesignProblem& problem, boo
       {"outputs", std::move(outputs)},
       {"inside_interval", c.inside_interval},
       {"feasible_on_full_model", c.truth_feasible},
-      {"violated_on_full_model", strings(c.violated_on_truth)},
+      {"violated_on_full_model", io::string_array(c.violated_on_truth)},
       {"x", io::number_array(c.x)},
       {"full_model_design",
        toml::table{{"x", x_table(problem.settings(), c.truth_point, nullptr, problem.belt())},
@@ -192,7 +186,7 @@ toml::table check_table(const DesignReport& r, const DesignProblem& problem, boo
       {"refits", c.refits},
       {"runs_added", c.runs_added},
       {"time_s", r.check_time_s},
-      {"notes", strings(c.notes)}};
+      {"notes", io::string_array(c.notes)}};
   if (!c.trust_region_report.empty()) t.insert("trust_region", c.trust_region_report);
   if (!r.refitted_model.empty()) t.insert("refitted_model", r.refitted_model);
   if (!c.bias_factors.empty()) {
@@ -220,7 +214,7 @@ toml::array rounds_array(const DesignReport& r) {
                             {"truth_evaluated", true},
                             {"truth_feasible", c.truth_feasible},
                             {"truth_inside_interval", c.inside_interval},
-                            {"outputs_outside", strings(outside)},
+                            {"outputs_outside", io::string_array(outside)},
                             {"refitted", false}});
     return a;
   }
@@ -239,7 +233,7 @@ toml::array rounds_array(const DesignReport& r) {
                             {"truth_evaluated", rr.truth_evaluated},
                             {"truth_feasible", rr.truth_feasible},
                             {"truth_inside_interval", rr.truth_inside_interval},
-                            {"outputs_outside", strings(rr.outputs_outside)},
+                            {"outputs_outside", io::string_array(rr.outputs_outside)},
                             {"refitted", rr.refitted},
                             {"accepted", rr.accepted},
                             {"note", rr.note}});
@@ -254,20 +248,20 @@ toml::table design_report_table(const DesignReport& r) {
   const bool own = s.model_has_own_sag;
   const DesignProblem base_problem(f.settings, f.base_belt, own);
   toml::table base = point_table(f.settings, base_problem, s.base, nullptr, own);
-  base.insert("outside_validity", strings(s.base_outside_validity));
+  base.insert("outside_validity", io::string_array(s.base_outside_validity));
 
   toml::array belts;
   for (const auto& b : s.belts) {
     toml::table t{{"name", b.belt.name}, {"considered", b.considered}};
     if (!b.considered) {
-      t.insert("excluded_because", strings(b.excluded_because));
+      t.insert("excluded_because", io::string_array(b.excluded_because));
     } else {
       t.insert("feasible", b.summary.feasible);
       t.insert("termination", to_string(b.summary.termination));
       t.insert("objective", b.summary.objective);
       t.insert("x", io::number_array(b.summary.x));
       t.insert("evaluations", b.summary.evaluations);
-      t.insert("violated_constraints", strings(b.summary.violated_constraints));
+      t.insert("violated_constraints", io::string_array(b.summary.violated_constraints));
     }
     belts.push_back(std::move(t));
   }
@@ -311,9 +305,9 @@ toml::table design_report_table(const DesignReport& r) {
                 {"belts", std::move(belts)},
                 {"pareto", std::move(pareto)},
                 {"rounds", rounds_array(r)},
-                {"extrapolation", strings(r.extrapolated)},
-                {"plots", strings(r.plots)},
-                {"warnings", strings(r.warnings)},
+                {"extrapolation", io::string_array(r.extrapolated)},
+                {"plots", io::string_array(r.plots)},
+                {"warnings", io::string_array(r.warnings)},
                 {"inputs", f.resolved}};
   if (s.feasible()) {
     const BeltOptimum& o = s.optimum();
@@ -341,16 +335,16 @@ toml::table design_report_table(const DesignReport& r) {
     saved.insert("cost",
                  saved_percent(s.base.cost.total_per_m_year(), o.point.cost.total_per_m_year()));
     t.insert("savings_percent", std::move(saved));
-    t.insert("outside_validity", strings(o.outside_validity));
+    t.insert("outside_validity", io::string_array(o.outside_validity));
     t.insert("full_model_check", check_table(r, problem, own));
   } else {
     toml::array why;
     for (const auto& b : s.belts)
       if (b.considered)
-        why.push_back(
-            toml::table{{"belt", b.belt.name},
-                        {"message", b.summary.message},
-                        {"violated_constraints", strings(b.summary.violated_constraints)}});
+        why.push_back(toml::table{
+            {"belt", b.belt.name},
+            {"message", b.summary.message},
+            {"violated_constraints", io::string_array(b.summary.violated_constraints)}});
     t.insert("infeasible", std::move(why));
     t.insert("full_model_check", toml::table{{"ran", false}, {"why", "no feasible design"}});
   }

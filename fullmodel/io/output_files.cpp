@@ -16,6 +16,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "hdf5_datasets.hpp"
+#include "toml_arrays.hpp"
 
 namespace beltlab::io {
 
@@ -250,12 +251,8 @@ toml::table summary_table(const RunRecord& record, const RunMeta& meta) {
   t.insert("wall_time_s", record.stats.wall_time_s);
   t.insert("particle_steps_per_s", record.stats.particle_steps_per_s);
   for (auto&& [k, v] : record.results) t.insert_or_assign(k.str(), v);
-  toml::table units;
-  for (const auto& [k, u] : record.result_units) units.insert(k, u);
-  t.insert("units", std::move(units));
-  toml::array warnings;
-  for (const auto& w : record.warnings) warnings.push_back(w);
-  t.insert("warnings", std::move(warnings));
+  t.insert("units", key_value_table(record.result_units));
+  t.insert("warnings", string_array(record.warnings));
   if (!record.inputs.empty()) {
     t.insert("inputs", record.inputs.table);
     toml::table input_units;
