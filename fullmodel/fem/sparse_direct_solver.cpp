@@ -9,6 +9,18 @@ namespace {
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// The symbolic analysis of K's pattern (ordering, elimination tree), timed and counted, the first
+// time `solver` sees a matrix: it is reused for every factorisation of the pattern.
+template <class Solver>
+void analyse_once(Solver& solver, const SparseMatrix& K, bool& analysed, SolverTimings& t) {
+  if (analysed) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  solver.analyzePattern(K);
+  t.analyse_s += since(t0);
+  ++t.analyses;
+  analysed = true;
+}
 }  // namespace
 
 SparseDirectSolver::SparseDirectSolver() {
@@ -28,13 +40,7 @@ bool SparseDirectSolver::factorise(const SparseMatrix& K, bool symmetric) {
   using clock = std::chrono::steady_clock;
   held_.clear();
   if (symmetric) {
-    if (!llt_analysed_) {
-      const auto t0 = clock::now();
-      llt_.analyzePattern(K);
-      t_.analyse_s += since(t0);
-      ++t_.analyses;
-      llt_analysed_ = true;
-    }
+    analyse_once(llt_, K, llt_analysed_, t_);
     const auto t0 = clock::now();
     llt_.factorize(K);
     t_.factorise_s += since(t0);
@@ -51,13 +57,7 @@ bool SparseDirectSolver::factorise(const SparseMatrix& K, bool symmetric) {
 bool SparseDirectSolver::factorise_lu(const SparseMatrix& K) {
   using clock = std::chrono::steady_clock;
   held_.clear();
-  if (!lu_analysed_) {
-    const auto t0 = clock::now();
-    lu_.analyzePattern(K);
-    t_.analyse_s += since(t0);
-    ++t_.analyses;
-    lu_analysed_ = true;
-  }
+  analyse_once(lu_, K, lu_analysed_, t_);
   const auto t0 = clock::now();
   // Eigen's UmfPackLU keeps pointers into the matrix it factorised (UMFPACK's solve refines
   // with it): factorise a copy that lives as long as the factorisation.
