@@ -38,20 +38,12 @@ enum class Kind : char {
 Kind classify(const std::exception_ptr& error, std::string& message) {
   try {
     std::rethrow_exception(error);
-  } catch (const InputError& e) {
-    message = e.what();
-    return Kind::kInput;
-  } catch (const InstabilityError& e) {
-    message = e.what();
-    return Kind::kInstability;
-  } catch (const OutputError& e) {
-    message = e.what();
-    return Kind::kOutput;
-  } catch (const RunStopped& e) {
-    message = e.what();
-    return Kind::kStopped;
   } catch (const std::exception& e) {
     message = e.what();
+    if (dynamic_cast<const InputError*>(&e)) return Kind::kInput;
+    if (dynamic_cast<const InstabilityError*>(&e)) return Kind::kInstability;
+    if (dynamic_cast<const OutputError*>(&e)) return Kind::kOutput;
+    if (dynamic_cast<const RunStopped*>(&e)) return Kind::kStopped;
   } catch (...) {
     message = "unknown exception";
   }
