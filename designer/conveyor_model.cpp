@@ -26,23 +26,22 @@ constexpr OutputSource kSources[kConveyorOutputs] = {
     {"belt_flexure_resistance_N", "N", rom::Baseline::kHettlerBeltFlexure},
 };
 
+// One field of every output source, in their order.
+std::vector<std::string> source_column(const char* OutputSource::*field) {
+  std::vector<std::string> v;
+  for (const auto& s : kSources) v.push_back(s.*field);
+  return v;
+}
+
 }  // namespace
 
 const std::vector<std::string>& conveyor_output_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> v;
-    for (const auto& s : kSources) v.push_back(s.name);
-    return v;
-  }();
+  static const std::vector<std::string> names = source_column(&OutputSource::name);
   return names;
 }
 
 const std::vector<std::string>& conveyor_output_units() {
-  static const std::vector<std::string> units = [] {
-    std::vector<std::string> v;
-    for (const auto& s : kSources) v.push_back(s.unit);
-    return v;
-  }();
+  static const std::vector<std::string> units = source_column(&OutputSource::unit);
   return units;
 }
 
