@@ -56,6 +56,15 @@ void check_leaf(const KeySpec& k, const std::string& path, const toml::node& n,
                      "expected " + key_type_name(k.type) + ", allowed " + k.range_text() + " " +
                      k.unit + " (" + k.doc + ")");
   };
+  // A list key's array, of the size the key asks for.
+  const auto list = [&]() -> const toml::array& {
+    if (!n.is_array()) type_error();
+    const auto& arr = *n.as_array();
+    if (k.list_size >= 0 && static_cast<int>(arr.size()) != k.list_size)
+      fail(source, "key '" + path + "'" + where(n) + " has " + std::to_string(arr.size()) +
+                       " values; expected " + std::to_string(k.list_size) + " (" + k.doc + ")");
+    return arr;
+  };
   switch (k.type) {
     case KeyType::Real: {
       auto v = as_number(n);
@@ -81,11 +90,7 @@ void check_leaf(const KeySpec& k, const std::string& path, const toml::node& n,
     }
     case KeyType::Vec3:
     case KeyType::RealList: {
-      if (!n.is_array()) type_error();
-      const auto& arr = *n.as_array();
-      if (k.list_size >= 0 && static_cast<int>(arr.size()) != k.list_size)
-        fail(source, "key '" + path + "'" + where(n) + " has " + std::to_string(arr.size()) +
-                         " values; expected " + std::to_string(k.list_size) + " (" + k.doc + ")");
+      const toml::array& arr = list();
       for (const auto& e : arr) {
         auto v = as_number(e);
         if (!v) type_error();
@@ -94,11 +99,7 @@ void check_leaf(const KeySpec& k, const std::string& path, const toml::node& n,
       break;
     }
     case KeyType::StringList: {
-      if (!n.is_array()) type_error();
-      const auto& arr = *n.as_array();
-      if (k.list_size >= 0 && static_cast<int>(arr.size()) != k.list_size)
-        fail(source, "key '" + path + "'" + where(n) + " has " + std::to_string(arr.size()) +
-                         " values; expected " + std::to_string(k.list_size) + " (" + k.doc + ")");
+      const toml::array& arr = list();
       for (const auto& e : arr)
         if (!e.is_string()) type_error();
       break;
