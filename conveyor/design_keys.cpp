@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/known_names.hpp"
+#include "fullmodel/io/toml_paths.hpp"
 
 namespace beltlab::conveyor {
 
@@ -172,18 +173,7 @@ ConveyorDesign read_design(const io::SceneConfig& config, const ConveyorDesign& 
 
 void set_value(toml::table& table, const std::string& path, double value) {
   const auto segments = io::split_path(path);
-  toml::table* t = &table;
-  for (size_t i = 0; i + 1 < segments.size(); ++i) {
-    toml::node* n = t->get(segments[i]);
-    if (!n) {
-      t->insert(segments[i], toml::table{});
-      n = t->get(segments[i]);
-    }
-    if (!n->is_table())
-      throw InputError("'" + path + "': '" + segments[i] + "' is a value, not a table");
-    t = n->as_table();
-  }
-  t->insert_or_assign(segments.back(), value);
+  io::parent_table(table, segments, "'" + path + "'").insert_or_assign(segments.back(), value);
 }
 
 double design_value(const ConveyorDesign& design, const std::string& path) {

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/known_names.hpp"
+#include "toml_paths.hpp"
 
 namespace beltlab::io {
 
@@ -264,11 +265,7 @@ void apply_overrides(toml::table& table, const std::vector<Override>& overrides)
     auto segs = split_path(o.key);
     toml::table* t = &table;
     for (size_t i = 0; i + 1 < segs.size(); ++i) {
-      toml::node* n = t->get(segs[i]);
-      if (!n) {
-        t->insert(segs[i], toml::table{});
-        n = t->get(segs[i]);
-      }
+      toml::node* n = &child_or_new_table(*t, segs[i]);
       // numeric segment into an array of tables: impact.particles.0.radius
       if (n->is_array() && i + 1 < segs.size()) {
         auto& arr = *n->as_array();
