@@ -4,10 +4,10 @@
 #include <cmath>
 #include <memory>
 
+#include "core/thread_scope.hpp"
 #include "fullmodel/dem/dem_system.hpp"
 #include "fullmodel/dem/mesh_wall.hpp"
 #include "fullmodel/dem/wall.hpp"
-#include "core/thread_scope.hpp"
 
 namespace beltlab::dem::testing {
 
@@ -20,6 +20,22 @@ inline constexpr Mat kSoft{"soft", 1100, 5e6, 0.45};  // rubber-like
 inline constexpr Mat kGrit{"grit", 2600, 5e7, 0.25};  // coarse-grained rock
 inline constexpr Mat kSteel{"steel", 7800, 2e11, 0.3};
 inline constexpr Mat kMats[3] = {kSoft, kGrit, kSteel};
+
+/// Adds `m` to `table`; its id.
+inline int add_material(MaterialTable& table, const Mat& m) {
+  return table.add_material({m.name, m.density, m.E, m.nu});
+}
+
+/// A pair's restitution e, sliding friction mu_s and rolling friction mu_r; the rest as
+/// PairProperties has them.
+inline PairProperties pair_properties(double restitution, double friction,
+                                      double rolling_friction = 0.0) {
+  PairProperties pp;
+  pp.restitution = restitution;
+  pp.friction = friction;
+  pp.rolling_friction = rolling_friction;
+  return pp;
+}
 
 inline double E_eff(const Mat& a, const Mat& b) {
   return 1.0 / ((1 - a.nu * a.nu) / a.E + (1 - b.nu * b.nu) / b.E);

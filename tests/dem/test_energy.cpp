@@ -40,11 +40,8 @@ TEST_CASE("energy: elastic frictionless spheres in a closed box", "[dem][energy]
   const bool gravity = GENERATE(false, true);
   const double r = 2e-3;
   MaterialTable t;
-  const int ia = t.add_material({kGrit.name, kGrit.density, kGrit.E, kGrit.nu});
-  PairProperties pp;
-  pp.restitution = 1.0;
-  pp.friction = 0.0;
-  t.set_pair(ia, ia, pp);
+  const int ia = add_material(t, kGrit);
+  t.set_pair(ia, ia, pair_properties(1.0, 0.0));
   const Vec3 lo(0, 0, 0), hi(0.03, 0.03, 0.03);
   DemOptions o;
   o.gravity = gravity ? Vec3(0, 0, -9.81) : Vec3::Zero();
@@ -92,12 +89,8 @@ TEST_CASE("periodic boundaries conserve linear momentum", "[dem][energy][periodi
   ThreadScope one_thread(1);
   const double r = 2e-3;
   MaterialTable t;
-  const int ia = t.add_material({kSoft.name, kSoft.density, kSoft.E, kSoft.nu});
-  PairProperties pp;
-  pp.restitution = 0.5;
-  pp.friction = 0.5;
-  pp.rolling_friction = 0.1;
-  t.set_pair(ia, ia, pp);
+  const int ia = add_material(t, kSoft);
+  t.set_pair(ia, ia, pair_properties(0.5, 0.5, 0.1));
   const Vec3 lo(0, 0, 0), hi(0.03, 0.03, 0.03);
   DemOptions o;
   o.gravity = Vec3::Zero();

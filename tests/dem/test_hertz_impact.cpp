@@ -22,8 +22,16 @@ constexpr double kStepsPerContact = 500;
 // Tolerance of the issue: 1 %.
 constexpr double kTol = 0.01;
 
-DampingModel damping_for(int k) {
-  return k == 0 ? DampingModel::None : DampingModel::Restitution;
+// The options of an impact: no gravity, kStepsPerContact steps over the Hertz contact time, a
+// 40 mm box; damping 0: none, 1: restitution damping (with e = 1).
+DemOptions impact_options(const HertzTheory& th, int damping) {
+  DemOptions o;
+  o.gravity = Vec3::Zero();
+  o.dt = th.duration / kStepsPerContact;
+  o.domain_min = Vec3(-0.02, -0.02, -0.02);
+  o.domain_max = Vec3(0.02, 0.02, 0.02);
+  o.law.damping = damping == 0 ? DampingModel::None : DampingModel::Restitution;
+  return o;
 }
 
 }  // namespace
@@ -41,21 +49,15 @@ TEST_CASE("Hertz impact sphere-sphere: overlap, force, duration", "[dem][hertz]"
   const HertzTheory th(m_eff, r_eff, E_eff(A, B), v);
 
   MaterialTable t;
-  const int ia = t.add_material({A.name, A.density, A.E, A.nu});
-  const int ib = ma == mb ? ia : t.add_material({B.name, B.density, B.E, B.nu});
+  const int ia = add_material(t, A);
+  const int ib = ma == mb ? ia : add_material(t, B);
   PairProperties pp;
   pp.restitution = 1.0;
   pp.friction = 0.5;
   t.set_pair(ia, ia, pp);
   t.set_pair(ia, ib, pp);
   t.set_pair(ib, ib, pp);
-  DemOptions o;
-  o.gravity = Vec3::Zero();
-  o.dt = th.duration / kStepsPerContact;
-  o.domain_min = Vec3(-0.02, -0.02, -0.02);
-  o.domain_max = Vec3(0.02, 0.02, 0.02);
-  o.law.damping = damping_for(damp);
-  DemSystem sys(o, t);
+  DemSystem sys(impact_options(th, damp), t);
   // Head-on along x, each moving with its share of v so that the centre of mass rests; gap
   // of 0.1 delta_max so the contact begins within a few steps.
   const double gap = 0.1 * th.delta_max;
@@ -89,19 +91,13 @@ TEST_CASE("Hertz impact sphere-plane: overlap, force, duration", "[dem][hertz]")
   const HertzTheory th(m, r, E_eff(A, W), v);
 
   MaterialTable t;
-  const int ia = t.add_material({A.name, A.density, A.E, A.nu});
+  const int ia = add_material(t, A);
   const int iw = t.add_material({std::string(W.name) + "_wall", W.density, W.E, W.nu});
   PairProperties pp;
   pp.restitution = 1.0;
   t.set_pair(ia, ia, pp);
   t.set_pair(ia, iw, pp);
-  DemOptions o;
-  o.gravity = Vec3::Zero();
-  o.dt = th.duration / kStepsPerContact;
-  o.domain_min = Vec3(-0.02, -0.02, -0.02);
-  o.domain_max = Vec3(0.02, 0.02, 0.02);
-  o.law.damping = damping_for(damp);
-  DemSystem sys(o, t);
+  DemSystem sys(impact_options(th, damp), t);
   auto plane = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
   plane->set_material(iw);
   sys.add_wall(std::move(plane));

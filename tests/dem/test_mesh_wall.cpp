@@ -44,11 +44,9 @@ struct Scene {
   int ia = 0, iw = 0;
   DemOptions o;
   Scene(double e, const Vec3& gravity, double dt) {
-    ia = table.add_material({kGrit.name, kGrit.density, kGrit.E, kGrit.nu});
-    iw = table.add_material({kSteel.name, kSteel.density, kSteel.E, kSteel.nu});
-    PairProperties pp;
-    pp.restitution = e;
-    pp.friction = 0.5;
+    ia = add_material(table, kGrit);
+    iw = add_material(table, kSteel);
+    const PairProperties pp = pair_properties(e, 0.5);
     table.set_pair(ia, ia, pp);
     table.set_pair(ia, iw, pp);
     o.gravity = gravity;
@@ -222,11 +220,7 @@ TEST_CASE("mesh wall: sliding and rolling across a fine mesh = plane", "[dem][me
   Vec3 v_end[2], w_end[2], x_end[2];
   for (int k = 0; k < 2; ++k) {
     Scene sc(0.5, Vec3(0, 0, -9.81), 1e-5);
-    PairProperties pp;
-    pp.restitution = 0.5;
-    pp.friction = 0.3;
-    pp.rolling_friction = 0.05;
-    sc.table.set_pair(sc.ia, sc.iw, pp);
+    sc.table.set_pair(sc.ia, sc.iw, pair_properties(0.5, 0.3, 0.05));
     sc.o.law.rolling = RollingModel::Epsd2;
     sc.o.skin = skin;
     DemSystem sys(sc.o, sc.table);

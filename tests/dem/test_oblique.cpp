@@ -29,11 +29,9 @@ struct Oblique {
 
 Oblique oblique(double e, double mu, double vn, double vt, double R) {
   MaterialTable t;
-  const int ia = t.add_material({kGrit.name, kGrit.density, kGrit.E, kGrit.nu});
-  const int iw = t.add_material({kSteel.name, kSteel.density, kSteel.E, kSteel.nu});
-  PairProperties pp;
-  pp.restitution = e;
-  pp.friction = mu;
+  const int ia = add_material(t, kGrit);
+  const int iw = add_material(t, kSteel);
+  const PairProperties pp = pair_properties(e, mu);
   t.set_pair(ia, ia, pp);
   t.set_pair(ia, iw, pp);
   const double m = sphere_mass(R, kGrit.density);

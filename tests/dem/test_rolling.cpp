@@ -21,8 +21,8 @@ TEST_CASE("rolling resistance: deceleration 5/7 mu_r g", "[dem][rolling]") {
   const double mu_r = GENERATE(0.05, 0.2);
   const double R = 5e-3, g = 9.81, v0 = 0.4;
   MaterialTable t;
-  const int ia = t.add_material({kGrit.name, kGrit.density, kGrit.E, kGrit.nu});
-  const int iw = t.add_material({kSteel.name, kSteel.density, kSteel.E, kSteel.nu});
+  const int ia = add_material(t, kGrit);
+  const int iw = add_material(t, kSteel);
   PairProperties pp;
   pp.restitution = 0.5;  // damps the start-up oscillations of the normal and tangential springs
   pp.friction = 0.5;
