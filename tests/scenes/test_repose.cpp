@@ -37,20 +37,27 @@ TEST_CASE("too small a heap is refused with a reason", "[repose]") {
 }
 
 namespace {
+// A smaller heap than data/scenes/repose.toml (1500 beads of 4 mm from a 40 mm tube lifted at
+// 0.1 m/s) so that each run takes seconds, with `more` overrides; the same seed and thread count
+// for every run. The beads at 5 MPa, at which the grids below were measured (the shipped file's
+// 10 MPa, chosen for the margin of its taller column's pour to the overlap guard, takes 1.4x the
+// steps).
+io::RunRecord small_heap(const std::vector<io::Override>& more) {
+  std::vector<io::Override> o = {{"repose.particles", "1500"},
+                                 {"materials.grit.youngs_modulus", "5.0e6"},
+                                 {"repose.cylinder_radius", "0.02"},
+                                 {"repose.lift_speed", "0.1"},
+                                 {"repose.heap_settle_time", "0.5"}};
+  o.insert(o.end(), more.begin(), more.end());
+  const auto scene =
+      fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml", o);
+  return fullmodel::run_scene(scene, {.threads = 2, .seed = 7});
+}
+
 double repose_angle(double mu_s, double mu_r) {
-  // A smaller heap than data/scenes/repose.toml (1500 beads of 4 mm from a 40 mm tube lifted at
-  // 0.1 m/s) so that each run takes seconds; the same seed and thread count for every run. The
-  // beads at 5 MPa, at which the grids below were measured (the shipped file's 10 MPa, chosen for
-  // the margin of its taller column's pour to the overlap guard, takes 1.4x the steps).
-  auto scene = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
-                                     {{"repose.particles", "1500"},
-                                      {"materials.grit.youngs_modulus", "5.0e6"},
-                                      {"repose.cylinder_radius", "0.02"},
-                                      {"repose.lift_speed", "0.1"},
-                                      {"repose.heap_settle_time", "0.5"},
-                                      {"pairs.0.friction", std::to_string(mu_s)},
-                                      {"pairs.0.rolling_friction", std::to_string(mu_r)}});
-  return fullmodel::run_scene(scene, {.threads = 2, .seed = 7}).real("angle_of_repose_deg");
+  return small_heap({{"pairs.0.friction", std::to_string(mu_s)},
+                     {"pairs.0.rolling_friction", std::to_string(mu_r)}})
+      .real("angle_of_repose_deg");
 }
 }  // namespace
 
@@ -78,16 +85,7 @@ TEST_CASE("the lift that stops once the tube has cleared the heap gives the full
   // threads; past it the tube touches nothing), so the angles differ only by what the heap did
   // in the full lift's remaining 0.64 s beyond what the rest test let it do: measured 0.001 deg
   // against a fit error of 1.2 deg. Within the fit's standard error is the requirement.
-  auto run = [](const char* lift) {
-    auto scene = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/repose.toml",
-                                       {{"repose.particles", "1500"},
-                                        {"materials.grit.youngs_modulus", "5.0e6"},
-                                        {"repose.cylinder_radius", "0.02"},
-                                        {"repose.lift_speed", "0.1"},
-                                        {"repose.heap_settle_time", "0.5"},
-                                        {"repose.lift", lift}});
-    return fullmodel::run_scene(scene, {.threads = 2, .seed = 7});
-  };
+  auto run = [](const char* lift) { return small_heap({{"repose.lift", lift}}); };
   const io::RunRecord cleared = run("cleared"), full = run("full");
   INFO("cleared: " << cleared.real("angle_of_repose_deg") << " +- "
                    << cleared.real("angle_of_repose_std_error_deg") << " deg after a lift of "
