@@ -165,23 +165,19 @@ TEST_CASE("the shear cell refuses bad input naming the key (exit code 2)", "[she
   auto run = [&](const std::string& set) {
     return beltlab_test::run_beltlab("run " + file + " --quiet " + set);
   };
-  auto r = run("--set 'shear_cell.shear_normal_stresses=[500.0, 2500.0]'");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.output, Catch::Contains("shear_cell.shear_normal_stresses") &&
-                           Catch::Contains("2500") && Catch::Contains("preshear_normal_stress"));
-  r = run("--set 'shear_cell.shear_normal_stresses=[500.0]'");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.output, Catch::Contains("at least two"));
-  r = run("--set 'shear_cell.shear_normal_stresses=[500.0, 500.0]'");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.output, Catch::Contains("given twice"));
-  r = run("--set shear_cell.cell_size=0.05");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.output, Catch::Contains("shear_cell.cell_size") && Catch::Contains("4 x"));
-  r = run("--set shear_cell.inertial_number=-0.1");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.output, Catch::Contains("shear_cell.inertial_number"));
-  r = run("--set shear_cell.particles=60");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.output, Catch::Contains("shear_cell.particles"));
+  // Each bad --set and what the message must say.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"'shear_cell.shear_normal_stresses=[500.0, 2500.0]'",
+       {"shear_cell.shear_normal_stresses", "2500", "preshear_normal_stress"}},
+      {"'shear_cell.shear_normal_stresses=[500.0]'", {"at least two"}},
+      {"'shear_cell.shear_normal_stresses=[500.0, 500.0]'", {"given twice"}},
+      {"shear_cell.cell_size=0.05", {"shear_cell.cell_size", "4 x"}},
+      {"shear_cell.inertial_number=-0.1", {"shear_cell.inertial_number"}},
+      {"shear_cell.particles=60", {"shear_cell.particles"}}};
+  for (const auto& [set, says] : cases) {
+    const auto r = run("--set " + set);
+    INFO("--set " << set << ": " << r.output);
+    CHECK(r.code == 2);
+    for (const auto& s : says) CHECK_THAT(r.output, Catch::Contains(s));
+  }
 }
