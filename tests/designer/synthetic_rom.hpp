@@ -18,6 +18,7 @@
 #include "rom/reduced_model.hpp"
 #include "rom/training_runs.hpp"
 #include "sampling/sobol.hpp"
+#include "tests/rom/synthetic_runs.hpp"
 
 namespace beltlab::designer_test {
 
@@ -76,10 +77,7 @@ inline rom::TrainingRuns synthetic_training(const conveyor::ConveyorDesign& base
   }
   t.design_keys.push_back(rom::kGravityKey);
   t.design_values.push_back(base.operation.gravity_m_s2);
-  for (const auto& o : rom::modelled_outputs()) {
-    t.outputs.push_back(o.name);
-    t.output_units.push_back(o.unit);
-  }
+  beltlab_test::add_modelled_outputs(t);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   sampling::SobolOptions so;
@@ -97,12 +95,9 @@ inline rom::TrainingRuns synthetic_training(const conveyor::ConveyorDesign& base
       r.x.push_back(x);
       conveyor::set_design_value(d, v.key, x);
     }
-    const std::vector<double> b = rom::baseline_values(d);
-    for (std::size_t j = 0; j < rom::modelled_outputs().size(); ++j) {
-      const double mean = b[static_cast<int>(rom::modelled_outputs()[j].baseline)] * factor(j, d);
-      r.value.push_back(mean * (1 + rel_se * noise(rng)));
-      r.std_error.push_back(rel_se * mean);
-    }
+    beltlab_test::observe_outputs(r, d, rel_se, rng, noise, [&](std::size_t j, double baseline) {
+      return baseline * factor(j, d);
+    });
     r.balanced = true;
     t.runs.push_back(r);
   }

@@ -15,6 +15,29 @@ namespace beltlab_test {
 
 using namespace beltlab;
 
+/// Every modelled output's name and unit into t.outputs, t.output_units.
+inline void add_modelled_outputs(rom::TrainingRuns& t) {
+  for (const auto& o : rom::modelled_outputs()) {
+    t.outputs.push_back(o.name);
+    t.output_units.push_back(o.unit);
+  }
+}
+
+/// Run r's outputs at design d: output j's mean is mean_of(j, its baseline's value), observed as
+/// mean x (1 + rel_se e) with e from `noise` (standard normal) and stored with its standard error
+/// rel_se x mean.
+template <class MeanOf>
+void observe_outputs(rom::TrainingRun& r, const conveyor::ConveyorDesign& d, double rel_se,
+                     std::mt19937_64& rng, std::normal_distribution<double>& noise,
+                     const MeanOf& mean_of) {
+  const std::vector<double> b = rom::baseline_values(d);
+  for (size_t j = 0; j < rom::modelled_outputs().size(); ++j) {
+    const double mean = mean_of(j, b[static_cast<int>(rom::modelled_outputs()[j].baseline)]);
+    r.value.push_back(mean * (1 + rel_se * noise(rng)));
+    r.std_error.push_back(rel_se * mean);
+  }
+}
+
 /// The truth of every modelled output at unit-cube point u: its baseline times a smooth factor
 /// (a power-law-like trend and a bump), so that the model has something to learn beyond the
 /// baseline.
@@ -44,10 +67,7 @@ inline rom::TrainingRuns synthetic_runs(int n, int m, double rel_se, std::uint64
     d.operation.belt_speed_m_s = 2.0;
     t.design_values.push_back(conveyor::design_value(d, k.spec.path));
   }
-  for (const auto& o : rom::modelled_outputs()) {
-    t.outputs.push_back(o.name);
-    t.output_units.push_back(o.unit);
-  }
+  add_modelled_outputs(t);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   // Training and held-out points from two scrambles, as a plan makes them: a file with more
@@ -67,13 +87,9 @@ inline rom::TrainingRuns synthetic_runs(int n, int m, double rel_se, std::uint64
     d.operation.belt_speed_m_s = 2.0;
     d.operation.pretension_N = r.x[0];
     d.station.idler_spacing_m = r.x[1];
-    const std::vector<double> b = rom::baseline_values(d);
-    for (size_t j = 0; j < rom::modelled_outputs().size(); ++j) {
-      const double mean = b[static_cast<int>(rom::modelled_outputs()[j].baseline)] *
-                          truth_factor(j, pts(i, 0), pts(i, 1)) * (1 + bias);
-      r.value.push_back(mean * (1 + rel_se * noise(rng)));
-      r.std_error.push_back(rel_se * mean);
-    }
+    observe_outputs(r, d, rel_se, rng, noise, [&](size_t j, double baseline) {
+      return baseline * truth_factor(j, pts(i, 0), pts(i, 1)) * (1 + bias);
+    });
     r.balanced = true;
     r.wall_time_s = wall_time_s;
     t.runs.push_back(r);
