@@ -5,14 +5,11 @@
 #include <cstdint>
 #include <string>
 
-#include "core/error.hpp"
 #include "fullmodel/io/run_reader.hpp"
+#include "fuzz/fuzz_image.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string image(reinterpret_cast<const char*>(data), size);
-  try {
+  return beltlab::fuzz::read_image(data, size, [](const std::string& image) {
     (void)beltlab::io::read_hdf5_image(image, "fuzz input");
-  } catch (const beltlab::InputError&) {
-  }
-  return 0;
+  });
 }

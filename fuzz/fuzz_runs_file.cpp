@@ -6,13 +6,10 @@
 #include <string>
 
 #include "calibration/run_store.hpp"
-#include "core/error.hpp"
+#include "fuzz/fuzz_image.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string image(reinterpret_cast<const char*>(data), size);
-  try {
+  return beltlab::fuzz::read_image(data, size, [](const std::string& image) {
     (void)beltlab::calibration::read_runs_file_image(image, "fuzz input");
-  } catch (const beltlab::InputError&) {
-  }
-  return 0;
+  });
 }
