@@ -21,6 +21,21 @@ namespace {
 
 const std::string kData = std::string(BELTLAB_SOURCE_DIR) + "/data/";
 
+// The truth's optimum and `model`'s alone, both feasible, the model's idler spacing more than
+// `off` (relative) from the truth's: the optimum a trust region on the model has to correct.
+std::pair<OptimizerSummary, OptimizerSummary> optima_apart(const DesignProblem& problem,
+                                                           const ConveyorModel& truth,
+                                                           const ConveyorModel& model, double off) {
+  const OptimizerSummary t = minimize(problem.optimization_problem(truth), OptimizerOptions{});
+  const OptimizerSummary m = minimize(problem.optimization_problem(model), OptimizerOptions{});
+  REQUIRE(t.feasible);
+  REQUIRE(m.feasible);
+  INFO("truth optimum " << t.x[0] << " m, " << t.x[1] << " N; the model's " << m.x[0] << " m, "
+                        << m.x[1] << " N");
+  CHECK(std::abs(m.x[0] / t.x[0] - 1) > off);
+  return {t, m};
+}
+
 const std::vector<designer_test::SyntheticVariable> kSpacingAndTension = {
     {"trough.idler_spacing", 0.8, 2.0}, {"trough.pretension", 5000.0, 30000.0}};
 
@@ -170,14 +185,8 @@ TEST_CASE(
 
   // The truth's optimum, and the ROM's alone.
   const designer_test::SyntheticModel truth_model(truth_se, truth_factor);
-  const OptimizerSummary truth_opt =
-      minimize(problem.optimization_problem(truth_model), OptimizerOptions{});
-  const OptimizerSummary rom_opt = minimize(problem.optimization_problem(rom), OptimizerOptions{});
-  REQUIRE(truth_opt.feasible);
-  REQUIRE(rom_opt.feasible);
-  INFO("truth optimum " << truth_opt.x[0] << " m, " << truth_opt.x[1] << " N; ROM's "
-                        << rom_opt.x[0] << " m, " << rom_opt.x[1] << " N");
-  CHECK(std::abs(rom_opt.x[0] / truth_opt.x[0] - 1) > 0.05);  // the ROM alone: 5 % or more off
+  // The ROM alone: 5 % or more off.
+  const auto [truth_opt, rom_opt] = optima_apart(problem, truth_model, rom, 0.05);
 
   designer_test::SyntheticTruth truth(problem, truth_se, truth_factor);
   RomSurrogate surrogate(problem, rom, runs, "", unscaled(), nullptr);
@@ -293,15 +302,8 @@ TEST_CASE(
   const designer_test::SyntheticModel model(se);
   const auto factor = biased_by(0.93, 0.97, 1.2);
   const designer_test::SyntheticModel truth_model(se, factor);
-  const OptimizerSummary truth_opt =
-      minimize(problem.optimization_problem(truth_model), OptimizerOptions{});
-  const OptimizerSummary model_opt =
-      minimize(problem.optimization_problem(model), OptimizerOptions{});
-  REQUIRE(truth_opt.feasible);
-  REQUIRE(model_opt.feasible);
-  INFO("truth optimum " << truth_opt.x[0] << " m, " << truth_opt.x[1] << " N; the model's "
-                        << model_opt.x[0] << " m, " << model_opt.x[1] << " N");
-  CHECK(std::abs(model_opt.x[0] / truth_opt.x[0] - 1) > 0.02);  // the model alone: 2 % or more off
+  // The model alone: 2 % or more off.
+  const auto [truth_opt, model_opt] = optima_apart(problem, truth_model, model, 0.02);
 
   designer_test::SyntheticTruth truth(problem, se, factor);
   BiasCorrectedSurrogate corrected(problem, model);
