@@ -44,13 +44,13 @@ void write_runs(H5File& f, const RunsFileContent& content) {
   write_strings(f, "target", target);
   write_strings(f, "key", key);
   write_strings(f, "phase", phase);
-  write_numbers(f, "seed", seed, 1, PredType::NATIVE_ULLONG, "-");
-  write_numbers(f, "round", round, 1, PredType::NATIVE_INT, "-");
-  write_numbers(f, "params", params, content.parameter_names.size(), PredType::NATIVE_DOUBLE, "-");
-  write_numbers(f, "value", value, 1, PredType::NATIVE_DOUBLE, "target unit");
-  write_numbers(f, "std_error", se, 1, PredType::NATIVE_DOUBLE, "target unit");
-  write_numbers(f, "wall_time_s", wt, 1, PredType::NATIVE_DOUBLE, "s");
-  write_numbers(f, "sequence", sequence, 1, PredType::NATIVE_LLONG, "-");
+  write_numbers(f, "seed", seed, 1, "-");
+  write_numbers(f, "round", round, 1, "-");
+  write_numbers(f, "params", params, content.parameter_names.size(), "-");
+  write_numbers(f, "value", value, 1, "target unit");
+  write_numbers(f, "std_error", se, 1, "target unit");
+  write_numbers(f, "wall_time_s", wt, 1, "s");
+  write_numbers(f, "sequence", sequence, 1, "-");
 }
 
 // Reads the layout, checking what the loop below indexes: a damaged or foreign file gives an
@@ -60,18 +60,17 @@ RunsFileContent read_runs(H5File& f, const std::string& what) {
   c.parameter_names = read_strings(f, "parameter_names");
   const auto target = read_strings(f, "target"), key = read_strings(f, "key"),
              phase = read_strings(f, "phase");
-  const auto seed = read_numbers<unsigned long long>(f, "seed", PredType::NATIVE_ULLONG);
-  const auto round = read_numbers<int>(f, "round", PredType::NATIVE_INT);
-  const auto params = read_numbers<double>(f, "params", PredType::NATIVE_DOUBLE);
-  const auto value = read_numbers<double>(f, "value", PredType::NATIVE_DOUBLE);
-  const auto se = read_numbers<double>(f, "std_error", PredType::NATIVE_DOUBLE);
-  const auto wt = read_numbers<double>(f, "wall_time_s", PredType::NATIVE_DOUBLE);
+  const auto seed = read_numbers<unsigned long long>(f, "seed");
+  const auto round = read_numbers<int>(f, "round");
+  const auto params = read_numbers<double>(f, "params");
+  const auto value = read_numbers<double>(f, "value");
+  const auto se = read_numbers<double>(f, "std_error");
+  const auto wt = read_numbers<double>(f, "wall_time_s");
   const size_t n = key.size(), p = c.parameter_names.size();
   // Stores written before runs were batched have no sequence; they were written in order.
   std::vector<long long> sequence(n);
   std::iota(sequence.begin(), sequence.end(), 0LL);
-  if (f.nameExists("sequence"))
-    sequence = read_numbers<long long>(f, "sequence", PredType::NATIVE_LLONG);
+  if (f.nameExists("sequence")) sequence = read_numbers<long long>(f, "sequence");
   auto check = [&](size_t got, size_t want, const char* name, const char* per) {
     if (got != want)
       throw InputError(what + ": dataset '" + name + "' holds " + std::to_string(got) +

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.hpp"
@@ -25,6 +26,21 @@ void write_strings(H5::Group& group, const std::string& name,
 std::vector<std::string> read_strings(const H5::DataSet& d, const std::string& what);
 std::vector<std::string> read_strings(H5::Group& group, const std::string& name);
 
+/// The HDF5 memory type of the numbers beltlab files hold.
+template <class T>
+const H5::PredType& native_type() {
+  if constexpr (std::is_same_v<T, double>)
+    return H5::PredType::NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, int>)
+    return H5::PredType::NATIVE_INT;
+  else if constexpr (std::is_same_v<T, long long>)
+    return H5::PredType::NATIVE_LLONG;
+  else if constexpr (std::is_same_v<T, unsigned long long>)
+    return H5::PredType::NATIVE_ULLONG;
+  else
+    static_assert(sizeof(T) == 0, "no HDF5 type for this number type");
+}
+
 /// A numeric dataset: 1-D where cols == 1, else (size/cols) x cols; a `unit` attribute unless
 /// unit is empty.
 template <class T>
@@ -36,6 +52,12 @@ H5::DataSet write_numbers(H5::Group& group, const std::string& name, const std::
   if (!values.empty()) d.write(values.data(), type);
   if (!unit.empty()) write_string_attribute(d, "unit", unit);
   return d;
+}
+/// The same in T's own HDF5 type.
+template <class T>
+H5::DataSet write_numbers(H5::Group& group, const std::string& name, const std::vector<T>& values,
+                          size_t cols, const std::string& unit) {
+  return write_numbers(group, name, values, cols, native_type<T>(), unit);
 }
 
 /// A name for an in-memory HDF5 file (the core driver, without a backing store), unique in this
@@ -89,6 +111,11 @@ std::vector<T> read_numbers(const H5::DataSet& d, const H5::PredType& type,
 template <class T>
 std::vector<T> read_numbers(H5::Group& group, const std::string& name, const H5::PredType& type) {
   return read_numbers<T>(group.openDataSet(name), type, "dataset '" + name + "'");
+}
+/// The same in T's own HDF5 type.
+template <class T>
+std::vector<T> read_numbers(H5::Group& group, const std::string& name) {
+  return read_numbers<T>(group, name, native_type<T>());
 }
 
 }  // namespace beltlab::io
