@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/known_names.hpp"
+#include "toml_paths.hpp"
 
 namespace beltlab::io {
 
@@ -56,6 +57,15 @@ void check_leaf(const KeySpec& k, const std::string& path, const toml::node& n,
                      "expected " + key_type_name(k.type) + ", allowed " + k.range_text() + " " +
                      k.unit + " (" + k.doc + ")");
   };
+  // A list key's array, of the size the key asks for.
+  const auto list = [&]() -> const toml::array& {
+    if (!n.is_array()) type_error();
+    const auto& arr = *n.as_array();
+    if (k.list_size >= 0 && static_cast<int>(arr.size()) != k.list_size)
+      fail(source, "key '" + path + "'" + where(n) + " has " + std::to_string(arr.size()) +
+                       " values; expected " + std::to_string(k.list_size) + " (" + k.doc + ")");
+    return arr;
+  };
   switch (k.type) {
     case KeyType::Real: {
       auto v = as_number(n);
@@ -81,11 +91,7 @@ void check_leaf(const KeySpec& k, const std::string& path, const toml::node& n,
     }
     case KeyType::Vec3:
     case KeyType::RealList: {
-      if (!n.is_array()) type_error();
-      const auto& arr = *n.as_array();
-      if (k.list_size >= 0 && static_cast<int>(arr.size()) != k.list_size)
-        fail(source, "key '" + path + "'" + where(n) + " has " + std::to_string(arr.size()) +
-                         " values; expected " + std::to_string(k.list_size) + " (" + k.doc + ")");
+      const toml::array& arr = list();
       for (const auto& e : arr) {
         auto v = as_number(e);
         if (!v) type_error();
@@ -94,11 +100,7 @@ void check_leaf(const KeySpec& k, const std::string& path, const toml::node& n,
       break;
     }
     case KeyType::StringList: {
-      if (!n.is_array()) type_error();
-      const auto& arr = *n.as_array();
-      if (k.list_size >= 0 && static_cast<int>(arr.size()) != k.list_size)
-        fail(source, "key '" + path + "'" + where(n) + " has " + std::to_string(arr.size()) +
-                         " values; expected " + std::to_string(k.list_size) + " (" + k.doc + ")");
+      const toml::array& arr = list();
       for (const auto& e : arr)
         if (!e.is_string()) type_error();
       break;
@@ -263,11 +265,7 @@ void apply_overrides(toml::table& table, const std::vector<Override>& overrides)
     auto segs = split_path(o.key);
     toml::table* t = &table;
     for (size_t i = 0; i + 1 < segs.size(); ++i) {
-      toml::node* n = t->get(segs[i]);
-      if (!n) {
-        t->insert(segs[i], toml::table{});
-        n = t->get(segs[i]);
-      }
+      toml::node* n = &child_or_new_table(*t, segs[i]);
       // numeric segment into an array of tables: impact.particles.0.radius
       if (n->is_array() && i + 1 < segs.size()) {
         auto& arr = *n->as_array();
