@@ -129,12 +129,10 @@ bool GaussianProcessOptions::IsValid(std::string* why) const {
 }
 
 std::string termination_name(FitTermination termination) {
-  static constexpr EnumNames<FitTermination, 4> kNames{
-      {{FitTermination::kConverged, "converged"},
-       {FitTermination::kEvaluationLimit, "evaluation limit"},
-       {FitTermination::kRoundoffLimited, "round-off limited"},
-       {FitTermination::kOptimiserFailure, "optimiser failure"}}};
-  return name_of(kNames, termination, "fit termination");
+  // In the order of FitTermination's values.
+  static constexpr const char* kNames[] = {"converged", "evaluation limit", "round-off limited",
+                                           "optimiser failure"};
+  return name_or_error(termination, kNames, "fit termination");
 }
 
 std::string FitSummary::BriefReport() const {

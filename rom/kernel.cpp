@@ -16,16 +16,16 @@ constexpr double kThird = 1.0 / 3.0;
 }  // namespace
 
 namespace {
-constexpr EnumNames<Kernel, 2> kKernelNames{
-    {{Kernel::kSquaredExponential, "squared_exponential"}, {Kernel::kMatern52, "matern52"}}};
+// In the order of Kernel's values.
+constexpr const char* kKernelNames[] = {"squared_exponential", "matern52"};
 }  // namespace
 
 std::string kernel_name(Kernel kernel) {
-  return name_of(kKernelNames, kernel, "kernel");
+  return name_or_error(kernel, kKernelNames, "kernel");
 }
 
 Kernel kernel_from_name(const std::string& name, const std::string& what) {
-  return value_named(kKernelNames, name, "kernel", what);
+  return value_or_error<Kernel>(name, kKernelNames, "kernel", what);
 }
 
 double correlation(Kernel kernel, double q) {

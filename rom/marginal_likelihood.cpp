@@ -11,16 +11,16 @@
 namespace beltlab::rom {
 
 namespace {
-constexpr EnumNames<Likelihood, 2> kLikelihoodNames{
-    {{Likelihood::kRestricted, "restricted"}, {Likelihood::kMaximum, "maximum"}}};
+// In the order of Likelihood's values.
+constexpr const char* kLikelihoodNames[] = {"restricted", "maximum"};
 }  // namespace
 
 std::string likelihood_name(Likelihood likelihood) {
-  return name_of(kLikelihoodNames, likelihood, "likelihood");
+  return name_or_error(likelihood, kLikelihoodNames, "likelihood");
 }
 
 Likelihood likelihood_from_name(const std::string& name, const std::string& what) {
-  return value_named(kLikelihoodNames, name, "likelihood", what);
+  return value_or_error<Likelihood>(name, kLikelihoodNames, "likelihood", what);
 }
 
 Eigen::VectorXd log_parameters(const Hyperparameters& h) {

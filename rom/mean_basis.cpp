@@ -6,10 +6,8 @@
 namespace beltlab::rom {
 
 namespace {
-constexpr EnumNames<MeanBasis, 4> kBasisNames{{{MeanBasis::kZero, "zero"},
-                                               {MeanBasis::kConstant, "constant"},
-                                               {MeanBasis::kLinear, "linear"},
-                                               {MeanBasis::kExplicit, "explicit"}}};
+// In the order of MeanBasis's values.
+constexpr const char* kBasisNames[] = {"zero", "constant", "linear", "explicit"};
 
 void require_built_in(MeanBasis basis, const std::string& what) {
   if (basis != MeanBasis::kZero && basis != MeanBasis::kConstant && basis != MeanBasis::kLinear)
@@ -20,11 +18,11 @@ void require_built_in(MeanBasis basis, const std::string& what) {
 }  // namespace
 
 std::string mean_basis_name(MeanBasis basis) {
-  return name_of(kBasisNames, basis, "mean basis");
+  return name_or_error(basis, kBasisNames, "mean basis");
 }
 
 MeanBasis mean_basis_from_name(const std::string& name, const std::string& what) {
-  return value_named(kBasisNames, name, "mean basis", what);
+  return value_or_error<MeanBasis>(name, kBasisNames, "mean basis", what);
 }
 
 int basis_size(MeanBasis basis, int dimension) {

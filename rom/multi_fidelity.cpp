@@ -13,8 +13,8 @@ namespace {
 
 const char* const kFormat = "beltlab-cokriging-1";
 
-constexpr EnumNames<ScaleFactorForm, 2> kScaleFactorNames{
-    {{ScaleFactorForm::kConstant, "constant"}, {ScaleFactorForm::kLinear, "linear"}}};
+// In the order of ScaleFactorForm's values.
+constexpr const char* kScaleFactorNames[] = {"constant", "linear"};
 
 int scale_terms(ScaleFactorForm form, int dimension) {
   return form == ScaleFactorForm::kConstant ? 1 : 1 + dimension;
@@ -39,11 +39,11 @@ Eigen::MatrixXd fine_basis(ScaleFactorForm form, MeanBasis difference_basis,
 }  // namespace
 
 std::string scale_factor_name(ScaleFactorForm form) {
-  return name_of(kScaleFactorNames, form, "co-kriging scale factor");
+  return name_or_error(form, kScaleFactorNames, "co-kriging scale factor");
 }
 
 ScaleFactorForm scale_factor_from_name(const std::string& name, const std::string& what) {
-  return value_named(kScaleFactorNames, name, "scale factor", what);
+  return value_or_error<ScaleFactorForm>(name, kScaleFactorNames, "scale factor", what);
 }
 
 bool CoKrigingOptions::IsValid(std::string* why) const {
