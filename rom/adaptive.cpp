@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/options_validity.hpp"
 #include "sampling/sobol.hpp"
 
 namespace beltlab::rom {
@@ -22,22 +23,23 @@ Eigen::Index best_remaining(const Eigen::VectorXd& value, const std::vector<bool
 }  // namespace
 
 bool AdaptiveOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = "adaptive options: " + m;
-    return false;
-  };
   if (criterion != AdaptiveCriterion::kMaximumVariance &&
       criterion != AdaptiveCriterion::kIntegratedVarianceReduction)
-    return fail("unknown criterion; allowed: maximum variance, integrated variance reduction");
-  if (candidates < 1) return fail("candidates = " + std::to_string(candidates) + "; need >= 1");
+    return invalid(why,
+                   "adaptive options: unknown criterion; allowed: maximum variance, integrated "
+                   "variance reduction");
+  if (candidates < 1)
+    return invalid(why,
+                   "adaptive options: candidates = " + std::to_string(candidates) + "; need >= 1");
   if (criterion == AdaptiveCriterion::kIntegratedVarianceReduction &&
       candidates > kMaxIntegratedCandidates)
-    return fail("candidates = " + std::to_string(candidates) +
-                " for the integrated criterion; allowed: 1.." +
-                std::to_string(kMaxIntegratedCandidates) + " (it holds their covariance)");
+    return invalid(why, "adaptive options: candidates = " + std::to_string(candidates) +
+                            " for the integrated criterion; allowed: 1.." +
+                            std::to_string(kMaxIntegratedCandidates) +
+                            " (it holds their covariance)");
   if (!std::isfinite(new_run_noise_variance) || new_run_noise_variance < 0)
-    return fail("new_run_noise_variance = " + std::to_string(new_run_noise_variance) +
-                "; allowed: finite and >= 0");
+    return invalid(why, "adaptive options: new_run_noise_variance = " +
+                            std::to_string(new_run_noise_variance) + "; allowed: finite and >= 0");
   return true;
 }
 

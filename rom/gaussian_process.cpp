@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/options_validity.hpp"
 #include "core/thread_scope.hpp"
 #include "rom/enum_names.hpp"
 #include "rom/posterior_rows.hpp"
@@ -96,35 +97,34 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
 }  // namespace
 
 bool GaussianProcessOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = "GP options: " + m;
-    return false;
-  };
   try {
     (void)kernel_name(kernel);
     (void)mean_basis_name(mean_basis);
     (void)likelihood_name(likelihood);
   } catch (const InputError& e) {
-    return fail(e.what());
+    return invalid(why, std::string("GP options: ") + e.what());
   }
   auto range = [&](const char* name, double lo, double hi) {
     if (positive_finite(lo) && positive_finite(hi) && lo < hi) return true;
-    return fail(std::string(name) + " bounds [" + number(lo) + ", " + number(hi) +
-                "]; allowed: finite, > 0, min < max");
+    return invalid(why, "GP options: " + std::string(name) + " bounds [" + number(lo) + ", " +
+                            number(hi) + "]; allowed: finite, > 0, min < max");
   };
   if (!range("length_scale", length_scale_min, length_scale_max)) return false;
   if (!range("signal_variance", signal_variance_min, signal_variance_max)) return false;
   if (!range("nugget_ratio", nugget_ratio_min, nugget_ratio_max)) return false;
   if (nugget_ratio_min < 1e-12)
-    return fail("nugget_ratio_min = " + number(nugget_ratio_min) +
-                " below 1e-12: K's condition number (about N / nugget_ratio_min) would exceed "
-                "what a double Cholesky factorisation resolves");
+    return invalid(
+        why, "GP options: nugget_ratio_min = " + number(nugget_ratio_min) +
+                 " below 1e-12: K's condition number (about N / nugget_ratio_min) would exceed "
+                 "what a double Cholesky factorisation resolves");
   if (starts < 1 || starts > 1000)
-    return fail("starts = " + std::to_string(starts) + "; allowed: 1..1000");
+    return invalid(why, "GP options: starts = " + std::to_string(starts) + "; allowed: 1..1000");
   if (max_evaluations < 1)
-    return fail("max_evaluations = " + std::to_string(max_evaluations) + "; allowed: >= 1");
+    return invalid(why, "GP options: max_evaluations = " + std::to_string(max_evaluations) +
+                            "; allowed: >= 1");
   if (!(relative_tolerance > 0 && relative_tolerance < 1))
-    return fail("relative_tolerance = " + number(relative_tolerance) + "; allowed: (0, 1)");
+    return invalid(why, "GP options: relative_tolerance = " + number(relative_tolerance) +
+                            "; allowed: (0, 1)");
   return true;
 }
 

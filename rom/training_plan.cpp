@@ -14,6 +14,7 @@
 #include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/scene_config.hpp"
 #include "fullmodel/io/scene_schema.hpp"
+#include "fullmodel/io/toml_paths.hpp"
 #include "sampling/latin_hypercube.hpp"
 #include "sampling/sobol.hpp"
 
@@ -38,19 +39,8 @@ std::string fnv1a_hex(const std::string& s) {
 /// Sets a TOML node at a dotted path of a table, creating tables on the way.
 void set_node(toml::table& table, const std::string& path, const toml::node& value) {
   const auto segments = io::split_path(path);
-  toml::table* t = &table;
-  for (size_t i = 0; i + 1 < segments.size(); ++i) {
-    toml::node* n = t->get(segments[i]);
-    if (!n) {
-      t->insert(segments[i], toml::table{});
-      n = t->get(segments[i]);
-    }
-    if (!n->is_table())
-      throw InputError("fidelity key '" + path + "': '" + segments[i] +
-                       "' is a value, not a table");
-    t = n->as_table();
-  }
-  t->insert_or_assign(segments.back(), value);
+  io::parent_table(table, segments, "fidelity key '" + path + "'")
+      .insert_or_assign(segments.back(), value);
 }
 
 std::vector<std::vector<double>> rows(const Eigen::MatrixXd& m) {
