@@ -131,8 +131,8 @@ std::string key_reference_markdown() {
       "`--set key=value`; an element of an array of tables is named by its index from 0, "
       "`--set impact.particles.0.radius=0.01` or `--set impact.particles[0].radius=0.01`.\n\n";
   for (const auto& sc : scenes::registered_scenes()) {
-    s += "## Scene `" + sc->name() + "`\n\n" + sc->summary() + "\n\n";
-    s += scenes::scene_schema(sc->name()).to_markdown("Keys of `" + sc->name() + "`") + "\n";
+    s += "## Scene `" + sc.name() + "`\n\n" + sc.summary() + "\n\n";
+    s += scenes::scene_schema(sc.name()).to_markdown("Keys of `" + sc.name() + "`") + "\n";
   }
   return s;
 }

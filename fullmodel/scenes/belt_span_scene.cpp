@@ -1,4 +1,4 @@
-#include "belt_span_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,13 +9,14 @@
 
 namespace beltlab::fullmodel::scenes {
 
-std::string BeltSpanScene::summary() const {
-  return "A flat belt pretensioned over flat idler rolls, loaded by its weight and a uniform line "
-         "load (Eulerian view at belt.speed); sag of each span against the string formula "
-         "q lT^2/(8 (T - m' v^2)) and the roll reactions.";
-}
+namespace {
 
-void BeltSpanScene::declare_results(io::ResultSchema& r) const {
+constexpr char kSummary[] =
+    "A flat belt pretensioned over flat idler rolls, loaded by its weight and a uniform line "
+    "load (Eulerian view at belt.speed); sag of each span against the string formula "
+    "q lT^2/(8 (T - m' v^2)) and the roll reactions.";
+
+void declare_results(io::ResultSchema& r) {
   r.add("sag_max_m", "m", "largest sag of the belt's centre line below the rolls' top");
   r.add("sag_ratio", "-", "sag_max_m / lT");
   r.add("sag_position_x_over_lT", "-", "position of the largest sag in the span");
@@ -26,7 +27,7 @@ void BeltSpanScene::declare_results(io::ResultSchema& r) const {
   r.add("equilibrium_error", "-", "|roll reactions - weight - load| / (weight + load)");
 }
 
-void BeltSpanScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_fem_keys(s);
   s.describe_section("span", "the belt span");
   s.add(io::int_key("span.spans", 3, 1, 100, "number of spans (stations = spans + 1)"));
@@ -39,7 +40,7 @@ void BeltSpanScene::declare_keys(io::SceneSchema& s) const {
   declare_roll_keys(s, "span.roll", 0.108, 1.0);
 }
 
-void BeltSpanScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto t_start = std::chrono::steady_clock::now();
   const auto root = config.root();
   const auto sp = root.sub("span");
@@ -137,6 +138,13 @@ void BeltSpanScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunR
   record_belt_run_end(rec, model, x, newton, t_start, forming.earlier_counts(),
                       ctx.checkpoints().earlier_wall_time_s());
   ctx.progress().finish();
+}
+
+}  // namespace
+
+SceneDefinition belt_span_scene() {
+  // Its solver steps are the forming's converged load increments (StaticStages).
+  return {"belt_span", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

@@ -1,4 +1,4 @@
-#include "impact_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +11,11 @@
 namespace beltlab::fullmodel::scenes {
 
 namespace {
+
+constexpr char kSummary[] =
+    "Explicit particles and optional walls; per contact: maximum overlap and normal force, "
+    "contact duration, normal and tangential restitution, rebound velocity and angular "
+    "velocity (the contact-law verification scene).";
 
 /// Follows each contact (particle pair or particle-wall) from first touch to separation.
 class ContactRecorder : public dem::ContactObserver {
@@ -197,20 +202,12 @@ toml::array vec_array(const Vec3& v) {
   return toml::array{v.x(), v.y(), v.z()};
 }
 
-}  // namespace
-
-std::string ImpactScene::summary() const {
-  return "Explicit particles and optional walls; per contact: maximum overlap and normal force, "
-         "contact duration, normal and tangential restitution, rebound velocity and angular "
-         "velocity (the contact-law verification scene).";
-}
-
-void ImpactScene::declare_results(io::ResultSchema& r) const {
+void declare_results(io::ResultSchema& r) {
   r.add("contacts_recorded", "-",
         "contacts recorded (per contact: restitution, duration, ... under contacts)");
 }
 
-void ImpactScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_dem_keys(s);
   declare_wall_keys(s);
   s.describe_section("impact", "explicit particles: [[impact.particles]] blocks");
@@ -225,7 +222,7 @@ void ImpactScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::string_key("impact.particles[].material", std::nullopt, {}, "material name"));
 }
 
-void ImpactScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto root = config.root();
   const auto particles = root.sub("impact").list("particles");
   if (particles.empty()) throw InputError("impact: no [[impact.particles]] given");
@@ -301,6 +298,12 @@ void ImpactScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
                 {"rebound_velocity_m_s", "m/s"},
                 {"rebound_angular_velocity_rad_s", "rad/s"}});
   driver.finish();
+}
+
+}  // namespace
+
+SceneDefinition impact_scene() {
+  return {"impact", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

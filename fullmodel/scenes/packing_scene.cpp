@@ -1,4 +1,4 @@
-#include "packing_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,20 +12,19 @@
 namespace beltlab::fullmodel::scenes {
 
 namespace {
+
+constexpr char kSummary[] =
+    "A box (floor and four side walls) filled with polydisperse spheres by random sequential "
+    "addition and settled under gravity; reports the packing fraction, bulk density, "
+    "coordination number and the throughput of the settled bed (particle-steps/s).";
+
 double process_cpu_seconds() {
   timespec ts;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
-}  // namespace
 
-std::string PackingScene::summary() const {
-  return "A box (floor and four side walls) filled with polydisperse spheres by random sequential "
-         "addition and settled under gravity; reports the packing fraction, bulk density, "
-         "coordination number and the throughput of the settled bed (particle-steps/s).";
-}
-
-void PackingScene::declare_results(io::ResultSchema& r) const {
+void declare_results(io::ResultSchema& r) {
   r.add("particles_inserted", "-", "particles in the bed");
   r.add("bed_height_m", "m", "height of the settled bed");
   r.add("packing_fraction", "-", "solid fraction of the settled bed");
@@ -34,7 +33,7 @@ void PackingScene::declare_results(io::ResultSchema& r) const {
   r.add("kinetic_energy_J", "J", "kinetic energy at the end (settled: near 0)");
 }
 
-void PackingScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_dem_keys(s);
   s.describe_section("packing", "the packing box");
   s.add(io::vec3_key("packing.box_size", "m", std::vector<double>{0.12, 0.12, 0.3},
@@ -67,7 +66,7 @@ void PackingScene::declare_keys(io::SceneSchema& s) const {
                     "insertion attempts per particle before it is counted as failed"));
 }
 
-void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto root = config.root();
   const auto pk = root.sub("packing");
   const Vec3 box = pk.vec3("box_size");
@@ -194,6 +193,12 @@ void PackingScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRe
     rec.set("scaled_bulk_density_kg_m3", sys.particles().total_mass() / bed_volume, "kg/m3");
   }
   driver.finish();
+}
+
+}  // namespace
+
+SceneDefinition packing_scene() {
+  return {"packing", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

@@ -3,7 +3,7 @@
 // into a pipe by closing moments on its long edges inside staggered hexagonal 6-roll panels,
 // pretensioned, the moments released so that the belt opens onto the rolls, then loaded by its
 // weight (VF cases) or not (ZG). `pipe_empty` stops there; `pipe` fills it with bulk
-// (pipe_scene.hpp).
+// (pipe_scene.cpp).
 #include <cmath>
 #include <memory>
 #include <string>

@@ -1,4 +1,4 @@
-#include "pipe_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -15,21 +15,22 @@
 
 namespace beltlab::fullmodel::scenes {
 
-std::string PipeScene::summary() const {
-  return "Seed 000's pipe conveyor: a belt formed into a pipe by hexagonal 6-roll panels, cases "
-         "ZG and VF0 (belt only, no DEM) and VF40 / VF80 (bulk filled to that fraction of the "
-         "pipe's inner cross section over the middle panel, settled, coupled to the belt); "
-         "per-roll forces (mean, std over the window) against the pipe rotation angle, roll "
-         "reactions against belt + bulk weight, force and energy balances.";
-}
+namespace {
 
-void PipeScene::declare_results(io::ResultSchema& r) const {
+constexpr char kSummary[] =
+    "Seed 000's pipe conveyor: a belt formed into a pipe by hexagonal 6-roll panels, cases "
+    "ZG and VF0 (belt only, no DEM) and VF40 / VF80 (bulk filled to that fraction of the "
+    "pipe's inner cross section over the middle panel, settled, coupled to the belt); "
+    "per-roll forces (mean, std over the window) against the pipe rotation angle, roll "
+    "reactions against belt + bulk weight, force and energy balances.";
+
+void declare_results(io::ResultSchema& r) {
   declare_pipe_results(r);
   r.add("roll_reaction_error", "-",
         "(vertical roll reactions - belt and bulk weight) / that weight (cases with bulk)", true);
 }
 
-void PipeScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_pipe_keys(s, {"VF40", "ZG", "VF0", "VF80"},
                     "ZG: zero gravity; VF0: belt weight; VF40, VF80: bulk filled to 40 % / 80 % "
                     "of the pipe's inner cross section");
@@ -68,7 +69,7 @@ void PipeScene::declare_keys(io::SceneSchema& s) const {
   s.add(io::int_key("run.series_every", 5, 1, 1000000, "FEM steps between time-series rows"));
 }
 
-void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto root = config.root();
   const std::string load_case = root.sub("pipe").string("case");
   if (load_case == "ZG" || load_case == "VF0") {
@@ -142,6 +143,14 @@ void PipeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecor
   settle.finish();
   cb.record_run_end(rec, *rig->model, rig->x, t_start);
   ctx.progress().finish();
+}
+
+}  // namespace
+
+SceneDefinition pipe_scene() {
+  // In the coupled steps of cases VF40 and VF80 (run.measure_time > 0); the other runs have no
+  // coupled steps and refuse --checkpoint-every and --resume.
+  return {"pipe", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

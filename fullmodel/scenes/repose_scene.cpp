@@ -1,4 +1,4 @@
-#include "repose_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <cmath>
 
@@ -9,21 +9,22 @@
 
 namespace beltlab::fullmodel::scenes {
 
-std::string ReposeScene::summary() const {
-  return "Lifting-cylinder angle of repose: a tube on the floor is filled, the bulk settles, the "
-         "tube is lifted slowly and the heap settles; the angle is fitted per azimuthal sector to "
-         "the heap's surface profile between two fractions of its height (mean and standard "
-         "error over sectors).";
-}
+namespace {
 
-void ReposeScene::declare_results(io::ResultSchema& r) const {
+constexpr char kSummary[] =
+    "Lifting-cylinder angle of repose: a tube on the floor is filled, the bulk settles, the "
+    "tube is lifted slowly and the heap settles; the angle is fitted per azimuthal sector to "
+    "the heap's surface profile between two fractions of its height (mean and standard "
+    "error over sectors).";
+
+void declare_results(io::ResultSchema& r) {
   r.add_with_error("angle_of_repose_deg", "deg",
                    "angle of repose fitted to the heap surface (sector fits, repose_fit.hpp)");
   r.add("heap_height_m", "m", "height of the heap");
   r.add("heap_radius_m", "m", "radius of the heap's base");
 }
 
-void ReposeScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_dem_keys(s);
   s.describe_section("repose", "the lifting-cylinder test");
   s.add(io::real_key("repose.cylinder_radius", "m", 0.025, 0.0, INFINITY,
@@ -66,7 +67,7 @@ void ReposeScene::declare_keys(io::SceneSchema& s) const {
                      "upper end of the fitted flank (fraction of heap height)"));
 }
 
-void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto root = config.root();
   const auto rp = root.sub("repose");
   const double Rc = rp.real("cylinder_radius"), Hc = rp.real("cylinder_height");
@@ -209,6 +210,12 @@ void ReposeScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   for (size_t k = 0; k < fit.profile_r_m.size(); ++k)
     profile.append({fit.profile_r_m[k], fit.profile_h_m[k]});
   driver.finish();
+}
+
+}  // namespace
+
+SceneDefinition repose_scene() {
+  return {"repose", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

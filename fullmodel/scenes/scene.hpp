@@ -1,10 +1,12 @@
 #pragma once
 // A scene builder: declares its keys, builds only what it needs (particles, belt, rolls) and runs.
+// The run options and context every scene runs with, and the definition a scene is registered by.
 #include <chrono>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "checkpointer.hpp"
 #include "core/progress.hpp"
@@ -25,7 +27,7 @@ struct RunOptions {
   long long vtk_every = 0;      // steps between VTK frames; 0: the scene's output.vtk_every
   bool overwrite = false;       // replace existing VTK output
   // Restart files (docs/restart.md): every checkpoint_every solver steps (0: none), replaced
-  // atomically; only scenes whose Scene::resumable() is true accept them.
+  // atomically; only scenes whose SceneDefinition::resumable is true accept them.
   long long checkpoint_every = 0;
   std::string checkpoint_file;
   std::map<std::string, std::string> checkpoint_notes;  // the caller's, kept in the file
@@ -54,23 +56,40 @@ class RunContext {
 double record_wall_time(io::RunRecord& record, std::chrono::steady_clock::time_point start,
                         double earlier_wall_time_s);
 
-class Scene {
- public:
-  virtual ~Scene() = default;
-  virtual std::string name() const = 0;
-  virtual std::string summary() const = 0;
+/// What a scene is, as one entry of the scene table (builtin_scenes.hpp): its name, a summary and
+/// the three functions that declare its keys and results and run it. The scene files define their
+/// entry and its functions (no class per scene).
+struct SceneDefinition {
+  std::string name;     // the scene file's `scene` value
+  std::string summary;  // one paragraph: what it builds and what it reports
+  /// True for scenes that write restart files and resume from them: their run is a phase
+  /// sequence (DemDriver::run_phases) and binds its step-to-step variables (docs/restart.md).
+  bool resumable = false;
   /// Adds the scene's keys (and the shared DEM/FEM keys it uses) to the schema.
-  virtual void declare_keys(io::SceneSchema& schema) const = 0;
+  void (*declare_keys)(io::SceneSchema& schema) = nullptr;
   /// Declares the scalar results the scene reports (name, unit, meaning, standard error): what
   /// callers may ask for by name (evaluation/). run_scene checks after every run that each
   /// declared result is there with its unit; a scene may report more (diagnostics).
-  virtual void declare_results(io::ResultSchema& results) const = 0;
-  /// True for scenes that write restart files and resume from them: their run() is a phase
-  /// sequence (DemDriver::run_phases) and binds its step-to-step variables (docs/restart.md).
-  virtual bool resumable() const { return false; }
+  void (*declare_results)(io::ResultSchema& results) = nullptr;
   /// Runs the scene. The record's scene, config and stats.seed/threads are filled by the caller.
-  virtual void run(const io::SceneConfig& config, RunContext& context,
-                   io::RunRecord& record) const = 0;
+  void (*run)(const io::SceneConfig& config, RunContext& context, io::RunRecord& record) = nullptr;
+};
+
+/// A registered scene builder: the interface callers use (scene_builder), one SceneDefinition.
+class Scene final {
+ public:
+  explicit Scene(SceneDefinition definition) : definition_(std::move(definition)) {}
+  const std::string& name() const { return definition_.name; }
+  const std::string& summary() const { return definition_.summary; }
+  bool resumable() const { return definition_.resumable; }
+  void declare_keys(io::SceneSchema& schema) const { definition_.declare_keys(schema); }
+  void declare_results(io::ResultSchema& results) const { definition_.declare_results(results); }
+  void run(const io::SceneConfig& config, RunContext& context, io::RunRecord& record) const {
+    definition_.run(config, context, record);
+  }
+
+ private:
+  SceneDefinition definition_;
 };
 
 }  // namespace beltlab::fullmodel

@@ -5,44 +5,27 @@
 #include "core/error.hpp"
 #include "core/known_names.hpp"
 
-#include "belt_span_scene.hpp"
-#include "impact_scene.hpp"
-#include "packing_scene.hpp"
-#include "pipe_empty_scene.hpp"
-#include "pipe_scene.hpp"
-#include "repose_scene.hpp"
-#include "shear_cell_scene.hpp"
-#include "slice_scene.hpp"
-#include "trough_empty_scene.hpp"
-#include "trough_scene.hpp"
-#include "wall_friction_scene.hpp"
+#include "builtin_scenes.hpp"
 
 namespace beltlab::fullmodel::scenes {
 
-std::vector<std::unique_ptr<Scene>> builtin_scenes() {
-  std::vector<std::unique_ptr<Scene>> s;
-  // DEM scenes
-  s.push_back(std::make_unique<ImpactScene>());
-  s.push_back(std::make_unique<PackingScene>());
-  s.push_back(std::make_unique<ReposeScene>());
-  s.push_back(std::make_unique<WallFrictionScene>());
-  s.push_back(std::make_unique<ShearCellScene>());
-  // Belt (FEM) scenes
-  s.push_back(std::make_unique<BeltSpanScene>());
-  s.push_back(std::make_unique<TroughEmptyScene>());
-  s.push_back(std::make_unique<PipeEmptyScene>());
-  // Coupled scenes
-  s.push_back(std::make_unique<TroughScene>());
-  s.push_back(std::make_unique<PipeScene>());
-  // Coupled-study DEM scenes: DEM over a belt shape stored by a coupled run (no FEM)
-  s.push_back(std::make_unique<SliceScene>());
-  return s;
-}
-
 namespace {
 
+// The table of scenes, in the order `beltlab scenes` and `beltlab keys` list them.
+std::vector<Scene> builtin_scenes() {
+  return {// DEM scenes
+          Scene(impact_scene()), Scene(packing_scene()), Scene(repose_scene()),
+          Scene(wall_friction_scene()), Scene(shear_cell_scene()),
+          // Belt (FEM) scenes
+          Scene(belt_span_scene()), Scene(trough_empty_scene()), Scene(pipe_empty_scene()),
+          // Coupled scenes
+          Scene(trough_scene()), Scene(pipe_scene()),
+          // Coupled-study DEM scenes: DEM over a belt shape stored by a coupled run (no FEM)
+          Scene(slice_scene())};
+}
+
 struct Registry {
-  std::vector<std::unique_ptr<Scene>> scenes;
+  std::vector<Scene> scenes;
   std::map<std::string, std::unique_ptr<io::SceneSchema>> schemas;
   std::map<std::string, std::unique_ptr<io::ResultSchema>> results;
 };
@@ -52,16 +35,16 @@ const Registry& registry() {
     Registry reg;
     reg.scenes = builtin_scenes();
     std::vector<std::string> names;
-    for (const auto& s : reg.scenes) names.push_back(s->name());
+    for (const auto& s : reg.scenes) names.push_back(s.name());
     for (const auto& s : reg.scenes) {
       auto schema = std::make_unique<io::SceneSchema>();
       schema->add(io::string_key("scene", std::nullopt, names, "scene builder"));
       schema->add(io::string_key("title", std::string(""), {}, "free text describing the run"));
-      s->declare_keys(*schema);
-      reg.schemas[s->name()] = std::move(schema);
+      s.declare_keys(*schema);
+      reg.schemas[s.name()] = std::move(schema);
       auto results = std::make_unique<io::ResultSchema>();
-      s->declare_results(*results);
-      reg.results[s->name()] = std::move(results);
+      s.declare_results(*results);
+      reg.results[s.name()] = std::move(results);
     }
     return reg;
   }();
@@ -70,19 +53,19 @@ const Registry& registry() {
 
 }  // namespace
 
-const std::vector<std::unique_ptr<Scene>>& registered_scenes() {
+const std::vector<Scene>& registered_scenes() {
   return registry().scenes;
 }
 
 std::vector<std::string> scene_names() {
   std::vector<std::string> out;
-  for (const auto& s : registry().scenes) out.push_back(s->name());
+  for (const auto& s : registry().scenes) out.push_back(s.name());
   return out;
 }
 
 const Scene& scene_builder(const std::string& name) {
   for (const auto& s : registry().scenes)
-    if (s->name() == name) return *s;
+    if (s.name() == name) return s;
   throw InputError("unknown scene '" + name + "'; known scenes: " + known_names(scene_names()));
 }
 

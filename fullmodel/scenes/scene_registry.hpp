@@ -1,7 +1,7 @@
 #pragma once
-// The table of built-in scene builders and their schemas. A new scene adds one line to
-// builtin_scenes(). fullmodel's public API (fullmodel.hpp) forwards to these; scenes that read
-// another run's results (slice) validate its inputs here.
+// The table of built-in scenes (builtin_scenes.hpp) and their schemas. A new scene adds its entry
+// to the table in scene_registry.cpp. fullmodel's public API (fullmodel.hpp) forwards to these;
+// scenes that read another run's results (slice) validate its inputs here.
 #include <toml++/toml.h>
 
 #include <memory>
@@ -15,15 +15,13 @@
 
 namespace beltlab::fullmodel::scenes {
 
-std::vector<std::unique_ptr<Scene>> builtin_scenes();
-
-/// The registered builders, in builtin_scenes() order.
-const std::vector<std::unique_ptr<Scene>>& registered_scenes();
+/// The registered builders, in the table's order.
+const std::vector<Scene>& registered_scenes();
 std::vector<std::string> scene_names();
 const Scene& scene_builder(const std::string& name);  // InputError for unknown names
 /// The full schema (shared and scene keys) of a scene.
 const io::SceneSchema& scene_schema(const std::string& name);
-/// The results a scene declares (Scene::declare_results).
+/// The results a scene declares (SceneDefinition::declare_results).
 const io::ResultSchema& scene_results(const std::string& name);
 /// Validates a scene table against its scene's schema (the table's `scene` key).
 std::shared_ptr<const io::SceneConfig> make_config(toml::table table, const std::string& source);

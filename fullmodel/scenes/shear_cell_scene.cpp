@@ -1,4 +1,4 @@
-#include "shear_cell_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +15,14 @@
 namespace beltlab::fullmodel::scenes {
 
 namespace {
+
+constexpr char kSummary[] =
+    "Shear cell (after the Schulze ring shear tester and the Jenike cell): a layer periodic "
+    "in x and y between a base and a lid of the bulk's own grains held rigid; the lid carries "
+    "a dead normal load and moves in x (simple shear). Pre-shear to steady flow, then shears "
+    "to failure at lower normal stresses, each after a pre-shear; yield locus, linearised "
+    "and effective angle of internal friction, steady-state shear stress and bulk density, "
+    "with batch-means standard errors.";
 
 /// Volume of a sphere (centre height z, radius r) between the heights lo < hi, m3: the part
 /// below a plane at u above the centre is pi (r + u)^2 (2 r - u) / 3.
@@ -78,18 +86,7 @@ WindowStats window_stats(const PhaseSamples& s, double measure_fraction, int bat
   return w;
 }
 
-}  // namespace
-
-std::string ShearCellScene::summary() const {
-  return "Shear cell (after the Schulze ring shear tester and the Jenike cell): a layer periodic "
-         "in x and y between a base and a lid of the bulk's own grains held rigid; the lid carries "
-         "a dead normal load and moves in x (simple shear). Pre-shear to steady flow, then shears "
-         "to failure at lower normal stresses, each after a pre-shear; yield locus, linearised "
-         "and effective angle of internal friction, steady-state shear stress and bulk density, "
-         "with batch-means standard errors.";
-}
-
-void ShearCellScene::declare_results(io::ResultSchema& r) const {
+void declare_results(io::ResultSchema& r) {
   r.add_with_error("steady_shear_stress_Pa", "Pa", "shear stress of steady flow at the pre-shear");
   r.add_with_error("steady_normal_stress_Pa", "Pa", "normal stress at the pre-shear");
   r.add_with_error("steady_friction_coefficient", "-",
@@ -106,7 +103,7 @@ void ShearCellScene::declare_results(io::ResultSchema& r) const {
   r.add_with_error("unconfined_yield_strength_Pa", "Pa", "sigma_c of the yield locus", true);
 }
 
-void ShearCellScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_dem_keys(s);
   const double inf = INFINITY;
   s.describe_section("shear_cell", "the shear cell (ring shear / Jenike test analogue)");
@@ -163,7 +160,7 @@ void ShearCellScene::declare_keys(io::SceneSchema& s) const {
                      "relative error of the lid force that ends the compression", false));
 }
 
-void ShearCellScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto root = config.root();
   const auto sc = root.sub("shear_cell");
   const double L = sc.real("cell_size");
@@ -613,6 +610,12 @@ void ShearCellScene::run(const io::SceneConfig& config, RunContext& ctx, io::Run
                "locus's point at the pre-shear stress");
   }
   driver.finish();
+}
+
+}  // namespace
+
+SceneDefinition shear_cell_scene() {
+  return {"shear_cell", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

@@ -1,4 +1,4 @@
-#include "slice_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <chrono>
 
@@ -12,15 +12,16 @@
 
 namespace beltlab::fullmodel::scenes {
 
-std::string SliceScene::summary() const {
-  return "Seed 001 figs. 4-8: a slice of bulk between frictionless walls moving with it, carried "
-         "at belt speed over the stationary belt deflection of a trough (or trough_empty) run "
-         "read from its HDF5 file (a rigid mesh wall, no FEM), from one idler station to the "
-         "next; the summed x contact force on the belt against t_norm = position / lT, its peak "
-         "and the peak's position, its mean and the bulk flexure resistance it implies.";
-}
+namespace {
 
-void SliceScene::declare_results(io::ResultSchema& r) const {
+constexpr char kSummary[] =
+    "Seed 001 figs. 4-8: a slice of bulk between frictionless walls moving with it, carried "
+    "at belt speed over the stationary belt deflection of a trough (or trough_empty) run "
+    "read from its HDF5 file (a rigid mesh wall, no FEM), from one idler station to the "
+    "next; the summed x contact force on the belt against t_norm = position / lT, its peak "
+    "and the peak's position, its mean and the bulk flexure resistance it implies.";
+
+void declare_results(io::ResultSchema& r) {
   r.add("fx_peak_N", "N", "peak of the slice's x contact force on the belt over the span");
   r.add("fx_peak_t_norm", "-", "position of the peak, t_norm = position / lT");
   r.add("fx_mean_N", "N", "mean x contact force over the span");
@@ -32,7 +33,7 @@ void SliceScene::declare_results(io::ResultSchema& r) const {
   r.add("bulk_weight_N_per_m", "N/m", "the slice's bulk weight per length of belt");
 }
 
-void SliceScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_dem_keys(s);
   declare_trough_bulk_keys(s, {0.005, 0.01, 0.015, 0.02}, {0.1, 0.2, 0.3, 0.4},
                            "the bulk in the slice (seed 001: Hettler's grit, 5 ... 20 mm, fines "
@@ -68,7 +69,7 @@ void SliceScene::declare_keys(io::SceneSchema& s) const {
                     "bins over one idler spacing (t_norm 0 ... 1) in which Fx is averaged"));
 }
 
-void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto t_start = std::chrono::steady_clock::now();
   const auto root = config.root();
   const auto sl = root.sub("slice");
@@ -108,6 +109,12 @@ void SliceScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunReco
   // Over every part of a resumed run (docs/restart.md).
   rec.stats.wall_time_s = record_wall_time(rec, t_start, ctx.checkpoints().earlier_wall_time_s());
   ctx.progress().finish();
+}
+
+}  // namespace
+
+SceneDefinition slice_scene() {
+  return {"slice", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

@@ -1,4 +1,4 @@
-#include "trough_empty_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,14 +9,15 @@
 
 namespace beltlab::fullmodel::scenes {
 
-std::string TroughEmptyScene::summary() const {
-  return "Hettler's troughed rig without bulk (seed 001 fig. 2 a-d): belt pre-formed to the "
-         "trough, weight with roll contact, then pretension; roll and bearing forces, load ratio, "
-         "sag. Periodic in x over the stations (as seed 001; the last station is the first one's "
-         "image), or with the belt ends held on the first and last station.";
-}
+namespace {
 
-void TroughEmptyScene::declare_results(io::ResultSchema& r) const {
+constexpr char kSummary[] =
+    "Hettler's troughed rig without bulk (seed 001 fig. 2 a-d): belt pre-formed to the "
+    "trough, weight with roll contact, then pretension; roll and bearing forces, load ratio, "
+    "sag. Periodic in x over the stations (as seed 001; the last station is the first one's "
+    "image), or with the belt ends held on the first and last station.";
+
+void declare_results(io::ResultSchema& r) {
   r.add("sag_max_m", "m", "largest sag of the belt's centre line between stations");
   r.add("sag_ratio", "-", "sag_max_m / lT");
   r.add("sag_position_x_over_lT", "-", "position of the largest sag in the span");
@@ -26,12 +27,11 @@ void TroughEmptyScene::declare_results(io::ResultSchema& r) const {
   r.add("equilibrium_error", "-", "|roll reactions - belt weight| / belt weight");
 }
 
-void TroughEmptyScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_trough_keys(s);
 }
 
-void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx,
-                           io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto t_start = std::chrono::steady_clock::now();
   const auto root = config.root();
   auto rig = build_trough_rig(root);
@@ -52,6 +52,13 @@ void TroughEmptyScene::run(const io::SceneConfig& config, RunContext& ctx,
   record_belt_run_end(rec, *rig->model, x, newton, t_start, forming.earlier_counts(),
                       ctx.checkpoints().earlier_wall_time_s());
   ctx.progress().finish();
+}
+
+}  // namespace
+
+SceneDefinition trough_empty_scene() {
+  // Its solver steps are the forming's converged load increments (StaticStages).
+  return {"trough_empty", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

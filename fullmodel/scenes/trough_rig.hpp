@@ -3,7 +3,7 @@
 // trough.* keys, the belt over 3-roll stations (periodic in x as the seed, or with its ends
 // held), and the forming steps: the flat belt pre-deformed to the troughing geometry, its weight
 // with the roll contacts, the pretension. `trough_empty` stops there; `trough` loads it with
-// bulk and runs it (trough_scene.hpp).
+// bulk and runs it (trough_scene.cpp).
 #include <memory>
 #include <vector>
 

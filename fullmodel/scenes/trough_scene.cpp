@@ -1,4 +1,4 @@
-#include "trough_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -19,14 +19,15 @@
 
 namespace beltlab::fullmodel::scenes {
 
-std::string TroughScene::summary() const {
-  return "Hettler's troughed rig with bulk (seed 001 fig. 2 a-f): belt formed and pretensioned, "
-         "loaded with DEM particles settled on the coupled belt, then run at belt speed; per-roll "
-         "forces (mean, std over the window), load ratio, sag, bulk flexure resistance from the "
-         "contact forces and from the dissipated power, force and energy balances.";
-}
+namespace {
 
-void TroughScene::declare_results(io::ResultSchema& r) const {
+constexpr char kSummary[] =
+    "Hettler's troughed rig with bulk (seed 001 fig. 2 a-f): belt formed and pretensioned, "
+    "loaded with DEM particles settled on the coupled belt, then run at belt speed; per-roll "
+    "forces (mean, std over the window), load ratio, sag, bulk flexure resistance from the "
+    "contact forces and from the dissipated power, force and energy balances.";
+
+void declare_results(io::ResultSchema& r) {
   r.add_with_error("load_ratio", "-",
                    "zeta = F_middle / F_side of the measured station (seed 001 eq. 2)");
   r.add("load_ratio_std", "-", "standard deviation of the load ratio's samples in the window");
@@ -74,7 +75,7 @@ void TroughScene::declare_results(io::ResultSchema& r) const {
   declare_trough_window_results(r);
 }
 
-void TroughScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_trough_keys(s);
   declare_dem_keys(s);
   declare_trough_bulk_keys(s, {0.015, 0.0175, 0.02}, {0.3, 0.4, 0.3},
@@ -120,7 +121,7 @@ void TroughScene::declare_keys(io::SceneSchema& s) const {
                      "loading's DEM step throughout. Needs dem.dt = 0"));
 }
 
-void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto t_start = std::chrono::steady_clock::now();
   const auto root = config.root();
   check_one_gravity(root);
@@ -190,6 +191,13 @@ void TroughScene::run(const io::SceneConfig& config, RunContext& ctx, io::RunRec
   vtk_frames.finish();
   cb.record_run_end(rec, *rig->model, rig->x, t_start);
   ctx.progress().finish();
+}
+
+}  // namespace
+
+SceneDefinition trough_scene() {
+  // Phases loading, transport, measure (docs/restart.md).
+  return {"trough", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

@@ -1,4 +1,4 @@
-#include "wall_friction_scene.hpp"
+#include "builtin_scenes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,17 +13,16 @@
 
 namespace beltlab::fullmodel::scenes {
 
-std::string WallFrictionScene::summary() const {
-  return "Wall friction test (after Jenike): a layer of bulk, periodic in x and y, on a plate of "
-         "belt material under a lid (the layer's own top grains, held rigid) that a servo holds at "
-         "a "
-         "normal stress; the plate's "
-         "surface slides in x at constant speed; the effective wall friction angle is "
-         "atan(shear / normal force on the plate) averaged over the steady window (batch-means "
-         "standard error).";
-}
+namespace {
 
-void WallFrictionScene::declare_results(io::ResultSchema& r) const {
+constexpr char kSummary[] =
+    "Wall friction test (after Jenike): a layer of bulk, periodic in x and y, on a plate of "
+    "belt material under a lid (the layer's own top grains, held rigid) that a servo holds at "
+    "a normal stress; the plate's surface slides in x at constant speed; the effective wall "
+    "friction angle is atan(shear / normal force on the plate) averaged over the steady window "
+    "(batch-means standard error).";
+
+void declare_results(io::ResultSchema& r) {
   r.add_with_error("wall_friction_angle_deg", "deg",
                    "effective wall friction angle atan(F_shear / F_normal) over the window");
   r.add("wall_friction_coefficient", "-", "F_shear / F_normal over the window");
@@ -33,7 +32,7 @@ void WallFrictionScene::declare_results(io::ResultSchema& r) const {
   r.add("bulk_velocity_ratio", "-", "bulk speed over the plate's: 0 at rest, 1 carried along");
 }
 
-void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
+void declare_keys(io::SceneSchema& s) {
   declare_dem_keys(s);
   const double inf = INFINITY;
   s.describe_section("wall_friction", "the wall friction (plate shear) test");
@@ -80,19 +79,11 @@ void WallFrictionScene::declare_keys(io::SceneSchema& s) const {
                     "batches for the batch-means standard error"));
 }
 
-void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
-                            io::RunRecord& rec) const {
+void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const auto root = config.root();
   const auto wf = root.sub("wall_friction");
   const double L = wf.real("cell_size");
-  const auto diameters = wf.real_list("diameters");
-  const auto fractions = wf.real_list("mass_fractions");
-  if (diameters.size() != fractions.size())
-    throw InputError(wf.path_of("mass_fractions") + ": " + std::to_string(fractions.size()) +
-                     " values for " + std::to_string(diameters.size()) + " diameters");
-  std::vector<dem::SizeClass> classes;
-  for (size_t k = 0; k < diameters.size(); ++k) classes.push_back({diameters[k], fractions[k]});
-  const dem::SizeDistribution psd(classes);
+  const dem::SizeDistribution psd = read_size_distribution(wf);
   if (L < 4 * psd.max_diameter())
     throw InputError(wf.path_of("cell_size") + ": must be at least 4 x the largest diameter (" +
                      std::to_string(4 * psd.max_diameter()) + " m)");
@@ -301,6 +292,12 @@ void WallFrictionScene::run(const io::SceneConfig& config, RunContext& ctx,
              " x the plate's): the shear is inside the bulk, not at the wall, so the angle is "
              "an internal friction, not a wall friction");
   driver.finish();
+}
+
+}  // namespace
+
+SceneDefinition wall_friction_scene() {
+  return {"wall_friction", kSummary, /*resumable=*/true, declare_keys, declare_results, run};
 }
 
 }  // namespace beltlab::fullmodel::scenes

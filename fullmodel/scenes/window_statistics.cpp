@@ -29,15 +29,22 @@ double WindowStatistic::std() const {
   return n_ > 1 ? std::sqrt(m2_ / static_cast<double>(n_ - 1)) : 0.0;
 }
 
+double WindowStatistic::batch_mean(int b) const {
+  return batch_sum_[b] / static_cast<double>(batch_size_);
+}
+
+double WindowStatistic::mean_of_batch_means() const {
+  double mean = 0;
+  for (int b = 0; b < full_; ++b) mean += batch_mean(b);
+  return mean / full_;
+}
+
 double WindowStatistic::std_error() const {
   if (full_ < kMinBatches) return NAN;
-  const double size = static_cast<double>(batch_size_);
-  double mean = 0;
-  for (int b = 0; b < full_; ++b) mean += batch_sum_[b] / size;
-  mean /= full_;
+  const double mean = mean_of_batch_means();
   double var = 0;
   for (int b = 0; b < full_; ++b) {
-    const double d = batch_sum_[b] / size - mean;
+    const double d = batch_mean(b) - mean;
     var += d * d;
   }
   var /= full_ - 1;  // of one batch mean
@@ -46,15 +53,12 @@ double WindowStatistic::std_error() const {
 
 double WindowStatistic::batch_lag1_correlation() const {
   if (full_ < kMinBatches) return NAN;
-  const double size = static_cast<double>(batch_size_);
-  double mean = 0;
-  for (int b = 0; b < full_; ++b) mean += batch_sum_[b] / size;
-  mean /= full_;
+  const double mean = mean_of_batch_means();
   double c0 = 0, c1 = 0;
   for (int b = 0; b < full_; ++b) {
-    const double d = batch_sum_[b] / size - mean;
+    const double d = batch_mean(b) - mean;
     c0 += d * d;
-    if (b + 1 < full_) c1 += d * (batch_sum_[b + 1] / size - mean);
+    if (b + 1 < full_) c1 += d * (batch_mean(b + 1) - mean);
   }
   return c0 > 0 ? c1 / c0 : 0.0;
 }

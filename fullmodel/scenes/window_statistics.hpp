@@ -37,6 +37,8 @@ class WindowStatistic {
 
  private:
   void merge();
+  double batch_mean(int b) const;      // the mean of full batch b
+  double mean_of_batch_means() const;  // over the full batches
   long long n_ = 0;
   double mean_ = 0, m2_ = 0;  // Welford
   std::array<double, kMaxBatches> batch_sum_{};
