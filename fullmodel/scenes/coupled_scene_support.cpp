@@ -302,6 +302,7 @@ void CoupledBelt::record_run_end(io::RunRecord& rec, const fem::BeltModel& model
                                  std::chrono::steady_clock::time_point start) const {
   record_coupled_run_end(rec, model, x, newton_, start, bulk_, earlier_,
                          ctx_.checkpoints().earlier_wall_time_s());
+  ctx_.progress().finish();
 }
 
 void RunningStats::add(double x) {

@@ -96,7 +96,8 @@ class CoupledBelt {
   void load(std::istream& in);
 
   /// record_coupled_run_end, with the Newton iteration and factorisation counts and the wall time
-  /// of the earlier parts of a resumed run added.
+  /// of the earlier parts of a resumed run added; then closes the progress line (the last thing
+  /// a coupled run does).
   void record_run_end(io::RunRecord& record, const fem::BeltModel& model, const Eigen::VectorXd& x,
                       std::chrono::steady_clock::time_point start) const;
 

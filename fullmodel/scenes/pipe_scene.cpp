@@ -142,7 +142,6 @@ void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   record_coupling_balances(cb.coupling(), fem_dt_s, measurement.window().newton_iterations(), rec);
   settle.finish();
   cb.record_run_end(rec, *rig->model, rig->x, t_start);
-  ctx.progress().finish();
 }
 
 }  // namespace

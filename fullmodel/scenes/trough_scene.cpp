@@ -190,7 +190,6 @@ void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   record_period(rec, *rig->model, rig->x);
   vtk_frames.finish();
   cb.record_run_end(rec, *rig->model, rig->x, t_start);
-  ctx.progress().finish();
 }
 
 }  // namespace
