@@ -19,12 +19,13 @@
 # A run whose JSON exists in OUT_DIR is not run again (delete it to redo).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/../.." && pwd)"
+source "$here/bench/rom/bench_common.sh"
 what="${1:?scenes, stations or table}"
 build="${2:-$here/build}"
 out="${3:-$here/bench_out/memory}"
 threads="${4:-2}"
 mkdir -p "$out"
-echo "machine: $(nproc) cores, $(uname -m); load before: $(cut -d' ' -f1-3 /proc/loadavg); commit $(git -C "$here" rev-parse --short HEAD)"
+print_machine "$here"
 
 run() {  # name, scene file, then --set overrides
   local name="$1" scene="$2"
