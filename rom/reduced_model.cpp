@@ -15,6 +15,7 @@
 #include "fullmodel/io/isolated_reader.hpp"
 #include "fullmodel/io/output_files.hpp"
 #include "rom/gaussian_process_hdf5.hpp"
+#include "rom/vector_exponential.hpp"
 
 namespace beltlab::rom {
 
@@ -189,18 +190,21 @@ void ReducedModel::predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& x, Bat
                          variance.head(rows).matrix());
       const double nugget = o.gp.state().hyperparameters.nugget_variance;
       auto value = out->value.col(j).segment(b0, rows).array();
-      // As in predict_design: the bounds are value * exp(-+1.96 sd), sd of log(value).
+      // As in predict_design: the bounds are value * exp(-+1.96 sd), sd of log(value); the
+      // exponentials the division-free ones of the kernel (vector_exponential.hpp).
       auto e = spread.head(rows);
+      auto log_value = mean.head(rows);
       if (fidelity_.empty()) {
-        value = base.col(j).head(rows).array() * mean.head(rows).exp();
-        e = (kZ95 * ((variance.head(rows) + nugget).sqrt() * o.validation.interval_scale)).exp();
+        e = kZ95 * ((variance.head(rows) + nugget).sqrt() * o.validation.interval_scale);
       } else {
         const OutputFidelityCorrection& c = fidelity_.outputs[j];
-        value = base.col(j).head(rows).array() * (mean.head(rows) + c.log_factor).exp();
+        log_value += c.log_factor;
         const double scale2 = o.validation.interval_scale * o.validation.interval_scale;
-        e = (kZ95 * ((variance.head(rows) + nugget) * scale2 + c.added_log_variance()).sqrt())
-                .exp();
+        e = kZ95 * ((variance.head(rows) + nugget) * scale2 + c.added_log_variance()).sqrt();
       }
+      exp_in_place(log_value.data(), rows);
+      exp_in_place(e.data(), rows);
+      value = base.col(j).head(rows).array() * log_value;
       out->upper_95.col(j).segment(b0, rows).array() = value * e;
       out->lower_95.col(j).segment(b0, rows).array() = value / e;
     }
