@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DEM benchmarks of issue 2 (section 5). Each prints the figures it measured with the machine
+# DEM benchmarks (speed against LIGGGHTS, scaling, memory). Each prints the figures it measured with the machine
 # and the command; paste them into bench/RESULTS.md.
 #   bench/dem_benchmarks.sh liggghts   settled bed, beltlab vs LIGGGHTS 3.8, one core each
 #   bench/dem_benchmarks.sh threads    1 -> 2 threads on the settled bed

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Error against run time (issue 4 section 5): one trough point and one slice point, each at three
+# Error against run time: one trough point and one slice point, each at three
 # fidelities, every output's change against the finest and the wall time.
 #
 # trough (Hettler's rig, v = 2 m/s, Fpre = 10 kN, the shipped data/scenes/trough.toml with a

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Cost of the 16 slice points of seed 001 (v in {1, 2, 4, 6} m/s x Fpre in {5, 10, 15, 20} kN;
-# issue 4 section 5: "the 16-point slice study under 10 min on 2 cores"), each slice over the
+# the goal: the 16-point slice study under 10 min on 2 cores), each slice over the
 # stationary belt of a trough_empty run at that speed and pretension. The loaded trough's belt
 # (the study's own second stage, `beltlab study seed001`) costs hours per point to make; the
 # slice's cost does not depend on which belt it runs over beyond the deflection's effect on the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Cost of one full-fidelity trough point (issue 4 section 5: a full seed-001 run, 13.5 s
+# Cost of one full-fidelity trough point (the goal: a full seed-001 run, 13.5 s
 # simulated, under 30 min on 2 cores), measured side by side against a reference binary on the
 # same machine in the same invocation, and projected to 13.5 s.
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""CalculiX comparison of the belt span (issue 3, section 4).
+"""CalculiX comparison of the belt span (an independent FEM code on the same strip).
 
 The same strip (length l, width b, thickness t, isotropic E, nu), simply supported along both ends
 (w = 0 at x = 0 and x = l, long edges free), under uniform pressure p, solved by CalculiX (S8R

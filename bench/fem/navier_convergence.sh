@@ -1,5 +1,5 @@
 #!/bin/sh
-# Navier plate (issue 3, section 3): centre deflection error against the double series and run
+# Navier plate: centre deflection error against the double series and run
 # time over the mesh refinements 4, 8, 16, 32 (the [fem] test prints the table).
 # Usage (from the repository root): bench/fem/navier_convergence.sh [build-dir]
 BUILD=${1:-build}
