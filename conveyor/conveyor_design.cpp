@@ -38,25 +38,37 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
+// Key k's value of `values` within its range (the same ranges the scenes and design files
+// enforce); false and why otherwise. The keys reach the members through a mutable reference.
+bool key_in_range(const DesignKey& k, ConveyorDesign& values, std::string* why) {
+  const double v = k.value(values);
+  const auto& s = k.spec;
+  const bool above = s.min_inclusive ? v >= s.min : v > s.min;
+  const bool below = s.max_inclusive ? v <= s.max : v < s.max;
+  if (!std::isfinite(v) || !above || !below)
+    return fail(why,
+                s.path + " = " + number_text(v) + " " + s.unit + ": allowed " + s.range_text());
+  return true;
+}
+
 // IsValid, and the bulk cross section it computes to check the trough (to_baseline_inputs
-// keeps it rather than computing it again).
+// keeps it rather than computing it again). `changed` null: every key's range; else only those
+// keys' (the others are a valid design's).
 bool valid_design(const ConveyorDesign& design, std::string* why,
-                  baselines::TroughCrossSection* section) {
+                  baselines::TroughCrossSection* section,
+                  const std::vector<const DesignKey*>* changed = nullptr) {
   const Belt& belt = design.belt;
   const IdlerStation& station = design.station;
   const Operation& operation = design.operation;
   const Bulk& bulk = design.bulk;
-  // Every key within its range (the same ranges the scenes and design files enforce). The keys
-  // reach the members through a mutable reference: read them off one copy.
+  // Read the keys off one copy (they reach the members through a mutable reference).
   ConveyorDesign values = design;
-  for (const auto& k : design_keys()) {
-    const double v = k.value(values);
-    const auto& s = k.spec;
-    const bool above = s.min_inclusive ? v >= s.min : v > s.min;
-    const bool below = s.max_inclusive ? v <= s.max : v < s.max;
-    if (!std::isfinite(v) || !above || !below)
-      return fail(why,
-                  s.path + " = " + number_text(v) + " " + s.unit + ": allowed " + s.range_text());
+  if (changed) {
+    for (const DesignKey* k : *changed)
+      if (!key_in_range(*k, values, why)) return false;
+  } else {
+    for (const DesignKey& k : design_keys())
+      if (!key_in_range(k, values, why)) return false;
   }
   if (!(operation.gravity_m_s2 > 0) || !std::isfinite(operation.gravity_m_s2))
     return fail(why, "gravity = " + number_text(operation.gravity_m_s2) + " m/s2: allowed > 0");
@@ -121,8 +133,18 @@ baselines::TroughGeometry ConveyorDesign::trough_geometry() const {
 }
 
 BaselineInputs ConveyorDesign::to_baseline_inputs() const {
+  return to_baseline_inputs_checked(nullptr);
+}
+
+BaselineInputs ConveyorDesign::to_baseline_inputs(
+    const std::vector<const DesignKey*>& changed) const {
+  return to_baseline_inputs_checked(&changed);
+}
+
+BaselineInputs ConveyorDesign::to_baseline_inputs_checked(
+    const std::vector<const DesignKey*>* changed) const {
   BaselineInputs b;
-  if (std::string why; !valid_design(*this, &why, &b.cross_section))
+  if (std::string why; !valid_design(*this, &why, &b.cross_section, changed))
     throw InputError("the design: " + why);
   baselines::KrauseHettlerInput& kh = b.krause_hettler;
   kh.trough = trough_geometry();

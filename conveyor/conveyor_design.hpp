@@ -11,6 +11,7 @@
 // lT = 1 m, troughing angle 36 deg, rolls 108 x 315 mm, Fpre 10 kN, grit of 1400 kg/m3, internal
 // friction 40 deg, wall friction 27 deg, dynamic angle of repose 15 deg.
 #include <string>
+#include <vector>
 
 #include "baselines/din_sag.hpp"
 #include "baselines/hettler_flexure.hpp"
@@ -18,6 +19,8 @@
 #include "baselines/trough_cross_section.hpp"
 
 namespace beltlab::conveyor {
+
+struct DesignKey;  // design_keys.hpp
 
 /// The belt as the full model's orthotropic shell sees it (docs/fem.md) and as a belt catalogue
 /// gives it (membrane moduli are per thickness: modulus per width = E t).
@@ -100,6 +103,14 @@ struct ConveyorDesign {
   baselines::TroughGeometry trough_geometry() const;
   /// The inputs of every baseline. Throws InputError for an invalid design.
   BaselineInputs to_baseline_inputs() const;
+  /// The same for a design that differs from a valid one only in the keys `changed` (a batch
+  /// of designs about one base: the reduced model's): only their ranges are checked again, and
+  /// every check that joins keys is made. For any other design, to_baseline_inputs().
+  BaselineInputs to_baseline_inputs(const std::vector<const DesignKey*>& changed) const;
+
+ private:
+  // changed null: every key's range checked.
+  BaselineInputs to_baseline_inputs_checked(const std::vector<const DesignKey*>* changed) const;
 };
 
 /// DIN 22101 sag of a design at its pretension: (q_belt + q_bulk) lT^2 / (8 Fpre).

@@ -61,8 +61,10 @@ std::vector<double> baseline_values(const conveyor::ConveyorDesign& design) {
   return {v.begin(), v.end()};
 }
 
-void baseline_values(const conveyor::ConveyorDesign& design, BaselineValues& v) {
-  const conveyor::BaselineInputs b = design.to_baseline_inputs();
+namespace {
+// Every baseline from the design and its baselines' inputs.
+void baselines_of(const conveyor::ConveyorDesign& design, const conveyor::BaselineInputs& b,
+                  BaselineValues& v) {
   v[static_cast<int>(Baseline::kDinSag)] = conveyor::din_sag(b).max_sag_m;
   v[static_cast<int>(Baseline::kHalfSpan)] = 0.5;
   // Krause-Hettler at the design's load: the full section's pressures scale with rho g, so the
@@ -78,6 +80,16 @@ void baseline_values(const conveyor::ConveyorDesign& design, BaselineValues& v) 
   const conveyor::HettlerFlexure h = conveyor::hettler_flexure(b);
   v[static_cast<int>(Baseline::kHettlerBulkFlexure)] = h.bulk_N;
   v[static_cast<int>(Baseline::kHettlerBeltFlexure)] = h.belt_N();
+}
+}  // namespace
+
+void baseline_values(const conveyor::ConveyorDesign& design, BaselineValues& v) {
+  baselines_of(design, design.to_baseline_inputs(), v);
+}
+
+void baseline_values(const conveyor::ConveyorDesign& design,
+                     const std::vector<const conveyor::DesignKey*>& changed, BaselineValues& v) {
+  baselines_of(design, design.to_baseline_inputs(changed), v);
 }
 
 }  // namespace beltlab::rom

@@ -55,5 +55,10 @@ const std::vector<ModelledOutput>& modelled_outputs();
 std::vector<double> baseline_values(const conveyor::ConveyorDesign& design);
 /// The same without allocating (the batch prediction's per-design path).
 void baseline_values(const conveyor::ConveyorDesign& design, BaselineValues& values);
+/// The same for a design that differs from a valid one only in the keys `changed`
+/// (ConveyorDesign::to_baseline_inputs(changed): only their ranges are checked again).
+void baseline_values(const conveyor::ConveyorDesign& design,
+                     const std::vector<const conveyor::DesignKey*>& changed,
+                     BaselineValues& values);
 
 }  // namespace beltlab::rom

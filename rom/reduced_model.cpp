@@ -72,7 +72,12 @@ void ReducedModel::resolve_design() {
       conveyor::set_design_value(base_design_, design_keys_[i], design_values_[i]);
   }
   variable_members_.clear();
-  for (const auto& v : variables_) variable_members_.push_back(conveyor::design_key(v).value);
+  variable_keys_.clear();
+  for (const auto& v : variables_) {
+    variable_keys_.push_back(&conveyor::design_key(v));
+    variable_members_.push_back(variable_keys_.back()->value);
+  }
+  base_design_valid_ = base_design_.IsValid(nullptr);
 }
 
 conveyor::ConveyorDesign ReducedModel::design_at(const std::vector<double>& x) const {
@@ -180,7 +185,10 @@ void ReducedModel::predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& x, Bat
         u(i, k) = unit_coordinate(static_cast<size_t>(k), x(b0 + i, k));
         variable_members_[k](design) = x(b0 + i, k);
       }
-      baseline_values(design, bv);
+      if (base_design_valid_)
+        baseline_values(design, variable_keys_, bv);
+      else
+        baseline_values(design, bv);
       for (Eigen::Index j = 0; j < n_out; ++j)
         base(i, j) = bv[static_cast<int>(outputs_[j].output.baseline)];
     }

@@ -167,6 +167,10 @@ class ReducedModel {
   double unit_coordinate(size_t i, double x) const;
   conveyor::ConveyorDesign base_design_;
   std::vector<double& (*)(conveyor::ConveyorDesign&)> variable_members_;
+  // The variables' design keys, and whether the base design is valid with every key (then a
+  // batch design, the base with its variables set, needs only their ranges checked again).
+  std::vector<const conveyor::DesignKey*> variable_keys_;
+  bool base_design_valid_ = false;
   // log(min) and log(max) - log(min) of the variables sampled in log (unit_coordinate).
   std::vector<double> log_min_, log_span_;
   std::vector<OutputModel> outputs_;

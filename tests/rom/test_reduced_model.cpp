@@ -85,6 +85,16 @@ TEST_CASE("a reduced model file predicts to the bit as the model it was written 
   const auto p0 = back.predict({12345.6, 1.23});
   for (size_t j = 0; j < p0.size(); ++j)
     CHECK(batch.value(0, static_cast<Eigen::Index>(j)) == Approx(p0[j].value).epsilon(1e-12));
+  // The batch checks only its variables' ranges again (the base design was checked whole) and
+  // every check that joins keys: a design out of a variable's range, and one whose pretension is
+  // in range but not above m'_B v^2 (a slack belt), are refused as a single design is.
+  Eigen::MatrixXd out_of_range(2, 2), slack(1, 2);
+  out_of_range << 12345.6, 1.23, 12345.6, -1.0;
+  slack << 1.0, 1.23;
+  CHECK_THROWS_WITH(back.predict_batch(out_of_range), Contains("trough.idler_spacing = -1"));
+  CHECK_THROWS_WITH(back.predict({12345.6, -1.0}), Contains("trough.idler_spacing = -1"));
+  CHECK_THROWS_WITH(back.predict_batch(slack), Contains("is not above m'_B v^2"));
+  CHECK_THROWS_WITH(back.predict({1.0, 1.23}), Contains("is not above m'_B v^2"));
   // The training ranges.
   CHECK(back.outside_training_range({12345.6, 1.23}).empty());
   const auto w = back.outside_training_range({40000.0, 1.23});
