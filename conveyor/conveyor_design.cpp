@@ -38,19 +38,6 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
-// Key k's value of `values` within its range (the same ranges the scenes and design files
-// enforce); false and why otherwise. The keys reach the members through a mutable reference.
-bool key_in_range(const DesignKey& k, ConveyorDesign& values, std::string* why) {
-  const double v = k.value(values);
-  const auto& s = k.spec;
-  const bool above = s.min_inclusive ? v >= s.min : v > s.min;
-  const bool below = s.max_inclusive ? v <= s.max : v < s.max;
-  if (!std::isfinite(v) || !above || !below)
-    return fail(why,
-                s.path + " = " + number_text(v) + " " + s.unit + ": allowed " + s.range_text());
-  return true;
-}
-
 // IsValid, and the bulk cross section it computes to check the trough (to_baseline_inputs
 // keeps it rather than computing it again). `changed` null: every key's range; else only those
 // keys' (the others are a valid design's).
@@ -61,14 +48,27 @@ bool valid_design(const ConveyorDesign& design, std::string* why,
   const IdlerStation& station = design.station;
   const Operation& operation = design.operation;
   const Bulk& bulk = design.bulk;
-  // Read the keys off one copy (they reach the members through a mutable reference).
+  // Each key within its range (the same ranges the scenes and design files enforce), read off
+  // one copy (the keys reach the members through a mutable reference).
   ConveyorDesign values = design;
+  const auto in_range = [&](const DesignKey& k) {
+    const double v = k.value(values);
+    const auto& s = k.spec;
+    const bool above = s.min_inclusive ? v >= s.min : v > s.min;
+    const bool below = s.max_inclusive ? v <= s.max : v < s.max;
+    return std::isfinite(v) && above && below;
+  };
+  const auto out_of_range = [&](const DesignKey& k) {
+    const auto& s = k.spec;
+    return fail(why, s.path + " = " + number_text(k.value(values)) + " " + s.unit + ": allowed " +
+                         s.range_text());
+  };
   if (changed) {
     for (const DesignKey* k : *changed)
-      if (!key_in_range(*k, values, why)) return false;
+      if (!in_range(*k)) return out_of_range(*k);
   } else {
     for (const DesignKey& k : design_keys())
-      if (!key_in_range(k, values, why)) return false;
+      if (!in_range(k)) return out_of_range(k);
   }
   if (!(operation.gravity_m_s2 > 0) || !std::isfinite(operation.gravity_m_s2))
     return fail(why, "gravity = " + number_text(operation.gravity_m_s2) + " m/s2: allowed > 0");
