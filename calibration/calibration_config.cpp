@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/known_names.hpp"
+#include "core/options_validity.hpp"
 #include "surrogate.hpp"
 
 namespace beltlab::calibration {
@@ -152,25 +153,21 @@ TargetSpec read_target(const toml::table& tt, const std::string& path, const fs:
   return ts;
 }
 
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
-
 bool material_is_valid(const MaterialSpec& m, std::string* why) {
   const std::string in = "material file '" + m.file.string() + "': ";
   if (!(m.density_kg_m3 > 0) || m.density_kg_m3 > 1e5)
-    return fail(why, in + "material.density (kg/m3) must be in (0, 1e5]");
-  if (!(m.youngs_modulus_Pa > 0)) return fail(why, in + "material.youngs_modulus (Pa) must be > 0");
+    return invalid(why, in + "material.density (kg/m3) must be in (0, 1e5]");
+  if (!(m.youngs_modulus_Pa > 0))
+    return invalid(why, in + "material.youngs_modulus (Pa) must be > 0");
   if (!(m.poisson_ratio >= 0 && m.poisson_ratio <= 0.5))
-    return fail(why, in + "material.poisson_ratio (-) must be in [0, 0.5]");
+    return invalid(why, in + "material.poisson_ratio (-) must be in [0, 0.5]");
   if (!(m.restitution > 0 && m.restitution <= 1))
-    return fail(why, in + "material.restitution (-) must be in (0, 1]");
+    return invalid(why, in + "material.restitution (-) must be in (0, 1]");
   if (m.diameters_m.size() != m.mass_fractions.size())
-    return fail(why, in + "material.mass_fractions: " + std::to_string(m.mass_fractions.size()) +
-                         " values for " + std::to_string(m.diameters_m.size()) + " diameters");
+    return invalid(why, in + "material.mass_fractions: " + std::to_string(m.mass_fractions.size()) +
+                            " values for " + std::to_string(m.diameters_m.size()) + " diameters");
   for (double d : m.diameters_m)
-    if (!(d > 0)) return fail(why, in + "material.diameters (m) must be > 0");
+    if (!(d > 0)) return invalid(why, in + "material.diameters (m) must be > 0");
   return true;
 }
 
@@ -179,26 +176,26 @@ bool parameter_is_valid(const ParameterSpec& p, std::string* why) {
   const std::string bounds =
       pp + ".bounds = [" + std::to_string(p.lower) + ", " + std::to_string(p.upper) + "]";
   if (!(p.lower >= 0) || !(p.upper <= 10))
-    return fail(why, bounds + " must lie within [0, 10] (friction coefficients)");
+    return invalid(why, bounds + " must lie within [0, 10] (friction coefficients)");
   if (!(p.lower < p.upper))
-    return fail(why, bounds + ": lower bound must be below the upper bound" +
-                         (p.lower > p.upper ? " (reversed?)" : ""));
+    return invalid(why, bounds + ": lower bound must be below the upper bound" +
+                            (p.lower > p.upper ? " (reversed?)" : ""));
   if (p.fixed && (*p.fixed < p.lower || *p.fixed > p.upper))
-    return fail(why, pp + ".fixed = " + std::to_string(*p.fixed) + " lies outside its bounds");
+    return invalid(why, pp + ".fixed = " + std::to_string(*p.fixed) + " lies outside its bounds");
   if (p.applies_to.empty())
-    return fail(why, pp + ".applies_to must list [material, material, key] triples");
+    return invalid(why, pp + ".applies_to must list [material, material, key] triples");
   for (const auto& b : p.applies_to)
     if (b.key != "friction" && b.key != "rolling_friction")
-      return fail(
+      return invalid(
           why, pp + ".applies_to: key '" + b.key + "' must be one of: friction, rolling_friction");
   return true;
 }
 
 bool target_is_valid(const TargetSpec& t, std::string* why) {
   const std::string tp = "targets." + t.name;
-  if (!std::isfinite(t.value)) return fail(why, tp + ".value must be finite");
+  if (!std::isfinite(t.value)) return invalid(why, tp + ".value must be finite");
   if (!(t.uncertainty > 0) || !std::isfinite(t.uncertainty))
-    return fail(why, tp + ".uncertainty (1 sigma, same unit as the result) must be > 0");
+    return invalid(why, tp + ".uncertainty (1 sigma, same unit as the result) must be > 0");
   return true;
 }
 
@@ -225,43 +222,44 @@ int CalibrationConfig::refinement_points() const {
 
 bool CalibrationConfig::IsValid(std::string* why) const {
   if (material.given && !material_is_valid(material, why)) return false;
-  if (parameters.empty()) return fail(why, "[[parameters]] (name, bounds, applies_to) is required");
+  if (parameters.empty())
+    return invalid(why, "[[parameters]] (name, bounds, applies_to) is required");
   for (const auto& p : parameters)
     if (!parameter_is_valid(p, why)) return false;
   if (parameters.size() > 6)
-    return fail(why, "at most 6 parameters (the surrogate is a quadratic)");
+    return invalid(why, "at most 6 parameters (the surrogate is a quadratic)");
   if (targets.empty())
-    return fail(why, "[[targets]] (name, scene, result, value, uncertainty) is required");
+    return invalid(why, "[[targets]] (name, scene, result, value, uncertainty) is required");
   for (const auto& t : targets)
     if (!target_is_valid(t, why)) return false;
   if (replicates < 1 || replicates > 100)
-    return fail(why,
-                "calibration.replicates = " + std::to_string(replicates) + " is outside [1, 100]");
-  if (max_rounds < 1) return fail(why, "calibration.max_rounds must be >= 1");
-  if (threads < 1) return fail(why, "calibration.threads must be >= 1");
+    return invalid(
+        why, "calibration.replicates = " + std::to_string(replicates) + " is outside [1, 100]");
+  if (max_rounds < 1) return invalid(why, "calibration.max_rounds must be >= 1");
+  if (threads < 1) return invalid(why, "calibration.threads must be >= 1");
   if (initial_points < 0 || refine_points < 0)
-    return fail(why, "calibration.initial_points and refine_points must be >= 0 (0: automatic)");
+    return invalid(why, "calibration.initial_points and refine_points must be >= 0 (0: automatic)");
   const int free_count = static_cast<int>(free_parameters().size());
-  if (free_count == 0) return fail(why, "every parameter is fixed: nothing to calibrate");
+  if (free_count == 0) return invalid(why, "every parameter is fixed: nothing to calibrate");
   if (budget <= 0)
-    return fail(
+    return invalid(
         why, "calibration.budget = " + std::to_string(budget) + ": the DEM run budget must be > 0");
   const int points = design_points();
   const int min_points = basis_terms(Basis::Linear, free_count) + 2;
   if (points < min_points)
-    return fail(why, "calibration.initial_points = " + std::to_string(points) +
-                         ": a surrogate in " + std::to_string(free_count) +
-                         " parameters needs at least " + std::to_string(min_points) +
-                         " design points");
+    return invalid(why, "calibration.initial_points = " + std::to_string(points) +
+                            ": a surrogate in " + std::to_string(free_count) +
+                            " parameters needs at least " + std::to_string(min_points) +
+                            " design points");
   const int need = points * runs_per_point() + runs_per_point();
   if (budget < need)
-    return fail(why, "calibration.budget = " + std::to_string(budget) +
-                         " DEM runs cannot cover the initial design and one verification: (" +
-                         std::to_string(points) + " points + 1) x " + std::to_string(replicates) +
-                         " replicates x " + std::to_string(targets.size()) +
-                         " targets = " + std::to_string(need) +
-                         " runs; raise the budget or lower "
-                         "calibration.initial_points / calibration.replicates");
+    return invalid(why, "calibration.budget = " + std::to_string(budget) +
+                            " DEM runs cannot cover the initial design and one verification: (" +
+                            std::to_string(points) + " points + 1) x " +
+                            std::to_string(replicates) + " replicates x " +
+                            std::to_string(targets.size()) + " targets = " + std::to_string(need) +
+                            " runs; raise the budget or lower "
+                            "calibration.initial_points / calibration.replicates");
   return true;
 }
 

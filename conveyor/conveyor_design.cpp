@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
+#include "core/options_validity.hpp"
 #include "design_keys.hpp"
 
 namespace beltlab::conveyor {
@@ -33,11 +34,6 @@ std::string with_design_key_names(std::string message) {
   return message;
 }
 
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
-
 // IsValid, and the bulk cross section it computes to check the trough (to_baseline_inputs
 // keeps it rather than computing it again). `changed` null: every key's range; else only those
 // keys' (the others are a valid design's).
@@ -60,8 +56,8 @@ bool valid_design(const ConveyorDesign& design, std::string* why,
   };
   const auto out_of_range = [&](const DesignKey& k) {
     const auto& s = k.spec;
-    return fail(why, s.path + " = " + number_text(k.value(values)) + " " + s.unit + ": allowed " +
-                         s.range_text());
+    return invalid(why, s.path + " = " + number_text(k.value(values)) + " " + s.unit +
+                            ": allowed " + s.range_text());
   };
   if (changed) {
     for (const DesignKey* k : *changed)
@@ -71,45 +67,45 @@ bool valid_design(const ConveyorDesign& design, std::string* why,
       if (!in_range(k)) return out_of_range(k);
   }
   if (!(operation.gravity_m_s2 > 0) || !std::isfinite(operation.gravity_m_s2))
-    return fail(why, "gravity = " + number_text(operation.gravity_m_s2) + " m/s2: allowed > 0");
+    return invalid(why, "gravity = " + number_text(operation.gravity_m_s2) + " m/s2: allowed > 0");
   // The belt must lie on all three rolls (trough_rig.cpp makes the same checks for the FEM).
   const double reach = 3 * station.roll_length_m + 2 * station.roll_gap_m;
   if (belt.width_m > reach)
-    return fail(why, "belt.width = " + number_text(belt.width_m) +
-                         " m is wider than the station's "
-                         "three rolls (" +
-                         number_text(reach) +
-                         " m); allowed at most 3 trough.roll.length + 2 trough.roll_gap");
+    return invalid(why, "belt.width = " + number_text(belt.width_m) +
+                            " m is wider than the station's "
+                            "three rolls (" +
+                            number_text(reach) +
+                            " m); allowed at most 3 trough.roll.length + 2 trough.roll_gap");
   if (0.5 * belt.width_m <= 0.5 * station.roll_length_m + station.roll_gap_m)
-    return fail(why, "belt.width = " + number_text(belt.width_m) +
-                         " m: the belt does not reach the side rolls; allowed belt.width > "
-                         "trough.roll.length + 2 trough.roll_gap");
+    return invalid(why, "belt.width = " + number_text(belt.width_m) +
+                            " m: the belt does not reach the side rolls; allowed belt.width > "
+                            "trough.roll.length + 2 trough.roll_gap");
   if (belt.vxy * belt.vxy >= belt.Ex_Pa / belt.Ey_Pa)
-    return fail(why, "belt.vxy = " + number_text(belt.vxy) +
-                         ": an orthotropic membrane needs vxy^2 < belt.Ex / belt.Ey = " +
-                         number_text(belt.Ex_Pa / belt.Ey_Pa));
+    return invalid(why, "belt.vxy = " + number_text(belt.vxy) +
+                            ": an orthotropic membrane needs vxy^2 < belt.Ex / belt.Ey = " +
+                            number_text(belt.Ex_Pa / belt.Ey_Pa));
   if (bulk.wall_friction_angle_deg > bulk.internal_friction_angle_deg)
-    return fail(why, "bulk.wall_friction_angle = " + number_text(bulk.wall_friction_angle_deg) +
-                         " deg: allowed at most bulk.internal_friction_angle = " +
-                         number_text(bulk.internal_friction_angle_deg) + " deg");
+    return invalid(why, "bulk.wall_friction_angle = " + number_text(bulk.wall_friction_angle_deg) +
+                            " deg: allowed at most bulk.internal_friction_angle = " +
+                            number_text(bulk.internal_friction_angle_deg) + " deg");
   if (belt.bottom_cover_m + belt.top_cover_m >= belt.thickness_m)
-    return fail(why, "belt.top_cover + belt.bottom_cover = " +
-                         number_text(belt.top_cover_m + belt.bottom_cover_m) +
-                         " m: allowed below belt.thickness = " + number_text(belt.thickness_m) +
-                         " m (the carcass lies between them)");
+    return invalid(why, "belt.top_cover + belt.bottom_cover = " +
+                            number_text(belt.top_cover_m + belt.bottom_cover_m) +
+                            " m: allowed below belt.thickness = " + number_text(belt.thickness_m) +
+                            " m (the carcass lies between them)");
   // The Eulerian belt is tensioned by T - m'_B v^2 (docs/fem.md); it must stay taut.
   const double centrifugal =
       belt.mass_per_length_kg_m() * operation.belt_speed_m_s * operation.belt_speed_m_s;
   if (!(operation.pretension_N > centrifugal))
-    return fail(why, "trough.pretension = " + number_text(operation.pretension_N) +
-                         " N is not above m'_B v^2 = " + number_text(centrifugal) +
-                         " N; allowed T > m'_B v^2 at belt.speed");
+    return invalid(why, "trough.pretension = " + number_text(operation.pretension_N) +
+                            " N is not above m'_B v^2 = " + number_text(centrifugal) +
+                            " N; allowed T > m'_B v^2 at belt.speed");
   try {
     const baselines::TroughCrossSection c =
         baselines::trough_cross_section(design.trough_geometry());
     if (section) *section = c;
   } catch (const InputError& e) {
-    return fail(why, "the bulk cross section: " + with_design_key_names(e.what()));
+    return invalid(why, "the bulk cross section: " + with_design_key_names(e.what()));
   }
   return true;
 }
