@@ -71,12 +71,8 @@ void ReducedModel::resolve_design() {
     else
       conveyor::set_design_value(base_design_, design_keys_[i], design_values_[i]);
   }
-  variable_members_.clear();
   variable_keys_.clear();
-  for (const auto& v : variables_) {
-    variable_keys_.push_back(&conveyor::design_key(v));
-    variable_members_.push_back(variable_keys_.back()->value);
-  }
+  for (const auto& v : variables_) variable_keys_.push_back(&conveyor::design_key(v));
   base_design_valid_ = base_design_.IsValid(nullptr);
 }
 
@@ -85,7 +81,7 @@ conveyor::ConveyorDesign ReducedModel::design_at(const std::vector<double>& x) c
     throw InputError("a design point of " + std::to_string(x.size()) + " values; the model has " +
                      std::to_string(variables_.size()) + " variables");
   conveyor::ConveyorDesign d = base_design_;
-  for (size_t i = 0; i < x.size(); ++i) variable_members_[i](d) = x[i];
+  for (size_t i = 0; i < x.size(); ++i) variable_keys_[i]->value(d) = x[i];
   return d;
 }
 
@@ -122,7 +118,7 @@ size_t ReducedModel::output_index(const std::string& name) const {
 std::vector<double> ReducedModel::point_of(const conveyor::ConveyorDesign& design) const {
   conveyor::ConveyorDesign values = design;  // the members are reached by mutable reference
   std::vector<double> x;
-  for (const auto& member : variable_members_) x.push_back(member(values));
+  for (const conveyor::DesignKey* key : variable_keys_) x.push_back(key->value(values));
   return x;
 }
 
@@ -183,7 +179,7 @@ void ReducedModel::predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& x, Bat
       conveyor::ConveyorDesign design = base_design_;
       for (Eigen::Index k = 0; k < d; ++k) {
         u(i, k) = unit_coordinate(static_cast<size_t>(k), x(b0 + i, k));
-        variable_members_[k](design) = x(b0 + i, k);
+        variable_keys_[k]->value(design) = x(b0 + i, k);
       }
       if (base_design_valid_)
         baseline_values(design, variable_keys_, bv);

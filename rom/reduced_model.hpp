@@ -166,9 +166,9 @@ class ReducedModel {
   // Variable i's unit-cube coordinate (InputError naming it if not finite, or not > 0 in log).
   double unit_coordinate(size_t i, double x) const;
   conveyor::ConveyorDesign base_design_;
-  std::vector<double& (*)(conveyor::ConveyorDesign&)> variable_members_;
-  // The variables' design keys, and whether the base design is valid with every key (then a
-  // batch design, the base with its variables set, needs only their ranges checked again).
+  // The variables' design keys (each reaches the member it sets), and whether the base design
+  // is valid with every key (then a batch design, the base with its variables set, needs only
+  // their ranges checked again).
   std::vector<const conveyor::DesignKey*> variable_keys_;
   bool base_design_valid_ = false;
   // log(min) and log(max) - log(min) of the variables sampled in log (unit_coordinate).
