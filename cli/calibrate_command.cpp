@@ -37,10 +37,13 @@ void print_summary(const CalibrationSummary& s, const std::string& json) {
     if (p.fixed) std::printf("  (fixed)");
     std::printf("\n");
   }
-  for (const auto& t : s.targets)
-    std::printf("  %s: target %.3g +- %.2g, DEM %.3g (%s)\n", t.name.c_str(), t.value,
-                t.uncertainty, t.verified ? t.verified->dem_mean : NAN,
-                t.verified && t.verified->met ? "met" : "not met");
+  for (const auto& t : s.targets) {
+    std::printf("  %s: target %.3g +- %.2g, ", t.name.c_str(), t.value, t.uncertainty);
+    if (t.verified)
+      std::printf("DEM %.3g (%s)\n", t.verified->dem_mean, t.verified->met ? "met" : "not met");
+    else  // no verification run of the reported point ran through: say so, not "DEM nan"
+      std::printf("not verified by a DEM run (surrogate %.3g)\n", t.surrogate);
+  }
   std::printf("  DEM runs %d (%d new, %d reused), wall time %.1f s; report %s\n", s.dem_runs,
               s.dem_runs_new, s.dem_runs_reused, s.wall_time_s, json.c_str());
 }

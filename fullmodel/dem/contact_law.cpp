@@ -37,6 +37,9 @@ const std::vector<ModelEntry<RollingModel>>& rolling_models() {
        "elastic-plastic spring-dashpot, Ai et al. 2011 model C: kr = 2.25 kn mu_r^2 R*^2, "
        "dashpot eta_r 2 sqrt(Ir kr)"},
       {"epsd2", RollingModel::Epsd2, "LIGGGHTS epsd2: kr = kt R*^2, no dashpot"},
+      {"cdt", RollingModel::Cdt,
+       "constant directional torque, Ai et al. 2011 model A: mu_r R* Fn against the rolling, "
+       "no spring"},
   };
   return t;
 }

@@ -11,7 +11,7 @@ namespace beltlab::dem {
 enum class NormalModel { Hertz = 0, Hooke = 1 };
 enum class DampingModel { Restitution, Viscoelastic, None };
 enum class TangentialModel { History, None };
-enum class RollingModel { None, Epsd, Epsd2 };
+enum class RollingModel { None, Epsd, Epsd2, Cdt };
 
 template <class Enum>
 struct ModelEntry {

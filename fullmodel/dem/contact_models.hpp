@@ -213,6 +213,26 @@ struct Epsd2Rolling {
   }
 };
 
+/// Constant directional torque (Ai et al. 2011, model A; Zhou et al., Physica A 269 (1999) 536;
+/// LIGGGHTS "cdt"): Mr = -mu_r R* |Fn| w_r/|w_r| while the pair rolls, no spring and no history.
+/// The torque acts at its full value from the first instant of rolling, where a spring (epsd,
+/// epsd2) has to be wound up over a rolling angle of about mu_r |Fn| / (kr / R*) first: in a
+/// sheared bed, where contacts live short and roll on, this is the stronger shape proxy.
+/// Model A alone makes a resting pair oscillate (the torque reverses w_r each step, Ai et al.
+/// section 2.1); here the torque is limited to what stops the relative rolling within this step,
+/// |Mr| <= Ir |w_r| / dt with Ir the pair's rolling inertia, so a pair comes to rest instead.
+struct CdtRolling {
+  BELTLAB_HOT static Vec3 torque(const ContactInput& in, const NormalStiffness&, double fn, Vec3&) {
+    Vec3 w = in.omega_i - in.omega_j;
+    w -= w.dot(in.n) * in.n;  // rolling part only: no twisting
+    const double w_norm = w.norm();
+    if (w_norm == 0) return Vec3::Zero();
+    const double cap = in.c->mu_r * in.r_eff * std::abs(fn);
+    const double halt = in.rolling_inertia * w_norm / in.dt;
+    return (-std::min(cap, halt) / w_norm) * w;
+  }
+};
+
 /// One contact, all four slots: Fn = kn delta - gn vn (clipped at zero where the damping model
 /// says so), friction from the tangential slot, rolling torque from the rolling slot.
 template <class Normal, class Damping, class Tangential, class Rolling>

@@ -87,7 +87,7 @@ void DemSystem::compute_forces_impl() {
         in.v_rel = v[i] - v[j];
         in.omega_i = w[i];
         in.omega_j = w[j];
-        if constexpr (std::is_same_v<R, EpsdRolling>) {
+        if constexpr (std::is_same_v<R, EpsdRolling> || std::is_same_v<R, CdtRolling>) {
           const double a = 1.4 * mass[i] * ri * ri, b = 1.4 * mass[j] * rad[j] * rad[j];
           in.rolling_inertia = a * b / (a + b);  // I + m r^2 = 7/5 m r^2 for a solid sphere
         }
@@ -202,6 +202,8 @@ DemSystem::Kernel DemSystem::select_kernel(const ContactLawSpec& law) {
         return &DemSystem::compute_forces_impl<N, D, T, EpsdRolling>;
       case RollingModel::Epsd2:
         return &DemSystem::compute_forces_impl<N, D, T, Epsd2Rolling>;
+      case RollingModel::Cdt:
+        return &DemSystem::compute_forces_impl<N, D, T, CdtRolling>;
     }
     return nullptr;
   };

@@ -5,8 +5,8 @@
 //   m dv/dt = F,     I domega/dt = -R F - mu_r R m g,
 // and rolling without slip, v = R omega (kept by the static friction, |F| << mu_s m g):
 //   (I/R + m R) dv/dt = -mu_r R m g   =>   dv/dt = -mu_r R^2 m g / (I + m R^2) = -(5/7) mu_r g
-// for I = 2/5 m R^2. Both rolling models (epsd2: kr = kt R^2; epsd: kr = 2.25 kn mu_r^2 R^2 with
-// dashpot off at the cap) must give it.
+// for I = 2/5 m R^2. Every rolling model with a cap (epsd2: kr = kt R^2; epsd: kr = 2.25 kn
+// mu_r^2 R^2 with dashpot off at the cap; cdt: the cap from the first instant) must give it.
 #include <catch2/catch.hpp>
 
 #include "dem_test_util.hpp"
@@ -17,7 +17,7 @@ using namespace beltlab::dem::testing;
 
 TEST_CASE("rolling resistance: deceleration 5/7 mu_r g", "[dem][rolling]") {
   ThreadScope one_thread(1);
-  const RollingModel model = GENERATE(RollingModel::Epsd2, RollingModel::Epsd);
+  const RollingModel model = GENERATE(RollingModel::Epsd2, RollingModel::Epsd, RollingModel::Cdt);
   const double mu_r = GENERATE(0.05, 0.2);
   const double R = 5e-3, g = 9.81, v0 = 0.4;
   MaterialTable t;
@@ -64,13 +64,72 @@ TEST_CASE("rolling resistance: deceleration 5/7 mu_r g", "[dem][rolling]") {
     max_slip = std::max(max_slip, std::abs(v - R * sys.particles().omega[0].y()));
   }
   const double slope = (s0 * stv - s1 * sv) / (s0 * s2 - s1 * s1);
-  INFO((model == RollingModel::Epsd2 ? "epsd2" : "epsd")
-       << " mu_r=" << mu_r << ": a = " << slope << " theory " << a_th << " (rel err "
-       << rel_err(slope, a_th) << "), max slip " << max_slip << " m/s");
+  INFO(o.law.describe() << " mu_r=" << mu_r << ": a = " << slope << " theory " << a_th
+                        << " (rel err " << rel_err(slope, a_th) << "), max slip " << max_slip
+                        << " m/s");
   // 2 %: the tolerance of the brief. The theory is exact for this law once saturated; what the
   // measurement can add is the start-up transient (excluded by t0) and the lever arm R versus
   // R - delta (delta/R = 2e-4 here), so the 2 % is a generous bound.
   CHECK(rel_err(slope, a_th) < 0.02);
   // still rolling without slip (no gross sliding): slip << v
   CHECK(max_slip < 1e-3 * v0);
+}
+
+TEST_CASE("constant directional torque: a rolling sphere stops where v0^2 / (2 a) says, and rests",
+          "[dem][rolling]") {
+  // The cdt model has no spring: once the sphere stops, the torque must not reverse its spin
+  // step after step (Ai et al. 2011, section 2.1, the oscillation of model A at rest). With the
+  // torque limited to what halts the relative rolling in one step, the sphere comes to rest at
+  // the distance of the constant deceleration a = 5/7 mu_r g, x_stop = v0^2 / (2 a), and stays.
+  ThreadScope one_thread(1);
+  const double mu_r = 0.2, R = 5e-3, g = 9.81, v0 = 0.4;
+  MaterialTable t;
+  const int ia = add_material(t, kGrit);
+  const int iw = add_material(t, kSteel);
+  PairProperties pp;
+  pp.restitution = 0.5;
+  pp.friction = 0.5;
+  pp.rolling_friction = mu_r;
+  t.set_pair(ia, ia, pp);
+  t.set_pair(ia, iw, pp);
+  DemOptions o;
+  o.gravity = Vec3(0, 0, -g);
+  o.dt = 1e-5;
+  o.domain_min = Vec3(-0.1, -0.1, -0.1);
+  o.domain_max = Vec3(0.5, 0.1, 0.1);
+  o.law.rolling = RollingModel::Cdt;
+  DemSystem sys(o, t);
+  auto plane = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
+  plane->set_material(iw);
+  sys.add_wall(std::move(plane));
+  const double m = sphere_mass(R, kGrit.density);
+  const double delta =
+      std::pow(m * g / (4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(R)), 2.0 / 3.0);
+  sys.particles().add(Vec3(0, 0, R - delta), Vec3(v0, 0, 0), Vec3(0, v0 / R, 0), R, kGrit.density,
+                      ia);
+  const double a = 5.0 / 7.0 * mu_r * g;
+  const double t_stop = v0 / a, x_stop = v0 * v0 / (2 * a);  // 0.29 s, 5.8 cm
+  while (sys.time() < 1.5 * t_stop) sys.step();
+  const double x_rest = sys.particles().position[0].x();
+  double max_speed = 0, max_spin = 0;
+  while (sys.time() < 2.5 * t_stop) {  // a further 0.29 s at rest
+    sys.step();
+    max_speed = std::max(max_speed, sys.particles().velocity[0].norm());
+    max_spin = std::max(max_spin, sys.particles().omega[0].norm());
+  }
+  const double drift = std::abs(sys.particles().position[0].x() - x_rest);
+  INFO("x_rest " << x_rest << " m, theory " << x_stop << " m; at rest: max |v| " << max_speed
+                 << " m/s, max |w| " << max_spin << " rad/s, drift " << drift << " m");
+  // 1 %: the deceleration is constant from the first step (no spring to wind up), so the
+  // stopping distance is exact up to the lever arm R - delta (2e-4 relative) and the start-up of
+  // the normal spring; 1 % is a bound with room, 2.5x tighter than an epsd2 transient allows.
+  CHECK(rel_err(x_rest, x_stop) < 0.01);
+  // At rest means at rest. With the torque unlimited (plain model A) this case does not even
+  // stop at x_stop: the check above fails. With the limit the residue is the normal spring's
+  // slow settling and the halt's use of the no-slip inertia 7/5 m R^2 (the contact's sliding
+  // spring takes part of the spin-down): measured max |v| 7.2e-6 m/s, max |w| R 7.2e-6 m/s,
+  // creep 2.0e-6 m over the 0.29 s. Bounds: 5e-5 of v0 (20 um/s) and 10 um, a few times those.
+  CHECK(max_speed < 5e-5 * v0);
+  CHECK(max_spin * R < 5e-5 * v0);
+  CHECK(drift < 1e-5);
 }
