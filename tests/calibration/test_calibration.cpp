@@ -509,7 +509,7 @@ TEST_CASE("the shipped Hettler calibration binds material, sizes and parameters 
     INFO("target " << cfg.targets[t].name);
     const toml::table scene = sim.scene_table(t, params);
     const std::string kind = scene["scene"].value_or(std::string());
-    CHECK(scene["materials"]["grit"]["density"].value_or(0.0) == 2550.0);
+    CHECK(scene["materials"]["grit"]["density"].value_or(0.0) == 2650.0);
     CHECK(scene["materials"]["grit"]["youngs_modulus"].value_or(0.0) == 2.0e7);
     bool grit_grit = false;
     for (const auto& e : *scene["pairs"].as_array()) {
