@@ -15,11 +15,13 @@ using namespace beltlab;
 using namespace beltlab::dem;
 using namespace beltlab::dem::testing;
 
-TEST_CASE("rolling resistance: deceleration 5/7 mu_r g", "[dem][rolling]") {
-  ThreadScope one_thread(1);
-  const RollingModel model = GENERATE(RollingModel::Epsd2, RollingModel::Epsd, RollingModel::Cdt);
-  const double mu_r = GENERATE(0.05, 0.2);
-  const double R = 5e-3, g = 9.81, v0 = 0.4;
+namespace {
+
+constexpr double kRadius = 5e-3, kGravity = 9.81, kSpeed = 0.4;  // m, m/s2, m/s
+
+/// A grit sphere of 5 mm rolling without slip at 0.4 m/s on a steel plane under gravity, from
+/// its static Hertz overlap m g = 4/3 E* sqrt(R) delta^1.5 (one thread).
+std::unique_ptr<DemSystem> sphere_rolling_on_plane(RollingModel model, double mu_r) {
   MaterialTable t;
   const int ia = add_material(t, kGrit);
   const int iw = add_material(t, kSteel);
@@ -31,22 +33,33 @@ TEST_CASE("rolling resistance: deceleration 5/7 mu_r g", "[dem][rolling]") {
   t.set_pair(ia, ia, pp);
   t.set_pair(ia, iw, pp);
   DemOptions o;
-  o.gravity = Vec3(0, 0, -g);
+  o.gravity = Vec3(0, 0, -kGravity);
   // Rayleigh time of grit spheres of 5 mm: 1.95e-4 s; dt = 5 % of it (typical production step).
   o.dt = 1e-5;
   o.domain_min = Vec3(-0.1, -0.1, -0.1);
   o.domain_max = Vec3(0.5, 0.1, 0.1);
   o.law.rolling = model;
-  DemSystem sys(o, t);
+  auto sys = std::make_unique<DemSystem>(o, t);
   auto plane = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
   plane->set_material(iw);
-  sys.add_wall(std::move(plane));
-  // Start at the static Hertz overlap m g = 4/3 E* sqrt(R) delta^1.5 and rolling.
-  const double m = sphere_mass(R, kGrit.density);
+  sys->add_wall(std::move(plane));
+  const double m = sphere_mass(kRadius, kGrit.density);
   const double delta =
-      std::pow(m * g / (4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(R)), 2.0 / 3.0);
-  sys.particles().add(Vec3(0, 0, R - delta), Vec3(v0, 0, 0), Vec3(0, v0 / R, 0), R, kGrit.density,
-                      ia);
+      std::pow(m * kGravity / (4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(kRadius)), 2.0 / 3.0);
+  sys->particles().add(Vec3(0, 0, kRadius - delta), Vec3(kSpeed, 0, 0),
+                       Vec3(0, kSpeed / kRadius, 0), kRadius, kGrit.density, ia);
+  return sys;
+}
+
+}  // namespace
+
+TEST_CASE("rolling resistance: deceleration 5/7 mu_r g", "[dem][rolling]") {
+  ThreadScope one_thread(1);
+  const RollingModel model = GENERATE(RollingModel::Epsd2, RollingModel::Epsd, RollingModel::Cdt);
+  const double mu_r = GENERATE(0.05, 0.2);
+  const double R = kRadius, g = kGravity, v0 = kSpeed;
+  const auto system = sphere_rolling_on_plane(model, mu_r);
+  DemSystem& sys = *system;
   const double a_th = -5.0 / 7.0 * mu_r * g;
   // Sample v(t) over [t0, t1] well inside the rolling phase (the sphere stops at v0/|a|:
   // 1.16 s at mu_r = 0.05, 0.29 s at 0.2) and fit a line: the least-squares slope averages
@@ -64,9 +77,10 @@ TEST_CASE("rolling resistance: deceleration 5/7 mu_r g", "[dem][rolling]") {
     max_slip = std::max(max_slip, std::abs(v - R * sys.particles().omega[0].y()));
   }
   const double slope = (s0 * stv - s1 * sv) / (s0 * s2 - s1 * s1);
-  INFO(o.law.describe() << " mu_r=" << mu_r << ": a = " << slope << " theory " << a_th
-                        << " (rel err " << rel_err(slope, a_th) << "), max slip " << max_slip
-                        << " m/s");
+  ContactLawSpec law;
+  law.rolling = model;
+  INFO(law.describe() << " mu_r=" << mu_r << ": a = " << slope << " theory " << a_th << " (rel err "
+                      << rel_err(slope, a_th) << "), max slip " << max_slip << " m/s");
   // 2 %: the tolerance of the brief. The theory is exact for this law once saturated; what the
   // measurement can add is the start-up transient (excluded by t0) and the lever arm R versus
   // R - delta (delta/R = 2e-4 here), so the 2 % is a generous bound.
@@ -82,31 +96,9 @@ TEST_CASE("constant directional torque: a rolling sphere stops where v0^2 / (2 a
   // torque limited to what halts the relative rolling in one step, the sphere comes to rest at
   // the distance of the constant deceleration a = 5/7 mu_r g, x_stop = v0^2 / (2 a), and stays.
   ThreadScope one_thread(1);
-  const double mu_r = 0.2, R = 5e-3, g = 9.81, v0 = 0.4;
-  MaterialTable t;
-  const int ia = add_material(t, kGrit);
-  const int iw = add_material(t, kSteel);
-  PairProperties pp;
-  pp.restitution = 0.5;
-  pp.friction = 0.5;
-  pp.rolling_friction = mu_r;
-  t.set_pair(ia, ia, pp);
-  t.set_pair(ia, iw, pp);
-  DemOptions o;
-  o.gravity = Vec3(0, 0, -g);
-  o.dt = 1e-5;
-  o.domain_min = Vec3(-0.1, -0.1, -0.1);
-  o.domain_max = Vec3(0.5, 0.1, 0.1);
-  o.law.rolling = RollingModel::Cdt;
-  DemSystem sys(o, t);
-  auto plane = std::make_unique<PlaneWall>(Vec3::Zero(), Vec3(0, 0, 1));
-  plane->set_material(iw);
-  sys.add_wall(std::move(plane));
-  const double m = sphere_mass(R, kGrit.density);
-  const double delta =
-      std::pow(m * g / (4.0 / 3.0 * E_eff(kGrit, kSteel) * std::sqrt(R)), 2.0 / 3.0);
-  sys.particles().add(Vec3(0, 0, R - delta), Vec3(v0, 0, 0), Vec3(0, v0 / R, 0), R, kGrit.density,
-                      ia);
+  const double mu_r = 0.2, R = kRadius, g = kGravity, v0 = kSpeed;
+  const auto system = sphere_rolling_on_plane(RollingModel::Cdt, mu_r);
+  DemSystem& sys = *system;
   const double a = 5.0 / 7.0 * mu_r * g;
   const double t_stop = v0 / a, x_stop = v0 * v0 / (2 * a);  // 0.29 s, 5.8 cm
   while (sys.time() < 1.5 * t_stop) sys.step();
