@@ -4,6 +4,8 @@
 #   bench/dem_benchmarks.sh liggghts   settled bed, beltlab vs LIGGGHTS 3.8, one core each
 #   bench/dem_benchmarks.sh threads    1 -> 2 threads on the settled bed
 #   bench/dem_benchmarks.sh scaling    cost per step against N = 1k ... 100k, memory per particle
+#                                      (SIZES="1000 200000" for other N, THREADS=2 for two threads:
+#                                      then compare wall times, the CPU time is both cores')
 # Run on an otherwise idle machine; the script installs LIGGGHTS (Debian package) if missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -55,12 +57,12 @@ scaling)
   # One thread: the process CPU time of the measured phase is the per-core cost, robust to other
   # load on the machine (wall time is printed too).
   echo "N  box_m  steps  wall_s  cpu_s  us_per_step(cpu)  ns_per_particle_step(cpu)  bytes_per_particle"
-  for n in 1000 3000 10000 30000 100000; do
+  for n in ${SIZES:-1000 3000 10000 30000 100000}; do
     # Box side grows with sqrt(N) so that the bed height (and so the contact count per particle)
     # stays the same: the 6 cm fill region holds the N spheres at a solid fraction of 0.25
     # (about 6 layers once settled); they settle for 0.15 s before 1000 steps are timed.
     side=$(/usr/bin/python3 -c "import math; print(round(math.sqrt($n*math.pi/6*0.004**3/(0.25*0.057))+0.004,4))")
-    $BELTLAB run bench/scenes/settled_bed.toml --threads 1 --quiet --overwrite \
+    $BELTLAB run bench/scenes/settled_bed.toml --threads "${THREADS:-1}" --quiet --overwrite \
       --set packing.particles=$n --set "packing.box_size=[$side, $side, 0.3]" \
       --set packing.fill_top=0.06 --set packing.settle_time=0.15 --set packing.measure_time=0.02 \
       --json "$WORK/scaling_$n.json"
