@@ -9,6 +9,7 @@
 #include "conveyor/design_keys.hpp"
 #include "core/error.hpp"
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/scene_config.hpp"
 
 using namespace beltlab;
@@ -125,7 +126,7 @@ TEST_CASE("a design enters a trough scene value for value and comes back exactly
   d.operation.belt_speed_m_s = 2.718281828459045;
   d.belt.Ex_Pa = 6.283185307179586e8;
   d.bulk.fill = 0.7071067811865476;
-  const toml::table t = conveyor::to_trough_scene(d, io::read_toml_file(kScenes + "trough.toml"));
+  const toml::table t = conveyor::to_trough_scene(d, io::read_scene_file(kScenes + "trough.toml"));
   const auto scene = fullmodel::make_scene(t);
   const conveyor::ConveyorDesign back = conveyor::read_design(*scene);
   for (const auto& k : conveyor::design_keys()) {

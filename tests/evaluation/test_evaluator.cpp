@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "evaluation/evaluator.hpp"
 #include "fullmodel/fullmodel.hpp"
+#include "fullmodel/io/material_file.hpp"
 #include "fullmodel/io/scene_config.hpp"
 
 using namespace beltlab;
@@ -83,7 +84,7 @@ TEST_CASE("an evaluator sets parameters as exact doubles; a batch gives what sin
 }
 
 TEST_CASE("a design evaluator runs design keys in a trough template", "[evaluation]") {
-  const toml::table trough = io::read_toml_file(kScenes + "trough.toml");
+  const toml::table trough = io::read_scene_file(kScenes + "trough.toml");
   CHECK_THROWS_WITH(evaluation::DesignEvaluator({}, trough, "trough.toml", {"belt.rated_tension"},
                                                 {"load_ratio"}, {}),
                     Contains("design-only key"));

@@ -325,7 +325,15 @@ std::vector<io::Override> tiny_pipe(bool full_newton = true) {
       {"coupling.fem_dt", "5e-4"},  // 30 coupled steps, then a window of 10
       {"run.couple_time", "0.015"},
       {"run.measure_time", "0.005"},
-      {"run.series_every", "2"}};
+      {"run.series_every", "2"},
+      // The grit and its pairs (from the scene's material file) pinned to fixed values: the tests
+      // below name the steps where phases end, which a new calibration of the shipped
+      // material would move.
+      {"pairs.0.friction", "0.6"},
+      {"pairs.0.rolling_friction", "0.1"},
+      {"pairs.1.friction", "0.51"},
+      {"pairs.1.rolling_friction", "0.1"},
+      {"materials.grit.density", "2550.0"}};
   if (full_newton) o.insert(o.end(), kFullNewton.begin(), kFullNewton.end());
   return o;
 }

@@ -221,9 +221,10 @@ TEST_CASE("slice: a missing, damaged or unsuitable belt file is refused naming t
   CHECK_THROWS_WITH(fullmodel::run_scene(scene(lacking.string())),
                     Catch::Matchers::Contains("slice.belt_file") &&
                         Catch::Matchers::Contains("final/belt/control_points"));
-  // Walls with friction are not the seed's.
-  CHECK_THROWS_AS(fullmodel::run_scene(scene(good.string(), {{"pairs.2.friction", "0.3"}})),
+  // Walls with friction are not the seed's. The grit-wall pair is the scene's own pairs[0]; the
+  // material file's pairs (grit-grit, grit-belt) come after it.
+  CHECK_THROWS_AS(fullmodel::run_scene(scene(good.string(), {{"pairs.0.friction", "0.3"}})),
                   InputError);
-  CHECK_THROWS_WITH(fullmodel::run_scene(scene(good.string(), {{"pairs.2.friction", "0.3"}})),
+  CHECK_THROWS_WITH(fullmodel::run_scene(scene(good.string(), {{"pairs.0.friction", "0.3"}})),
                     Catch::Matchers::Contains("slice.wall_material"));
 }
