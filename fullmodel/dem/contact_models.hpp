@@ -216,8 +216,9 @@ struct Epsd2Rolling {
 /// Constant directional torque (Ai et al. 2011, model A; Zhou et al., Physica A 269 (1999) 536;
 /// LIGGGHTS "cdt"): Mr = -mu_r R* |Fn| w_r/|w_r| while the pair rolls, no spring and no history.
 /// The torque acts at its full value from the first instant of rolling, where a spring (epsd,
-/// epsd2) has to be wound up over a rolling angle of about mu_r |Fn| / (kr / R*) first: in a
-/// sheared bed, where contacts live short and roll on, this is the stronger shape proxy.
+/// epsd2) has to be wound up over a rolling angle of about mu_r |Fn| / (kr / R*) first; in a
+/// sheared bed, where contacts live short and roll on, that made it the candidate for a stronger
+/// shape proxy, which the shear cell does not bear out (docs/calibration.md).
 /// Model A alone makes a resting pair oscillate (the torque reverses w_r each step, Ai et al.
 /// section 2.1); here the torque is limited to what stops the relative rolling within this step,
 /// |Mr| <= Ir |w_r| / dt with Ir the pair's rolling inertia, so a pair comes to rest instead.
