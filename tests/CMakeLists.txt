@@ -8,7 +8,18 @@ target_compile_definitions(beltlab_tests PRIVATE BELTLAB_SOURCE_DIR="${CMAKE_SOU
   BELTLAB_BINARY="$<TARGET_FILE:beltlab>")
 add_dependencies(beltlab_tests beltlab)
 include(Catch)
-catch_discover_tests(beltlab_tests PROPERTIES TIMEOUT 900)
+# Every test is given the cores its runs use, so that `ctest -j N` never puts more compute threads
+# than cores on the machine: an OpenMP team whose threads share a core with another process's
+# team waits at each barrier for a thread the scheduler has parked (libgomp spins before it
+# sleeps), and a two-thread DEM run beside another one ran 6 times slower than alone (a repose
+# test: 14 s alone, 82 s beside one, beyond the 900 s timeout on a loaded 2-core machine).
+# Tests tagged [two_cores] run two OpenMP threads or two MPI ranks and take two of ctest's slots;
+# every other test runs its OpenMP runs on one thread (OMP_NUM_THREADS, which the default
+# --threads of the library and the command line follow) in one slot.
+catch_discover_tests(beltlab_tests TEST_SPEC "~[two_cores]" TEST_LIST BELTLAB_ONE_CORE_TESTS
+  PROPERTIES TIMEOUT 900 PROCESSORS 1 ENVIRONMENT OMP_NUM_THREADS=1)
+catch_discover_tests(beltlab_tests TEST_SPEC "[two_cores]" TEST_LIST BELTLAB_TWO_CORE_TESTS
+  PROPERTIES TIMEOUT 900 PROCESSORS 2 ENVIRONMENT OMP_NUM_THREADS=2)
 # The verdict rules of the seed-001 findings table (scripts/seed001_findings.py) on a synthetic
 # study made to agree with every finding and one made to contradict every one.
 add_test(NAME "seed001 findings: the verdict rules on synthetic studies"

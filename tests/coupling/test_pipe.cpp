@@ -26,7 +26,7 @@ io::RunRecord run_small_pipe(const std::string& load_case, std::vector<io::Overr
 }  // namespace
 
 TEST_CASE("pipe: the zero-gravity case builds no particles and its roll forces balance",
-          "[coupling][pipe]") {
+          "[coupling][pipe][two_cores]") {
   const io::RunRecord r = run_small_pipe("ZG");
   // A scene builds only what it needs: no DEM system, no particles, no DEM time step.
   CHECK(r.stats.particles == 0);
@@ -42,7 +42,7 @@ TEST_CASE("pipe: the zero-gravity case builds no particles and its roll forces b
   CHECK(std::abs(r.real("roll_reaction_sum_y_N")) < 1e-4 * sum);
 }
 
-TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[coupling][pipe]") {
+TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[coupling][pipe][two_cores]") {
   const io::RunRecord r = run_small_pipe("VF40", {{"run.settle_time", "1.5"},
                                                   {"run.couple_time", "0.01"},
                                                   {"run.measure_time", "0.01"},
@@ -84,7 +84,7 @@ TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[c
 }
 
 TEST_CASE("pipe: a static coupling window whose bed does not carry its weight is not taken",
-          "[coupling][pipe]") {
+          "[coupling][pipe][two_cores]") {
   // A tolerance that no window meets (the bed's forces scatter by more than 1e-6 of its weight
   // from window to window): every round takes all run.static_max_windows windows and warns,
   // naming the keys, and the last window's forces still load the belt.

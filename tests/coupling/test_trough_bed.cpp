@@ -32,7 +32,7 @@ std::shared_ptr<const io::SceneConfig> small_trough(std::vector<io::Override> ex
 }  // namespace
 
 TEST_CASE("coupling: a settled bed on the trough loads the rolls with belt and bulk weight",
-          "[coupling][trough]") {
+          "[coupling][trough][two_cores]") {
   auto s = small_trough({{"belt.speed", "0"},
                          {"run.settle_time", "0.4"},
                          {"run.transport_time", "0.1"},
@@ -64,7 +64,7 @@ TEST_CASE("coupling: a settled bed on the trough loads the rolls with belt and b
 }
 
 TEST_CASE("coupling: force and energy balances of a short loaded trough run at 1 m/s",
-          "[coupling][trough]") {
+          "[coupling][trough][two_cores]") {
   // Loading for 0.25 s (the bed need not be at rest: the balances hold in any state), then the
   // belt runs at 1 m/s for 0.1 s, all of it the window, with the transport's own DEM step
   // (run.transport_impact_speed, as the shipped scene): the balances must close across the
@@ -122,7 +122,7 @@ TEST_CASE("coupling: force and energy balances of a short loaded trough run at 1
   CHECK(r.real("energy_transfer_loss_J") >= -1e-9);  // a dashpot only removes energy
 }
 
-TEST_CASE("trough: the inserted bulk starts clear of the belt", "[coupling][trough]") {
+TEST_CASE("trough: the inserted bulk starts clear of the belt", "[coupling][trough][two_cores]") {
   // The shipped trough's 27 k particles (15-20 mm), run for a few coupled steps with the
   // stability guard's overlap limit at 2 % of R*: a particle placed into the belt (where it rises
   // over the middle roll's edge, which the side-belt line misses) starts with an overlap of
@@ -144,7 +144,7 @@ TEST_CASE("trough: the inserted bulk starts clear of the belt", "[coupling][trou
 }
 
 TEST_CASE("trough: particles fallen off the belt are parked, their x motion kept",
-          "[coupling][trough]") {
+          "[coupling][trough][two_cores]") {
   // park_fallen_particles (trough and slice): below the level, the vertical and lateral
   // velocity and the spin go (in free fall they would outrun the neighbour-list skin and force
   // a rebuild every step); the x velocity stays, so the bulk's x momentum is untouched. Above

@@ -75,7 +75,7 @@ const char* const kNoNamespace =
 TEST_CASE(
     "results on a full file system: no crash, the JSON summary kept, the HDF5 file named as not "
     "written, no temporary file",
-    "[io][cli]") {
+    "[io][cli][two_cores]") {
   const SmallDisk disk("beltlab_full_disk_results");
   if (!disk.available()) {
     WARN(kNoNamespace);
@@ -112,7 +112,7 @@ TEST_CASE(
 TEST_CASE(
     "a restart file that does not fit on the disk is a warning: the previous one is kept, the run "
     "goes on and resumes from it bitwise",
-    "[io][restart][cli]") {
+    "[io][restart][cli][two_cores]") {
   const SmallDisk disk("beltlab_full_disk_restart");
   if (!disk.available()) {
     WARN(kNoNamespace);

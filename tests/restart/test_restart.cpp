@@ -27,7 +27,7 @@ int check_pipe_killed_and_resumed(const std::vector<io::Override>& overrides, lo
 }  // namespace
 
 TEST_CASE("a run killed by SIGKILL and resumed gives the unbroken run's results bitwise",
-          "[restart][cli]") {
+          "[restart][cli][two_cores]") {
   // A small heap: fill 0.04 s, lift 0.5 s at 0.1 m/s, heap up to 0.2 s; about 4 s per run.
   // Killed as soon as its first restart file (step 2000) exists: past the fill, a phase skipped.
   // The beads at 5 MPa (the fill's 0.04 s is 1630 steps; at the shipped file's 10 MPa, 2311).
@@ -92,7 +92,7 @@ int check_resume_from_last_checkpoint(const std::string& file,
 }  // namespace
 
 TEST_CASE("wall_friction resumes inside its shear phase bitwise (lid and servo restored)",
-          "[restart]") {
+          "[restart][two_cores]") {
   check_resume_from_last_checkpoint("wall_friction.toml",
                                     {{"wall_friction.particles", "300"},
                                      {"wall_friction.settle_time", "0.06"},
@@ -103,7 +103,7 @@ TEST_CASE("wall_friction resumes inside its shear phase bitwise (lid and servo r
 }
 
 TEST_CASE("shear_cell resumes bitwise (layers, dead-load lid, load ramp and samples restored)",
-          "[restart][shear_cell]") {
+          "[restart][shear_cell][two_cores]") {
   // A small cell of 4 mm grains through every kind of phase: compression, pre-shears, unloads
   // and shears to failure; the last restart file lies in one of the later phases.
   check_resume_from_last_checkpoint("shear_cell.toml",
@@ -122,7 +122,7 @@ TEST_CASE("shear_cell resumes bitwise (layers, dead-load lid, load ramp and samp
                                     2000, "beltlab_restart_shear_cell");
 }
 
-TEST_CASE("packing resumes bitwise", "[restart]") {
+TEST_CASE("packing resumes bitwise", "[restart][two_cores]") {
   check_resume_from_last_checkpoint("packing.toml",
                                     {{"packing.particles", "300"},
                                      {"packing.box_size", "[0.04, 0.04, 0.1]"},
@@ -133,7 +133,7 @@ TEST_CASE("packing resumes bitwise", "[restart]") {
 }
 
 TEST_CASE("VTK output with restart files (--vtk, --checkpoint-every) is refused before the run",
-          "[restart][cli]") {
+          "[restart][cli][two_cores]") {
   // Every scene resumes; what stays refused is the VTK output, whose .pvd frame lists are not in
   // the restart file.
   const ScratchDir scratch("beltlab_restart_refuse");
@@ -160,7 +160,7 @@ fs::path tiny_packing_restart(const fs::path& file) {
 }
 }  // namespace
 
-TEST_CASE("a truncated or foreign restart file is refused with the reason", "[restart]") {
+TEST_CASE("a truncated or foreign restart file is refused with the reason", "[restart][two_cores]") {
   const ScratchDir scratch("beltlab_restart_bad");
   const fs::path& dir = scratch.path;
   const std::string bytes = text_of(tiny_packing_restart(dir / "r.restart"));
@@ -199,7 +199,7 @@ const std::vector<std::string> kTroughClock = {"wall_time_s",    "factorise_time
 }  // namespace
 
 TEST_CASE("trough resumes bitwise in its transport and in its window (full Newton)",
-          "[restart][trough]") {
+          "[restart][trough][two_cores]") {
   // Every 45 coupled steps: the last file is in the transport (loading skipped); every 30: in
   // the window (two phases skipped, window statistics restored).
   CHECK(check_resume_from_last_checkpoint("trough.toml", tiny_trough(kFullNewton), 45,
@@ -212,7 +212,7 @@ TEST_CASE("trough resumes bitwise in its transport and in its window (full Newto
 TEST_CASE(
     "trough with the default modified Newton resumes bitwise in its transport and in its window "
     "at two threads",
-    "[restart][trough]") {
+    "[restart][trough][two_cores]") {
   // The held factorisation is in the restart file (its matrix, factorised again on resuming),
   // so the resumed run's Newton iterates, factorisation counts and everything the bulk does
   // with them are the unbroken run's. Two threads: the belt's assembly and the DEM's force loops
@@ -226,7 +226,7 @@ TEST_CASE(
 }
 
 TEST_CASE("a trough restart file of another layout is refused with what does not fit",
-          "[restart][trough]") {
+          "[restart][trough][two_cores]") {
   const ScratchDir dir("beltlab_restart_trough_layout");
   auto scene = fullmodel::load_scene(scenes + "trough.toml", tiny_trough({}));
   fullmodel::RunOptions opt{.threads = 1, .seed = 3};
@@ -258,7 +258,7 @@ TEST_CASE("a trough restart file of another layout is refused with what does not
 TEST_CASE(
     "a trough with the default solver killed by SIGKILL in its transport and in its window and "
     "resumed gives the unbroken run's HDF5 file bitwise",
-    "[restart][trough][cli]") {
+    "[restart][trough][cli][two_cores]") {
   // The tiny trough with a longer transport (loading: coupled steps 1-40, transport 41-140,
   // window 141-240), two threads and the default coupled solver (modified Newton); a restart
   // file every 10 steps, the run killed once the file is past step 60 (transport) or 160
@@ -270,7 +270,7 @@ TEST_CASE(
                                  160) == 2);
 }
 
-TEST_CASE("a restart file of another scene is refused, naming both", "[restart][trough]") {
+TEST_CASE("a restart file of another scene is refused, naming both", "[restart][trough][two_cores]") {
   const ScratchDir scratch("beltlab_restart_foreign_scene");
   const fs::path& dir = scratch.path;
   const auto resume =
@@ -281,7 +281,7 @@ TEST_CASE("a restart file of another scene is refused, naming both", "[restart][
 }
 
 TEST_CASE("impact resumes bitwise inside a contact (contact recorder restored)",
-          "[restart][impact]") {
+          "[restart][impact][two_cores]") {
   // 1200 steps of 0.1 us: the head-on pair touches from step 500 to 823, the bead the plate
   // from 707 to 1045 (contact durations 32 and 34 us); the one restart file, at step 900, has
   // one contact ended and one under way.
@@ -290,7 +290,7 @@ TEST_CASE("impact resumes bitwise inside a contact (contact recorder restored)",
 }
 
 TEST_CASE("slice resumes bitwise in its transport (bins and balances restored)",
-          "[restart][slice]") {
+          "[restart][slice][two_cores]") {
   const ScratchDir scratch("beltlab_restart_slice_belt");
   const fs::path& dir = scratch.path;
   // The belt: trough_empty at 50 mm elements and 4 m/s, a few seconds (as tests/scenes/test_slice).
@@ -340,7 +340,7 @@ std::vector<io::Override> tiny_pipe(bool full_newton = true) {
 }  // namespace
 
 TEST_CASE("pipe resumes bitwise in its coupling and in its window (full Newton)",
-          "[restart][pipe]") {
+          "[restart][pipe][two_cores]") {
   // Every 25 coupled steps: the one file is in the coupling (step 25); every 35: in the window
   // (step 35, window statistics restored, balances not reset again).
   CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_pipe(), 25,
@@ -352,13 +352,13 @@ TEST_CASE("pipe resumes bitwise in its coupling and in its window (full Newton)"
 TEST_CASE(
     "a pipe run killed by SIGKILL in its coupled steps and resumed gives the unbroken run's "
     "HDF5 file bitwise",
-    "[restart][pipe][cli]") {
+    "[restart][pipe][cli][two_cores]") {
   // Killed in the coupling, at or after its 25th coupled step (of 40).
   CHECK(check_pipe_killed_and_resumed(tiny_pipe(), 25, "beltlab_restart_kill_pipe") == 0);
 }
 
 TEST_CASE("pipe with the default modified Newton resumes bitwise in its window at two threads",
-          "[restart][pipe]") {
+          "[restart][pipe][two_cores]") {
   // As the trough's: the held factorisation is in the restart file. Resumed in the window at
   // step 35 of 40.
   CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_pipe(false), 35,
@@ -389,7 +389,7 @@ const std::vector<std::string> kStaticPipeClock = {"wall_time_s", "factorise_tim
 // (10 ms each) and a re-settling phase of 81 steps: 811-972 (windows 811-891, 892-972),
 // 973-1053, 1054-1215, 1216-1296. A run writes a file every N steps: its last is the one resumed.
 TEST_CASE("a filled pipe without coupled steps resumes bitwise in its settling rounds",
-          "[restart][pipe]") {
+          "[restart][pipe][two_cores]") {
   // The file at step 700, in the second round, after its insertion (particles and RNG from the
   // file, the round's start and the last insertion's unplaced count bound).
   CHECK(check_resume_from_last_checkpoint("pipe.toml", tiny_static_pipe(), 700,
@@ -398,7 +398,7 @@ TEST_CASE("a filled pipe without coupled steps resumes bitwise in its settling r
 }
 
 TEST_CASE("a filled pipe without coupled steps resumes bitwise in its static coupling",
-          "[restart][pipe]") {
+          "[restart][pipe][two_cores]") {
   // At step 1100, inside the second round's bed forces: after the first static solve (belt x,
   // friction history, solver counts, the last roll forces restored), with the mean node forces
   // of its first window half summed. At step 900, in the first round's second window (the
@@ -417,7 +417,7 @@ TEST_CASE("a filled pipe without coupled steps resumes bitwise in its static cou
 TEST_CASE(
     "a filled pipe without coupled steps killed by SIGKILL in its static coupling and resumed "
     "gives the unbroken run's HDF5 file bitwise",
-    "[restart][pipe][cli]") {
+    "[restart][pipe][cli][two_cores]") {
   // The one file at DEM step 1100 (of 1296), inside the second static coupling round.
   CHECK(check_pipe_killed_and_resumed(tiny_static_pipe(), 1100,
                                       "beltlab_restart_kill_static_pipe") == 4);

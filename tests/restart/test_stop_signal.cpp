@@ -46,7 +46,7 @@ std::string stopped_with_6(const std::string& args, const fs::path& log, const R
 TEST_CASE(
     "SIGTERM stops a run with --checkpoint at its next step with a restart file (exit 6); "
     "resumed, it gives the unbroken run's results bitwise",
-    "[restart][cli]") {
+    "[restart][cli][two_cores]") {
   const ScratchDir out("beltlab_stop_term"), logs("beltlab_stop_term_logs");
   REQUIRE(beltlab_test::shell(beltlab_test::kSmallHeapRun + " --out " + (out / "full.h5").string(),
                               logs / "full.log") == 0);
@@ -68,7 +68,7 @@ TEST_CASE(
 }
 
 TEST_CASE("SIGINT stops a run without --checkpoint cleanly: exit 7, no file written or left",
-          "[restart][cli]") {
+          "[restart][cli][two_cores]") {
   const ScratchDir out("beltlab_stop_int"), logs("beltlab_stop_int_logs");
   // The default packing (5000 beads, minutes): still running when the signal comes, which is
   // once the lock files of --out and --json show that it is past its start (the handlers are
@@ -87,7 +87,7 @@ TEST_CASE("SIGINT stops a run without --checkpoint cleanly: exit 7, no file writ
 TEST_CASE(
     "a study stopped by SIGTERM keeps its finished points whole (exit 6) and the same command "
     "continues from them",
-    "[restart][cli][studies]") {
+    "[restart][cli][studies][two_cores]") {
   const ScratchDir dir("beltlab_stop_study"), logs("beltlab_stop_study_logs");
   // Four small packings, about a second each on one thread.
   beltlab_test::write_small_packing_study(dir / "packings.toml", "stop_packing", 0.5, 4);
@@ -126,7 +126,7 @@ TEST_CASE(
 TEST_CASE(
     "a calibration stopped by SIGTERM keeps a whole runs file (exit 6) and the same command "
     "continues from it",
-    "[restart][cli][calibration]") {
+    "[restart][cli][calibration][two_cores]") {
   const ScratchDir dir("beltlab_stop_calibrate"), logs("beltlab_stop_calibrate_logs");
   // tests/batch's small calibration: 10 wall-friction runs of 60 beads, about half a second each.
   const std::string calibrate =

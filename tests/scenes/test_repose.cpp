@@ -61,7 +61,7 @@ double repose_angle(double mu_s, double mu_r) {
 }
 }  // namespace
 
-TEST_CASE("angle of repose grows with sliding and with rolling friction", "[repose][dem]") {
+TEST_CASE("angle of repose grows with sliding and with rolling friction", "[repose][dem][two_cores]") {
   // Grids where each step changes the angle by 2.5-5 deg (measured: mu_s 0.05/0.1/0.3 gave
   // 10.2/12.9/17.5 deg, mu_r 0/0.1/0.3 gave 14.8/17.5/20.5 deg), several times the small heap's
   // standard error (0.2-0.6 deg). Above mu_s ~ 0.3 the angle of spheres saturates (0.7: 17.1 deg),
@@ -78,7 +78,7 @@ TEST_CASE("angle of repose grows with sliding and with rolling friction", "[repo
 }
 
 TEST_CASE("the lift that stops once the tube has cleared the heap gives the full lift's heap",
-          "[repose][dem]") {
+          "[repose][dem][two_cores]") {
   // The test's small heap (1500 beads of 4 mm from a 40 mm tube lifted at 0.1 m/s), once with
   // the lift stopped when the tube's bottom is a diameter above every grain under it, once
   // lifted by the tube's whole height. The runs are the same up to the stop (the same seed and
