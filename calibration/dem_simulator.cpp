@@ -176,17 +176,28 @@ std::string DemSimulator::key(int target, const std::vector<double>& parameters,
          std::to_string(seed);
 }
 
+fs::path DemSimulator::run_stem(int target, const std::vector<double>& parameters,
+                                unsigned long long seed) const {
+  if (runs_dir_.empty()) return {};
+  std::string name = "run_" + key(target, parameters, seed);
+  std::replace(name.begin(), name.end(), ':', '_');
+  return runs_dir_ / name;
+}
+
 RunResult DemSimulator::run(int target, const std::vector<double>& parameters,
                             unsigned long long seed) {
   const auto values = evaluator_values(target, parameters);
-  return accept(target, parameters, seed, targets_[target].evaluator->evaluate(values, seed));
+  return accept(
+      target, parameters, seed,
+      targets_[target].evaluator->evaluate(values, seed, run_stem(target, parameters, seed)));
 }
 
 void DemSimulator::run_all(const std::vector<RunRequest>& runs, const RunDone& done) {
   std::vector<evaluation::BatchRequest> requests;
   for (const auto& r : runs)
-    requests.push_back(
-        {targets_[r.target].evaluator.get(), evaluator_values(r.target, r.parameters), r.seed});
+    requests.push_back({targets_[r.target].evaluator.get(),
+                        evaluator_values(r.target, r.parameters), r.seed,
+                        run_stem(r.target, r.parameters, r.seed)});
   evaluation::evaluate_batch(
       requests, [&](size_t index, evaluation::Evaluation&& e, std::exception_ptr error) {
         const RunRequest& r = runs[index];
@@ -212,13 +223,10 @@ RunResult DemSimulator::accept(int target, const std::vector<double>& parameters
   r.std_error = std::isnan(out.std_error) ? 0.0 : out.std_error;
   r.wall_time_s = evaluation.wall_time_s;
   r.warnings = evaluation.warnings;
-  if (!runs_dir_.empty()) {
-    std::string file = "run_" + key(target, parameters, seed) + ".h5";
-    std::replace(file.begin(), file.end(), ':', '_');
+  if (!runs_dir_.empty())
     io::write_hdf5(evaluation.record,
                    {"beltlab calibrate " + cfg_.source.string(), io::utc_now_iso8601()},
-                   runs_dir_ / file);
-  }
+                   run_stem(target, parameters, seed).string() + ".h5");
   return r;
 }
 

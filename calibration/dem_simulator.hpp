@@ -16,7 +16,8 @@ namespace beltlab::calibration {
 
 class DemSimulator : public Simulator {
  public:
-  /// runs_dir: where each run's full HDF5 record goes (empty: not written). InputError if a
+  /// runs_dir: where each run's full HDF5 record goes, and the state a failed run saves (empty:
+  /// not written; the state then goes where the scene's keys say). InputError if a
   /// parameter binds no [[pairs]] entry of any target scene, or a target's scene is invalid
   /// (with the parameters at their lower bounds) or declares no result of the target's name.
   DemSimulator(const CalibrationConfig& config, std::filesystem::path runs_dir, int threads,
@@ -43,6 +44,10 @@ class DemSimulator : public Simulator {
     std::vector<int> parameters;
   };
   std::vector<double> evaluator_values(int target, const std::vector<double>& parameters) const;
+  /// runs_dir/run_<key>: the stem of a run's record (.h5) and of the state files a failed run
+  /// saves (_dem_state.csv, _fem_state.csv); empty without a runs_dir.
+  std::filesystem::path run_stem(int target, const std::vector<double>& parameters,
+                                 unsigned long long seed) const;
   /// The run's result from its evaluation; its record is written to runs_dir.
   RunResult accept(int target, const std::vector<double>& parameters, unsigned long long seed,
                    const evaluation::Evaluation& evaluation) const;

@@ -130,7 +130,8 @@ int run_design(const DesignArgs& a, const std::string& command_line) {
     report.check_fidelity = scene.fidelity;
     report.check_template = scene.source;
     const int threads = a.threads > 0 ? a.threads : file.check.threads;
-    designer::FullModelTruth truth(*problem, scene.scene, scene.source, threads, file.check.seed);
+    designer::FullModelTruth truth(*problem, scene.scene, scene.source, threads, file.check.seed,
+                                   out);
     const std::vector<double>& x = summary.optimum().summary.x;
     std::printf("design: optimum found in %.1f s; full-model check at %s (%s) ...\n",
                 summary.design_time_s, scene.source.c_str(), scene.fidelity.c_str());

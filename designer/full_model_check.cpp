@@ -30,12 +30,14 @@ void judge_truth(const DesignProblem& problem, const std::vector<double>& x, con
 // ---------------------------------------------------------------- the full model
 
 FullModelTruth::FullModelTruth(const DesignProblem& problem, toml::table scene, std::string source,
-                               int threads, unsigned long long seed)
+                               int threads, unsigned long long seed,
+                               std::filesystem::path failure_state_dir)
     : problem_(problem),
       scene_(std::move(scene)),
       source_(std::move(source)),
       threads_(threads),
-      seed_(seed) {}
+      seed_(seed),
+      failure_state_dir_(std::move(failure_state_dir)) {}
 
 const FullModelTruth::Run* FullModelTruth::find(const std::vector<double>& x) const {
   for (const auto& r : runs_)
@@ -52,7 +54,11 @@ TruthResult FullModelTruth::evaluate(const std::vector<double>& x) {
   eo.keep_records = false;
   const evaluation::DesignEvaluator evaluator(problem_.design_at(x), scene_, source_, {},
                                               rom::training_outputs(), eo);
-  runs_.push_back(Run{x, evaluator.evaluate({}, batch::job_seed(seed_, runs_.size()))});
+  const std::filesystem::path state =
+      failure_state_dir_.empty()
+          ? std::filesystem::path()
+          : failure_state_dir_ / ("full_model_run" + std::to_string(runs_.size()));
+  runs_.push_back(Run{x, evaluator.evaluate({}, batch::job_seed(seed_, runs_.size()), state)});
   return truth_of(runs_.back());
 }
 

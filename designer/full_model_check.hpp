@@ -34,8 +34,10 @@ namespace beltlab::designer {
 class FullModelTruth final : public TruthModel {
  public:
   /// scene: a trough scene table (the template with its fidelity); source names it in messages.
+  /// failure_state_dir: where a run that stops unstable saves its state, as
+  /// full_model_run<k>_dem_state.csv / _fem_state.csv (empty: where the scene's keys say).
   FullModelTruth(const DesignProblem& problem, toml::table scene, std::string source, int threads,
-                 unsigned long long seed);
+                 unsigned long long seed, std::filesystem::path failure_state_dir = {});
   /// A design run before is not run again: its result is returned.
   TruthResult evaluate(const std::vector<double>& x) override;
 
@@ -57,6 +59,7 @@ class FullModelTruth final : public TruthModel {
   std::string source_;
   int threads_;
   unsigned long long seed_;
+  std::filesystem::path failure_state_dir_;
   std::vector<Run> runs_;
   std::vector<std::string> missing_;
 };

@@ -113,9 +113,16 @@ Evaluation Evaluator::read_outputs(const io::RunRecord& record) const {
   return e;
 }
 
-batch::Job Evaluator::job(const std::vector<double>& parameters, unsigned long long seed) const {
+batch::Job Evaluator::job(const std::vector<double>& parameters, unsigned long long seed,
+                          const std::filesystem::path& failure_state_stem) const {
   batch::Job job;
   job.scene = scene_table(parameters);
+  if (!failure_state_stem.empty()) {
+    std::vector<io::Override> states;
+    for (const auto& f : fullmodel::failure_state_files(scene_, failure_state_stem))
+      states.push_back(f.as_override());
+    io::apply_overrides(job.scene, states);
+  }
   job.source = source_;
   job.options.threads = options_.threads;
   job.options.seed = seed;
@@ -130,21 +137,22 @@ Evaluation Evaluator::finish(io::RunRecord&& record, const std::vector<double>& 
   return e;
 }
 
-Evaluation Evaluator::evaluate(const std::vector<double>& parameters,
-                               unsigned long long seed) const {
-  return finish(batch::run_job(job(parameters, seed)), parameters);
+Evaluation Evaluator::evaluate(const std::vector<double>& parameters, unsigned long long seed,
+                               const std::filesystem::path& failure_state_stem) const {
+  return finish(batch::run_job(job(parameters, seed, failure_state_stem)), parameters);
 }
 
 void Evaluator::evaluate_all(const std::vector<Request>& requests,
                              const EvaluationDone& done) const {
   std::vector<BatchRequest> all;
-  for (const auto& r : requests) all.push_back({this, r.parameters, r.seed});
+  for (const auto& r : requests) all.push_back({this, r.parameters, r.seed, r.failure_state_stem});
   evaluate_batch(all, done);
 }
 
 void evaluate_batch(const std::vector<BatchRequest>& requests, const EvaluationDone& done) {
   std::vector<batch::Job> jobs;
-  for (const auto& r : requests) jobs.push_back(r.evaluator->job(r.parameters, r.seed));
+  for (const auto& r : requests)
+    jobs.push_back(r.evaluator->job(r.parameters, r.seed, r.failure_state_stem));
   batch::run_batch(jobs, [&](batch::Outcome&& o) {
     const BatchRequest& r = requests[o.index];
     Evaluation e;

@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <string>
@@ -60,6 +61,7 @@ struct EvaluatorOptions {
 struct Request {
   std::vector<double> parameters;
   unsigned long long seed = 1;
+  std::filesystem::path failure_state_stem;  // empty: the scene's own failure_state keys
 };
 
 /// Called as each evaluation of a batch finishes (in job order serially, in finishing order
@@ -81,14 +83,18 @@ class Evaluator {
   const std::vector<std::string>& outputs() const { return outputs_; }
   const EvaluatorOptions& options() const { return options_; }
 
-  /// One run, in this process.
-  Evaluation evaluate(const std::vector<double>& parameters, unsigned long long seed) const;
+  /// One run, in this process. failure_state_stem: where the run saves its state if it stops
+  /// unstable (fullmodel::failure_state_files; empty: the scene's own keys).
+  Evaluation evaluate(const std::vector<double>& parameters, unsigned long long seed,
+                      const std::filesystem::path& failure_state_stem = {}) const;
   /// A batch: serially, or over the MPI ranks when beltlab runs under mpirun (batch/).
   void evaluate_all(const std::vector<Request>& requests, const EvaluationDone& done) const;
   /// The outputs of a record this evaluator's scene wrote (InputError if one is missing).
   Evaluation read_outputs(const io::RunRecord& record) const;
-  /// The batch job of one evaluation (its scene table, source, threads, seed).
-  batch::Job job(const std::vector<double>& parameters, unsigned long long seed) const;
+  /// The batch job of one evaluation (its scene table, source, threads, seed; its failure state
+  /// files named after failure_state_stem where that is not empty).
+  batch::Job job(const std::vector<double>& parameters, unsigned long long seed,
+                 const std::filesystem::path& failure_state_stem = {}) const;
   /// The evaluation of a finished job's record: its outputs, the parameters, the record if kept.
   Evaluation finish(io::RunRecord&& record, const std::vector<double>& parameters) const;
 
@@ -110,6 +116,7 @@ struct BatchRequest {
   const Evaluator* evaluator = nullptr;
   std::vector<double> parameters;
   unsigned long long seed = 1;
+  std::filesystem::path failure_state_stem;  // empty: the scene's own failure_state keys
 };
 /// A batch over several evaluators: serially, or over the MPI ranks when beltlab runs under
 /// mpirun (batch/); done as each evaluation finishes, with its index in `requests`.

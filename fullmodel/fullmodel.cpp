@@ -5,6 +5,7 @@
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "core/thread_scope.hpp"
@@ -73,6 +74,23 @@ const io::SceneSchema& scene_schema(const std::string& name) {
 
 const io::ResultSchema& scene_results(const std::string& name) {
   return scenes::scene_results(name);
+}
+
+io::Override FailureStateFile::as_override() const {
+  std::ostringstream literal;  // a TOML string, quoted and escaped by toml++
+  literal << toml::value<std::string>(path.string());
+  return {key, literal.str()};
+}
+
+std::vector<FailureStateFile> failure_state_files(const std::string& scene,
+                                                  const std::filesystem::path& stem) {
+  const auto& schema = scene_schema(scene);
+  const std::pair<const char*, const char*> states[] = {{"dem.failure_state", "_dem_state.csv"},
+                                                        {"solver.failure_state", "_fem_state.csv"}};
+  std::vector<FailureStateFile> out;
+  for (const auto& [key, suffix] : states)
+    if (schema.find(key)) out.push_back({key, stem.string() + suffix});
+  return out;
 }
 
 std::shared_ptr<const io::SceneConfig> make_scene(toml::table table,

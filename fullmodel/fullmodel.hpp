@@ -26,6 +26,21 @@ const io::SceneSchema& scene_schema(const std::string& name);
 /// The results a scene declares (name, unit, standard error).
 const io::ResultSchema& scene_results(const std::string& name);
 
+/// Where a run saves its state when it stops unstable (the scene key `key`), as an override.
+struct FailureStateFile {
+  std::string key;                   // dem.failure_state or solver.failure_state
+  std::filesystem::path path;        // as the stem gives it (see below)
+  io::Override as_override() const;  // key = "path", quoted and escaped as TOML
+};
+/// The state files of a run named `stem`: stem_dem_state.csv (dem.failure_state) and
+/// stem_fem_state.csv (solver.failure_state), for those of the two keys the scene has. Callers
+/// that run many scenes into one folder (calibration, the stability suite) give each run a stem
+/// of its own, so that no failure's state overwrites another's. A relative stem stays relative
+/// (resolved against the working folder when the state is saved): a run's record stores its
+/// inputs, and two runs made alike in two folders must compare equal.
+std::vector<FailureStateFile> failure_state_files(const std::string& scene,
+                                                  const std::filesystem::path& stem);
+
 /// Reads, overrides and validates a scene file.
 std::shared_ptr<const io::SceneConfig> load_scene(const std::filesystem::path& file,
                                                   const std::vector<io::Override>& overrides = {});

@@ -88,6 +88,14 @@ std::string point_text(const TrainingPlan& plan, const std::vector<double>& x) {
   return os.str();
 }
 
+/// Where run `index` of a training into `out` saves its state if it stops unstable: beside the
+/// runs file, named after it and the run (out.runs.h5 -> out.runs_run12_dem_state.csv), so that
+/// a failed run's state can be found from the runs file's FAILED line and no run's overwrites
+/// another's.
+std::filesystem::path failure_state_stem(const std::filesystem::path& out, long long index) {
+  return out.parent_path() / (out.stem().string() + "_run" + std::to_string(index));
+}
+
 }  // namespace
 
 TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
@@ -212,7 +220,8 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
       ++sum.reused;
       continue;
     }
-    requests.push_back({p.x, batch::job_seed(plan.seed, static_cast<size_t>(p.index))});
+    requests.push_back({p.x, batch::job_seed(plan.seed, static_cast<size_t>(p.index)),
+                        failure_state_stem(options.out, p.index)});
     requested.push_back(&p);
   }
   log("train " + plan.name + ": " + std::to_string(points.size()) + " runs (" +
@@ -304,7 +313,7 @@ TrainSummary train(const TrainingPlan& plan, const TrainOptions& options) {
       evaluation::Evaluation e;
       std::exception_ptr error;
       try {
-        e = evaluator.evaluate(p.x, seed);
+        e = evaluator.evaluate(p.x, seed, failure_state_stem(options.out, p.index));
       } catch (const InstabilityError&) {
         error = std::current_exception();
       }

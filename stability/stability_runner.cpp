@@ -114,15 +114,10 @@ CaseResult run_case(const Case& c, const SuiteOptions& o) {
   std::vector<io::Override> ov;
   for (const auto& s : c.overrides) ov.push_back(io::parse_override(s));
   // Each case saves its state under its own name, fresh.
-  const auto& schema = fullmodel::scene_schema(scene);
-  const std::pair<const char*, std::string> states[] = {{"dem.failure_state", "_dem_state.csv"},
-                                                        {"solver.failure_state", "_fem_state.csv"}};
-  for (const auto& [key, suffix] : states)
-    if (schema.find(key)) {
-      const auto path = std::filesystem::absolute(o.state_dir / (c.name + suffix));
-      std::filesystem::remove(path);
-      ov.push_back({key, "\"" + path.string() + "\""});
-    }
+  for (const auto& state : fullmodel::failure_state_files(scene, o.state_dir / c.name)) {
+    std::filesystem::remove(state.path);
+    ov.push_back(state.as_override());
+  }
   fullmodel::RunOptions ro;
   ro.threads = o.threads;
   ro.quiet = true;

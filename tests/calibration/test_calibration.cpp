@@ -2,9 +2,11 @@
 // surrogate's noise estimate, the calibration loop on analytic "simulators" (identifiable and
 // rank-deficient cases, restart, unreachable targets), config errors, and a synthetic-truth
 // calibration with the DEM scenes (tiny heaps).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <random>
 
@@ -469,10 +471,17 @@ TEST_CASE(
   // on the same store runs no DEM at all.
   RunStore reread(dir / "runs.h5", {"mu_s", "mu_r", "mu_w"}, false);
   CHECK(static_cast<long long>(reread.runs().size()) == rep["dem_runs_new"].value_or(-1LL));
-  // A run that went unstable is stored as failed (NaN value) and has no record file.
-  long ok_runs = 0;
-  for (const auto& run : reread.runs()) ok_runs += std::isfinite(run.value) ? 1 : 0;
-  CHECK(std::distance(fs::directory_iterator(dir / "runs"), fs::directory_iterator{}) == ok_runs);
+  // A run that went unstable is stored as failed (NaN value) and has no record file, but its
+  // saved DEM state.
+  long ok_runs = 0, failed_runs = 0;
+  for (const auto& run : reread.runs()) (std::isfinite(run.value) ? ok_runs : failed_runs) += 1;
+  long records = 0, states = 0;
+  for (const auto& f : fs::directory_iterator(dir / "runs")) {
+    records += f.path().extension() == ".h5" ? 1 : 0;
+    states += f.path().string().ends_with("_dem_state.csv") ? 1 : 0;
+  }
+  CHECK(records == ok_runs);
+  CHECK(states == failed_runs);
   struct Counting : Simulator {
     Simulator& inner;
     int calls = 0;
@@ -574,4 +583,68 @@ TEST_CASE("the bulk density target: the poured density falls as friction rises",
     CHECK(phi < 0.64);
   }
   CHECK(smooth.real("particles_inserted") == 1000);
+}
+
+TEST_CASE(
+    "a calibration's run that stops unstable saves its DEM state in the runs folder under its name",
+    "[calibration][dem]") {
+  // The poured bed of bulk_density.toml with 200 grains and an overlap guard at 1e-4 R*, checked
+  // every step: every run stops at its first firm contact (a settled contact of these grains
+  // overlaps about 1e-3 R*). Each run, alone or in a batch, must leave its state under its own
+  // name in the runs folder, and no dem_failure_state.csv (the scene key's default) in the
+  // working folder, where one failure's state would overwrite another's.
+  const fs::path root(BELTLAB_SOURCE_DIR);
+  toml::array applies;
+  applies.push_back(toml::array{"grit", "grit", "friction"});
+  toml::array params;
+  params.push_back(
+      toml::table{{"name", "mu_s"}, {"bounds", toml::array{0.2, 0.9}}, {"applies_to", applies}});
+  toml::array set{"packing.particles=200", "packing.box_size=[0.1, 0.1, 0.3]",
+                  "dem.max_overlap_ratio=1e-4", "dem.guard_every=1"};
+  toml::array targets;
+  targets.push_back(toml::table{{"name", "bulk_density"},
+                                {"scene", (root / "data/scenes/bulk_density.toml").string()},
+                                {"result", "bulk_density_kg_m3"},
+                                {"value", 1400.0},
+                                {"uncertainty", 30.0},
+                                {"set", set}});
+  const auto cfg = parse_calibration_config(
+      toml::table{{"calibration", toml::table{{"budget", 10}, {"seed", 7}, {"threads", 1}}},
+                  {"parameters", params},
+                  {"targets", targets}},
+      root / "tests/calibration/unstable.toml");
+  const auto dir = scratch("unstable");
+  const fs::path cwd_state = fs::absolute("dem_failure_state.csv");
+  const bool cwd_state_before = fs::exists(cwd_state);
+  const auto cwd_time_before =
+      cwd_state_before ? fs::last_write_time(cwd_state) : fs::file_time_type{};
+  DemSimulator sim(cfg, dir.path / "runs", 1, true);
+  auto state_of = [&](double mu_s, unsigned long long seed) {
+    std::string name = "run_" + sim.key(0, {mu_s}, seed) + "_dem_state.csv";
+    std::replace(name.begin(), name.end(), ':', '_');
+    return dir.path / "runs" / name;
+  };
+  // One run in this process: InstabilityError naming the file, which holds the 200 grains.
+  try {
+    sim.run(0, {0.5}, 1);
+    FAIL("the run did not stop at the overlap guard");
+  } catch (const InstabilityError& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).find(state_of(0.5, 1).string()) != std::string::npos);
+  }
+  REQUIRE(fs::exists(state_of(0.5, 1)));
+  std::ifstream in(state_of(0.5, 1));
+  long lines = 0;
+  for (std::string line; std::getline(in, line);) lines += line.empty() || line[0] == '#' ? 0 : 1;
+  CHECK(lines == 200);
+  // Two runs as a batch: a file each.
+  int failed = 0;
+  sim.run_all({{0, {0.3}, 2}, {0, {0.7}, 3}},
+              [&](size_t, const RunResult&, std::exception_ptr error) { failed += error ? 1 : 0; });
+  CHECK(failed == 2);
+  CHECK(fs::exists(state_of(0.3, 2)));
+  CHECK(fs::exists(state_of(0.7, 3)));
+  // Nothing written to the working folder.
+  CHECK(fs::exists(cwd_state) == cwd_state_before);
+  if (cwd_state_before) CHECK(fs::last_write_time(cwd_state) == cwd_time_before);
 }

@@ -83,6 +83,37 @@ TEST_CASE("a training plan is checked key by key", "[rom]") {
   fs::remove_all(dir);
 }
 
+TEST_CASE("a training run that stops unstable saves its state beside the runs file, by its name",
+          "[rom]") {
+  // The tiny plan's trough with an overlap guard of 1e-5 R*, checked every step: its runs stop
+  // at the bulk's first firm contacts (a resting contact of these grains overlaps about
+  // 1e-3 R*), a few hundred steps after insertion (measured: 3 of the 4). Every failed run's DEM
+  // state must be at <runs file's stem>_run<index>_dem_state.csv, named in its error, a run that
+  // did not fail must have none, and nothing may go to the working folder.
+  const beltlab_test::ScratchDir scratch_dir("beltlab_train_failed");
+  const fs::path& dir = scratch_dir.path;
+  const fs::path plan = plan_with(dir, "", "");
+  std::ofstream(dir / "tiny_trough.toml", std::ios::app)
+      << "\n[dem]\nmax_overlap_ratio = 1e-5\nguard_every = 1\n";
+  const auto r = beltlab_test::run_beltlab_as("cd " + dir.string() + " &&",
+                                              "train plan.toml --out t.h5 --quiet");
+  INFO(r.output);
+  CHECK(r.code == 5);  // the file holds failed runs
+  const rom::TrainingRuns runs = rom::read_training_runs(dir / "t.h5");
+  REQUIRE(runs.runs.size() == 4);
+  int failed = 0;
+  for (const auto& run : runs.runs) {
+    INFO("run " << run.index << ": " << run.error);
+    const fs::path state = dir / ("t_run" + std::to_string(run.index) + "_dem_state.csv");
+    CHECK(fs::exists(state) == run.failed);
+    if (run.failed) CHECK_THAT(run.error, Catch::Contains(state.string()));
+    failed += run.failed ? 1 : 0;
+  }
+  CHECK(failed >= 2);  // several failures, so that one overwriting another would show
+  CHECK(!fs::exists(dir / "dem_failure_state.csv"));
+  CHECK(!fs::exists(dir / "fem_failure_state.csv"));
+}
+
 TEST_CASE("a killed training resumes to the runs file of an unbroken one", "[rom][restart]") {
   const beltlab_test::ScratchDir scratch_dir("beltlab_train_resume");
   const std::filesystem::path& dir = scratch_dir.path;
