@@ -648,3 +648,73 @@ TEST_CASE(
   CHECK(fs::exists(cwd_state) == cwd_state_before);
   if (cwd_state_before) CHECK(fs::last_write_time(cwd_state) == cwd_time_before);
 }
+
+TEST_CASE(
+    "calibration with DEM: a synthetic truth mu_s from the shear cell's angle of internal "
+    "friction, recovered within the reported uncertainty",
+    "[calibration][dem][shear_cell]") {
+  // The internal friction target of a lab's shear tester (the seed's 40 deg), here on the small
+  // sheared layer of bench/scenes/shear_cell_spheres.toml (500 beads of 3.6-4.4 mm, pre-sheared
+  // at 500 Pa, sheared to failure at 200 and 350 Pa; about 10 s a run on one core). Frictional
+  // spheres without rolling resistance: the effective angle rises from about 6 deg (frictionless,
+  // Peyneau & Roux 2008) to 18.4 deg at mu_s = 0.1 and 23.7 deg at 0.4 (measured, run error 1.5-
+  // 2.8 deg), so the bounds 0.02-0.3 keep the calibration on the steep part, where the angle pins
+  // mu_s. Truth 0.1; the "measurement" is three DEM runs at the truth with seeds the
+  // calibration does not use.
+  const fs::path root(BELTLAB_SOURCE_DIR);
+  const double truth = 0.1;
+  auto make_config = [&](double value, double sigma) {
+    toml::array applies;
+    applies.push_back(toml::array{"bead", "bead", "friction"});
+    toml::array params;
+    params.push_back(
+        toml::table{{"name", "mu_s"}, {"bounds", toml::array{0.02, 0.3}}, {"applies_to", applies}});
+    toml::array targets;
+    targets.push_back(
+        toml::table{{"name", "internal_friction"},
+                    {"scene", (root / "bench/scenes/shear_cell_spheres.toml").string()},
+                    {"result", "effective_angle_of_internal_friction_deg"},
+                    {"value", value},
+                    {"uncertainty", sigma},
+                    {"set", toml::array{"shear_cell.shear_normal_stresses=[200.0, 350.0]"}}});
+    // 5 design points and their verification, then refinement rounds of 2 points each: at most
+    // 12 runs.
+    toml::table cal{{"budget", 12},       {"replicates", 1}, {"initial_points", 5},
+                    {"refine_points", 2}, {"seed", 7},       {"threads", 1}};
+    return parse_calibration_config(
+        toml::table{{"calibration", cal}, {"parameters", params}, {"targets", targets}},
+        root / "tests/calibration/synthetic_shear.toml");
+  };
+  const auto cfg0 = make_config(20, 1);
+  DemSimulator truth_sim(cfg0, {}, 1, true);
+  std::vector<double> v;
+  for (unsigned long long s = 501; s <= 503; ++s) v.push_back(truth_sim.run(0, {truth}, s).value);
+  const double mean = (v[0] + v[1] + v[2]) / 3;
+  double var = 0;
+  for (double x : v) var += (x - mean) * (x - mean) / 2;
+  // The measurement's uncertainty: the standard error of the three runs, at least 0.5 deg (a
+  // shear tester's repeatability; three runs can show a spuriously small scatter).
+  const double u = std::max(0.5, std::sqrt(var / 3));
+  const auto cfg = make_config(mean, u);
+  const auto dir = scratch("dem_shear");
+  DemSimulator sim(cfg, dir / "runs", 1, true);
+  RunStore store(dir / "runs.h5", {"mu_s"}, false);
+  const auto rep = calibration_report(calibrate(cfg, sim, store));
+  INFO(io::to_json(rep));
+  const double value = value_of(rep, "mu_s"), se = se_of(rep, "mu_s");
+  std::printf(
+      "[calibration] DEM synthetic truth, shear cell: internal friction %.2f +- %.2f deg; mu_s "
+      "%.3f +- %.3f (truth %.2f); %lld DEM runs, %.1f s, %s\n",
+      mean, u, value, se, truth, rep["dem_runs"].value_or(0LL), rep["wall_time_s"].value_or(0.0),
+      rep["status"].value_or(std::string()).c_str());
+  CHECK(rep["dem_runs"].value_or(1000LL) <= 12);
+  CHECK(rep["status"].value_or(std::string()) != "not_reachable");
+  // The target is met (the reached angle within its uncertainty) and the truth lies within 3 of
+  // the reported standard errors (99.7 % for a Gaussian estimate), a band that is itself narrow
+  // against the bounds (under half their width), so that an estimate that merely spans the box
+  // does not pass.
+  CHECK(rep["achieved"]["internal_friction"]["met"].value_or(false));
+  CHECK(std::isfinite(se));
+  CHECK(std::abs(value - truth) <= 3 * se);
+  CHECK(3 * se < 0.5 * (0.3 - 0.02));
+}
