@@ -165,9 +165,17 @@ toml::table DemSimulator::scene_table(int target, const std::vector<double>& par
 }
 
 std::string DemSimulator::scene_text(int target, const std::vector<double>& parameters) const {
-  return fullmodel::make_scene(scene_table(target, parameters), {},
-                               cfg_.targets[target].scene.string())
-      ->to_toml();
+  // Which file a material or pair came from (its `source`, set where a scene takes a material
+  // file) is a note, not an input of the run: a template that takes its grit from the material
+  // file instead of repeating its numbers makes the same runs, and must find them stored.
+  toml::table t = scene_table(target, parameters);
+  if (auto* mats = t["materials"].as_table())
+    for (auto& [name, m] : *mats)
+      if (auto* mt = m.as_table()) mt->erase("source");
+  if (auto* pairs = t["pairs"].as_array())
+    for (auto& e : *pairs)
+      if (auto* pt = e.as_table()) pt->erase("source");
+  return fullmodel::make_scene(std::move(t), {}, cfg_.targets[target].scene.string())->to_toml();
 }
 
 std::string DemSimulator::key(int target, const std::vector<double>& parameters,

@@ -33,7 +33,8 @@ class DemSimulator : public Simulator {
   bool affects(int target, int parameter) const override;
   /// The scene table of a target at the config's parameter values.
   toml::table scene_table(int target, const std::vector<double>& parameters) const;
-  /// That scene as resolved TOML text (what key() hashes).
+  /// That scene as resolved TOML text without the provenance of its materials and pairs (their
+  /// `source`): what key() hashes.
   std::string scene_text(int target, const std::vector<double>& parameters) const;
 
  private:

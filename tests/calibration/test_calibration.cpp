@@ -552,10 +552,11 @@ TEST_CASE("the bulk density target: the poured density falls as friction rises",
   // frictional spheres pack the looser the higher their friction: from random close packing
   // (0.64) without friction to random loose packing (0.55) at high friction (Silbert, Phys. Rev.
   // E 74, 2006; Song, Wang, Makse, Nature 453, 2008), and rolling friction loosens them further.
-  // The box walls and the rough top lower both values here. Measured on the shipped box (3000
-  // grains): 1414-1426 kg/m3 at (mu_s, mu_r) = (0.2, 0), 1216 at (0.9, 0.5); on this box 1341-
-  // 1368 (seeds 1-3) and 1208. Checked: the high-friction bed is at least 5 % lighter (the
-  // seed-to-seed scatter on this box is about 1 %, the change 10 %), and both packing
+  // The box walls and the rough top lower both values here. Measured at the material file's
+  // particle density of 2650 kg/m3 on the shipped box (3000 grains): 1475 kg/m3 at (mu_s, mu_r)
+  // = (0.2, 0), 1263 at (0.9, 0.5); on this box 1398-1418 (packing fraction 0.528-0.535, seeds
+  // 1-3) and 1210 (0.457). Checked: the high-friction bed is at least 5 % lighter (the
+  // seed-to-seed scatter on this box is about 1 %, the change 15 %), and both packing
   // fractions are between 0.40 and 0.64.
   const fs::path root(BELTLAB_SOURCE_DIR);
   auto run = [&](double mu_s, double mu_r) {
