@@ -50,7 +50,8 @@ size_t stored_runs(const fs::path& dir) {
 
 }  // namespace
 
-TEST_CASE("calibrate under mpirun -np 2 leaves the files of a serial run and restarts", "[mpi][two_cores]") {
+TEST_CASE("calibrate under mpirun -np 2 leaves the files of a serial run and restarts",
+          "[mpi][two_cores]") {
   if (const std::string why = beltlab::test::mpi_unavailable(); !why.empty()) {
     WARN(why + ": skipped");
     return;

@@ -42,7 +42,8 @@ TEST_CASE("pipe: the zero-gravity case builds no particles and its roll forces b
   CHECK(std::abs(r.real("roll_reaction_sum_y_N")) < 1e-4 * sum);
 }
 
-TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight", "[coupling][pipe][two_cores]") {
+TEST_CASE("pipe: a VF40 fill loads the rolls with the belt and bulk weight",
+          "[coupling][pipe][two_cores]") {
   const io::RunRecord r = run_small_pipe("VF40", {{"run.settle_time", "1.5"},
                                                   {"run.couple_time", "0.01"},
                                                   {"run.measure_time", "0.01"},

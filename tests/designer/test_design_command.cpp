@@ -170,3 +170,27 @@ TEST_CASE("beltlab design: the optimum checked by a full-model run (tiny trough)
   CHECK_THAT(design, Contains("\"idler_spacing\"") && Contains("\"trough.pretension\"") &&
                          Contains("\"unit\" : \"m\""));
 }
+
+TEST_CASE("beltlab design: a full-model check that stops unstable saves its state in --out",
+          "[designer][cli]") {
+  // The check of the test above in a copy of the tiny trough whose overlap guard (1e-7 R*,
+  // checked every step) stops the run at its bulk's first contacts: exit 4, the run's DEM state
+  // in --out under the check run's name, nothing in the working folder.
+  const beltlab_test::ScratchDir scratch_dir("beltlab_design_check_unstable");
+  const std::filesystem::path& dir = scratch_dir.path;
+  std::filesystem::copy_file(kSource + "/tests/rom/tiny_trough.toml", dir / "tiny_trough.toml");
+  std::ofstream(dir / "tiny_trough.toml", std::ios::app)
+      << "\n[dem]\nmax_overlap_ratio = 1e-7\nguard_every = 1\n";
+  const auto r = beltlab_test::run_beltlab_as(
+      "cd " + dir.string() + " &&",
+      "design " + kDesign +
+          " --out out --set belt_choice.kind=\"continuous\" --set pareto.points=0"
+          " --set check.template=\"" +
+          (dir / "tiny_trough.toml").string() + "\" --threads 1");
+  INFO(r.output);
+  CHECK(r.code == 4);
+  const auto state = dir / "out" / "full_model_run0_dem_state.csv";
+  CHECK(std::filesystem::exists(state));
+  CHECK_THAT(r.output, Contains(state.string()));
+  CHECK(!std::filesystem::exists(dir / "dem_failure_state.csv"));
+}

@@ -160,7 +160,8 @@ fs::path tiny_packing_restart(const fs::path& file) {
 }
 }  // namespace
 
-TEST_CASE("a truncated or foreign restart file is refused with the reason", "[restart][two_cores]") {
+TEST_CASE("a truncated or foreign restart file is refused with the reason",
+          "[restart][two_cores]") {
   const ScratchDir scratch("beltlab_restart_bad");
   const fs::path& dir = scratch.path;
   const std::string bytes = text_of(tiny_packing_restart(dir / "r.restart"));
@@ -270,7 +271,8 @@ TEST_CASE(
                                  160) == 2);
 }
 
-TEST_CASE("a restart file of another scene is refused, naming both", "[restart][trough][two_cores]") {
+TEST_CASE("a restart file of another scene is refused, naming both",
+          "[restart][trough][two_cores]") {
   const ScratchDir scratch("beltlab_restart_foreign_scene");
   const fs::path& dir = scratch.path;
   const auto resume =

@@ -55,7 +55,8 @@ TEST_CASE("random sequential packing places spheres without overlap inside the r
   CHECK(overlapping == 0);
 }
 
-TEST_CASE("density scaling gives the target bulk density of the settled bed", "[packing][two_cores]") {
+TEST_CASE("density scaling gives the target bulk density of the settled bed",
+          "[packing][two_cores]") {
   auto scene = fullmodel::load_scene(std::string(BELTLAB_SOURCE_DIR) + "/data/scenes/packing.toml",
                                      {{"packing.particles", "400"},
                                       {"packing.box_size", "[0.04, 0.04, 0.1]"},

@@ -61,7 +61,8 @@ double repose_angle(double mu_s, double mu_r) {
 }
 }  // namespace
 
-TEST_CASE("angle of repose grows with sliding and with rolling friction", "[repose][dem][two_cores]") {
+TEST_CASE("angle of repose grows with sliding and with rolling friction",
+          "[repose][dem][two_cores]") {
   // Grids where each step changes the angle by 2.5-5 deg (measured: mu_s 0.05/0.1/0.3 gave
   // 10.2/12.9/17.5 deg, mu_r 0/0.1/0.3 gave 14.8/17.5/20.5 deg), several times the small heap's
   // standard error (0.2-0.6 deg). Above mu_s ~ 0.3 the angle of spheres saturates (0.7: 17.1 deg),

@@ -42,7 +42,8 @@ int points_on_rank(const fs::path& json, int rank) {
 
 }  // namespace
 
-TEST_CASE("a study file under mpirun -np 2 leaves the files of a serial run", "[mpi][studies][two_cores]") {
+TEST_CASE("a study file under mpirun -np 2 leaves the files of a serial run",
+          "[mpi][studies][two_cores]") {
   if (const std::string why = beltlab::test::mpi_unavailable(); !why.empty()) {
     WARN(why + ": skipped");
     return;
