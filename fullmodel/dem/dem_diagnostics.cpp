@@ -15,6 +15,10 @@ double DemSystem::elastic_energy_impl() const {
   const WallCandidates& cands = neighbours_.wall_candidates();
   double e = 0;
   const int n = static_cast<int>(p_.size());
+  // A pass over every pair as long as a force evaluation's distance tests: in parallel, or the
+  // second thread waits through it at every sample of the time series. (A reduction: the sum's
+  // round-off depends on the thread count, not on the schedule.)
+#pragma omp parallel for reduction(+ : e) schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
     for (int k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
       const int j = pairs.j[k];
@@ -42,17 +46,25 @@ double DemSystem::elastic_energy_impl() const {
 
 double DemSystem::kinetic_energy() const {
   double e = 0;
-  for (size_t i = 0; i < p_.size(); ++i) e += 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm();
+  const int n = static_cast<int>(p_.size());
+#pragma omp parallel for reduction(+ : e) schedule(static) if (n >= opt_.min_parallel_particles)
+  for (int i = 0; i < n; ++i) e += 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm();
   return e;
 }
 
 EnergyReport DemSystem::energy() const {
   EnergyReport r;
   r.kinetic = kinetic_energy();
-  for (size_t i = 0; i < p_.size(); ++i) {
-    r.rotational += 0.5 * p_.inertia(i) * p_.omega[i].squaredNorm();
-    r.potential -= p_.mass[i] * opt_.gravity.dot(p_.position[i]);
+  double rotational = 0, potential = 0;
+  const int n = static_cast<int>(p_.size());
+#pragma omp parallel for reduction(+ : rotational, potential) schedule(static) \
+    if (n >= opt_.min_parallel_particles)
+  for (int i = 0; i < n; ++i) {
+    rotational += 0.5 * p_.inertia(i) * p_.omega[i].squaredNorm();
+    potential -= p_.mass[i] * opt_.gravity.dot(p_.position[i]);
   }
+  r.rotational = rotational;
+  r.potential = potential;
   if (neighbours_.pairs().offset.size() == p_.size() + 1)
     r.elastic = opt_.law.normal == NormalModel::Hertz ? elastic_energy_impl<HertzNormal>()
                                                       : elastic_energy_impl<HookeNormal>();
