@@ -194,10 +194,10 @@ fs::path DemSimulator::run_stem(int target, const std::vector<double>& parameter
 
 RunResult DemSimulator::run(int target, const std::vector<double>& parameters,
                             unsigned long long seed) {
-  const auto values = evaluator_values(target, parameters);
+  const fs::path stem = run_stem(target, parameters, seed);
   return accept(
-      target, parameters, seed,
-      targets_[target].evaluator->evaluate(values, seed, run_stem(target, parameters, seed)));
+      target,
+      targets_[target].evaluator->evaluate(evaluator_values(target, parameters), seed, stem), stem);
 }
 
 void DemSimulator::run_all(const std::vector<RunRequest>& runs, const RunDone& done) {
@@ -212,7 +212,7 @@ void DemSimulator::run_all(const std::vector<RunRequest>& runs, const RunDone& d
         RunResult result;
         if (!error) {
           try {
-            result = accept(r.target, r.parameters, r.seed, e);
+            result = accept(r.target, e, requests[index].failure_state_stem);
           } catch (...) {
             error = std::current_exception();
           }
@@ -221,9 +221,8 @@ void DemSimulator::run_all(const std::vector<RunRequest>& runs, const RunDone& d
       });
 }
 
-RunResult DemSimulator::accept(int target, const std::vector<double>& parameters,
-                               unsigned long long seed,
-                               const evaluation::Evaluation& evaluation) const {
+RunResult DemSimulator::accept(int target, const evaluation::Evaluation& evaluation,
+                               const fs::path& stem) const {
   const auto& ts = cfg_.targets[target];
   const evaluation::OutputValue& out = evaluation.output(ts.result);
   RunResult r;
@@ -234,7 +233,7 @@ RunResult DemSimulator::accept(int target, const std::vector<double>& parameters
   if (!runs_dir_.empty())
     io::write_hdf5(evaluation.record,
                    {"beltlab calibrate " + cfg_.source.string(), io::utc_now_iso8601()},
-                   run_stem(target, parameters, seed).string() + ".h5");
+                   stem.string() + ".h5");
   return r;
 }
 

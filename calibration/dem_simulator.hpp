@@ -49,9 +49,10 @@ class DemSimulator : public Simulator {
   /// saves (_dem_state.csv, _fem_state.csv); empty without a runs_dir.
   std::filesystem::path run_stem(int target, const std::vector<double>& parameters,
                                  unsigned long long seed) const;
-  /// The run's result from its evaluation; its record is written to runs_dir.
-  RunResult accept(int target, const std::vector<double>& parameters, unsigned long long seed,
-                   const evaluation::Evaluation& evaluation) const;
+  /// The run's result from its evaluation; its record is written to stem.h5 (stem: run_stem,
+  /// computed once per run; empty without a runs_dir).
+  RunResult accept(int target, const evaluation::Evaluation& evaluation,
+                   const std::filesystem::path& stem) const;
 
   const CalibrationConfig& cfg_;
   std::vector<TargetModel> targets_;
