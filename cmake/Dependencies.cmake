@@ -5,7 +5,23 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(Catch2 REQUIRED)
+# The BLAS under CHOLMOD's supernodes and UMFPACK's fronts: OpenBLAS, single-threaded
+# (libopenblas-serial-dev; the OpenMP team of the FEM and DEM owns the cores). Named here, before
+# Ceres's FindSuiteSparse looks for any BLAS, so that the build does not take whichever it finds
+# first: Debian's ATLAS is a generic build, slower under the belt's factorisations
+# (bench/RESULTS.md "the belt's factorisations: OpenBLAS and the orderings").
+set(BLA_VENDOR OpenBLAS)
+find_package(BLAS REQUIRED)
+find_package(LAPACK REQUIRED)
 find_package(Ceres REQUIRED)
+# Debian's Ceres target names the BLAS and LAPACK it was built with by path, ATLAS's libf77blas
+# and libatlas among them. Loaded by every binary ahead of CHOLMOD's libblas.so.3, ATLAS would
+# take CHOLMOD's and UMFPACK's BLAS calls at run time whatever the system's BLAS: replace those
+# paths by the BLAS and LAPACK found above.
+get_target_property(_ceres_links Ceres::ceres INTERFACE_LINK_LIBRARIES)
+list(FILTER _ceres_links EXCLUDE REGEX "/lib(lapack|blas|f77blas|cblas|atlas)\\.so$")
+list(APPEND _ceres_links LAPACK::LAPACK BLAS::BLAS)
+set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${_ceres_links}")
 find_package(NLopt REQUIRED)
 # MPI is optional (batch/ then runs every batch in one process); scripts/install_packages.sh
 # installs Open MPI so that CI builds and tests the distributed path.

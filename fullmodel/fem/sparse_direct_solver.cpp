@@ -26,6 +26,14 @@ void analyse_once(Solver& solver, const SparseMatrix& K, bool& analysed, SolverT
 SparseDirectSolver::SparseDirectSolver() {
   // A failed Cholesky (indefinite tangent) is expected and handled: keep CHOLMOD quiet.
   llt_.cholmod().print = 0;
+  // The orderings: a run factorises one pattern hundreds of times after one analysis, so the
+  // analysis may search. CHOLMOD tries its whole suite (AMD, METIS, its nested dissections, the
+  // natural order) and keeps the least fill, as its cholmod_core.h advises for many
+  // factorisations of one pattern; UMFPACK likewise (UMFPACK_ORDERING_BEST: AMD or COLAMD,
+  // METIS, and the better of them); on the belt's 2-D meshes nested dissection gives less fill
+  // than AMD (bench/RESULTS.md "the belt's factorisations: OpenBLAS and the orderings").
+  llt_.cholmod().nmethods = CHOLMOD_MAXMETHODS;
+  lu_.umfpackControl()(UMFPACK_ORDERING) = UMFPACK_ORDERING_BEST;
 }
 
 bool SparseDirectSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& b, Eigen::VectorXd& x,
