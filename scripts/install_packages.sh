@@ -3,8 +3,8 @@
 # Usage: scripts/install_packages.sh [--bench]   (--bench adds the reference solvers for bench/)
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libceres-dev libnlopt-cxx-dev libsuitesparse-dev
-  libhdf5-dev libopenblas-serial-dev libcli11-dev catch2 libtomlplusplus-dev libopenmpi-dev openmpi-bin
-  python3-matplotlib python3-h5py python3-numpy)
+  libopenblas-serial-dev libhdf5-dev libcli11-dev catch2 libtomlplusplus-dev libopenmpi-dev
+  openmpi-bin python3-matplotlib python3-h5py python3-numpy)
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(liggghts calculix-ccx)
 fi
