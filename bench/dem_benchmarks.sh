@@ -2,6 +2,9 @@
 # DEM benchmarks (speed against LIGGGHTS, scaling, memory). Each prints the figures it measured with the machine
 # and the command; paste them into bench/RESULTS.md.
 #   bench/dem_benchmarks.sh liggghts   settled bed, beltlab vs LIGGGHTS 3.8, one core each
+#   bench/dem_benchmarks.sh sidebyside [settled|polydisperse]
+#                                      beltlab and LIGGGHTS 3.8 started together, pinned to one core
+#                                      each: timed-phase rates and whole-run CPU times, their ratios
 #   bench/dem_benchmarks.sh threads    1 -> 2 threads on the settled bed
 #   bench/dem_benchmarks.sh scaling    cost per step against N = 1k ... 100k, memory per particle
 #                                      (SIZES="1000 200000" for other N, THREADS=2 for two threads:
@@ -37,6 +40,55 @@ liggghts)
   echo "LIGGGHTS 3.8 (1 rank): $latoms particles, $lsteps steps of the settled bed in $lt s = $lrate particle-steps/s"
   echo "beltlab (1 thread):    $bn particles, $bsteps steps of the settled bed in $bt s = $brate particle-steps/s"
   /usr/bin/python3 -c "print('ratio beltlab/LIGGGHTS = %.2f (goal >= 1.5)' % ($brate/$lrate))"
+  ;;
+sidebyside)
+  command -v liggghts > /dev/null || bash scripts/install_packages.sh --bench
+  [[ $(nproc) -ge 2 ]] || { echo "sidebyside needs two cores" >&2; exit 2; }
+  case "${2:-settled}" in
+    settled) scene=bench/scenes/settled_bed.toml
+             input=../shared/reference/liggghts/in.settled_bed
+             [[ -f $input ]] || input=/work/shared/reference/liggghts/in.settled_bed ;;
+    polydisperse) scene=bench/scenes/polydisperse_bed.toml
+                  input=bench/liggghts/in.polydisperse_bed ;;
+    *) echo "usage: bench/dem_benchmarks.sh sidebyside [settled|polydisperse]" >&2; exit 2 ;;
+  esac
+  name=$(basename "$input" | sed 's/^in\.//')
+  machine
+  echo "beltlab: $BELTLAB ($($BELTLAB --version 2>/dev/null | head -1));" \
+    "LIGGGHTS: $(command -v liggghts)"
+  echo "scene: $scene; LIGGGHTS input: $input"
+  cp "$input" "$WORK/in.$name"
+  # Both started at once, LIGGGHTS on core 0 and beltlab on core 1, each single-threaded, so that
+  # both see the same machine state; the CPU times are each process's user + system time.
+  ( cd "$WORK" && OMP_NUM_THREADS=1 taskset -c 0 /usr/bin/time -f "%U %S %e" -o time.liggghts \
+      liggghts -in "in.$name" -log "log.$name" > "liggghts_$name.out" ) &
+  lpid=$!
+  OMP_NUM_THREADS=1 taskset -c 1 /usr/bin/time -f "%U %S %e" -o "$WORK/time.beltlab" \
+    $BELTLAB run "$scene" --threads 1 --quiet --overwrite --json "$WORK/beltlab_$name.json"
+  wait $lpid
+  read -r lt lsteps latoms < <(grep "Loop time" "$WORK/log.$name" | tail -1 |
+                               awk '{print $4, $9, $12}')
+  /usr/bin/python3 - "$WORK" "$name" "$lt" "$lsteps" "$latoms" <<'PY'
+import json, sys
+work, name = sys.argv[1], sys.argv[2]
+lt, lsteps, latoms = float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+lu, ls, lw = map(float, open(f"{work}/time.liggghts").read().split()[-3:])
+bu, bs, bw = map(float, open(f"{work}/time.beltlab").read().split()[-3:])
+d = json.load(open(f"{work}/beltlab_{name}.json"))
+lrate = latoms * lsteps / lt
+brate = d["settled_particle_steps_per_cpu_s"]
+bsteps, bn = d["steps"], d["particles"]
+print(f"LIGGGHTS 3.8: {latoms} particles; timed {lsteps} steps in {lt:.2f} s"
+      f" = {lrate/1e6:.2f} M particle-steps/s; whole run CPU {lu+ls:.1f} s (wall {lw:.1f} s)")
+print(f"beltlab:      {bn} particles; timed {d['measure_steps']} steps in"
+      f" {d['measure_cpu_time_s']:.2f} s CPU = {brate/1e6:.2f} M particle-steps/s;"
+      f" whole run CPU {bu+bs:.1f} s (wall {bw:.1f} s), {bsteps} steps")
+whole = (bn / (bu + bs)) / (latoms / (lu + ls))
+print(f"ratio beltlab/LIGGGHTS per core: timed phase {brate/lrate:.2f}, whole run {whole:.2f}"
+      " (goal >= 2)")
+# The whole-run ratio is of particles per CPU second over the same number of steps: the two
+# insertions place slightly different counts (random sequential insertion against insert/pack).
+PY
   ;;
 threads)
   machine

@@ -1,6 +1,8 @@
 // The DEM force kernel (LAMMPS's "pair"): the contact forces of every pair list entry and wall
 // candidate (neighbour_list.hpp) under the contact law's four slots (contact_models.hpp), one
-// instantiation per combination of slots.
+// instantiation per combination of slots. The pair contacts of a bed are evaluated in batches,
+// a register of contacts at a time (contact_lanes.hpp); the wall contacts one by one, with the
+// same slot functions on double.
 #include <omp.h>
 
 #include <algorithm>
@@ -10,6 +12,122 @@
 #include "dem_system.hpp"
 
 namespace beltlab::dem {
+
+namespace {
+
+constexpr int kBatch = 64;  // pair contacts per batch, a multiple of Lanes::size()
+static_assert(kBatch % Lanes::size() == 0);
+
+/// One real per contact of a batch, aligned for lane loads.
+struct BatchColumn {
+  alignas(64) double v[kBatch];
+  Lanes lanes(int l0) const { return Lanes(v + l0, stdx::vector_aligned); }
+  void store(int l0, const Lanes& a) { a.copy_to(v + l0, stdx::vector_aligned); }
+};
+
+/// One 3-vector per contact of a batch, a column per component.
+struct BatchColumn3 {
+  BatchColumn x, y, z;
+  void set(int l, const Vec3& a) {
+    x.v[l] = a.x();
+    y.v[l] = a.y();
+    z.v[l] = a.z();
+  }
+  Vec3 at(int l) const { return Vec3(x.v[l], y.v[l], z.v[l]); }
+  LaneVec3 lanes(int l0) const { return {x.lanes(l0), y.lanes(l0), z.lanes(l0)}; }
+  void store(int l0, const LaneVec3& a) {
+    x.store(l0, a.x);
+    y.store(l0, a.y);
+    z.store(l0, a.z);
+  }
+};
+
+/// The touching pair contacts of a run of pair list entries (entry k, particles i < j): their
+/// state gathered from the particles, the contact law over them in lanes, their forces and
+/// histories to be scattered back in list order.
+struct PairBatch {
+  int size = 0;
+  alignas(64) int i[kBatch], j[kBatch], k[kBatch], coef[kBatch];
+  BatchColumn3 d, v_rel, omega_i, omega_j, shear, rolling;     // in (shear, rolling: out)
+  BatchColumn r_i, r_j, m_i, m_j;                              // in
+  BatchColumn3 force, torque_i, torque_j, tangential_force;    // out
+  BatchColumn normal_force, normal_stiffness, approach_speed;  // out
+};
+
+/// The contact law's input for a pair of spheres at centre distance d = x_i - x_j.
+template <class R, class Real, class V3>
+BELTLAB_HOT ContactInputT<Real, V3> pair_contact_input(const V3& d, const Real& r_i,
+                                                       const Real& r_j, const Real& m_i,
+                                                       const Real& m_j, double dt) {
+  ContactInputT<Real, V3> in;
+  in.dt = dt;
+  const Real rs = r_i + r_j;
+  const Real dist = lane::sqrt(d.squaredNorm());
+  in.n = d * Real(1.0 / dist);
+  in.overlap = rs - dist;
+  in.r_i = r_i;
+  in.r_j = r_j;
+  in.r_eff = r_i * r_j / rs;
+  in.m_eff = m_i * m_j / (m_i + m_j);
+  if constexpr (std::is_same_v<R, EpsdRolling> || std::is_same_v<R, CdtRolling>) {
+    const Real a = 1.4 * m_i * r_i * r_i, b = 1.4 * m_j * r_j * r_j;
+    in.rolling_inertia = a * b / (a + b);  // I + m r^2 = 7/5 m r^2 for a solid sphere
+  }
+  return in;
+}
+
+/// The pair coefficients of lanes [l0, l0 + Lanes::size()) of a batch: one broadcast where the
+/// lanes share a pair of materials (a bed of one material), lane by lane where they do not.
+PairCoefficientsT<Lanes> lane_coefficients(const PairCoefficients* table, const int* coef) {
+  PairCoefficientsT<Lanes> c;
+  bool shared = true;
+  for (size_t l = 1; l < Lanes::size(); ++l) shared = shared && coef[l] == coef[0];
+  if (shared) {
+    PairCoefficients::for_each_field(c, table[coef[0]], [](Lanes& a, double b) { a = b; });
+    return c;
+  }
+  for (size_t l = 0; l < Lanes::size(); ++l)
+    PairCoefficients::for_each_field(c, table[coef[l]], [l](Lanes& a, double b) { a[l] = b; });
+  return c;
+}
+
+/// The contact law over a batch, Lanes::size() contacts at a time. The tail beyond `size` is
+/// padded with copies of the first contact, whose results are not used.
+template <class N, class D, class T, class R>
+void evaluate_pair_batch(PairBatch& b, const PairCoefficients* table, double dt) {
+  const int padded = (b.size + Lanes::size() - 1) / Lanes::size() * Lanes::size();
+  for (int l = b.size; l < padded; ++l) {
+    b.coef[l] = b.coef[0];
+    for (BatchColumn3* c : {&b.d, &b.v_rel, &b.omega_i, &b.omega_j, &b.shear, &b.rolling})
+      c->set(l, c->at(0));
+    for (BatchColumn* c : {&b.r_i, &b.r_j, &b.m_i, &b.m_j}) c->v[l] = c->v[0];
+  }
+  for (int l0 = 0; l0 < padded; l0 += Lanes::size()) {
+    ContactInputT<Lanes, LaneVec3> in = pair_contact_input<R>(
+        b.d.lanes(l0), b.r_i.lanes(l0), b.r_j.lanes(l0), b.m_i.lanes(l0), b.m_j.lanes(l0), dt);
+    in.v_rel = b.v_rel.lanes(l0);
+    in.omega_i = b.omega_i.lanes(l0);
+    in.omega_j = b.omega_j.lanes(l0);
+    const PairCoefficientsT<Lanes> c = lane_coefficients(table, b.coef + l0);
+    in.c = &c;
+    ContactHistoryT<LaneVec3> h;
+    h.shear = b.shear.lanes(l0);
+    h.rolling = b.rolling.lanes(l0);
+    ContactOutputT<Lanes, LaneVec3> out;
+    evaluate_contact<N, D, T, R>(in, h, out);
+    b.shear.store(l0, h.shear);
+    b.rolling.store(l0, h.rolling);
+    b.force.store(l0, out.force);
+    b.torque_i.store(l0, out.torque_i);
+    b.torque_j.store(l0, out.torque_j);
+    b.tangential_force.store(l0, out.tangential_force);
+    b.normal_force.store(l0, out.normal_force);
+    b.normal_stiffness.store(l0, out.normal_stiffness);
+    b.approach_speed.store(l0, -in.v_rel.dot(in.n));
+  }
+}
+
+}  // namespace
 
 template <class N, class D, class T, class R>
 void DemSystem::compute_forces_impl() {
@@ -61,50 +179,97 @@ void DemSystem::compute_forces_impl() {
     ContactInput in;
     in.dt = dt;
     ContactOutput out;
+    // Pairs in batches: the distance test of every list entry collects the touching ones,
+    // whose state is gathered into the batch; the contact law runs over the batch in vector
+    // lanes; forces, torques and histories go back in list order (the sums of a particle's
+    // forces in the same order as contact by contact).
+    PairBatch batch;
+    // The list's arrays as plain pointers: the loops store through unsigned char (touch), which
+    // may alias anything, and would reload each vector's data pointer after every such store.
+    const int* __restrict list_offset = pairs.offset.data();
+    const int* __restrict list_j = pairs.j.data();
+    unsigned char* __restrict list_touch = pairs.touch.data();
+    ContactHistory* __restrict list_history = pairs.history.data();
+    auto flush = [&](int size) {
+      PairBatch& b = batch;
+      b.size = size;
+      for (int l = 0; l < size; ++l) {
+        const int i = b.i[l], j = b.j[l], k = b.k[l];
+        b.r_i.v[l] = rad[i];
+        b.m_i.v[l] = mass[i];
+        b.m_j.v[l] = mass[j];
+        b.v_rel.set(l, v[i] - v[j]);
+        b.omega_i.set(l, w[i]);
+        b.omega_j.set(l, w[j]);
+        b.shear.set(l, list_history[k].shear);
+        b.rolling.set(l, list_history[k].rolling);
+        b.coef[l] = mat[i] * nmat + mat[j];
+      }
+      if (size > 0) evaluate_pair_batch<N, D, T, R>(b, coeffs, dt);
+      for (int l = 0; l < size; ++l) {
+        const int i = b.i[l], j = b.j[l], k = b.k[l];
+        if (!list_touch[k]) impact_speed = std::max(impact_speed, b.approach_speed.v[l]);
+        list_touch[k] = 1;
+        list_history[k].shear = b.shear.at(l);
+        list_history[k].rolling = b.rolling.at(l);
+        const Vec3 f = b.force.at(l);
+        F[i] += f;
+        F[j] -= f;
+        M[i] += b.torque_i.at(l);
+        M[j] += b.torque_j.at(l);
+      }
+      if (observer_)
+        for (int l = 0; l < size; ++l) {
+          const int i = b.i[l], j = b.j[l];
+          ContactInput pin = pair_contact_input<R>(b.d.at(l), rad[i], rad[j], mass[i], mass[j], dt);
+          pin.v_rel = b.v_rel.at(l);
+          pin.omega_i = w[i];
+          pin.omega_j = w[j];
+          pin.c = coeffs + b.coef[l];
+          ContactOutput pout;
+          pout.normal_force = b.normal_force.v[l];
+          pout.normal_stiffness = b.normal_stiffness.v[l];
+          pout.force = b.force.at(l);
+          pout.torque_i = b.torque_i.at(l);
+          pout.torque_j = b.torque_j.at(l);
+          pout.tangential_force = b.tangential_force.at(l);
+#pragma omp critical(beltlab_observer)
+          observer_->pair_contact(i, j, pin, pout);
+        }
+    };
+    // The distance test of every entry writes the entry into the next free slot of the batch,
+    // and the slot is taken only if the pair touches: no branch on the test, whose outcome is
+    // a coin toss in a bed. The displacement and the partner's radius, loaded for the test,
+    // stay in the batch for the contact law.
+    int size = 0;
     for (int i = pair_range[t]; i < pair_range[t + 1]; ++i) {
       const Vec3 xi = x[i];
       const double ri = rad[i];
-      const int mi = mat[i];
-      for (int k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
-        const int j = pairs.j[k];
+      const int k_end = list_offset[i + 1];
+      for (int k = list_offset[i]; k < k_end; ++k) {
+        const int j = list_j[k];
+        const double rj = rad[j];
+        const double rs = ri + rj;
         const Vec3 d = domain_.displacement(xi, x[j]);
-        const double rs = ri + rad[j];
-        const double r2 = d.squaredNorm();
-        if (r2 >= rs * rs) {
-          if (pairs.touch[k]) {
-            pairs.history[k].clear();
-            pairs.touch[k] = 0;
-          }
-          continue;
+        const bool touching = d.squaredNorm() < rs * rs;
+        // One branch, rarely taken: a contact that has just ended.
+        if (!touching & (list_touch[k] != 0)) {
+          list_history[k].clear();
+          list_touch[k] = 0;
         }
-        const double dist = std::sqrt(r2);
-        in.n = d * (1.0 / dist);
-        in.overlap = rs - dist;
-        in.r_i = ri;
-        in.r_j = rad[j];
-        in.r_eff = ri * rad[j] / rs;
-        in.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
-        in.v_rel = v[i] - v[j];
-        in.omega_i = w[i];
-        in.omega_j = w[j];
-        if constexpr (std::is_same_v<R, EpsdRolling> || std::is_same_v<R, CdtRolling>) {
-          const double a = 1.4 * mass[i] * ri * ri, b = 1.4 * mass[j] * rad[j] * rad[j];
-          in.rolling_inertia = a * b / (a + b);  // I + m r^2 = 7/5 m r^2 for a solid sphere
-        }
-        in.c = coeffs + mi * nmat + mat[j];
-        if (!pairs.touch[k]) impact_speed = std::max(impact_speed, -in.v_rel.dot(in.n));
-        evaluate_contact<N, D, T, R>(in, pairs.history[k], out);
-        pairs.touch[k] = 1;
-        F[i] += out.force;
-        F[j] -= out.force;
-        M[i] += out.torque_i;
-        M[j] += out.torque_j;
-        if (observer_) {
-#pragma omp critical(beltlab_observer)
-          observer_->pair_contact(i, j, in, out);
+        batch.i[size] = i;
+        batch.j[size] = j;
+        batch.k[size] = k;
+        batch.d.set(size, d);
+        batch.r_j.v[size] = rj;
+        size += touching;
+        if (size == kBatch) {
+          flush(size);
+          size = 0;
         }
       }
     }
+    flush(size);
     // Walls: particle i's wall contacts go to this thread's buffer too, after its pairs.
     std::vector<WallContact> contacts;
     contacts.reserve(16);

@@ -35,44 +35,64 @@ std::pair<int, int> thread_share(int n, int t, std::vector<int>& chunk_begin) {
 
 }  // namespace
 
-/// Contact histories of touching contacts, by particle index (CSR), with their partner: the
-/// other particle's id, or wall * 2^32 + feature.
-struct NeighbourList::KeptHistories {
-  std::vector<int> offset;  // empty: none kept
-  std::vector<int64_t> partner;
-  std::vector<ContactHistory> history;
-
-  /// The touching entries of a CSR contact list (offset, touch, history), partner_of(k) the
-  /// partner of entry k.
-  template <class PartnerOf>
-  static KeptHistories of(int n, const std::vector<int>& list_offset,
-                          const std::vector<unsigned char>& touch,
-                          const std::vector<ContactHistory>& list_history, PartnerOf partner_of) {
-    KeptHistories kept;
-    if (list_offset.size() != static_cast<size_t>(n) + 1) return kept;
-    kept.offset.assign(n + 1, 0);
-    for (int i = 0; i < n; ++i) {
-      for (int k = list_offset[i]; k < list_offset[i + 1]; ++k)
-        if (touch[k]) {
-          kept.partner.push_back(partner_of(k));
-          kept.history.push_back(list_history[k]);
-        }
-      kept.offset[i + 1] = static_cast<int>(kept.partner.size());
-    }
-    return kept;
-  }
-
-  /// The history kept for particle old_i with this partner, if any.
-  bool find(int old_i, int64_t with, ContactHistory& h) const {
-    if (offset.empty()) return false;
-    for (int k = offset[old_i]; k < offset[old_i + 1]; ++k)
-      if (partner[k] == with) {
-        h = history[k];
-        return true;
+template <class PartnerOf>
+void NeighbourList::KeptHistories::take(int n, const std::vector<int>& list_offset,
+                                        const std::vector<unsigned char>& touch,
+                                        const std::vector<ContactHistory>& list_history,
+                                        PartnerOf partner_of) {
+  offset.clear();
+  partner.clear();
+  history.clear();
+  if (list_offset.size() != static_cast<size_t>(n) + 1) return;
+  offset.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int k = list_offset[i]; k < list_offset[i + 1]; ++k)
+      if (touch[k]) {
+        partner.push_back(partner_of(k));
+        history.push_back(list_history[k]);
       }
-    return false;
+    offset[i + 1] = static_cast<int>(partner.size());
   }
-};
+}
+
+int NeighbourList::KeptHistories::find(int old_i, int64_t with) const {
+  if (offset.empty()) return -1;
+  for (int k = offset[old_i]; k < offset[old_i + 1]; ++k)
+    if (partner[k] == with) return k;
+  return -1;
+}
+
+void NeighbourList::KeptHistories::restore(const std::vector<int>& found,
+                                           std::vector<ContactHistory>& list_history,
+                                           std::vector<unsigned char>& list_touch, int base) const {
+  for (size_t e = 0; e < found.size(); ++e) {
+    const int f = found[e];
+    ContactHistory h;
+    if (f > 0) {
+      h = history[f - 1];
+    } else if (f < 0) {
+      // The pair was stored as (j, i) before a reorder: its history is seen from the other
+      // particle, so the shear displacement (of i relative to j) and the rolling torque (on i)
+      // change sign.
+      h.shear = -history[-f - 1].shear;
+      h.rolling = -history[-f - 1].rolling;
+    }
+    list_history[base + e] = h;
+    list_touch[base + e] = f != 0;
+  }
+}
+
+void NeighbourList::ThreadEntries::clear() {
+  first.clear();
+  second.clear();
+  found.clear();
+}
+
+std::vector<NeighbourList::ThreadEntries>& NeighbourList::thread_entries(int nthreads) {
+  thread_entries_.resize(nthreads);
+  for (auto& e : thread_entries_) e.clear();
+  return thread_entries_;
+}
 
 NeighbourList::NeighbourList(const DemOptions& options, const DemDomain& domain,
                              std::vector<std::unique_ptr<Wall>>& walls)
@@ -104,16 +124,17 @@ NeighbourList::Need NeighbourList::need(const ParticleArrays& p, const Drift& dr
   return Need::None;
 }
 
-NeighbourList::KeptHistories NeighbourList::touching_pair_histories(const ParticleArrays& p) const {
-  return KeptHistories::of(static_cast<int>(p.size()), pairs_.offset, pairs_.touch, pairs_.history,
-                           [&](int k) { return p.id[pairs_.j[k]]; });
+void NeighbourList::keep_touching_pair_histories(const ParticleArrays& p,
+                                                 KeptHistories& kept) const {
+  kept.take(static_cast<int>(p.size()), pairs_.offset, pairs_.touch, pairs_.history,
+            [&](int k) { return p.id[pairs_.j[k]]; });
 }
 
-NeighbourList::KeptHistories NeighbourList::touching_wall_histories(const ParticleArrays& p) const {
+void NeighbourList::keep_touching_wall_histories(const ParticleArrays& p,
+                                                 KeptHistories& kept) const {
   const WallCandidates& w = wall_candidates_;
-  return KeptHistories::of(static_cast<int>(p.size()), w.offset, w.touch, w.history, [&](int k) {
-    return (int64_t(w.wall[k]) << 32) | int64_t(w.feature[k]);
-  });
+  kept.take(static_cast<int>(p.size()), w.offset, w.touch, w.history,
+            [&](int k) { return (int64_t(w.wall[k]) << 32) | int64_t(w.feature[k]); });
 }
 
 void NeighbourList::rebuild(ParticleArrays& p) {
@@ -129,8 +150,9 @@ void NeighbourList::rebuild(ParticleArrays& p) {
                        std::to_string(2 * cutoff) + " m)");
 
   // 1. Histories of touching contacts, by the particle's current (old) index.
-  const KeptHistories kept = touching_pair_histories(p);
-  const KeptHistories wkept = touching_wall_histories(p);
+  KeptHistories& kept = kept_pairs_;
+  keep_touching_pair_histories(p, kept);
+  keep_touching_wall_histories(p, kept_walls_);
 
   // 2. Bin; reorder by cell now and then for memory locality.
   grid_.setup(opt_.domain_min, opt_.domain_max, opt_.periodic, cutoff);
@@ -143,18 +165,17 @@ void NeighbourList::rebuild(ParticleArrays& p) {
   }
   // 3. Pair half list, built per thread over contiguous particle ranges, then concatenated.
   const int nthreads = threads_for(p);
-  std::vector<std::vector<int>> tj(nthreads);
-  std::vector<std::vector<ContactHistory>> th(nthreads);
-  std::vector<std::vector<unsigned char>> tt(nthreads);
-  std::vector<int> count(n, 0);
-  std::vector<int> chunk_begin(nthreads + 1, 0);
+  std::vector<ThreadEntries>& entries = thread_entries(nthreads);
+  std::vector<int>& count = entry_count_;
+  count.assign(n, 0);
+  std::vector<int>& chunk_begin = chunk_begin_;
+  chunk_begin.assign(nthreads + 1, 0);
 #pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
     const auto [i0, i1] = thread_share(n, t, chunk_begin);
-    auto& partners = tj[t];
-    auto& histories = th[t];
-    auto& touching = tt[t];
+    auto& partners = entries[t].first;
+    auto& found = entries[t].found;
     int cells[27];
     for (int i = i0; i < i1; ++i) {
       const Vec3& xi = p.position[i];
@@ -172,44 +193,37 @@ void NeighbourList::rebuild(ParticleArrays& p) {
       // Ascending j: streaming access in the force loop.
       std::sort(partners.begin() + first, partners.end());
       for (size_t k = first; k < partners.size(); ++k) {
-        ContactHistory h;
         const int j = partners[k];
-        bool found = kept.find(old_of[i], p.id[j], h);
-        if (!found && kept.find(old_of[j], p.id[i], h)) {
-          // The pair was stored as (j, i) before a reorder: its history is seen from the other
-          // particle, so the shear displacement (of i relative to j) and the rolling torque (on
-          // i) change sign.
-          found = true;
-          h.shear = -h.shear;
-          h.rolling = -h.rolling;
-        }
-        histories.push_back(h);
-        touching.push_back(found ? 1 : 0);
+        const int same = kept.find(old_of[i], p.id[j]);
+        const int flipped = same < 0 ? kept.find(old_of[j], p.id[i]) : -1;
+        found.push_back(same >= 0 ? same + 1 : flipped >= 0 ? -(flipped + 1) : 0);
       }
       count[i] = static_cast<int>(partners.size() - first);
     }
-  }
-  pairs_.offset.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) pairs_.offset[i + 1] = pairs_.offset[i] + count[i];
-  pairs_.j.resize(pairs_.offset[n]);
-  pairs_.history.resize(pairs_.offset[n]);
-  pairs_.touch.resize(pairs_.offset[n]);
-  for (int t = 0; t < nthreads; ++t) {
-    if (tj[t].empty()) continue;
+    // Each thread copies its entries into the list once the offsets are known.
+#pragma omp barrier
+#pragma omp single
+    {
+      pairs_.offset.assign(n + 1, 0);
+      for (int i = 0; i < n; ++i) pairs_.offset[i + 1] = pairs_.offset[i] + count[i];
+      pairs_.j.resize(pairs_.offset[n]);
+      pairs_.history.resize(pairs_.offset[n]);
+      pairs_.touch.resize(pairs_.offset[n]);
+    }
     const int base = pairs_.offset[chunk_begin[t]];
-    std::copy(tj[t].begin(), tj[t].end(), pairs_.j.begin() + base);
-    std::copy(th[t].begin(), th[t].end(), pairs_.history.begin() + base);
-    std::copy(tt[t].begin(), tt[t].end(), pairs_.touch.begin() + base);
+    std::copy(partners.begin(), partners.end(), pairs_.j.begin() + base);
+    kept.restore(found, pairs_.history, pairs_.touch, base);
   }
 
   // 4. Wall candidates per particle.
-  build_wall_lists(p, wkept, old_of);
+  build_wall_lists(p, kept_walls_, old_of);
   built_position_ = p.position;
   ++rebuilds_;
 }
 
 void NeighbourList::rebuild_wall_lists(const ParticleArrays& p) {
-  build_wall_lists(p, touching_wall_histories(p), identity_order(static_cast<int>(p.size())));
+  keep_touching_wall_histories(p, kept_walls_);
+  build_wall_lists(p, kept_walls_, identity_order(static_cast<int>(p.size())));
   ++wall_rebuilds_;
 }
 
@@ -219,48 +233,50 @@ void NeighbourList::build_wall_lists(const ParticleArrays& p, const KeptHistorie
   const int nthreads = threads_for(p);
   const int nwalls = static_cast<int>(walls_.size());
   for (auto& w : walls_) w->prepare_build();
-  std::vector<std::vector<int>> wid(nthreads), wfeat(nthreads);
-  std::vector<std::vector<ContactHistory>> wh(nthreads);
-  std::vector<std::vector<unsigned char>> wt(nthreads);
-  std::vector<int> wcount(n, 0);
-  std::vector<int> chunk_begin(nthreads + 1, 0);
+  std::vector<ThreadEntries>& entries = thread_entries(nthreads);
+  std::vector<int>& wcount = entry_count_;
+  wcount.assign(n, 0);
+  std::vector<int>& chunk_begin = chunk_begin_;
+  chunk_begin.assign(nthreads + 1, 0);
+  WallCandidates& c = wall_candidates_;
 #pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
     const auto [i0, i1] = thread_share(n, t, chunk_begin);
+    std::vector<int>& wid = entries[t].first;
+    std::vector<int>& wfeat = entries[t].second;
+    std::vector<int>& wfound = entries[t].found;
     std::vector<int> feats;
     for (int i = i0; i < i1; ++i) {
-      const size_t first = wid[t].size();
+      const size_t first = wid.size();
       for (int w = 0; w < nwalls; ++w) {
         feats.clear();
         walls_[w]->near_features(p.position[i], p.radius[i], opt_.skin, feats);
         for (int f : feats) {
-          ContactHistory h;
-          const bool found = kept.find(old_of[i], (int64_t(w) << 32) | int64_t(f), h);
-          wid[t].push_back(w);
-          wfeat[t].push_back(f);
-          wh[t].push_back(h);
-          wt[t].push_back(found ? 1 : 0);
+          const int found = kept.find(old_of[i], (int64_t(w) << 32) | int64_t(f));
+          wid.push_back(w);
+          wfeat.push_back(f);
+          wfound.push_back(found + 1);
         }
       }
-      wcount[i] = static_cast<int>(wid[t].size() - first);
+      wcount[i] = static_cast<int>(wid.size() - first);
     }
-  }
-  WallCandidates& c = wall_candidates_;
-  c.offset.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) c.offset[i + 1] = c.offset[i] + wcount[i];
-  const int nw = c.offset[n];
-  c.wall.resize(nw);
-  c.feature.resize(nw);
-  c.history.resize(nw);
-  c.touch.resize(nw);
-  for (int t = 0; t < nthreads; ++t) {
-    if (wid[t].empty()) continue;
+    // Each thread copies its entries into the lists once the offsets are known.
+#pragma omp barrier
+#pragma omp single
+    {
+      c.offset.assign(n + 1, 0);
+      for (int i = 0; i < n; ++i) c.offset[i + 1] = c.offset[i] + wcount[i];
+      const int nw = c.offset[n];
+      c.wall.resize(nw);
+      c.feature.resize(nw);
+      c.history.resize(nw);
+      c.touch.resize(nw);
+    }
     const int base = c.offset[chunk_begin[t]];
-    std::copy(wid[t].begin(), wid[t].end(), c.wall.begin() + base);
-    std::copy(wfeat[t].begin(), wfeat[t].end(), c.feature.begin() + base);
-    std::copy(wh[t].begin(), wh[t].end(), c.history.begin() + base);
-    std::copy(wt[t].begin(), wt[t].end(), c.touch.begin() + base);
+    std::copy(wid.begin(), wid.end(), c.wall.begin() + base);
+    std::copy(wfeat.begin(), wfeat.end(), c.feature.begin() + base);
+    kept.restore(wfound, c.history, c.touch, base);
   }
   wall_built_position_ = p.position;
   for (auto& w : walls_) w->mark_built();
@@ -282,6 +298,13 @@ size_t NeighbourList::memory_bytes() const {
   b += c.offset.capacity() * sizeof(int) + c.wall.capacity() * sizeof(int) +
        c.feature.capacity() * sizeof(int) + c.history.capacity() * sizeof(ContactHistory) +
        c.touch.capacity();
+  // The build's working memory, held between builds.
+  for (const ThreadEntries& e : thread_entries_)
+    b += (e.first.capacity() + e.second.capacity() + e.found.capacity()) * sizeof(int);
+  for (const KeptHistories* k : {&kept_pairs_, &kept_walls_})
+    b += k->offset.capacity() * sizeof(int) + k->partner.capacity() * sizeof(int64_t) +
+         k->history.capacity() * sizeof(ContactHistory);
+  b += (entry_count_.capacity() + chunk_begin_.capacity()) * sizeof(int);
   return b;
 }
 

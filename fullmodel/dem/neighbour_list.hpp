@@ -83,13 +83,41 @@ class NeighbourList {
 
  private:
   friend class DemCheckpoint;
-  struct KeptHistories;
-  KeptHistories touching_pair_histories(const ParticleArrays& particles) const;
-  KeptHistories touching_wall_histories(const ParticleArrays& particles) const;
+  /// Contact histories of touching contacts, by particle index (CSR), with their partner: the
+  /// other particle's id, or wall * 2^32 + feature.
+  struct KeptHistories {
+    std::vector<int> offset;  // empty: none kept
+    std::vector<int64_t> partner;
+    std::vector<ContactHistory> history;
+    /// Takes the touching entries of a CSR contact list (offset, touch, history) of n
+    /// particles, partner_of(k) the partner of entry k.
+    template <class PartnerOf>
+    void take(int n, const std::vector<int>& list_offset, const std::vector<unsigned char>& touch,
+              const std::vector<ContactHistory>& list_history, PartnerOf partner_of);
+    /// The index of the history kept for particle old_i with this partner; -1 if none.
+    int find(int old_i, int64_t with) const;
+    /// Writes the histories and touch flags of a build's entries into a list from `base` on:
+    /// found[e] = k + 1 takes history k, -(k + 1) history k seen from the partner (a pair
+    /// stored the other way round before a reorder), 0 none.
+    void restore(const std::vector<int>& found, std::vector<ContactHistory>& list_history,
+                 std::vector<unsigned char>& list_touch, int base) const;
+  };
+  /// One thread's entries of a build (pair partners, or wall ids and features) and the kept
+  /// history each takes (KeptHistories::restore), before they are concatenated in thread order.
+  struct ThreadEntries {
+    std::vector<int> first, second;  // partner j; or wall and feature
+    std::vector<int> found;
+    void clear();
+  };
+  /// Fills `kept` with the touching pair contacts (or wall contacts) of the current lists.
+  void keep_touching_pair_histories(const ParticleArrays& particles, KeptHistories& kept) const;
+  void keep_touching_wall_histories(const ParticleArrays& particles, KeptHistories& kept) const;
   /// Rebuilds the wall candidate lists; old_of[i] is particle i's index when `kept` was taken.
   void build_wall_lists(const ParticleArrays& particles, const KeptHistories& kept,
                         const std::vector<int>& old_of);
   int threads_for(const ParticleArrays& particles) const;
+  /// threads_for's count of thread entry buffers, cleared.
+  std::vector<ThreadEntries>& thread_entries(int nthreads);
 
   const DemOptions& opt_;
   const DemDomain& domain_;
@@ -110,6 +138,11 @@ class NeighbourList {
   static constexpr int kWallEntryWork = 48;
   std::vector<int> pair_range_, wall_range_;
   int ranges_threads_ = 0;  // 0 after a build of either list
+  // A build's working memory, kept from one build to the next: allocated afresh, a bed's lists
+  // are mapped from the system and faulted in page by page at every rebuild.
+  std::vector<ThreadEntries> thread_entries_;
+  KeptHistories kept_pairs_, kept_walls_;
+  std::vector<int> entry_count_, chunk_begin_;
 };
 
 }  // namespace beltlab::dem
