@@ -85,7 +85,7 @@ struct HertzNormal {
     return {4.0 / 3.0 * c.E_eff * a, 2.0 * c.E_eff * a, 8.0 * c.G_eff * a};
   }
   /// Elastic energy of the normal spring, integral of Fn d(delta) = 8/15 E* sqrt(R*) delta^2.5,
-  /// as 8/15 E* sqrt(R* delta) delta^2: a square root where pow costs ten times as much.
+  /// as 8/15 E* sqrt(R* delta) delta^2 (a square root instead of a power).
   static double energy(const PairCoefficients& c, double overlap, double r_eff) {
     return 8.0 / 15.0 * c.E_eff * std::sqrt(r_eff * overlap) * (overlap * overlap);
   }
