@@ -5,6 +5,7 @@
 #   bench/dem_benchmarks.sh sidebyside [settled|polydisperse]
 #                                      beltlab and LIGGGHTS 3.8 started together, pinned to one core
 #                                      each: timed-phase rates and whole-run CPU times, their ratios
+#                                      (DELAY=s: beltlab starts s seconds after LIGGGHTS)
 #   bench/dem_benchmarks.sh threads    1 -> 2 threads on the settled bed
 #   bench/dem_benchmarks.sh scaling    cost per step against N = 1k ... 100k, memory per particle
 #                                      (SIZES="1000 200000" for other N, THREADS=2 for two threads:
@@ -63,6 +64,9 @@ sidebyside)
   ( cd "$WORK" && OMP_NUM_THREADS=1 taskset -c 0 /usr/bin/time -f "%U %S %e" -o time.liggghts \
       liggghts -in "in.$name" -log "log.$name" > "liggghts_$name.out" ) &
   lpid=$!
+  # DELAY=s starts beltlab s seconds later, so that its timed phase (the run's last steps) can
+  # run beside LIGGGHTS's instead of after LIGGGHTS's pour.
+  sleep "${DELAY:-0}"
   OMP_NUM_THREADS=1 taskset -c 1 /usr/bin/time -f "%U %S %e" -o "$WORK/time.beltlab" \
     $BELTLAB run "$scene" --threads 1 --quiet --overwrite --json "$WORK/beltlab_$name.json"
   wait $lpid
