@@ -46,7 +46,6 @@ struct BatchColumn3 {
 /// state gathered from the particles, the contact law over them in lanes, their forces and
 /// histories to be scattered back in list order.
 struct PairBatch {
-  int size = 0;
   alignas(64) int i[kBatch], j[kBatch], k[kBatch], coef[kBatch];
   BatchColumn3 d, v_rel, omega_i, omega_j, shear, rolling;     // in (shear, rolling: out)
   BatchColumn r_i, r_j, m_i, m_j;                              // in
@@ -91,12 +90,12 @@ PairCoefficientsT<Lanes> lane_coefficients(const PairCoefficients* table, const 
   return c;
 }
 
-/// The contact law over a batch, Lanes::size() contacts at a time. The tail beyond `size` is
-/// padded with copies of the first contact, whose results are not used.
+/// The contact law over the first `size` contacts of a batch, Lanes::size() at a time. The tail
+/// of the last register is padded with copies of the first contact, whose results are not used.
 template <class N, class D, class T, class R>
-void evaluate_pair_batch(PairBatch& b, const PairCoefficients* table, double dt) {
-  const int padded = (b.size + Lanes::size() - 1) / Lanes::size() * Lanes::size();
-  for (int l = b.size; l < padded; ++l) {
+void evaluate_pair_batch(PairBatch& b, int size, const PairCoefficients* table, double dt) {
+  const int padded = (size + Lanes::size() - 1) / Lanes::size() * Lanes::size();
+  for (int l = size; l < padded; ++l) {
     b.coef[l] = b.coef[0];
     for (BatchColumn3* c : {&b.d, &b.v_rel, &b.omega_i, &b.omega_j, &b.shear, &b.rolling})
       c->set(l, c->at(0));
@@ -192,7 +191,6 @@ void DemSystem::compute_forces_impl() {
     ContactHistory* __restrict list_history = pairs.history.data();
     auto flush = [&](int size) {
       PairBatch& b = batch;
-      b.size = size;
       for (int l = 0; l < size; ++l) {
         const int i = b.i[l], j = b.j[l], k = b.k[l];
         b.r_i.v[l] = rad[i];
@@ -205,7 +203,7 @@ void DemSystem::compute_forces_impl() {
         b.rolling.set(l, list_history[k].rolling);
         b.coef[l] = mat[i] * nmat + mat[j];
       }
-      if (size > 0) evaluate_pair_batch<N, D, T, R>(b, coeffs, dt);
+      if (size > 0) evaluate_pair_batch<N, D, T, R>(b, size, coeffs, dt);
       for (int l = 0; l < size; ++l) {
         const int i = b.i[l], j = b.j[l], k = b.k[l];
         if (!list_touch[k]) impact_speed = std::max(impact_speed, b.approach_speed.v[l]);
