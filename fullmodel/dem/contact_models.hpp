@@ -201,13 +201,21 @@ struct NoRolling {
   }
 };
 
+/// The pair's relative rolling velocity (Ai et al. 2011): omega_i - omega_j without its part
+/// along n, the twisting, which no rolling model here resists.
+template <class Real, class V3>
+BELTLAB_HOT V3 relative_rolling_velocity(const ContactInputT<Real, V3>& in) {
+  V3 w = in.omega_i - in.omega_j;
+  w -= w.dot(in.n) * in.n;
+  return w;
+}
+
 /// Common elastic-plastic rolling spring: Mr += -kr (omega_r dt), |Mr| <= mu_r R* |Fn|;
 /// optional dashpot -Cr omega_r while the spring is not at the cap (Ai et al. 2011, model C, f=0).
 template <bool kDashpot, class Real, class V3>
 BELTLAB_HOT V3 rolling_spring(const ContactInputT<Real, V3>& in, const Real& kr, const Real& fn,
                               V3& mr) {
-  V3 w = in.omega_i - in.omega_j;
-  w -= w.dot(in.n) * in.n;  // rolling part only: no twisting
+  const V3 w = relative_rolling_velocity(in);
   rotate_into_plane(mr, in.n);
   mr -= kr * in.dt * w;
   const Real cap = in.c->mu_r * in.r_eff * lane::abs(fn);
@@ -250,8 +258,7 @@ struct CdtRolling {
   template <class Real, class V3>
   BELTLAB_HOT static V3 torque(const ContactInputT<Real, V3>& in, const NormalStiffnessT<Real>&,
                                const Real& fn, V3&) {
-    V3 w = in.omega_i - in.omega_j;
-    w -= w.dot(in.n) * in.n;  // rolling part only: no twisting
+    const V3 w = relative_rolling_velocity(in);
     const Real w_norm = w.norm();
     const auto rolling = w_norm != 0;
     if (!lane::any(rolling)) return V3::Zero();

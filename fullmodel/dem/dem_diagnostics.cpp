@@ -23,7 +23,7 @@ double DemSystem::elastic_energy_impl() const {
     for (int k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
       const int j = pairs.j[k];
       const double rs = p_.radius[i] + p_.radius[j];
-      const double dist = displacement(p_.position[i], p_.position[j]).norm();
+      const double dist = std::sqrt(squared_length(displacement(p_.position[i], p_.position[j])));
       if (dist < rs)
         e += N::energy(materials_.pair(p_.material[i], p_.material[j]), rs - dist,
                        p_.radius[i] * p_.radius[j] / rs);
@@ -106,7 +106,7 @@ double DemSystem::max_overlap_ratio() const {
     for (int k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
       const int j = pairs.j[k];
       const double rs = p_.radius[i] + p_.radius[j];
-      const double dist = displacement(p_.position[i], p_.position[j]).norm();
+      const double dist = std::sqrt(squared_length(displacement(p_.position[i], p_.position[j])));
       if (dist < rs) m = std::max(m, (rs - dist) / (p_.radius[i] * p_.radius[j] / rs));
     }
   return m;

@@ -9,6 +9,14 @@
 
 namespace beltlab::dem {
 
+/// |d|^2 from d's components in registers. Eigen's squaredNorm reads a Vec3's first two
+/// components as one pair from memory; after a minimum image (three scalar results) the compiler
+/// stores them one by one and that read waits for the stores to retire (no store-to-load
+/// forwarding), in the force kernel's and the integrator's innermost loops.
+inline double squared_length(const Vec3& d) {
+  return d.x() * d.x() + d.y() * d.y() + d.z() * d.z();
+}
+
 class DemDomain {
  public:
   DemDomain() = default;
@@ -22,20 +30,18 @@ class DemDomain {
   /// The box length on a periodic axis, 0 on the others, m.
   double periodic_length(int axis) const { return box_[axis]; }
 
+  // The two below build their result from three scalars, in registers (see squared_length).
   /// Minimum-image displacement a - b, m.
   Vec3 displacement(const Vec3& a, const Vec3& b) const {
-    Vec3 d = a - b;
-    if (any_periodic_)
-      for (int k = 0; k < 3; ++k) d[k] -= box_[k] * std::nearbyint(d[k] * inv_box_[k]);
-    return d;
+    const Vec3 d = a - b;
+    if (!any_periodic_) return d;
+    return Vec3(d.x() - box_.x() * std::nearbyint(d.x() * inv_box_.x()),
+                d.y() - box_.y() * std::nearbyint(d.y() * inv_box_.y()),
+                d.z() - box_.z() * std::nearbyint(d.z() * inv_box_.z()));
   }
-  /// Maps x into the box on the periodic axes.
-  void wrap(Vec3& x) const {
-    for (int k = 0; k < 3; ++k)
-      if (periodic_[k]) {
-        const double lo = min_[k];
-        x[k] = lo + (x[k] - lo) - box_[k] * std::floor((x[k] - lo) * inv_box_[k]);
-      }
+  /// x mapped into the box on the periodic axes.
+  Vec3 wrapped(const Vec3& x) const {
+    return Vec3(wrapped(x.x(), 0), wrapped(x.y(), 1), wrapped(x.z(), 2));
   }
   /// True when x lies outside the box on a non-periodic axis.
   bool outside(const Vec3& x) const {
@@ -49,6 +55,12 @@ class DemDomain {
   std::array<bool, 3> periodic_ = {false, false, false};
   Vec3 box_ = Vec3::Zero(), inv_box_ = Vec3::Zero();  // periodic lengths (0 on other axes)
   bool any_periodic_ = false;
+
+  double wrapped(double x, int axis) const {
+    if (!periodic_[axis]) return x;
+    const double lo = min_[axis];
+    return lo + (x - lo) - box_[axis] * std::floor((x - lo) * inv_box_[axis]);
+  }
 };
 
 }  // namespace beltlab::dem

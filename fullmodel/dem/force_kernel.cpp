@@ -47,10 +47,12 @@ struct BatchColumn3 {
 /// histories to be scattered back in list order.
 struct PairBatch {
   alignas(64) int i[kBatch], j[kBatch], k[kBatch], coef[kBatch];
-  BatchColumn3 d, v_rel, omega_i, omega_j, shear, rolling;     // in (shear, rolling: out)
-  BatchColumn r_i, r_j, m_i, m_j;                              // in
-  BatchColumn3 force, torque_i, torque_j, tangential_force;    // out
-  BatchColumn normal_force, normal_stiffness, approach_speed;  // out
+  BatchColumn3 d, v_rel, omega_i, omega_j, shear, rolling;  // in (shear, rolling: out)
+  BatchColumn r_i, r_j, m_i, m_j;                           // in
+  BatchColumn3 force, torque_i, torque_j;                   // out
+  BatchColumn approach_speed;                               // out
+  BatchColumn3 tangential_force;                            // out, for an observer
+  BatchColumn normal_force, normal_stiffness;               // out, for an observer
 };
 
 /// The contact law's input for a pair of spheres at centre distance d = x_i - x_j.
@@ -92,8 +94,10 @@ PairCoefficientsT<Lanes> lane_coefficients(const PairCoefficients* table, const 
 
 /// The contact law over the first `size` contacts of a batch, Lanes::size() at a time. The tail
 /// of the last register is padded with copies of the first contact, whose results are not used.
+/// The normal force, normal stiffness and tangential force are stored for an observer only.
 template <class N, class D, class T, class R>
-void evaluate_pair_batch(PairBatch& b, int size, const PairCoefficients* table, double dt) {
+void evaluate_pair_batch(PairBatch& b, int size, const PairCoefficients* table, double dt,
+                         bool observed) {
   const int padded = (size + Lanes::size() - 1) / Lanes::size() * Lanes::size();
   for (int l = size; l < padded; ++l) {
     b.coef[l] = b.coef[0];
@@ -119,10 +123,12 @@ void evaluate_pair_batch(PairBatch& b, int size, const PairCoefficients* table, 
     b.force.store(l0, out.force);
     b.torque_i.store(l0, out.torque_i);
     b.torque_j.store(l0, out.torque_j);
-    b.tangential_force.store(l0, out.tangential_force);
-    b.normal_force.store(l0, out.normal_force);
-    b.normal_stiffness.store(l0, out.normal_stiffness);
     b.approach_speed.store(l0, -in.v_rel.dot(in.n));
+    if (observed) {
+      b.tangential_force.store(l0, out.tangential_force);
+      b.normal_force.store(l0, out.normal_force);
+      b.normal_stiffness.store(l0, out.normal_stiffness);
+    }
   }
 }
 
@@ -203,7 +209,7 @@ void DemSystem::compute_forces_impl() {
         b.rolling.set(l, list_history[k].rolling);
         b.coef[l] = mat[i] * nmat + mat[j];
       }
-      if (size > 0) evaluate_pair_batch<N, D, T, R>(b, size, coeffs, dt);
+      if (size > 0) evaluate_pair_batch<N, D, T, R>(b, size, coeffs, dt, observer_ != nullptr);
       for (int l = 0; l < size; ++l) {
         const int i = b.i[l], j = b.j[l], k = b.k[l];
         if (!list_touch[k]) impact_speed = std::max(impact_speed, b.approach_speed.v[l]);
@@ -249,7 +255,7 @@ void DemSystem::compute_forces_impl() {
         const double rj = rad[j];
         const double rs = ri + rj;
         const Vec3 d = domain_.displacement(xi, x[j]);
-        const bool touching = d.squaredNorm() < rs * rs;
+        const bool touching = squared_length(d) < rs * rs;
         // One branch, rarely taken: a contact that has just ended.
         if (!touching & (list_touch[k] != 0)) {
           list_history[k].clear();

@@ -124,17 +124,15 @@ NeighbourList::Need NeighbourList::need(const ParticleArrays& p, const Drift& dr
   return Need::None;
 }
 
-void NeighbourList::keep_touching_pair_histories(const ParticleArrays& p,
-                                                 KeptHistories& kept) const {
-  kept.take(static_cast<int>(p.size()), pairs_.offset, pairs_.touch, pairs_.history,
-            [&](int k) { return p.id[pairs_.j[k]]; });
+void NeighbourList::keep_touching_pair_histories(const ParticleArrays& p) {
+  kept_pairs_.take(static_cast<int>(p.size()), pairs_.offset, pairs_.touch, pairs_.history,
+                   [&](int k) { return p.id[pairs_.j[k]]; });
 }
 
-void NeighbourList::keep_touching_wall_histories(const ParticleArrays& p,
-                                                 KeptHistories& kept) const {
+void NeighbourList::keep_touching_wall_histories(const ParticleArrays& p) {
   const WallCandidates& w = wall_candidates_;
-  kept.take(static_cast<int>(p.size()), w.offset, w.touch, w.history,
-            [&](int k) { return (int64_t(w.wall[k]) << 32) | int64_t(w.feature[k]); });
+  kept_walls_.take(static_cast<int>(p.size()), w.offset, w.touch, w.history,
+                   [&](int k) { return (int64_t(w.wall[k]) << 32) | int64_t(w.feature[k]); });
 }
 
 void NeighbourList::rebuild(ParticleArrays& p) {
@@ -150,9 +148,9 @@ void NeighbourList::rebuild(ParticleArrays& p) {
                        std::to_string(2 * cutoff) + " m)");
 
   // 1. Histories of touching contacts, by the particle's current (old) index.
-  KeptHistories& kept = kept_pairs_;
-  keep_touching_pair_histories(p, kept);
-  keep_touching_wall_histories(p, kept_walls_);
+  keep_touching_pair_histories(p);
+  keep_touching_wall_histories(p);
+  const KeptHistories& kept = kept_pairs_;
 
   // 2. Bin; reorder by cell now and then for memory locality.
   grid_.setup(opt_.domain_min, opt_.domain_max, opt_.periodic, cutoff);
@@ -187,7 +185,7 @@ void NeighbourList::rebuild(ParticleArrays& p) {
           const int j = *pj;
           if (j <= i) continue;
           const double cut = ri + p.radius[j] + opt_.skin;
-          if (domain_.displacement(xi, p.position[j]).squaredNorm() < cut * cut)
+          if (squared_length(domain_.displacement(xi, p.position[j])) < cut * cut)
             partners.push_back(j);
         }
       // Ascending j: streaming access in the force loop.
@@ -216,19 +214,19 @@ void NeighbourList::rebuild(ParticleArrays& p) {
   }
 
   // 4. Wall candidates per particle.
-  build_wall_lists(p, kept_walls_, old_of);
+  build_wall_lists(p, old_of);
   built_position_ = p.position;
   ++rebuilds_;
 }
 
 void NeighbourList::rebuild_wall_lists(const ParticleArrays& p) {
-  keep_touching_wall_histories(p, kept_walls_);
-  build_wall_lists(p, kept_walls_, identity_order(static_cast<int>(p.size())));
+  keep_touching_wall_histories(p);
+  build_wall_lists(p, identity_order(static_cast<int>(p.size())));
   ++wall_rebuilds_;
 }
 
-void NeighbourList::build_wall_lists(const ParticleArrays& p, const KeptHistories& kept,
-                                     const std::vector<int>& old_of) {
+void NeighbourList::build_wall_lists(const ParticleArrays& p, const std::vector<int>& old_of) {
+  const KeptHistories& kept = kept_walls_;
   const int n = static_cast<int>(p.size());
   const int nthreads = threads_for(p);
   const int nwalls = static_cast<int>(walls_.size());

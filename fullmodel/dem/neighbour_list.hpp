@@ -109,12 +109,12 @@ class NeighbourList {
     std::vector<int> found;
     void clear();
   };
-  /// Fills `kept` with the touching pair contacts (or wall contacts) of the current lists.
-  void keep_touching_pair_histories(const ParticleArrays& particles, KeptHistories& kept) const;
-  void keep_touching_wall_histories(const ParticleArrays& particles, KeptHistories& kept) const;
-  /// Rebuilds the wall candidate lists; old_of[i] is particle i's index when `kept` was taken.
-  void build_wall_lists(const ParticleArrays& particles, const KeptHistories& kept,
-                        const std::vector<int>& old_of);
+  /// Fills kept_pairs_ (kept_walls_) with the touching pair (wall) contacts of the current lists.
+  void keep_touching_pair_histories(const ParticleArrays& particles);
+  void keep_touching_wall_histories(const ParticleArrays& particles);
+  /// Rebuilds the wall candidate lists; old_of[i] is particle i's index when kept_walls_ was
+  /// taken.
+  void build_wall_lists(const ParticleArrays& particles, const std::vector<int>& old_of);
   int threads_for(const ParticleArrays& particles) const;
   /// threads_for's count of thread entry buffers, cleared.
   std::vector<ThreadEntries>& thread_entries(int nthreads);

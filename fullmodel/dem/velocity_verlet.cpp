@@ -37,19 +37,19 @@ void DemSystem::step() {
   for (int i = 0; i < n; ++i) {
     p_.velocity[i] += h * (p_.force[i] * p_.inv_mass[i] + g);
     p_.omega[i] += h * p_.torque[i] * p_.inv_inertia[i];
-    p_.position[i] += dt * p_.velocity[i];
-    if (domain_.any_periodic()) domain_.wrap(p_.position[i]);
+    Vec3 x = p_.position[i] + dt * p_.velocity[i];
+    if (domain_.any_periodic()) x = domain_.wrapped(x);
+    p_.position[i] = x;
     if (!lists_sized) continue;
-    const Vec3 d = domain_.displacement(p_.position[i], built_position[i]);
-    pmax2 = std::max(pmax2, d.squaredNorm());
+    const Vec3 d = domain_.displacement(x, built_position[i]);
+    pmax2 = std::max(pmax2, squared_length(d));
     lo0 = std::min(lo0, d.x());
     lo1 = std::min(lo1, d.y());
     lo2 = std::min(lo2, d.z());
     hi0 = std::max(hi0, d.x());
     hi1 = std::max(hi1, d.y());
     hi2 = std::max(hi2, d.z());
-    wmax2 =
-        std::max(wmax2, domain_.displacement(p_.position[i], wall_built_position[i]).squaredNorm());
+    wmax2 = std::max(wmax2, squared_length(domain_.displacement(x, wall_built_position[i])));
   }
   for (auto& w : walls_) w->advance(dt);
   const Drift drift{pmax2, Vec3(lo0, lo1, lo2), Vec3(hi0, hi1, hi2), wmax2};
