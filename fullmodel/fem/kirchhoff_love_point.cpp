@@ -64,16 +64,15 @@ struct StrainJacobians {
     for (int i = 0; i < 3; ++i) k(i) = -factor[i] * (w[i].dot(t) + n.dot(x.segment<3>(6 + 3 * i)));
     return k;
   }
-  /// Je^T N + Jk^T M: with W = -sum_i factor_i M_i w_i, the a1 slot takes a2 x W and the a2 slot
-  /// W x a1.
-  Vec15 transposed(const V3& N, const V3& M) const {
+  /// g = Je^T N + Jk^T M: with W = -sum_i factor_i M_i w_i, the a1 slot takes a2 x W and the a2
+  /// slot W x a1. Written into the caller's vector: a Vec15 returned through the stack, written
+  /// three components at a time and copied at once, waits for its stores to retire.
+  void transposed(const V3& N, const V3& M, Vec15& g) const {
     V3 W = V3::Zero();
     for (int i = 0; i < 3; ++i) W -= (factor[i] * M(i)) * w[i];
-    Vec15 g;
     g.segment<3>(0) = N(0) * a1 + N(2) * a2 + a2.cross(W);
     g.segment<3>(3) = N(1) * a2 + N(2) * a1 + W.cross(a1);
     for (int i = 0; i < 3; ++i) g.segment<3>(6 + 3 * i) = (-factor[i] * M(i)) * n;
-    return g;
   }
 };
 }  // namespace
@@ -117,10 +116,10 @@ ShellPointState evaluate_shell_point(const Vec15& q, const ShellPointReference& 
   s.membrane_strain = e;
   s.curvature = k;
   s.energy = 0.5 * e.dot(N) + 0.5 * k.dot(M) - 0.5 * ref.transport * a1.dot(a1);
-  s.gradient = J.transposed(N, M);
+  J.transposed(N, M, s.gradient);
   s.gradient.segment<3>(0) -= ref.transport * a1;
   if (q_rate)
-    s.material_rate = J.transposed(ref.Am * J.membrane(*q_rate), ref.Db * J.bending(*q_rate));
+    J.transposed(ref.Am * J.membrane(*q_rate), ref.Db * J.bending(*q_rate), s.material_rate);
   if (!need_hessian) return s;
 
   // The tangent: the Jacobians as matrices, and the curvatures' second derivatives.
