@@ -13,7 +13,7 @@ import sys
 
 TIMING = ("wall_time_s", "cpu_time_s", "time_share_", "particle_steps_per_s", "factorise_time_s",
           "insertion_time_s", "_per_cpu_s", "analyse_time_s",
-          "solve_time_s", "_time_s_per", "seconds")
+          "solve_time_s", "assemble_time_s", "_time_s_per", "seconds")
 
 
 def is_timing(key):

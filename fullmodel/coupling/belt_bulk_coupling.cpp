@@ -99,6 +99,9 @@ void BeltBulkCoupling::set_subcycles(int k) {
 BeltBulkCoupling::~BeltBulkCoupling() {
   auto& c = prob_.contributions;
   c.erase(std::remove(c.begin(), c.end(), &load_), c.end());
+  // The works measured for this coupling's balance are not the integrator's to pay for after it.
+  belt_.measure_work_of({});
+  belt_.measure_damping_work(false);
 }
 
 BeltBulkCoupling::BeltEnergy BeltBulkCoupling::belt_energy() const {
@@ -109,21 +112,6 @@ BeltBulkCoupling::BeltEnergy BeltBulkCoupling::belt_energy() const {
   Eigen::VectorXd f_elastic;
   e.elastic = model.internal_forces(x, nullptr, f_elastic, nullptr);
   return e;
-}
-
-double BeltBulkCoupling::damping_work(const Eigen::VectorXd& x0, const Eigen::VectorXd& v0) const {
-  const auto& model = prob_.model();
-  const double af = belt_.alpha_f();
-  const Eigen::VectorXd xf = (1 - af) * belt_.position() + af * x0;
-  const Eigen::VectorXd vf = (1 - af) * belt_.velocity() + af * v0;
-  // Kelvin-Voigt and mass-proportional forces are linear in v: f(x, v) - f(x, 0)
-  // (BeltModel::internal_forces). Work over the step as the scheme applies them; endpoint
-  // powers would count a mode ringing at the step's Nyquist frequency as dissipating.
-  // On a moving belt f(x, v) - f(x, 0) also holds the Coriolis force, whose work is zero on a
-  // periodic belt and, with open ends, the kinetic energy the belt carries out through them.
-  Eigen::VectorXd f_total, f_rate;
-  model.internal_forces(xf, &vf, f_total, nullptr, 1.0, 0.0, &f_rate);
-  return f_rate.dot(belt_.position() - x0);
 }
 
 BeltBulkCoupling::BulkEnergy BeltBulkCoupling::bulk_energy() const {
@@ -148,10 +136,16 @@ CouplingBalance BeltBulkCoupling::balance() const {
   b.bulk_kinetic_J = ke.kinetic - bulk_e_.kinetic;
   b.bulk_elastic_J = ke.elastic - bulk_e_.elastic;
   b.work_gravity_bulk_J = -(ke.potential - bulk_e_.potential);
+  b.bulk_dissipated_J = bulk_dissipated_J(ke);
+  return b;
+}
+
+double BeltBulkCoupling::bulk_dissipated_J(const BulkEnergy& now) const {
   // The bulk's budget: work of the belt (its deformation and surface motion), of the other
   // walls and of gravity, minus its change of energy, is what its contacts dissipated.
-  b.bulk_dissipated_J += b.work_gravity_bulk_J - b.bulk_kinetic_J - b.bulk_elastic_J;
-  return b;
+  const double work_gravity = -(now.potential - bulk_e_.potential);
+  return bal_.bulk_dissipated_J +
+         (work_gravity - (now.kinetic - bulk_e_.kinetic) - (now.elastic - bulk_e_.elastic));
 }
 
 template <class Self, class Visit>
@@ -223,6 +217,10 @@ void BeltBulkCoupling::start() {
   for (const auto* c : prob_.contributions)
     if (c != &load_) measured.push_back(c);
   belt_.measure_work_of(std::move(measured));
+  // The belt's damping work enters as the bulk's dissipation does. On a moving belt f(x, v) -
+  // f(x, 0) also holds the Coriolis force, whose work is zero on a periodic belt and, with open
+  // ends, the kinetic energy the belt carries out through them.
+  belt_.measure_damping_work(true);
   transfer_.dem_nodes(belt_.position(), belt_.velocity(), nodes_, node_velocity_);
   wall_.set_nodes(nodes_, node_velocity_);
   bulk_.set_dt(dem_dt_);
@@ -262,7 +260,7 @@ CouplingStepReport BeltBulkCoupling::step() {
       bal_.impulse_received_N_s += fm * dt;
     }
   }
-  bal_.belt_damping_J += damping_work(x0, v0);
+  bal_.belt_damping_J += belt_.damping_work_J();
   bal_.work_belt_contacts_J += belt_.measured_work_J();
   rep.fem_s = seconds_since(t0);
 

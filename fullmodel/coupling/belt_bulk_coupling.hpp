@@ -141,6 +141,11 @@ class BeltBulkCoupling {
   /// taken here, between the reset and now, rather than summed step by step (which cost an
   /// internal-force pass of the belt and a contact pass of the bulk every coupled step).
   CouplingBalance balance() const;
+  /// balance().bulk_dissipated_J alone: what the bulk's contacts dissipated since the reset, J.
+  /// A per-step series of it costs the bulk's contact pass only, not the belt's.
+  double bulk_dissipated_J() const { return bulk_dissipated_J(bulk_energy()); }
+  /// balance().belt_damping_J: the belt's damping work since the reset, J (no pass at all).
+  double belt_damping_J() const { return bal_.belt_damping_J; }
   /// The bulk load on the belt's control points, from the last window, N per dof.
   const Eigen::VectorXd& bulk_load() const { return bulk_load_; }
   /// The bulk's forces on the belt's surface nodes (images folded), last window, N.
@@ -170,13 +175,13 @@ class BeltBulkCoupling {
     double kinetic = 0, elastic = 0;
   };
   BeltEnergy belt_energy() const;
-  /// Work of the belt's damping forces over the step x0 -> x1 as the integrator applies them:
-  /// at the generalised-alpha point (x_f, v_f), times the step's displacement.
-  double damping_work(const Eigen::VectorXd& x0, const Eigen::VectorXd& v0) const;
   struct BulkEnergy {
     double kinetic = 0, elastic = 0, potential = 0;
   };
   BulkEnergy bulk_energy() const;
+  /// The bulk's dissipation since the reset with its energies `now`: the path integral of the
+  /// works on it minus its change of stored energy, gravity's work added.
+  double bulk_dissipated_J(const BulkEnergy& now) const;
   /// Calls visit(member) for every member save_state/load_state hold (one list for both).
   template <class Self, class Visit>
   static void visit_state(Self& self, Visit&& visit);

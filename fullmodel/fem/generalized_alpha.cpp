@@ -21,9 +21,10 @@ GeneralizedAlpha::GeneralizedAlpha(BeltProblem& problem, double rho) : prob_(pro
 
 Eigen::VectorXd GeneralizedAlpha::resisting(const Eigen::VectorXd& x, const Eigen::VectorXd& v,
                                             SparseMatrix* K, double cK, double cC, bool& symmetric,
-                                            Eigen::VectorXd* f_measured) const {
+                                            Eigen::VectorXd* f_measured,
+                                            Eigen::VectorXd* f_rate) const {
   Eigen::VectorXd f;
-  prob_.model().internal_forces(x, &v, f, K, cK, cC);
+  prob_.model().internal_forces(x, &v, f, K, cK, cC, f_rate);
   // The Coriolis term of a moving belt adds cC G, G unsymmetric, to the tangent.
   if (K && cC != 0 && prob_.model().belt_speed() != 0) symmetric = false;
   if (f_measured) f_measured->setZero(f.size());
@@ -92,18 +93,20 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
   sys.fixed = prob_.fixed;
   sys.reuse_key = reuse_key(dt);
   const SparseMatrix& M = prob_.model().mass();
-  // The measured contributions' force at the last evaluation, and the x1 it was made at.
-  Eigen::VectorXd measured_f, measured_at;
-  const bool measure = !measured_.empty();
+  // The measured contributions' force and f_int's rate part at the last evaluation, and the x1
+  // they were made at.
+  Eigen::VectorXd measured_f, rate_f, measured_at;
+  const bool measure = !measured_.empty(), damping = measure_damping_;
   sys.evaluate = [&, dt](const Eigen::VectorXd& x1, Eigen::VectorXd& r, SparseMatrix* K,
                          bool& symmetric, double& scale) {
     Eigen::VectorXd v1, a1;
     kinematics(x1, v1, a1);
     const Eigen::VectorXd xf = (1 - af) * x1 + af * x0, vf = (1 - af) * v1 + af * v0;
     const Eigen::VectorXd am_acc = (1 - am) * a1 + am * a0;
-    const Eigen::VectorXd f = resisting(xf, vf, K, 1 - af, (1 - af) * g / (b * dt), symmetric,
-                                        measure ? &measured_f : nullptr);
-    if (measure) measured_at = x1;
+    const Eigen::VectorXd f =
+        resisting(xf, vf, K, 1 - af, (1 - af) * g / (b * dt), symmetric,
+                  measure ? &measured_f : nullptr, damping ? &rate_f : nullptr);
+    if (measure || damping) measured_at = x1;
     const Eigen::VectorXd inertia = M * am_acc;
     r = prob_.base_load + lambda * prob_.dead_load - inertia - f;
     if (K) *K += ((1 - am) / (b * dt * dt)) * M;
@@ -122,18 +125,26 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
   Eigen::VectorXd v1, a1;
   kinematics(x1, v1, a1);
   measured_work_J_ = 0;
-  if (measure) {
-    // The solve's last evaluation is almost always at the converged x1 (an accepted iterate);
-    // where it was not (a rejected trial), the force is evaluated there, before the commit:
-    // the contributions' friction state is still the step's.
-    if (measured_at.size() != x1.size() || measured_at != x1) {
-      const Eigen::VectorXd xf = (1 - af) * x1 + af * x0;
+  damping_work_J_ = 0;
+  // The solve's last evaluation is almost always at the converged x1 (an accepted iterate);
+  // where it was not (a rejected trial), the forces are evaluated there, before the commit:
+  // the contributions' friction state is still the step's.
+  const bool evaluated_at_x1 = measured_at.size() == x1.size() && measured_at == x1;
+  if ((measure || damping) && !evaluated_at_x1) {
+    const Eigen::VectorXd xf = (1 - af) * x1 + af * x0;
+    if (measure) {
       measured_f = Eigen::VectorXd::Zero(x1.size());
       bool symmetric = true;
       for (const auto* c : measured_) c->add(xf, measured_f, nullptr, symmetric);
     }
-    measured_work_J_ = -measured_f.dot(x1 - x0);
+    if (damping) {
+      const Eigen::VectorXd vf = (1 - af) * v1 + af * v0;
+      Eigen::VectorXd f_total;
+      prob_.model().internal_forces(xf, &vf, f_total, nullptr, 1.0, 0.0, &rate_f);
+    }
   }
+  if (measure) measured_work_J_ = -measured_f.dot(x1 - x0);
+  if (damping) damping_work_J_ = rate_f.dot(x1 - x0);
   x_ = x1;
   v_ = v1;
   a_ = a1;

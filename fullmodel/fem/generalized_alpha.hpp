@@ -48,19 +48,31 @@ class GeneralizedAlpha {
   }
   /// That work over the last step, J (0 when nothing is measured).
   double measured_work_J() const { return measured_work_J_; }
+  /// From the next step on (or off), measures the work the belt's own damping (Kelvin-Voigt,
+  /// mass-proportional, and on a moving belt the Coriolis force: the part of f_int linear in v,
+  /// BeltModel::internal_forces's f_rate) does in each step, f_rate(x_f, v_f) . (x(n+1) - x(n)),
+  /// as the scheme applies it; endpoint powers would count a mode ringing at the step's Nyquist
+  /// frequency as dissipating. Taken from the same evaluation as measure_work_of's work.
+  void measure_damping_work(bool on) { measure_damping_ = on; }
+  /// That work over the last step, J, positive when dissipated (0 when not measured).
+  double damping_work_J() const { return damping_work_J_; }
 
  private:
   /// f_int(x, v) + contributions(x); with f_measured, the measured contributions' part of it
-  /// is also set there (measure_work_of).
+  /// is also set there (measure_work_of); with f_rate, f_int's part linear in v
+  /// (measure_damping_work).
   Eigen::VectorXd resisting(const Eigen::VectorXd& x, const Eigen::VectorXd& v, SparseMatrix* K,
                             double cK, double cC, bool& symmetric,
-                            Eigen::VectorXd* f_measured = nullptr) const;
+                            Eigen::VectorXd* f_measured = nullptr,
+                            Eigen::VectorXd* f_rate = nullptr) const;
   BeltProblem& prob_;
   double am_, af_, beta_, gamma_;
   Eigen::VectorXd x_, v_, a_;
   double t_ = 0;
   std::vector<const ForceContribution*> measured_;
   double measured_work_J_ = 0;
+  bool measure_damping_ = false;
+  double damping_work_J_ = 0;
 };
 
 }  // namespace beltlab::fem

@@ -368,6 +368,10 @@ void record_coupling_balances(const coupling::BeltBulkCoupling& coupled, double 
   rec.set("energy_bulk_dissipated_J", bal.bulk_dissipated_J, "J");
   rec.set("energy_transfer_loss_J", bal.transfer_loss_J(), "J");
   rec.set("newton_iterations_coupled", newton_iterations);
+  // Where the belt's time goes: its residual (and tangent) evaluations against its linear solves.
+  rec.set("fem_residual_evaluations_coupled", coupled.fem_residual_evaluations());
+  rec.set("fem_assemble_time_s", coupled.newton_assemble_seconds(), "s");
+  rec.set("fem_linear_solve_time_s", coupled.newton_solve_seconds(), "s");
   rec.set("contact_mode_omega_dt", coupled.max_contact_omega_dt(), "-");
   // Stable at 0.94, chattering at 4.7 in the single-particle test (belt_bulk_coupling.hpp).
   if (coupled.max_contact_omega_dt() > 2.0)

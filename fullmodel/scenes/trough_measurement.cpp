@@ -50,10 +50,11 @@ CoupledWindow::Step TroughMeasurement::after_step() {
     const double side = 0.5 * (f[3 * mid].normal_N + f[3 * mid + 2].normal_N);
     const Vec3 total = total_roll_force(f);
     if (step.measuring) {
-      const auto& bal = coupled.balance();
+      // The two dissipations alone: the whole balance() would add a pass over the belt's
+      // elements at every step of the window.
       stats_.add(f, mid, load_ratio(rig_, f), s.sag_max_m, s.position_over_span, -total.z(),
-                 coupled.drive_power(), coupled.bulk_force().x(), bal.bulk_dissipated_J,
-                 bal.belt_damping_J, cb_.options().fem_dt_s);
+                 coupled.drive_power(), coupled.bulk_force().x(), coupled.bulk_dissipated_J(),
+                 coupled.belt_damping_J(), cb_.options().fem_dt_s);
     }
     if (step.series_row)
       series_.append({cb_.belt().time(), loading(step) ? 0.0 : 1.0, coupled.bulk_force().x(),

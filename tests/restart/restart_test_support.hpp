@@ -43,7 +43,8 @@ inline const char* const kCompareH5 = R"(
 import h5py, sys
 a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
 clock = ('wall_time', 'cpu_time', 'insertion_time', 'steps_per_s', 'steps_per_cpu_s',
-         'memory_bytes', 'factorise_time', 'analyse_time', 'time_share')
+         'memory_bytes', 'factorise_time', 'analyse_time', 'assemble_time', 'solve_time',
+         'time_share')
 def walk(g, path, out):
     for k in g:
         p = path + '/' + k

@@ -194,9 +194,9 @@ std::vector<io::Override> tiny_trough(std::vector<io::Override> extra) {
 // the restart file carries: both resume bitwise, docs/restart.md).
 const std::vector<io::Override> kFullNewton = {{"coupling.reuse_factorisation", "false"},
                                                {"coupling.symmetric_iteration_matrix", "false"}};
-const std::vector<std::string> kTroughClock = {"wall_time_s",    "factorise_time_s",
-                                               "analyse_time_s", "time_share_fem",
-                                               "time_share_dem", "time_share_transfer"};
+const std::vector<std::string> kTroughClock = {
+    "wall_time_s",    "factorise_time_s",    "analyse_time_s",      "time_share_fem",
+    "time_share_dem", "time_share_transfer", "fem_assemble_time_s", "fem_linear_solve_time_s"};
 }  // namespace
 
 TEST_CASE("trough resumes bitwise in its transport and in its window (full Newton)",
@@ -383,7 +383,8 @@ std::vector<io::Override> tiny_static_pipe() {
   return o;
 }
 const std::vector<std::string> kStaticPipeClock = {"wall_time_s", "factorise_time_s",
-                                                   "analyse_time_s"};
+                                                   "analyse_time_s", "fem_assemble_time_s",
+                                                   "fem_linear_solve_time_s"};
 }  // namespace
 
 // Its DEM steps (dt 0.124 ms): the settling rounds 1-405 and 406-810 (neither bed at rest, each
