@@ -9,6 +9,35 @@
 
 namespace beltlab::dem {
 
+namespace {
+/// Calls touching(j, overlap_m) for every pair list entry of particle i whose spheres overlap,
+/// in list order. The distance test of each entry writes it into the next slot of a run and
+/// the slot is kept only if the pair touches: no branch on the test, whose outcome is a coin
+/// toss in a bed (the force kernel's scan does the same).
+template <class Touching>
+void for_each_touching_pair(int i, const PairList& pairs, const ParticleArrays& p,
+                            const DemDomain& domain, Touching&& touching) {
+  constexpr int kRun = 32;
+  int run_j[kRun];
+  double run_overlap[kRun];
+  const Vec3 xi = p.position[i];
+  const double ri = p.radius[i];
+  for (int k0 = pairs.offset[i]; k0 < pairs.offset[i + 1]; k0 += kRun) {
+    const int k1 = std::min(k0 + kRun, pairs.offset[i + 1]);
+    int size = 0;
+    for (int k = k0; k < k1; ++k) {
+      const int j = pairs.j[k];
+      const double rs = ri + p.radius[j];
+      const double dist = std::sqrt(squared_length(domain.displacement(xi, p.position[j])));
+      run_j[size] = j;
+      run_overlap[size] = rs - dist;
+      size += dist < rs;
+    }
+    for (int l = 0; l < size; ++l) touching(run_j[l], run_overlap[l]);
+  }
+}
+}  // namespace
+
 template <class N>
 double DemSystem::elastic_energy_impl() const {
   const PairList& pairs = neighbours_.pairs();
@@ -20,14 +49,11 @@ double DemSystem::elastic_energy_impl() const {
   // round-off depends on the thread count, not on the schedule.)
 #pragma omp parallel for reduction(+ : e) schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
-    for (int k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
-      const int j = pairs.j[k];
+    for_each_touching_pair(i, pairs, p_, domain_, [&](int j, double overlap) {
       const double rs = p_.radius[i] + p_.radius[j];
-      const double dist = std::sqrt(squared_length(displacement(p_.position[i], p_.position[j])));
-      if (dist < rs)
-        e += N::energy(materials_.pair(p_.material[i], p_.material[j]), rs - dist,
-                       p_.radius[i] * p_.radius[j] / rs);
-    }
+      e += N::energy(materials_.pair(p_.material[i], p_.material[j]), overlap,
+                     p_.radius[i] * p_.radius[j] / rs);
+    });
     std::vector<WallContact> contacts;
     for (int k = cands.offset[i]; k < cands.offset[i + 1];) {
       int g = k;
@@ -103,12 +129,10 @@ double DemSystem::max_overlap_ratio() const {
   const int n = static_cast<int>(p_.size());
   if (pairs.offset.size() != p_.size() + 1) return 0;
   for (int i = 0; i < n; ++i)
-    for (int k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
-      const int j = pairs.j[k];
+    for_each_touching_pair(i, pairs, p_, domain_, [&](int j, double overlap) {
       const double rs = p_.radius[i] + p_.radius[j];
-      const double dist = std::sqrt(squared_length(displacement(p_.position[i], p_.position[j])));
-      if (dist < rs) m = std::max(m, (rs - dist) / (p_.radius[i] * p_.radius[j] / rs));
-    }
+      m = std::max(m, overlap / (p_.radius[i] * p_.radius[j] / rs));
+    });
   return m;
 }
 

@@ -188,6 +188,30 @@ RollContact::BoundingSphere RollContact::bounding_sphere(int r) const {
           std::hypot(0.5 * roll.length_m, roll.radius_m) + half_thickness_};
 }
 
+RollContact::ElementBound RollContact::element_bound(const Eigen::VectorXd& x, int e,
+                                                     Vec3* cp) const {
+  const auto& mesh = model_.mesh();
+  const int n = model_.points_per_element();
+  Vec3 centre = Vec3::Zero();
+  for (int a = 0; a < n; ++a) centre += (cp[a] = mesh.element_point(x, e, a));
+  centre /= n;
+  double radius = 0;
+  for (int a = 0; a < n; ++a) radius = std::max(radius, (cp[a] - centre).norm());
+  return {centre, radius};
+}
+
+bool RollContact::within_reach(int r, const ElementBound& b, const BoundingSphere& s,
+                               double P) const {
+  // The element's centre in the roll's frame. A point of it taken at another periodic image
+  // than the centre lies about half a period from the roll, beyond its bound if P/2 exceeds
+  // the bound plus the element's diameter; otherwise the element is not skipped.
+  Vec3 at = b.centre;
+  at.x() -= image_offset(r, b.centre.x(), P).offset;
+  const double reach = s.radius_m + b.radius_m;
+  const bool images_apart = !model_.mesh().periodic_x() || 0.5 * P > s.radius_m + 2 * b.radius_m;
+  return !images_apart || (at - s.centre).squaredNorm() <= reach * reach;
+}
+
 RollContact::PointForce RollContact::point_force(int r, int k, const Vec3& x,
                                                  const Vec3& x_committed) const {
   PointForce pf;
@@ -243,26 +267,13 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   const int n = ppe;
   const auto element = [&](int e, double* fe, SparseMatrix* Kp) {
     bool touching = false;
-    // The element's bounding sphere from its control points: a B-spline element lies in their
-    // convex hull (non-negative shape functions summing to 1), so the sphere holds every point
-    // of it, and the points' positions are needed only where a roll is within reach.
+    // The points' positions are needed only where a roll is within the element's reach.
     Vec3 cp[BeltModel::kMaxElementPoints];
-    Vec3 centre = Vec3::Zero();
-    for (int a = 0; a < n; ++a) centre += (cp[a] = mesh.element_point(x, e, a));
-    centre /= n;
-    double radius = 0;
-    for (int a = 0; a < n; ++a) radius = std::max(radius, (cp[a] - centre).norm());
+    const ElementBound bound = element_bound(x, e, cp);
     Vec3 pos_e[BeltModel::kMaxElementPoints];
     bool have_points = false;
     for (size_t r = 0; r < rolls_.size(); ++r) {
-      // The element's centre in the roll's frame. A point of it taken at another periodic image
-      // than the centre lies about half a period from the roll, beyond its bound if P/2 exceeds
-      // the bound plus the element's diameter; otherwise the element is not skipped.
-      Vec3 at = centre;
-      at.x() -= image_offset(static_cast<int>(r), centre.x(), P).offset;
-      const double reach = sphere[r].radius_m + radius;
-      const bool images_apart = !periodic || 0.5 * P > sphere[r].radius_m + 2 * radius;
-      if (images_apart && (at - sphere[r].centre).squaredNorm() > reach * reach) continue;
+      if (!within_reach(static_cast<int>(r), bound, sphere[r], P)) continue;
       if (!have_points) {
         for (int k = 0; k < ppe; ++k) pos_e[k] = combine(model_.point_shapes(e * ppe + k), cp, n);
         have_points = true;
@@ -339,24 +350,36 @@ void RollContact::commit(const Eigen::VectorXd& x) {
   // the new one into slip_.
   transport_history(commit_transport_m_);
   // Every (roll, point) pair writes its own slip: in parallel, the same bits at any thread
-  // count.
+  // count. Element by element, the rolls out of an element's reach skipped (add()).
   if (p_.friction > 0) {
-    const long long pairs = static_cast<long long>(rolls_.size()) * static_cast<long long>(nq);
+    const int ne = model_.mesh().elements(), ppe = model_.points_per_element();
+    std::vector<BoundingSphere> sphere;
+    for (size_t r = 0; r < rolls_.size(); ++r)
+      sphere.push_back(bounding_sphere(static_cast<int>(r)));
 #pragma omp parallel for schedule(static)
-    for (long long rk = 0; rk < pairs; ++rk) {
-      const size_t r = static_cast<size_t>(rk) / nq, k = static_cast<size_t>(rk) % nq;
-      const Relative rel = relative(static_cast<int>(r), static_cast<int>(k), pos[k], P);
-      const PointForce pf =
-          point_force(static_cast<int>(r), static_cast<int>(k), rel.x, rel.committed);
-      double& s = slip_[r * nq + k];
-      if (!pf.active)
-        s = 0;
-      else if (!pf.slip)
-        s = pf.u_t;
-      else {
-        const double cap =
-            p_.friction * pf.F.dot(rolls_[r].distance(rel.x).n) / model_.quadrature()[k].area;
-        s = (pf.u_t > 0 ? 1.0 : -1.0) * cap / p_.tangential_penalty_Pa_m;
+    for (int e = 0; e < ne; ++e) {
+      Vec3 cp[BeltModel::kMaxElementPoints];
+      const ElementBound bound = element_bound(x, e, cp);
+      for (size_t r = 0; r < rolls_.size(); ++r) {
+        const bool reach = within_reach(static_cast<int>(r), bound, sphere[r], P);
+        for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
+          double& s = slip_[r * nq + k];
+          if (!reach) {
+            s = 0;  // out of reach: not touching
+            continue;
+          }
+          const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
+          const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);
+          if (!pf.active)
+            s = 0;
+          else if (!pf.slip)
+            s = pf.u_t;
+          else {
+            const double cap =
+                p_.friction * pf.F.dot(rolls_[r].distance(rel.x).n) / model_.quadrature()[k].area;
+            s = (pf.u_t > 0 ? 1.0 : -1.0) * cap / p_.tangential_penalty_Pa_m;
+          }
+        }
       }
     }
   }
@@ -387,25 +410,37 @@ std::vector<RollForces> RollContact::roll_forces(const Eigen::VectorXd& x) const
   const auto pos = point_positions(x);
   const double P = model_.mesh().period(x);
   std::vector<RollForces> out(rolls_.size());
-  // One roll per iteration, its points summed in order: the same bits at any thread count.
+  const int ne = model_.mesh().elements(), ppe = model_.points_per_element();
+  std::vector<ElementBound> bound(ne);
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < ne; ++e) {
+    Vec3 cp[BeltModel::kMaxElementPoints];
+    bound[e] = element_bound(x, e, cp);
+  }
+  // One roll per iteration, its points summed in order (element e's points are e ppe ... (e +
+  // 1) ppe - 1), the elements out of its reach skipped: the same bits at any thread count.
   // (Serial, this was the main thread's alone at each measured FEM step.)
 #pragma omp parallel for schedule(static)
   for (size_t r = 0; r < rolls_.size(); ++r) {
     const auto& roll = rolls_[r];
+    const BoundingSphere sphere = bounding_sphere(static_cast<int>(r));
     Vec3 inner = Vec3::Zero(), outer = Vec3::Zero();
-    for (size_t k = 0; k < pos.size(); ++k) {
-      const Relative rel = relative(static_cast<int>(r), static_cast<int>(k), pos[k], P);
-      const PointForce pf =
-          point_force(static_cast<int>(r), static_cast<int>(k), rel.x, rel.committed);
-      if (!pf.active) continue;
-      const Vec3 F = -pf.F;  // on the roll
-      const Vec3 Fr = F - F.dot(roll.axis) * roll.axis;
-      // Lever rule: a force at axial position s loads the bearings as a simply supported shaft.
-      const double xi = std::clamp(pf.s / roll.length_m, 0.0, 1.0);
-      inner += (1 - xi) * Fr;
-      outer += xi * Fr;
-      out[r].total += F;
-      ++out[r].contact_points;
+    for (int e = 0; e < ne; ++e) {
+      if (!within_reach(static_cast<int>(r), bound[e], sphere, P)) continue;
+      for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
+        const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
+        const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);
+        if (!pf.active) continue;
+        const Vec3 F = -pf.F;  // on the roll
+        const Vec3 Fr = F - F.dot(roll.axis) * roll.axis;
+        // Lever rule: a force at axial position s loads the bearings as a simply supported
+        // shaft.
+        const double xi = std::clamp(pf.s / roll.length_m, 0.0, 1.0);
+        inner += (1 - xi) * Fr;
+        outer += xi * Fr;
+        out[r].total += F;
+        ++out[r].contact_points;
+      }
     }
     out[r].axial_N = out[r].total.dot(roll.axis);
     out[r].normal_N = (out[r].total - out[r].axial_N * roll.axis).norm();

@@ -96,6 +96,18 @@ class RollContact : public ForceContribution {
     double radius_m;
   };
   BoundingSphere bounding_sphere(int roll) const;
+  /// The sphere around element e's control points (cp, filled here: the element's n points).
+  /// A B-spline element lies in their convex hull (non-negative shape functions summing to 1),
+  /// so the sphere holds every point of it.
+  struct ElementBound {
+    Vec3 centre;
+    double radius_m;
+  };
+  ElementBound element_bound(const Eigen::VectorXd& x, int e, Vec3* cp) const;
+  /// False only where no point of the element bounded by `b` can reach roll r's sphere `s` at
+  /// period P: the contact loops skip such (element, roll) pairs, a station's rolls touching a
+  /// few of the belt's elements.
+  bool within_reach(int r, const ElementBound& b, const BoundingSphere& s, double P) const;
   /// x: the belt point relative to the roll's current frame; x_committed likewise at the last
   /// commit (friction).
   PointForce point_force(int roll, int qp, const Vec3& x, const Vec3& x_committed) const;
