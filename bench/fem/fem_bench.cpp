@@ -58,7 +58,7 @@ void trough_newton() {
   const auto& lt = newton.linear_solver().timings();
   // The final tangent, solved bare: CHOLMOD analyse + factorise + solve, then factorise + solve.
   const auto sys = prob.static_system(1.0);
-  SparseMatrix K = sys.pattern;
+  SparseMatrix K = *sys.pattern;
   Eigen::VectorXd r;
   bool sym = true;
   double scale = 0;

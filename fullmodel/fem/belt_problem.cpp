@@ -13,7 +13,7 @@ BeltProblem::BeltProblem(const BeltModel& model)
 
 NewtonSystem BeltProblem::static_system(double lambda) const {
   NewtonSystem s;
-  s.pattern = model_.pattern().zero_matrix();
+  s.pattern = &model_.pattern().zero_pattern();
   s.fixed = fixed;
   s.evaluate = [this, lambda](const Eigen::VectorXd& x, Eigen::VectorXd& r, SparseMatrix* K,
                               bool& symmetric, double& scale) {

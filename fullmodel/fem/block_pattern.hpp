@@ -24,6 +24,9 @@ class BlockPattern {
   int dofs() const { return dofs_; }
   /// A zero matrix with the pattern.
   SparseMatrix zero_matrix() const { return pattern_; }
+  /// The same zero matrix, not copied: for whoever copies it only where it assembles a
+  /// tangent (NewtonSystem::pattern).
+  const SparseMatrix& zero_pattern() const { return pattern_; }
   /// Adds the dense element matrix Ke (3n x 3n, n = element_cps[e].size()) to K, scaled (K must
   /// have this pattern). No atomics: concurrent calls must be on elements that share no control
   /// point (ElementColouring). The (P, P) term is shared by all elements: given period_period,

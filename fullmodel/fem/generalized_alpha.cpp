@@ -89,7 +89,7 @@ NewtonReport GeneralizedAlpha::step(NewtonSolver& newton, double dt, double lamb
     v1 = v0 + dt * ((1 - g) * a0 + g * a1);
   };
   NewtonSystem sys;
-  sys.pattern = prob_.model().pattern().zero_matrix();
+  sys.pattern = &prob_.model().pattern().zero_pattern();
   sys.fixed = prob_.fixed;
   sys.reuse_key = reuse_key(dt);
   const SparseMatrix& M = prob_.model().mass();

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "core/atomic_file.hpp"
 #include "core/options_validity.hpp"
@@ -134,11 +136,16 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
                                  const std::string& label) {
   std::string why;
   if (!opt_.IsValid(&why)) throw InputError(why);
+  if (!sys.pattern || sys.pattern->rows() != x.size() || sys.pattern->cols() != x.size())
+    throw std::invalid_argument(
+        "NewtonSolver::solve: the system's pattern is not a square matrix "
+        "of the " +
+        std::to_string(x.size()) + " unknowns");
   if (opt_.reuse_factorisation) return solve_modified(sys, x, label);
   drop_held();  // the factorisations below are not kept for reuse
   NewtonReport rep;
   const auto& fixed = sys.fixed;
-  SparseMatrix K = sys.pattern;
+  SparseMatrix K = *sys.pattern;
   Eigen::VectorXd r, r_trial, dx, x_trial;
   bool symmetric = true;
   double scale = 0;
@@ -228,13 +235,16 @@ NewtonReport NewtonSolver::solve_modified(const NewtonSystem& sys, Eigen::Vector
                                           const std::string& label) {
   NewtonReport rep;
   const auto& fixed = sys.fixed;
-  SparseMatrix K = sys.pattern, Ks;
+  // K takes the pattern at the first tangent evaluation: most solves reuse a held
+  // factorisation and evaluate none.
+  SparseMatrix K, Ks;
   Eigen::VectorXd r, r_trial, dx, x_trial;
   bool symmetric = true;
   // Evaluates the residual (and, if Kp, the tangent) at `at`; returns |r| and its force scale.
   auto evaluate = [&](const Eigen::VectorXd& at, Eigen::VectorXd& res, SparseMatrix* Kp,
                       double& sc) {
     const auto t0 = std::chrono::steady_clock::now();
+    if (Kp && Kp->rows() == 0) *Kp = *sys.pattern;
     if (Kp) Kp->coeffs().setZero();
     bool sym = true;
     sc = 0;

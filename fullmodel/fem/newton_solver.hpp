@@ -59,7 +59,10 @@ struct NewtonSystem {
   std::function<void(const Eigen::VectorXd& x, Eigen::VectorXd& r, SparseMatrix* K, bool& symmetric,
                      double& force_scale)>
       evaluate;
-  SparseMatrix pattern;
+  /// The tangent's sparsity as a zero matrix, not owned (it outlives the solve): the solver
+  /// copies it only where it evaluates a tangent (a modified Newton step mostly does not, and a
+  /// copy per dynamic step of the trough's belt cost as much as a residual).
+  const SparseMatrix* pattern = nullptr;
   std::vector<char> fixed;  // 1: dof prescribed (its value stays as given in x)
   /// Modified Newton: solves of systems with the same non-empty key may reuse each other's
   /// factorisation (the same equations at a nearby state, e.g. dynamic steps of one dt and

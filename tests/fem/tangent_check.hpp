@@ -9,7 +9,7 @@ namespace beltlab::fem::test {
 
 inline void check_tangent(const BeltProblem& prob, const Eigen::VectorXd& x) {
   const auto sys = prob.static_system(1.0);
-  SparseMatrix K = sys.pattern;
+  SparseMatrix K = *sys.pattern;
   Eigen::VectorXd r;
   bool sym = true;
   double scale = 0;

@@ -18,12 +18,14 @@ struct AtanSystem {
   Eigen::Vector2d c{0.7, -1.2};
   double longest_increment = 0;  // |x_trial - x|_inf over the evaluations, m
   Eigen::VectorXd last_x;
+  fem::SparseMatrix pattern;
   fem::NewtonSystem system() {
     fem::NewtonSystem s;
-    s.pattern.resize(2, 2);
-    s.pattern.insert(0, 0) = 1;
-    s.pattern.insert(1, 1) = 1;
-    s.pattern.makeCompressed();
+    pattern.resize(2, 2);
+    pattern.insert(0, 0) = 1;
+    pattern.insert(1, 1) = 1;
+    pattern.makeCompressed();
+    s.pattern = &pattern;
     s.fixed.assign(2, 0);
     s.evaluate = [this](const Eigen::VectorXd& x, Eigen::VectorXd& r, fem::SparseMatrix* K,
                         bool& symmetric, double& scale) {
