@@ -172,12 +172,15 @@ std::vector<Vec3> RollContact::interpolate_points(const Eigen::VectorXd& x, int 
   const auto& mesh = model_.mesh();
   const int n = model_.points_per_element();
   std::vector<Vec3> out(qps.size());
+  // Element by element (its points are e n ... (e + 1) n - 1, BeltModel): the control points
+  // gathered once for the element's n points.
+  const int ne = mesh.elements();
 #pragma omp parallel for schedule(static)
-  for (size_t k = 0; k < qps.size(); ++k) {
-    const int e = qps[k].element;
+  for (int e = 0; e < ne; ++e) {
     Vec3 cp[BeltModel::kMaxElementPoints];
     for (int a = 0; a < n; ++a) cp[a] = mesh.element_point(x, e, a);
-    out[k] = combine(model_.point_shapes(static_cast<int>(k)) + derivative * n, cp, n);
+    for (int k = e * n; k < (e + 1) * n; ++k)
+      out[k] = combine(model_.point_shapes(k) + derivative * n, cp, n);
   }
   return out;
 }
@@ -205,11 +208,16 @@ bool RollContact::within_reach(int r, const ElementBound& b, const BoundingSpher
   // The element's centre in the roll's frame. A point of it taken at another periodic image
   // than the centre lies about half a period from the roll, beyond its bound if P/2 exceeds
   // the bound plus the element's diameter; otherwise the element is not skipped.
-  Vec3 at = b.centre;
-  at.x() -= image_offset(r, b.centre.x(), P).offset;
+  // The image moves x only: beyond reach in y and z alone is beyond it (the same decision as
+  // the whole test, before the image's division and rounding).
   const double reach = s.radius_m + b.radius_m;
   const bool images_apart = !model_.mesh().periodic_x() || 0.5 * P > s.radius_m + 2 * b.radius_m;
-  return !images_apart || (at - s.centre).squaredNorm() <= reach * reach;
+  if (!images_apart) return true;
+  const double dy = b.centre.y() - s.centre.y(), dz = b.centre.z() - s.centre.z();
+  if (dy * dy + dz * dz > reach * reach) return false;
+  Vec3 at = b.centre;
+  at.x() -= image_offset(r, b.centre.x(), P).offset;
+  return (at - s.centre).squaredNorm() <= reach * reach;
 }
 
 RollContact::PointForce RollContact::point_force(int r, int k, const Vec3& x,
