@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -115,8 +116,13 @@ BeltBulkCoupling::BeltEnergy BeltBulkCoupling::belt_energy() const {
 }
 
 BeltBulkCoupling::BulkEnergy BeltBulkCoupling::bulk_energy() const {
-  const auto e = bulk_.energy();
-  return {e.kinetic + e.rotational, e.elastic, e.potential};
+  const auto e = bulk_.motion_energy();
+  // The contacts' elastic energy as the last sub-cycle's force evaluation summed it (step()
+  // asks for it), at the positions the step ended with; a pass over every contact where no
+  // step has summed it yet (start(), a resumed run's first balance).
+  const std::optional<double> summed = bulk_.elastic_energy_of_last_step();
+  const double elastic = summed ? *summed : bulk_.elastic_energy();
+  return {e.kinetic + e.rotational, elastic, e.potential};
 }
 
 void BeltBulkCoupling::reset_balance() {
@@ -280,6 +286,7 @@ CouplingStepReport BeltBulkCoupling::step() {
     const double a = static_cast<double>(s) / subcycles_;
     for (std::size_t k = 0; k < nn; ++k) pos[k] = nodes_[k] + a * (p1[k] - nodes_[k]);
     wall_.set_nodes(pos, mesh_velocity);
+    if (s == subcycles_) bulk_.request_elastic_energy();  // for bulk_energy() after the step
     bulk_.step();
     const auto& f = wall_.nodal_forces();
     const auto& stiff = wall_.nodal_stiffness();

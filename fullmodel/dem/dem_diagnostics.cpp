@@ -79,6 +79,23 @@ double DemSystem::kinetic_energy() const {
 }
 
 EnergyReport DemSystem::energy() const {
+  EnergyReport r = motion_energy();
+  r.elastic = elastic_energy();
+  return r;
+}
+
+double DemSystem::elastic_energy() const {
+  if (neighbours_.pairs().offset.size() != p_.size() + 1) return 0;  // no lists: no contacts
+  return opt_.law.normal == NormalModel::Hertz ? elastic_energy_impl<HertzNormal>()
+                                               : elastic_energy_impl<HookeNormal>();
+}
+
+std::optional<double> DemSystem::elastic_energy_of_last_step() const {
+  if (elastic_step_ != steps_ || elastic_particles_ != p_.size()) return std::nullopt;
+  return elastic_sum_;
+}
+
+EnergyReport DemSystem::motion_energy() const {
   EnergyReport r;
   r.kinetic = kinetic_energy();
   double rotational = 0, potential = 0;
@@ -91,9 +108,6 @@ EnergyReport DemSystem::energy() const {
   }
   r.rotational = rotational;
   r.potential = potential;
-  if (neighbours_.pairs().offset.size() == p_.size() + 1)
-    r.elastic = opt_.law.normal == NormalModel::Hertz ? elastic_energy_impl<HertzNormal>()
-                                                      : elastic_energy_impl<HookeNormal>();
   return r;
 }
 

@@ -9,6 +9,7 @@
 // Threads: OpenMP over particles; each thread sums pair forces into its own buffer (no atomics),
 // reduced once per step.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "contact_law.hpp"
@@ -82,7 +83,24 @@ class DemSystem {
   void reset_impact_speed() { max_impact_speed_ = 0; }
 
   // Diagnostics (dem_diagnostics.cpp).
+  /// motion_energy() and elastic_energy().
   EnergyReport energy() const;
+  /// Kinetic, rotational and potential energy, J (elastic 0): the particles' state alone.
+  EnergyReport motion_energy() const;
+  /// The contacts' elastic energy, J: the normal springs of every touching pair and wall
+  /// contact at the current positions (a pass over every contact, as long as a force
+  /// evaluation's distance tests).
+  double elastic_energy() const;
+  /// The next step's force evaluation (the one at the step's end positions) also sums the
+  /// contacts' elastic energy, as elastic_energy() would, for elastic_energy_of_last_step(). One
+  /// request serves one step: a caller that needs the energy after some steps only (the coupling,
+  /// after its last sub-cycle) pays nothing in the others.
+  void request_elastic_energy() { elastic_requested_ = true; }
+  /// That sum, J, if the last step's force evaluation was asked for it and the particle count
+  /// has not changed since; nullopt otherwise. It is elastic_energy() at the current positions
+  /// (to the round-off of another summation order) as long as nothing moved the particles
+  /// after that step.
+  std::optional<double> elastic_energy_of_last_step() const;
   /// The particles' translational kinetic energy, sum 1/2 m v^2, J: energy().kinetic without
   /// the contacts' elastic energy (a pass over every contact).
   double kinetic_energy() const;
@@ -128,6 +146,12 @@ class DemSystem {
   long long steps_ = 0;
   bool forces_valid_ = false;
   double max_impact_speed_ = 0;
+  // request_elastic_energy: asked for the next step; asked for the force evaluation running now
+  // (read by the kernel); the sum, with the step count and particle count it belongs to.
+  bool elastic_requested_ = false, sum_elastic_now_ = false;
+  double elastic_sum_ = 0;
+  long long elastic_step_ = -1;
+  size_t elastic_particles_ = 0;
   // Per-thread force and torque buffers for threads 1..T-1 (thread 0 writes the particle arrays).
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
 };

@@ -158,6 +158,10 @@ void DemSystem::compute_forces_impl() {
   const PairCoefficients* coeffs = &materials_.pair(0, 0);
   const double dt = opt_.dt;
   std::vector<double> thread_impact(nthreads, max_impact_speed_);
+  // request_elastic_energy: each thread sums its contacts' elastic energy (N::energy, as
+  // DemSystem::elastic_energy), the threads' sums added in thread order after the loops.
+  const bool sum_elastic = sum_elastic_now_;
+  std::vector<double> thread_elastic(nthreads, 0.0);
 
   // Each thread sums its pair and wall contacts into its own buffer (thread 0: the particle
   // arrays), over its own particle ranges, without a barrier between the two loops; one
@@ -181,6 +185,7 @@ void DemSystem::compute_forces_impl() {
     std::fill(F, F + n, Vec3::Zero());
     std::fill(M, M + n, Vec3::Zero());
     double impact_speed = thread_impact[t];
+    double elastic = 0;
     ContactInput in;
     in.dt = dt;
     ContactOutput out;
@@ -222,6 +227,13 @@ void DemSystem::compute_forces_impl() {
         M[i] += b.torque_i.at(l);
         M[j] += b.torque_j.at(l);
       }
+      if (sum_elastic)
+        for (int l = 0; l < size; ++l) {
+          const int i = b.i[l], j = b.j[l];
+          const double rs = rad[i] + rad[j];
+          const double overlap = rs - std::sqrt(squared_length(b.d.at(l)));
+          elastic += N::energy(coeffs[b.coef[l]], overlap, rad[i] * rad[j] / rs);
+        }
       if (observer_)
         for (int l = 0; l < size; ++l) {
           const int i = b.i[l], j = b.j[l];
@@ -323,6 +335,7 @@ void DemSystem::compute_forces_impl() {
           in.c = coeffs + mat[i] * nmat + wall.material();
           if (impact) impact_speed = std::max(impact_speed, -in.v_rel.dot(in.n));
           evaluate_contact<N, D, T, R>(in, cands.history[e], out);
+          if (sum_elastic) elastic += N::energy(*in.c, c.overlap, rad[i]);
           cands.touch[e] = 1;
           now[e - k] = 1;
           F[i] += out.force;
@@ -342,6 +355,7 @@ void DemSystem::compute_forces_impl() {
       }
     }
     thread_impact[t] = impact_speed;
+    thread_elastic[t] = elastic;
     if (nthreads > 1) {
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -358,6 +372,10 @@ void DemSystem::compute_forces_impl() {
   }
   for (auto& wl : walls_) wl->end_step();
   max_impact_speed_ = *std::max_element(thread_impact.begin(), thread_impact.end());
+  if (sum_elastic) {
+    elastic_sum_ = 0;
+    for (double e : thread_elastic) elastic_sum_ += e;
+  }
 }
 
 // One kernel instantiation per slot combination, chosen once (no per-contact dispatch). Defined

@@ -63,7 +63,11 @@ void DemSystem::step() {
     case NeighbourList::Need::None:
       break;
   }
+  sum_elastic_now_ = elastic_requested_;
+  elastic_requested_ = false;
   compute_forces();
+  const bool elastic_summed = sum_elastic_now_;
+  sum_elastic_now_ = false;
   // Second half kick.
 #pragma omp parallel for schedule(static) if (n >= opt_.min_parallel_particles)
   for (int i = 0; i < n; ++i) {
@@ -72,6 +76,10 @@ void DemSystem::step() {
   }
   time_ += dt;
   ++steps_;
+  if (elastic_summed) {
+    elastic_step_ = steps_;
+    elastic_particles_ = p_.size();
+  }
   if (opt_.guard_every > 0 && steps_ % opt_.guard_every == 0) check_state();
 }
 

@@ -137,3 +137,91 @@ TEST_CASE("periodic boundaries conserve linear momentum", "[dem][energy][periodi
   // real violation (a missing image force would be O(1) per contact).
   CHECK(worst < 1e-12);
 }
+
+TEST_CASE("the elastic energy summed by a step's force evaluation is the contact pass's",
+          "[dem][energy]") {
+  const NormalModel nm = GENERATE(NormalModel::Hertz, NormalModel::Hooke);
+  const int threads = GENERATE(1, 2);
+  ThreadScope scope(threads);
+  const double r = 2e-3;
+  MaterialTable t;
+  const int ia = add_material(t, kGrit);
+  const int iw = add_material(t, kSteel);
+  PairProperties pp = pair_properties(0.5, 0.5);
+  pp.normal_stiffness_N_m = 2e4;  // hooke only
+  t.set_pair(ia, ia, pp);
+  t.set_pair(ia, iw, pp);
+  const Vec3 lo(0, 0, 0), hi(0.03, 0.03, 0.03);
+  DemOptions o;
+  o.gravity = Vec3(0, 0, -9.81);
+  o.dt = 1.8e-6;
+  o.domain_min = lo;
+  o.domain_max = hi;
+  o.law.normal = nm;
+  o.min_parallel_particles = 100;  // the two-thread kernel and pass on this small bed
+  DemSystem sys(o, t);
+  auto floor = std::make_unique<PlaneWall>(lo, Vec3(0, 0, 1));
+  floor->set_material(iw);
+  sys.add_wall(std::move(floor));
+  for (const Vec3& nrm : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)}) {
+    auto w = std::make_unique<PlaneWall>(nrm.sum() > 0 ? lo : hi, nrm);
+    w->set_material(iw);
+    sys.add_wall(std::move(w));
+  }
+  fill_lattice(sys, 200, r, kGrit.density, ia, lo, hi, 0.3, Vec3::Zero(), 0.0, 7);
+  // Not asked for: nothing summed.
+  sys.step();
+  CHECK_FALSE(sys.elastic_energy_of_last_step().has_value());
+  int compared = 0;
+  for (int s = 1; s <= 20000; ++s) {
+    const bool ask = s % 2000 == 0;
+    if (ask) sys.request_elastic_energy();
+    sys.step();
+    if (!ask) {
+      // One request serves one step.
+      if (s % 2000 == 1) CHECK_FALSE(sys.elastic_energy_of_last_step().has_value());
+      continue;
+    }
+    const std::optional<double> summed = sys.elastic_energy_of_last_step();
+    REQUIRE(summed.has_value());
+    const double pass = sys.elastic_energy();
+    INFO("step " << s << ": summed " << *summed << " J, pass " << pass << " J, contacts "
+                 << sys.neighbour_stats().contacts);
+    REQUIRE(pass > 0);  // the falling bed has contacts, pairs and walls, at every sample
+    // The same contacts and the same terms, summed in another order (threads, batches): equal
+    // to the round-off of a sum of a few hundred positive terms, 1e-13 relative with margin.
+    CHECK(std::abs(*summed - pass) <= 1e-13 * pass);
+    ++compared;
+  }
+  CHECK(compared == 10);
+}
+
+TEST_CASE("the summed elastic energy of two overlapping spheres is the Hertz spring's",
+          "[dem][energy]") {
+  ThreadScope one_thread(1);
+  MaterialTable t;
+  const int ia = add_material(t, kGrit);
+  t.set_pair(ia, ia, pair_properties(1.0, 0.0));
+  DemOptions o;
+  o.gravity = Vec3::Zero();
+  o.dt = 1e-9;  // the spheres barely move in the one step: delta from the positions after it
+  o.domain_min = Vec3(-0.02, -0.02, -0.02);
+  o.domain_max = Vec3(0.02, 0.02, 0.02);
+  o.law.damping = DampingModel::None;
+  DemSystem sys(o, t);
+  const double r1 = 5e-3, r2 = 3e-3, delta = 1e-5;
+  sys.particles().add(Vec3(0, 0, 0), Vec3::Zero(), Vec3::Zero(), r1, kGrit.density, ia);
+  sys.particles().add(Vec3(r1 + r2 - delta, 0, 0), Vec3::Zero(), Vec3::Zero(), r2, kGrit.density,
+                      ia);
+  sys.request_elastic_energy();
+  sys.step();
+  const auto& p = sys.particles();
+  const double d = (p.position[0] - p.position[1]).norm();
+  const double overlap = r1 + r2 - d, r_eff = r1 * r2 / (r1 + r2);
+  // Hertz: integral of 4/3 E* sqrt(R*) delta^1.5 d(delta) = 8/15 E* sqrt(R*) delta^2.5.
+  const double hertz = 8.0 / 15.0 * E_eff(kGrit, kGrit) * std::sqrt(r_eff) * std::pow(overlap, 2.5);
+  REQUIRE(sys.elastic_energy_of_last_step().has_value());
+  // Exact formula against exact formula: only the round-off of a few operations, 1e-12.
+  CHECK(rel_err(*sys.elastic_energy_of_last_step(), hertz) < 1e-12);
+  CHECK(rel_err(sys.elastic_energy(), hertz) < 1e-12);
+}
