@@ -137,10 +137,9 @@ NewtonReport NewtonSolver::solve(const NewtonSystem& sys, Eigen::VectorXd& x,
   std::string why;
   if (!opt_.IsValid(&why)) throw InputError(why);
   if (!sys.pattern || sys.pattern->rows() != x.size() || sys.pattern->cols() != x.size())
-    throw std::invalid_argument(
-        "NewtonSolver::solve: the system's pattern is not a square matrix "
-        "of the " +
-        std::to_string(x.size()) + " unknowns");
+    throw std::invalid_argument("NewtonSolver::solve: the system's pattern must be a square " +
+                                std::to_string(x.size()) + " x " + std::to_string(x.size()) +
+                                " matrix (one row and column per unknown)");
   if (opt_.reuse_factorisation) return solve_modified(sys, x, label);
   drop_held();  // the factorisations below are not kept for reuse
   NewtonReport rep;

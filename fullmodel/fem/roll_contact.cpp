@@ -205,16 +205,18 @@ RollContact::ElementBound RollContact::element_bound(const Eigen::VectorXd& x, i
 
 bool RollContact::within_reach(int r, const ElementBound& b, const BoundingSphere& s,
                                double P) const {
-  // The element's centre in the roll's frame. A point of it taken at another periodic image
-  // than the centre lies about half a period from the roll, beyond its bound if P/2 exceeds
-  // the bound plus the element's diameter; otherwise the element is not skipped.
-  // The image moves x only: beyond reach in y and z alone is beyond it (the same decision as
-  // the whole test, before the image's division and rounding).
+  // A point of the element taken at another periodic image than its centre lies about half a
+  // period from the roll, beyond its bound if P/2 exceeds the bound plus the element's
+  // diameter; otherwise the element is not skipped.
   const double reach = s.radius_m + b.radius_m;
   const bool images_apart = !model_.mesh().periodic_x() || 0.5 * P > s.radius_m + 2 * b.radius_m;
   if (!images_apart) return true;
+  // The image moves x only: beyond reach in y and z alone is beyond it, decided before the
+  // image's division and rounding (the x term can only add to the distance; at the bound
+  // itself the control points' hull leaves slack, so no point there touches).
   const double dy = b.centre.y() - s.centre.y(), dz = b.centre.z() - s.centre.z();
   if (dy * dy + dz * dz > reach * reach) return false;
+  // The element's centre in the roll's frame.
   Vec3 at = b.centre;
   at.x() -= image_offset(r, b.centre.x(), P).offset;
   return (at - s.centre).squaredNorm() <= reach * reach;
