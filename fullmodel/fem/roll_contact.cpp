@@ -13,6 +13,9 @@ RollContact::RollContact(const BeltModel& model, std::vector<IdlerRoll> rolls,
       rolls_(std::move(rolls)),
       p_(params),
       half_thickness_(0.5 * model.material().thickness_m) {
+  for (const IdlerRoll& roll : rolls_)
+    spheres_.push_back({roll.inner_end + 0.5 * roll.length_m * roll.axis,
+                        std::hypot(0.5 * roll.length_m, roll.radius_m) + half_thickness_});
   const size_t nq = model_.quadrature().size();
   slip_.assign(rolls_.size() * nq, 0.0);
   const auto& mesh = model_.mesh();
@@ -185,12 +188,6 @@ std::vector<Vec3> RollContact::interpolate_points(const Eigen::VectorXd& x, int 
   return out;
 }
 
-RollContact::BoundingSphere RollContact::bounding_sphere(int r) const {
-  const IdlerRoll& roll = rolls_[r];
-  return {roll.inner_end + 0.5 * roll.length_m * roll.axis,
-          std::hypot(0.5 * roll.length_m, roll.radius_m) + half_thickness_};
-}
-
 RollContact::ElementBound RollContact::element_bound(const Eigen::VectorXd& x, int e,
                                                      Vec3* cp) const {
   const auto& mesh = model_.mesh();
@@ -203,8 +200,8 @@ RollContact::ElementBound RollContact::element_bound(const Eigen::VectorXd& x, i
   return {centre, radius};
 }
 
-bool RollContact::within_reach(int r, const ElementBound& b, const BoundingSphere& s,
-                               double P) const {
+bool RollContact::within_reach(int r, const ElementBound& b, double P) const {
+  const BoundingSphere& s = spheres_[r];
   // A point of the element taken at another periodic image than its centre lies about half a
   // period from the roll, beyond its bound if P/2 exceeds the bound plus the element's
   // diameter; otherwise the element is not skipped.
@@ -226,7 +223,7 @@ RollContact::PointForce RollContact::point_force(int r, int k, const Vec3& x,
                                                  const Vec3& x_committed) const {
   PointForce pf;
   const IdlerRoll& roll = rolls_[r];
-  const BoundingSphere sphere = bounding_sphere(r);
+  const BoundingSphere& sphere = bounding_sphere(r);
   if ((x - sphere.centre).squaredNorm() > sphere.radius_m * sphere.radius_m) return pf;
   const auto D = roll.distance(x);
   const double g = D.d - half_thickness_;
@@ -268,10 +265,6 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
   const int ne = mesh.elements(), ppe = model_.points_per_element();
   std::vector<double> scale(ne, 0.0), period_force(ne, 0.0), period_period(ne, 0.0);
   std::vector<char> slipping(ne, 0);
-  // Each roll's bounding sphere (point_force's first test), to skip the elements whose points
-  // are all beyond it: a station's rolls touch a few of the belt's elements.
-  std::vector<BoundingSphere> sphere;
-  for (size_t r = 0; r < rolls_.size(); ++r) sphere.push_back(bounding_sphere(static_cast<int>(r)));
   // Element e's contact forces into fe (3 n, zeroed by the caller) and, with Kp, its tangent
   // blocks into *Kp; returns whether any of its points touches a roll.
   const int n = ppe;
@@ -283,7 +276,7 @@ void RollContact::add(const Eigen::VectorXd& x, Eigen::VectorXd& f, SparseMatrix
     Vec3 pos_e[BeltModel::kMaxElementPoints];
     bool have_points = false;
     for (size_t r = 0; r < rolls_.size(); ++r) {
-      if (!within_reach(static_cast<int>(r), bound, sphere[r], P)) continue;
+      if (!within_reach(static_cast<int>(r), bound, P)) continue;
       if (!have_points) {
         for (int k = 0; k < ppe; ++k) pos_e[k] = combine(model_.point_shapes(e * ppe + k), cp, n);
         have_points = true;
@@ -363,15 +356,12 @@ void RollContact::commit(const Eigen::VectorXd& x) {
   // count. Element by element, the rolls out of an element's reach skipped (add()).
   if (p_.friction > 0) {
     const int ne = model_.mesh().elements(), ppe = model_.points_per_element();
-    std::vector<BoundingSphere> sphere;
-    for (size_t r = 0; r < rolls_.size(); ++r)
-      sphere.push_back(bounding_sphere(static_cast<int>(r)));
 #pragma omp parallel for schedule(static)
     for (int e = 0; e < ne; ++e) {
       Vec3 cp[BeltModel::kMaxElementPoints];
       const ElementBound bound = element_bound(x, e, cp);
       for (size_t r = 0; r < rolls_.size(); ++r) {
-        const bool reach = within_reach(static_cast<int>(r), bound, sphere[r], P);
+        const bool reach = within_reach(static_cast<int>(r), bound, P);
         for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
           double& s = slip_[r * nq + k];
           if (!reach) {
@@ -433,10 +423,9 @@ std::vector<RollForces> RollContact::roll_forces(const Eigen::VectorXd& x) const
 #pragma omp parallel for schedule(static)
   for (size_t r = 0; r < rolls_.size(); ++r) {
     const auto& roll = rolls_[r];
-    const BoundingSphere sphere = bounding_sphere(static_cast<int>(r));
     Vec3 inner = Vec3::Zero(), outer = Vec3::Zero();
     for (int e = 0; e < ne; ++e) {
-      if (!within_reach(static_cast<int>(r), bound[e], sphere, P)) continue;
+      if (!within_reach(static_cast<int>(r), bound[e], P)) continue;
       for (int k = e * ppe; k < (e + 1) * ppe; ++k) {
         const Relative rel = relative(static_cast<int>(r), k, pos[k], P);
         const PointForce pf = point_force(static_cast<int>(r), k, rel.x, rel.committed);

@@ -95,7 +95,7 @@ class RollContact : public ForceContribution {
     Vec3 centre;
     double radius_m;
   };
-  BoundingSphere bounding_sphere(int roll) const;
+  const BoundingSphere& bounding_sphere(int roll) const { return spheres_[roll]; }
   /// The sphere around element e's control points (cp, filled here: the element's n points).
   /// A B-spline element lies in their convex hull (non-negative shape functions summing to 1),
   /// so the sphere holds every point of it.
@@ -104,10 +104,10 @@ class RollContact : public ForceContribution {
     double radius_m;
   };
   ElementBound element_bound(const Eigen::VectorXd& x, int e, Vec3* cp) const;
-  /// False only where no point of the element bounded by `b` can reach roll r's sphere `s` at
-  /// period P: the contact loops skip such (element, roll) pairs, a station's rolls touching a
-  /// few of the belt's elements.
-  bool within_reach(int r, const ElementBound& b, const BoundingSphere& s, double P) const;
+  /// False only where no point of the element bounded by `b` can reach roll r's bounding sphere
+  /// at period P: the contact loops skip such (element, roll) pairs, a station's rolls touching
+  /// a few of the belt's elements.
+  bool within_reach(int r, const ElementBound& b, double P) const;
   /// x: the belt point relative to the roll's current frame; x_committed likewise at the last
   /// commit (friction).
   PointForce point_force(int roll, int qp, const Vec3& x, const Vec3& x_committed) const;
@@ -150,6 +150,7 @@ class RollContact : public ForceContribution {
   std::vector<IdlerRoll> rolls_;
   ContactParameters p_;
   double half_thickness_;
+  std::vector<BoundingSphere> spheres_;  // per roll (bounding_sphere): the rolls do not change
   // Friction history per (roll, quadrature point): elastic slip and committed position, and
   // the same carried with the material to the point of evaluation (transport_history).
   std::vector<double> slip_, slip_now_;
