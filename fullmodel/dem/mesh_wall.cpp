@@ -89,24 +89,62 @@ MeshWall::MeshWall(std::vector<Vec3> nodes, std::vector<std::array<int, 3>> tria
 
 void MeshWall::prepare_build() {
   // Cell size: the mean triangle bounding-box extent (at least 1 mm).
+  const int nt = static_cast<int>(triangles_.size());
   double ext = 0;
   for (const auto& t : triangles_) {
     Eigen::AlignedBox3d box;
     for (int k = 0; k < 3; ++k) box.extend(nodes_[t[k]]);
     ext += box.sizes().maxCoeff();
   }
-  cell_ = std::max(1e-3, triangles_.empty() ? 1.0 : ext / triangles_.size());
-  grid_.clear();
-  for (size_t t = 0; t < triangles_.size(); ++t) {
-    Eigen::AlignedBox3d box;
-    for (int k = 0; k < 3; ++k) box.extend(nodes_[triangles_[t][k]]);
-    const Eigen::Vector3d lo = (box.min() / cell_).array().floor();
-    const Eigen::Vector3d hi = (box.max() / cell_).array().floor();
-    for (long long i = (long long)lo.x(); i <= (long long)hi.x(); ++i)
-      for (long long j = (long long)lo.y(); j <= (long long)hi.y(); ++j)
-        for (long long k = (long long)lo.z(); k <= (long long)hi.z(); ++k)
-          grid_[cell_key(i, j, k)].push_back(static_cast<int>(t));
+  cell_ = std::max(1e-3, nt == 0 ? 1.0 : ext / nt);
+  // A mesh spread thinly over a large box (two distant walls in one mesh) would make the dense
+  // grid mostly empty cells: at most kCellsPerTriangle cells a triangle, coarser cells beyond.
+  // The cell size changes only how many triangles a lookup tests, never which it returns.
+  constexpr double kCellsPerTriangle = 64;
+  const double max_cells = std::max(4096.0, kCellsPerTriangle * nt);
+  triangle_cells_.resize(nt);
+  triangle_boxes_.resize(nt);
+  for (int t = 0; t < nt; ++t) {
+    triangle_boxes_[t].setEmpty();
+    for (int k = 0; k < 3; ++k) triangle_boxes_[t].extend(nodes_[triangles_[t][k]]);
   }
+  for (;;) {
+    std::array<long long, 3> lo{0, 0, 0}, hi{-1, -1, -1};
+    for (int t = 0; t < nt; ++t) {
+      const Eigen::AlignedBox3d& box = triangle_boxes_[t];
+      auto& tc = triangle_cells_[t];
+      for (int a = 0; a < 3; ++a) {
+        tc[a] = static_cast<long long>(std::floor(box.min()[a] / cell_));
+        tc[3 + a] = static_cast<long long>(std::floor(box.max()[a] / cell_));
+        lo[a] = t == 0 ? tc[a] : std::min(lo[a], tc[a]);
+        hi[a] = t == 0 ? tc[3 + a] : std::max(hi[a], tc[3 + a]);
+      }
+    }
+    double cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      grid_lo_[a] = lo[a];
+      grid_dims_[a] = hi[a] - lo[a] + 1;
+      cells *= static_cast<double>(grid_dims_[a]);
+    }
+    if (cells <= max_cells) break;
+    cell_ *= std::cbrt(cells / max_cells) * 1.01;
+  }
+  // Counting sort of (cell, triangle) into the cells' lists, triangles ascending in each cell.
+  const long long ncells = grid_dims_[0] * grid_dims_[1] * grid_dims_[2];
+  cell_start_.assign(ncells + 1, 0);
+  auto for_each_cell = [&](int t, auto&& f) {
+    const auto& tc = triangle_cells_[t];
+    for (long long k = tc[2]; k <= tc[5]; ++k)
+      for (long long j = tc[1]; j <= tc[4]; ++j)
+        for (long long i = tc[0]; i <= tc[3]; ++i)
+          f(flat_cell(i - grid_lo_[0], j - grid_lo_[1], k - grid_lo_[2]));
+  };
+  for (int t = 0; t < nt; ++t) for_each_cell(t, [&](long long c) { ++cell_start_[c + 1]; });
+  for (long long c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_triangles_.resize(cell_start_[ncells]);
+  std::vector<int> next(cell_start_.begin(), cell_start_.end() - 1);
+  for (int t = 0; t < nt; ++t)
+    for_each_cell(t, [&](long long c) { cell_triangles_[next[c]++] = t; });
 }
 
 void MeshWall::mark_built() {
@@ -116,25 +154,48 @@ void MeshWall::mark_built() {
 
 void MeshWall::near_features(const Vec3& c, double r, double range, std::vector<int>& out) const {
   const double reach = r + range;
-  const Eigen::Vector3d lo = ((c.array() - reach) / cell_).floor();
-  const Eigen::Vector3d hi = ((c.array() + reach) / cell_).floor();
+  // The reach box, and its cells clipped to the grid.
+  const Vec3 box_lo = c.array() - reach, box_hi = c.array() + reach;
+  long long lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] =
+        std::max<long long>(0, static_cast<long long>(std::floor(box_lo[a] / cell_)) - grid_lo_[a]);
+    hi[a] = std::min<long long>(
+        grid_dims_[a] - 1, static_cast<long long>(std::floor(box_hi[a] / cell_)) - grid_lo_[a]);
+    if (lo[a] > hi[a]) return;
+  }
+  // The cells' triangles whose bounding box meets the reach box: a triangle within reach has
+  // its closest point in its box, so the box test drops none of them. The margin covers the
+  // closest point's round-off outside the box (ulps of the coordinates; the margin is 1e7 of
+  // them), so that the answer is the closest-point test's alone.
+  const double margin = 1e-9 * (reach + c.cwiseAbs().maxCoeff());
   const size_t first = out.size();
-  for (long long i = (long long)lo.x(); i <= (long long)hi.x(); ++i)
-    for (long long j = (long long)lo.y(); j <= (long long)hi.y(); ++j)
-      for (long long k = (long long)lo.z(); k <= (long long)hi.z(); ++k) {
-        auto it = grid_.find(cell_key(i, j, k));
-        if (it == grid_.end()) continue;
-        for (int t : it->second) {
-          int region;
-          double w[3];
-          const auto& tri = triangles_[t];
-          const Vec3 cp = closest_point_on_triangle(c, nodes_[tri[0]], nodes_[tri[1]],
-                                                    nodes_[tri[2]], region, w);
-          if ((c - cp).squaredNorm() < reach * reach) out.push_back(t);
+  for (long long k = lo[2]; k <= hi[2]; ++k)
+    for (long long j = lo[1]; j <= hi[1]; ++j)
+      for (long long i = lo[0]; i <= hi[0]; ++i) {
+        const long long cell = flat_cell(i, j, k);
+        for (int q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
+          const int t = cell_triangles_[q];
+          const Eigen::AlignedBox3d& b = triangle_boxes_[t];
+          if ((box_hi.array() + margin < b.min().array()).any() ||
+              (box_lo.array() - margin > b.max().array()).any())
+            continue;
+          out.push_back(t);
         }
       }
+  // Each once (a triangle's box spans several cells), ascending; then those within reach.
   std::sort(out.begin() + first, out.end());
-  out.erase(std::unique(out.begin() + first, out.end()), out.end());
+  const auto unique_end = std::unique(out.begin() + first, out.end());
+  auto kept = out.begin() + first;
+  for (auto it = out.begin() + first; it != unique_end; ++it) {
+    int region;
+    double w[3];
+    const auto& tri = triangles_[*it];
+    const Vec3 cp =
+        closest_point_on_triangle(c, nodes_[tri[0]], nodes_[tri[1]], nodes_[tri[2]], region, w);
+    if ((c - cp).squaredNorm() < reach * reach) *kept++ = *it;
+  }
+  out.erase(kept, out.end());
 }
 
 void MeshWall::contacts(const Vec3& c, double r, const int* features, int count,

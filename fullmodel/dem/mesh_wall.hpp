@@ -7,7 +7,6 @@
 // closer), and contacts at the same point (an edge or vertex seen from each of its triangles)
 // are kept once. Faces are always kept, so a concave corner touches each face.
 #include <array>
-#include <unordered_map>
 #include <vector>
 
 #include "wall.hpp"
@@ -72,11 +71,19 @@ class MeshWall : public Wall {
   std::vector<Vec3> nodal_forces_;
   std::vector<Eigen::Matrix3d> nodal_stiffness_;
   std::vector<double> nodal_elastic_stiffness_;
-  // Uniform grid of triangle bounding boxes for near_features(), rebuilt by prepare_build().
-  std::unordered_map<long long, std::vector<int>> grid_;
+  // Uniform grid of the triangles' bounding boxes for near_features(), rebuilt by
+  // prepare_build(): cubes of edge cell_ (cell (i, j, k) = [i, i + 1) cell_ x ...), dense over
+  // the cells the mesh's boxes cover, from grid_lo_ on, grid_dims_ of them along each axis. The
+  // triangles of the cell at flat index c are cell_triangles_[cell_start_[c]] up to
+  // cell_triangles_[cell_start_[c + 1]]. A dense array, not a hash map: most particles of a bed
+  // look up cells that hold no triangle, and a list build looks up every particle's cells.
   double cell_ = 0;
-  long long cell_key(long long i, long long j, long long k) const {
-    return (i + (1LL << 20)) * (1LL << 42) + (j + (1LL << 20)) * (1LL << 21) + (k + (1LL << 20));
+  std::array<long long, 3> grid_lo_{}, grid_dims_{};
+  std::vector<int> cell_start_, cell_triangles_;
+  std::vector<std::array<long long, 6>> triangle_cells_;  // each triangle's cell box, lo and hi
+  std::vector<Eigen::AlignedBox3d> triangle_boxes_;       // each triangle's bounding box, m
+  long long flat_cell(long long i, long long j, long long k) const {
+    return (k * grid_dims_[1] + j) * grid_dims_[0] + i;
   }
 };
 

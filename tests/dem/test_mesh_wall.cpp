@@ -301,3 +301,97 @@ TEST_CASE("placement check: a sphere overlaps a wall exactly when it touches it"
   // Between the two, touching neither.
   CHECK_FALSE(sys.sphere_overlaps_wall(Vec3(0, 0, 0.02), r));
 }
+
+TEST_CASE("mesh wall: the candidate search returns every triangle within reach, and only those",
+          "[dem][mesh]") {
+  // MeshWall::near_features looks up a grid of the triangles' boxes; its answer must be the
+  // triangles whose closest point lies within r + range of the centre, ascending, whatever the
+  // grid: checked against every triangle of the mesh, with the same closest-point function, so
+  // the two must agree exactly. Two meshes: a troughed strip (a flat middle and two wings at 35
+  // degrees, randomly perturbed nodes, moved again before a second build) and two small flat
+  // patches 500 m apart, whose bounding box would need ~1e13 cells of the mean triangle size:
+  // the grid coarsens its cells instead, which must not change the answer.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto troughed = [&]() {
+    std::vector<Vec3> nodes;
+    std::vector<std::array<int, 3>> tris;
+    const int nx = 24, ny = 18;
+    const double h = 0.02, wing = 35 * M_PI / 180;
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        const double s = (j - ny / 2) * h;  // arc length across the belt
+        const double mid = 0.06;
+        Vec3 p(i * h, s, 0);
+        if (std::abs(s) > mid) {
+          const double out = std::abs(s) - mid;
+          p.y() = std::copysign(mid + out * std::cos(wing), s);
+          p.z() = out * std::sin(wing);
+        }
+        nodes.push_back(p + 0.002 * Vec3(u(rng), u(rng), u(rng)));
+      }
+    auto id = [&](int i, int j) { return j * (nx + 1) + i; };
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        tris.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        tris.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    return std::make_pair(nodes, tris);
+  };
+  auto check_against_every_triangle = [&](const MeshWall& w, const Vec3& lo, const Vec3& hi) {
+    std::uniform_real_distribution<double> t01(0, 1);
+    int found = 0;
+    for (int s = 0; s < 3000; ++s) {
+      Vec3 c;
+      for (int a = 0; a < 3; ++a) c[a] = lo[a] + t01(rng) * (hi[a] - lo[a]);
+      const double r = 0.004 + 0.01 * t01(rng), range = 1e-3;
+      std::vector<int> got;
+      w.near_features(c, r, range, got);
+      std::vector<int> want;
+      for (int t = 0; t < static_cast<int>(w.triangles().size()); ++t) {
+        const auto& tri = w.triangles()[t];
+        int region;
+        double bw[3];
+        const Vec3 cp = closest_point_on_triangle(c, w.nodes()[tri[0]], w.nodes()[tri[1]],
+                                                  w.nodes()[tri[2]], region, bw);
+        if ((c - cp).squaredNorm() < (r + range) * (r + range)) want.push_back(t);
+      }
+      found += !want.empty();
+      INFO("centre " << c.transpose() << ", r " << r);
+      REQUIRE(got == want);
+    }
+    return found;
+  };
+  SECTION("troughed strip, built, then moved and built again") {
+    auto [nodes, tris] = troughed();
+    MeshWall w(nodes, tris);
+    w.prepare_build();
+    // Centres over the whole strip and 3 cm around it: on, under, beside and far from the mesh.
+    const Vec3 lo(-0.03, -0.22, -0.03), hi(0.51, 0.22, 0.12);
+    CHECK(check_against_every_triangle(w, lo, hi) > 300);  // a tenth at least near the mesh
+    for (auto& p : nodes) p += Vec3(0.003, 0, 0.001) + 0.003 * Vec3(u(rng), u(rng), u(rng));
+    w.set_nodes(nodes, std::vector<Vec3>(nodes.size(), Vec3::Zero()));
+    w.prepare_build();
+    CHECK(check_against_every_triangle(w, lo, hi) > 300);
+  }
+  SECTION("two patches 500 m apart: coarser cells, the same answer") {
+    std::vector<Vec3> nodes;
+    std::vector<std::array<int, 3>> tris;
+    for (double x0 : {0.0, 500.0}) {
+      const int base = static_cast<int>(nodes.size());
+      for (int j = 0; j <= 4; ++j)
+        for (int i = 0; i <= 4; ++i) nodes.emplace_back(x0 + 0.01 * i, 0.01 * j, 0.0);
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+          const int a = base + j * 5 + i;
+          tris.push_back({a, a + 1, a + 6});
+          tris.push_back({a, a + 6, a + 5});
+        }
+    }
+    MeshWall w(nodes, tris);
+    w.prepare_build();
+    for (double x0 : {0.0, 500.0})
+      CHECK(check_against_every_triangle(w, Vec3(x0 - 0.02, -0.02, -0.02),
+                                         Vec3(x0 + 0.06, 0.06, 0.03)) > 300);
+  }
+}
