@@ -3,7 +3,14 @@
 //                      (bench/fem/trough_newton.sh; element size BENCH_ELEMENT)
 //   fem_bench strip    a simply supported isotropic strip under pressure, its deflections for
 //                      the CalculiX comparison (bench/fem/calculix_span.py; CCX_* variables)
+//   fem_bench residual the belt's internal forces without the tangent, as the coupled trough's
+//                      modified Newton evaluates most (viscous, moving, with the rate forces):
+//                      time per evaluation and per quadrature point at the OpenMP thread count
+//                      (BENCH_ELEMENT, BENCH_EVALUATIONS)
+#include <omp.h>
+
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -130,9 +137,45 @@ void supported_strip() {
                      .z());
 }
 
+/// The belt's residual alone: the trough's belt (a periodic 2 m strip, 1.4 m wide, troughed
+/// shape, Kelvin-Voigt, moving at 4 m/s), a slightly perturbed state and velocity.
+void belt_residual() {
+  const double h = env("BENCH_ELEMENT", 0.05);
+  const int evaluations = static_cast<int>(env("BENCH_EVALUATIONS", 2000));
+  BeltMaterial mat = test::material(5.0, 3.0, 1.0, 0.3, 6.3e8, 0.01, 1150);
+  mat.kelvin_voigt_time_s = 2e-3;
+  StripSpec spec = test::strip(2.0, 1.4, static_cast<int>(std::lround(2.0 / h)),
+                               static_cast<int>(std::lround(1.4 / h)));
+  spec.periodic_x = true;
+  BeltModel model(BeltMesh(spec), mat, 4.0);
+  TroughedStation st;
+  Eigen::VectorXd x = model.mesh().shaped(st.cross_section(1.4, mat.thickness_m));
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(x.size());
+  for (int k = 0; k < x.size(); ++k) {
+    x[k] += 1e-4 * std::sin(0.7 * k);
+    v[k] = 1e-2 * std::cos(1.3 * k);
+  }
+  Eigen::VectorXd f, f_rate;
+  double energy = model.internal_forces(x, &v, f, nullptr, 1.0, 0.0, &f_rate);  // warm-up
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < evaluations; ++k)
+    energy += model.internal_forces(x, &v, f, nullptr, 1.0, 0.0, &f_rate);
+  const double per = since(t0) / evaluations;
+  const long points = static_cast<long>(model.mesh().elements()) * (model.mesh().degree() + 1) *
+                      (model.mesh().degree() + 1);
+  std::printf("belt residual benchmark: %d dofs, %d elements, %ld quadrature points, %d threads\n",
+              model.dofs(), model.mesh().elements(), points, omp_get_max_threads());
+  std::printf("  per evaluation %.1f us, per quadrature point %.1f ns (check %.6e)\n", per * 1e6,
+              per / points * 1e9, energy + f.norm() + f_rate.norm());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::strcmp(argv[1], "residual") == 0) {
+    belt_residual();
+    return 0;
+  }
   if (argc == 2 && std::strcmp(argv[1], "trough") == 0) {
     trough_newton();
     return 0;
@@ -141,6 +184,6 @@ int main(int argc, char** argv) {
     supported_strip();
     return 0;
   }
-  std::fprintf(stderr, "usage: fem_bench trough | strip\n");
+  std::fprintf(stderr, "usage: fem_bench trough | strip | residual\n");
   return 2;
 }
