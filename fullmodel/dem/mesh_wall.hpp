@@ -72,9 +72,11 @@ class MeshWall : public Wall {
   std::vector<Eigen::Matrix3d> nodal_stiffness_;
   std::vector<double> nodal_elastic_stiffness_;
   // Uniform grid of the triangles' bounding boxes for near_features(), rebuilt by
-  // prepare_build(): cubes of edge cell_ (cell (i, j, k) = [i, i + 1) cell_ x ...), dense over
-  // the cells the mesh's boxes cover, from grid_lo_ on, grid_dims_ of them along each axis. The
-  // triangles of the cell at flat index c are cell_triangles_[cell_start_[c]] up to
+  // prepare_build() from the nodes of that moment, which the queries then use (Wall::
+  // prepare_build's contract: a list build, or prepare_wall_queries after the walls moved).
+  // Cubes of edge cell_ (cell (i, j, k) = [i, i + 1) cell_ x ...), dense over the cells the
+  // mesh's boxes cover, from grid_lo_ on, grid_dims_ of them along each axis; the triangles of
+  // the cell at flat index c are cell_triangles_[cell_start_[c]] up to
   // cell_triangles_[cell_start_[c + 1]]. A dense array, not a hash map: most particles of a bed
   // look up cells that hold no triangle, and a list build looks up every particle's cells.
   double cell_ = 0;
