@@ -88,42 +88,37 @@ MeshWall::MeshWall(std::vector<Vec3> nodes, std::vector<std::array<int, 3>> tria
 }
 
 void MeshWall::prepare_build() {
-  // Cell size: the mean triangle bounding-box extent (at least 1 mm).
   const int nt = static_cast<int>(triangles_.size());
-  double ext = 0;
-  for (const auto& t : triangles_) {
-    Eigen::AlignedBox3d box;
-    for (int k = 0; k < 3; ++k) box.extend(nodes_[t[k]]);
-    ext += box.sizes().maxCoeff();
-  }
-  cell_ = std::max(1e-3, nt == 0 ? 1.0 : ext / nt);
-  // A mesh spread thinly over a large box (two distant walls in one mesh) would make the dense
-  // grid mostly empty cells: at most kCellsPerTriangle cells a triangle, coarser cells beyond.
-  // The cell size changes only how many triangles a lookup tests, never which it returns.
-  constexpr double kCellsPerTriangle = 64;
-  const double max_cells = std::max(4096.0, kCellsPerTriangle * nt);
-  triangle_cells_.resize(nt);
   triangle_boxes_.resize(nt);
   for (int t = 0; t < nt; ++t) {
     triangle_boxes_[t].setEmpty();
     for (int k = 0; k < 3; ++k) triangle_boxes_[t].extend(nodes_[triangles_[t][k]]);
   }
+  // Cell size: the mean triangle bounding-box extent (at least 1 mm).
+  double ext = 0;
+  for (const auto& box : triangle_boxes_) ext += box.sizes().maxCoeff();
+  cell_ = std::max(1e-3, nt == 0 ? 1.0 : ext / nt);
+  // The cells (absolute indices) a box covers along axis a: [lo, hi].
+  auto cells_of = [&](const Eigen::AlignedBox3d& box, int a) {
+    return std::array<long long, 2>{static_cast<long long>(std::floor(box.min()[a] / cell_)),
+                                    static_cast<long long>(std::floor(box.max()[a] / cell_))};
+  };
+  // A mesh spread thinly over a large box (two distant walls in one mesh) would make the dense
+  // grid mostly empty cells: at most kCellsPerTriangle cells a triangle, coarser cells beyond.
+  // The cell size changes only how many triangles a lookup tests, never which it returns.
+  constexpr double kCellsPerTriangle = 64;
+  const double max_cells = std::max(4096.0, kCellsPerTriangle * nt);
   for (;;) {
-    std::array<long long, 3> lo{0, 0, 0}, hi{-1, -1, -1};
-    for (int t = 0; t < nt; ++t) {
-      const Eigen::AlignedBox3d& box = triangle_boxes_[t];
-      auto& tc = triangle_cells_[t];
-      for (int a = 0; a < 3; ++a) {
-        tc[a] = static_cast<long long>(std::floor(box.min()[a] / cell_));
-        tc[3 + a] = static_cast<long long>(std::floor(box.max()[a] / cell_));
-        lo[a] = t == 0 ? tc[a] : std::min(lo[a], tc[a]);
-        hi[a] = t == 0 ? tc[3 + a] : std::max(hi[a], tc[3 + a]);
-      }
-    }
     double cells = 1;
     for (int a = 0; a < 3; ++a) {
-      grid_lo_[a] = lo[a];
-      grid_dims_[a] = hi[a] - lo[a] + 1;
+      long long lo = 0, hi = -1;
+      for (int t = 0; t < nt; ++t) {
+        const auto [l, h] = cells_of(triangle_boxes_[t], a);
+        lo = t == 0 ? l : std::min(lo, l);
+        hi = t == 0 ? h : std::max(hi, h);
+      }
+      grid_lo_[a] = lo;
+      grid_dims_[a] = hi - lo + 1;
       cells *= static_cast<double>(grid_dims_[a]);
     }
     if (cells <= max_cells) break;
@@ -133,10 +128,11 @@ void MeshWall::prepare_build() {
   const long long ncells = grid_dims_[0] * grid_dims_[1] * grid_dims_[2];
   cell_start_.assign(ncells + 1, 0);
   auto for_each_cell = [&](int t, auto&& f) {
-    const auto& tc = triangle_cells_[t];
-    for (long long k = tc[2]; k <= tc[5]; ++k)
-      for (long long j = tc[1]; j <= tc[4]; ++j)
-        for (long long i = tc[0]; i <= tc[3]; ++i)
+    const auto x = cells_of(triangle_boxes_[t], 0), y = cells_of(triangle_boxes_[t], 1),
+               z = cells_of(triangle_boxes_[t], 2);
+    for (long long k = z[0]; k <= z[1]; ++k)
+      for (long long j = y[0]; j <= y[1]; ++j)
+        for (long long i = x[0]; i <= x[1]; ++i)
           f(flat_cell(i - grid_lo_[0], j - grid_lo_[1], k - grid_lo_[2]));
   };
   for (int t = 0; t < nt; ++t) for_each_cell(t, [&](long long c) { ++cell_start_[c + 1]; });

@@ -82,8 +82,7 @@ class MeshWall : public Wall {
   double cell_ = 0;
   std::array<long long, 3> grid_lo_{}, grid_dims_{};
   std::vector<int> cell_start_, cell_triangles_;
-  std::vector<std::array<long long, 6>> triangle_cells_;  // each triangle's cell box, lo and hi
-  std::vector<Eigen::AlignedBox3d> triangle_boxes_;       // each triangle's bounding box, m
+  std::vector<Eigen::AlignedBox3d> triangle_boxes_;  // each triangle's bounding box, m
   long long flat_cell(long long i, long long j, long long k) const {
     return (k * grid_dims_[1] + j) * grid_dims_[0] + i;
   }
