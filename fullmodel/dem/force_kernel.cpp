@@ -15,6 +15,10 @@ namespace beltlab::dem {
 
 namespace {
 
+// The size of a pair list's histories above which the force loop asks for each entry's history
+// ahead of its use (below). Half the last-level cache of one core complex of the project's
+// machine (AMD EPYC, 32 MB): bench/RESULTS.md "DEM: the pair histories asked for ahead".
+constexpr size_t kPrefetchHistoryBytes = size_t{16} << 20;
 constexpr int kBatch = 64;  // pair contacts per batch, a multiple of Lanes::size()
 static_assert(kBatch % Lanes::size() == 0);
 
@@ -258,12 +262,20 @@ void DemSystem::compute_forces_impl() {
     // a coin toss in a bed. The displacement and the partner's radius, loaded for the test,
     // stay in the batch for the contact law.
     int size = 0;
+    // An entry's history is read and written by the flush of its batch, up to kBatch touching
+    // entries later. Only the touching entries' histories are read, which leaves gaps in the
+    // stream that the hardware prefetcher does not follow: on a list larger than the cache the
+    // line is asked for at the distance test, and is there by the flush. On a list the cache
+    // holds the request is an instruction for nothing.
+    const bool prefetch_histories =
+        pairs.history.size() * sizeof(ContactHistory) > kPrefetchHistoryBytes;
     for (int i = pair_range[t]; i < pair_range[t + 1]; ++i) {
       const Vec3 xi = x[i];
       const double ri = rad[i];
       const int k_end = list_offset[i + 1];
       for (int k = list_offset[i]; k < k_end; ++k) {
         const int j = list_j[k];
+        if (prefetch_histories) __builtin_prefetch(list_history + k, 1);
         const double rj = rad[j];
         const double rs = ri + rj;
         const Vec3 d = domain_.displacement(xi, x[j]);
