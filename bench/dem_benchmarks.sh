@@ -7,6 +7,9 @@
 #                                      each: timed-phase rates and whole-run CPU times, their ratios
 #                                      (DELAY=s: beltlab starts s seconds after LIGGGHTS)
 #   bench/dem_benchmarks.sh threads    1 -> 2 threads on the settled bed
+#   bench/dem_benchmarks.sh speedup    1 -> 2 threads measured side by side in one run: the timed
+#                                      steps of the scaling bed in blocks (BLOCK=100 steps) at one
+#                                      thread and at two in turn (SIZES="20000 200000")
 #   bench/dem_benchmarks.sh scaling    cost per step against N = 1k ... 100k, memory per particle
 #                                      (SIZES="1000 200000" for other N, THREADS=2 for two threads:
 #                                      then compare wall times, the CPU time is both cores')
@@ -108,6 +111,28 @@ a=json.load(open('$WORK/threads_1.json'))['settled_particle_steps_per_s']
 b=json.load(open('$WORK/threads_2.json'))['settled_particle_steps_per_s']
 print('speed-up 1 -> 2 threads = %.2f (goal >= 1.7)' % (b/a))"
   ;;
+speedup)
+  machine
+  # Runs taken minutes apart see the host in different states (bench/RESULTS.md): here the two
+  # thread counts alternate every BLOCK steps of one run (packing.speedup_block_steps), so that
+  # the host's drift falls on both alike.
+  echo "N  block  steps(1 thread)  ms_per_step(1)  steps(2 threads)  ms_per_step(2)  speed-up"
+  for n in ${SIZES:-20000 200000}; do
+    side=$(/usr/bin/python3 -c "import math; print(round(math.sqrt($n*math.pi/6*0.004**3/(0.25*0.057))+0.004,4))")
+    $BELTLAB run bench/scenes/settled_bed.toml --threads 2 --quiet --overwrite \
+      --set packing.particles=$n --set "packing.box_size=[$side, $side, 0.3]" \
+      --set packing.fill_top=0.06 --set packing.settle_time=0.15 \
+      --set packing.measure_time=${MEASURE:-0.06} --set packing.speedup_block_steps=${BLOCK:-100} \
+      --json "$WORK/speedup_$n.json"
+    /usr/bin/python3 -c "
+import json
+d=json.load(open('$WORK/speedup_$n.json'))
+s1, w1 = d['measure_one_thread_steps'], d['measure_one_thread_wall_time_s']
+s2, w2 = d['measure_threads_steps'], d['measure_threads_wall_time_s']
+print(d['particles'], ${BLOCK:-100}, s1, round(1e3*w1/s1, 3), s2, round(1e3*w2/s2, 3),
+      round(d['measure_thread_speedup'], 3), '(goal >= 1.8)')"
+  done
+  ;;
 scaling)
   machine
   # One thread: the process CPU time of the measured phase is the per-core cost, robust to other
@@ -130,7 +155,7 @@ print(n, '$side', s, round(w,3), round(t,3), round(1e6*t/s,1), round(1e9*t/s/n,1
   done
   ;;
 *)
-  echo "usage: bench/dem_benchmarks.sh liggghts|threads|scaling" >&2
+  echo "usage: bench/dem_benchmarks.sh liggghts|sidebyside|threads|speedup|scaling" >&2
   exit 2
   ;;
 esac

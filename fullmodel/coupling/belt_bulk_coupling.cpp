@@ -120,9 +120,7 @@ BeltBulkCoupling::BulkEnergy BeltBulkCoupling::bulk_energy() const {
   // The contacts' elastic energy as the last sub-cycle's force evaluation summed it (step()
   // asks for it), at the positions the step ended with; a pass over every contact where no
   // step has summed it yet (start(), a resumed run's first balance).
-  const std::optional<double> summed = bulk_.elastic_energy_of_last_step();
-  const double elastic = summed ? *summed : bulk_.elastic_energy();
-  return {e.kinetic + e.rotational, elastic, e.potential};
+  return {e.kinetic + e.rotational, bulk_.elastic_energy_after_step(), e.potential};
 }
 
 void BeltBulkCoupling::reset_balance() {

@@ -95,6 +95,19 @@ std::optional<double> DemSystem::elastic_energy_of_last_step() const {
   return elastic_sum_;
 }
 
+double DemSystem::elastic_energy_after_step() const {
+  const std::optional<double> summed = elastic_energy_of_last_step();
+  return summed ? *summed : elastic_energy();
+}
+
+double DemSystem::max_speed() const {
+  double v2 = 0;
+  const int n = static_cast<int>(p_.size());
+#pragma omp parallel for reduction(max : v2) schedule(static) if (n >= opt_.min_parallel_particles)
+  for (int i = 0; i < n; ++i) v2 = std::max(v2, p_.velocity[i].squaredNorm());
+  return std::sqrt(v2);
+}
+
 EnergyReport DemSystem::motion_energy() const {
   EnergyReport r;
   r.kinetic = kinetic_energy();

@@ -101,6 +101,12 @@ class DemSystem {
   /// (to the round-off of another summation order) as long as nothing moved the particles
   /// after that step.
   std::optional<double> elastic_energy_of_last_step() const;
+  /// elastic_energy_of_last_step() where the last step summed it, elastic_energy() (a pass over
+  /// every contact) where it did not: for a caller that reads the energy right after a step it
+  /// may have asked for the sum in.
+  double elastic_energy_after_step() const;
+  /// The largest particle speed |v|, m/s (0 without particles).
+  double max_speed() const;
   /// The particles' translational kinetic energy, sum 1/2 m v^2, J: energy().kinetic without
   /// the contacts' elastic energy (a pass over every contact).
   double kinetic_energy() const;

@@ -281,11 +281,9 @@ DemDriver::DemDriver(dem::DemSystem& system, RunContext& context, io::RunRecord&
 }
 
 void DemDriver::sample() {
-  const auto e = s_.energy();
-  double vmax = 0;
-  for (const auto& v : s_.particles().velocity) vmax = std::max(vmax, v.norm());
-  series_->append({s_.time(), e.kinetic, e.rotational, e.potential, e.elastic, vmax,
-                   static_cast<double>(s_.neighbour_stats().contacts)});
+  const auto e = s_.motion_energy();
+  series_->append({s_.time(), e.kinetic, e.rotational, e.potential, s_.elastic_energy_after_step(),
+                   s_.max_speed(), static_cast<double>(s_.neighbour_stats().contacts)});
 }
 
 void DemDriver::write_vtk_frame() {
@@ -337,6 +335,9 @@ double DemDriver::advance_unguarded(const Phase& ph, int phase_index, long long 
   const long long steps = std::llround(ph.duration_s / s_.options().dt);
   auto& checkpoints = ctx_.checkpoints();
   for (long long k = first; k < steps; ++k) {
+    // A step that ends on a sample of the time series sums the contacts' elastic energy in its
+    // force evaluation: no pass over every contact of its own.
+    if ((s_.step_count() + 1) % series_every_ == 0) s_.request_elastic_energy();
     s_.step();
     const long long n = s_.step_count();
     if (n % series_every_ == 0) sample();

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <ctime>
 
+#include <omp.h>
+
 #include "core/error.hpp"
 #include "dem_scene_support.hpp"
 #include "fullmodel/dem/insertion.hpp"
@@ -60,6 +62,11 @@ void declare_keys(io::SceneSchema& s) {
                      "the rest test starts after this time (the poured grains start at rest)"));
   s.add(io::real_key("packing.measure_time", "s", 0.1, 0.0, INFINITY,
                      "simulated time of the settled bed over which throughput is measured"));
+  s.add(io::int_key("packing.speedup_block_steps", 0, 0, 1000000,
+                    "0: off; otherwise the measure phase alternates one thread and the run's "
+                    "thread count every this many steps and reports the wall time of each and "
+                    "their ratio, measure_thread_speedup (the two measured side by side, so that "
+                    "the machine's drift falls on both alike)"));
   s.add(io::real_key("packing.target_bulk_density", "kg/m3", 0.0, 0.0, 1e5,
                      "after settling, scale particle density to this bulk density (0: off)"));
   s.add(io::int_key("packing.max_attempts", 200, 1, 100000,
@@ -130,12 +137,36 @@ void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   long long steps0 = 0;
   std::chrono::steady_clock::time_point t0;
   double cpu0 = 0;
+  // The thread speed-up measured side by side: blocks of steps at one thread and at the run's
+  // thread count in turn, each block's wall time added to its count's sum.
+  const long long block = pk.integer("speedup_block_steps");
+  const int run_threads = omp_get_max_threads();
+  const bool alternate = block > 0 && run_threads > 1;
+  struct Alternation {
+    bool one_thread = false;
+    long long steps_in_block = 0, steps[2] = {0, 0};
+    double wall[2] = {0, 0};
+    std::chrono::steady_clock::time_point block_start;
+  } alt;
   Phase measuring{"measure", measure};
   measuring.start = [&](bool) {
     steps0 = sys.step_count();
     t0 = std::chrono::steady_clock::now();
     cpu0 = process_cpu_seconds();
+    alt.block_start = t0;
   };
+  if (alternate)
+    measuring.each_step = [&] {
+      if (++alt.steps_in_block < block) return;
+      const auto now = std::chrono::steady_clock::now();
+      const int k = alt.one_thread ? 0 : 1;
+      alt.wall[k] += std::chrono::duration<double>(now - alt.block_start).count();
+      alt.steps[k] += alt.steps_in_block;
+      alt.steps_in_block = 0;
+      alt.one_thread = !alt.one_thread;
+      omp_set_num_threads(alt.one_thread ? 1 : run_threads);
+      alt.block_start = std::chrono::steady_clock::now();
+    };
   measuring.end = [&](double) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -151,13 +182,27 @@ void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
       rec.set("settled_particle_steps_per_cpu_s",
               static_cast<double>(sys.particles().size()) * measured_steps / cpu, "1/s");
     }
+    if (alternate) {
+      omp_set_num_threads(run_threads);
+      // Whole blocks only: a last, partial block is left out of both sums.
+      rec.set("measure_speedup_threads", run_threads);
+      rec.set("measure_one_thread_steps", alt.steps[0]);
+      rec.set("measure_one_thread_wall_time_s", alt.wall[0], "s");
+      rec.set("measure_threads_steps", alt.steps[1]);
+      rec.set("measure_threads_wall_time_s", alt.wall[1], "s");
+      if (alt.steps[0] > 0 && alt.steps[1] > 0)
+        rec.set("measure_thread_speedup",
+                (alt.wall[0] / alt.steps[0]) / (alt.wall[1] / alt.steps[1]), "-");
+      else
+        rec.warn(
+            "packing.speedup_block_steps: the measure phase ran fewer than two blocks; no "
+            "thread speed-up measured");
+    }
   };
   const double rest = pk.real("rest_speed");
   Phase settling{"settle", settle, [&] {
                    if (!(rest > 0) || sys.time() <= pk.real("settle_min_time")) return false;
-                   double vmax = 0;
-                   for (const auto& v : sys.particles().velocity) vmax = std::max(vmax, v.norm());
-                   return vmax < rest;
+                   return sys.max_speed() < rest;
                  }};
   settling.end = [&](double elapsed) { rec.set("settle_time_s", elapsed, "s"); };
   driver.run_phases({settling, measuring});

@@ -129,11 +129,7 @@ void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
   const double lift_time = Hc / rp.real("lift_speed");
   const double settle = rp.real("settle_time"), heap_settle = rp.real("heap_settle_time");
   DemDriver driver(sys, ctx, rec, root, settle + lift_time + heap_settle);
-  auto at_rest = [&](double rest_speed) {
-    double vmax = 0;
-    for (const auto& v : sys.particles().velocity) vmax = std::max(vmax, v.norm());
-    return vmax < rest_speed;
-  };
+  auto at_rest = [&](double rest_speed) { return sys.max_speed() < rest_speed; };
   // The tube holds particles above its top while they fall in; it is as tall as needed. The
   // grains are inserted at rest: the rest test waits for them to start falling.
   Phase fill{"fill", settle, [&] {

@@ -380,8 +380,7 @@ void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
 
   // Compression: the plate comes down under the pre-shear load until the layer is at rest.
   Phase compress{"compress", t_compress, [&] {
-                   double vmax = 0;
-                   for (const auto& v : p.velocity) vmax = std::max(vmax, v.norm());
+                   const double vmax = sys.max_speed();
                    const double err = std::abs(plate.force().z() / (load() * area) - 1.0);
                    return sys.time() - compress_t0 > sc.real("compress_min_time") &&
                           vmax < sc.real("rest_speed") && err < sc.real("compress_tolerance");

@@ -186,11 +186,8 @@ void run(const io::SceneConfig& config, RunContext& ctx, io::RunRecord& rec) {
       {"time", "plate_shear_force", "plate_normal_force", "lid_normal_force", "lid_offset"},
       {"s", "N", "N", "N", "m"});
 
-  Phase settling{"settle", settle, [&] {
-                   double vmax = 0;
-                   for (const auto& v : p.velocity) vmax = std::max(vmax, v.norm());
-                   return sys.time() > wf.real("settle_min_time") && vmax < rest;
-                 }};
+  Phase settling{"settle", settle,
+                 [&] { return sys.time() > wf.real("settle_min_time") && sys.max_speed() < rest; }};
   settling.end = [&](double elapsed) { rec.set("settle_time_s", elapsed, "s"); };
 
   // The lid: the particles of the settled layer's top (lid_thickness), from now on one rigid
