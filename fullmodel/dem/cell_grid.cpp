@@ -22,6 +22,8 @@ void CellGrid::setup(const Vec3& lo, const Vec3& hi, const std::array<bool, 3>& 
     cell *= 1.25;
   }
   for (int a = 0; a < 3; ++a) inv_cell_[a] = n_[a] / size_[a];
+  block_may_repeat_ = false;
+  for (int a = 0; a < 3; ++a) block_may_repeat_ = block_may_repeat_ || (periodic_[a] && n_[a] < 3);
 }
 
 int CellGrid::cell_of(const Vec3& x) const {
@@ -73,7 +75,8 @@ int CellGrid::neighbour_cells(int c, int out[27]) const {
         if (!ok) continue;
         const int cc = (j[2] * n_[1] + j[1]) * n_[0] + j[0];
         bool seen = false;
-        for (int q = 0; q < count; ++q) seen = seen || out[q] == cc;
+        if (block_may_repeat_)
+          for (int q = 0; q < count; ++q) seen = seen || out[q] == cc;
         if (!seen) out[count++] = cc;
       }
   return count;

@@ -174,11 +174,18 @@ void NeighbourList::rebuild(ParticleArrays& p) {
     const auto [i0, i1] = thread_share(n, t, chunk_begin);
     auto& partners = entries[t].first;
     auto& found = entries[t].found;
+    // The particles are binned in cell order (reordered every few builds, and moving little in
+    // between): consecutive particles mostly share a cell, and with it the block of cells.
     int cells[27];
+    int block_of = -1, nc = 0;
     for (int i = i0; i < i1; ++i) {
       const Vec3& xi = p.position[i];
       const double ri = p.radius[i];
-      const int nc = grid_.neighbour_cells(grid_.cell_of(xi), cells);
+      const int ci = grid_.binned_cell(i);
+      if (ci != block_of) {
+        nc = grid_.neighbour_cells(ci, cells);
+        block_of = ci;
+      }
       const size_t first = partners.size();
       for (int q = 0; q < nc; ++q)
         for (const int* pj = grid_.begin(cells[q]); pj != grid_.end(cells[q]); ++pj) {
