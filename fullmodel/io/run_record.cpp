@@ -95,6 +95,12 @@ const TimeSeries& RunRecord::series_named(const std::string& name) const {
   throw std::out_of_range("no time series named " + name);
 }
 
+const Field* RunRecord::find_field(const std::string& path) const {
+  for (const auto& f : fields)
+    if (f.path == path) return &f;
+  return nullptr;
+}
+
 void RunRecord::warn(const std::string& message) {
   warnings.push_back(message);
 }

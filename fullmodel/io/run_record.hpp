@@ -98,6 +98,8 @@ struct RunRecord {
   TimeSeries& add_series(std::string name, std::vector<std::string> columns,
                          std::vector<std::string> units);
   const TimeSeries& series_named(const std::string& name) const;
+  /// The field stored under `path` (e.g. final/particles/position); nullptr if there is none.
+  const Field* find_field(const std::string& path) const;
   void warn(const std::string& message);
 };
 

@@ -36,9 +36,7 @@ StoredBelt read_belt_file(const std::string& file, const std::string& key) {
   // trough_empty run is static: its final shape is its stationary one.
   b.field = scene == "trough" ? "stationary/belt/control_points" : "final/belt/control_points";
   const std::string period_key = scene == "trough" ? "stationary_period_m" : "period_m";
-  const io::Field* f = nullptr;
-  for (const auto& fl : b.record.fields)
-    if (fl.path == b.field) f = &fl;
+  const io::Field* f = b.record.find_field(b.field);
   if (!f || f->cols != 3 || f->data.size() != 3 * f->rows)
     throw InputError(
         what + ": no field /fields/" + b.field + " (rows x 3)" +

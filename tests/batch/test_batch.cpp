@@ -33,14 +33,11 @@ batch::Job tiny_packing(unsigned long long seed) {
 }
 
 double final_mean_z(const io::RunRecord& r) {
-  for (const auto& f : r.fields)
-    if (f.path == "final/particles/position") {
-      double z = 0;
-      for (size_t i = 0; i < f.rows; ++i) z += f.data[i * 3 + 2] / f.rows;
-      return z;
-    }
-  FAIL("no final positions");
-  return 0;
+  const io::Field* f = r.find_field("final/particles/position");
+  if (!f) FAIL("no final positions");
+  double z = 0;
+  for (size_t i = 0; i < f->rows; ++i) z += f->data[i * 3 + 2] / f->rows;
+  return z;
 }
 
 }  // namespace

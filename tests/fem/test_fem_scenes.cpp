@@ -89,9 +89,7 @@ TEST_CASE("trough_empty periodic: image stations agree, symmetric wings, equilib
     }
   // The image of xi = 0 at xi = L: same y and z, P further in x (knot-line nodes of the final
   // shape, one row of nx + 1 per eta), to round-off of the coordinates (1e-12 m).
-  const io::Field* nodes = nullptr;
-  for (const auto& f : r.fields)
-    if (f.path == "final/belt/nodes") nodes = &f;
+  const io::Field* nodes = r.find_field("final/belt/nodes");
   REQUIRE(nodes != nullptr);
   const double P = r.real("period_m");
   size_t per_row = 1;  // nodes per eta row: until x falls back to the row start

@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
-#include <stdexcept>
 #include <string>
 
 #include "fullmodel/dem/insertion.hpp"
@@ -79,17 +78,6 @@ TEST_CASE("density scaling gives the target bulk density of the settled bed",
   CHECK(r.real("packing_fraction") < 0.64);
 }
 
-namespace {
-
-const io::Field& field_named(const io::RunRecord& r, const std::string& path) {
-  for (const auto& f : r.fields)
-    if (f.path == path) return f;
-  FAIL("no field " << path);
-  throw std::logic_error("unreachable");
-}
-
-}  // namespace
-
 TEST_CASE("the time series' elastic energy is the Hertz energy of the bed's overlaps",
           "[packing][energy][two_cores]") {
   // Every step a sample: the series' elastic energy is the one the force evaluation of the
@@ -103,8 +91,12 @@ TEST_CASE("the time series' elastic energy is the Hertz energy of the bed's over
                                       {"packing.measure_time", "0.005"},
                                       {"output.series_every", "1"}});
   const auto r = fullmodel::run_scene(scene, {.threads = 2});
-  const auto& x = field_named(r, "final/particles/position").data;
-  const auto& rad = field_named(r, "final/particles/radius").data;
+  const io::Field* position = r.find_field("final/particles/position");
+  const io::Field* radius = r.find_field("final/particles/radius");
+  REQUIRE(position != nullptr);
+  REQUIRE(radius != nullptr);
+  const auto& x = position->data;
+  const auto& rad = radius->data;
   const size_t n = rad.size();
   REQUIRE(n == 300);
   // packing.toml: glass on glass and glass on steel, both E = 1e7 Pa, nu = 0.3: one effective

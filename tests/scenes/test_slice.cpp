@@ -12,6 +12,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../cli/cli_test_support.hpp"
@@ -51,14 +52,14 @@ const io::RunRecord& deflected_record() {
   return r;
 }
 
-io::Field& field(io::RunRecord& r, const std::string& path) {
-  for (auto& f : r.fields)
-    if (f.path == path) return f;
-  throw std::runtime_error("no field " + path);
+const io::Field& field(const io::RunRecord& r, const std::string& path) {
+  const io::Field* f = r.find_field(path);
+  if (!f) throw std::runtime_error("no field " + path);
+  return *f;
 }
 
-const io::Field& field(const io::RunRecord& r, const std::string& path) {
-  return field(const_cast<io::RunRecord&>(r), path);
+io::Field& field(io::RunRecord& r, const std::string& path) {
+  return const_cast<io::Field&>(field(std::as_const(r), path));
 }
 
 fs::path write_record(const io::RunRecord& r, const std::string& name) {
